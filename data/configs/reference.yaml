@@ -1,0 +1,32 @@
+# The design brief's reference configuration: a 640x480 RGB-D camera
+# (Kinect-like intrinsics) on a small MAV, 0.1 m voxels, the paper's
+# experiment constraints (constant flight height: no vertical moves).
+name: reference
+camera:
+  width: 640
+  height: 480
+  fx: 525.0
+  fy: 525.0
+  cx: 319.5
+  cy: 239.5
+  depth_range: [0.3, 4.0]     # metres along the optical axis
+  coverage_range: 4.0         # faces count only nearer than this
+camera_to_body:
+  translation: [0.1, 0.0, 0.0]    # 0.1 m ahead of the body centre
+  rotation_rpy_deg: [0, 0, 0]     # looking straight ahead
+voxel_size: 0.1
+lattice_spacing: 0.2
+yaws:
+  count: 16                   # integer-vector headings (1,0), (2,1), (1,1), (1,2), ...
+body:
+  shape: cylinder
+  radius: 0.3
+  height: 0.2
+motion:
+  speed: 1.0                  # m/s
+  yaw_rate_deg: 90            # deg/s
+  vertical_moves: false
+  max_step: 2                 # straight moves to lattice points up to 2 steps away
+coverage:
+  theta_max_deg: 70
+  min_pixels: 16

@@ -1,0 +1,33 @@
+# A global-shutter stereo pair as flown on many research MAVs (e.g. two
+# 752x480 MT9V034 sensors, ~100 deg lens, rectified to a pinhole with
+# residual radial distortion), 0.2 m voxels for a coarser, faster map,
+# camera tilted 10 degrees down, 3D lattice with vertical moves.
+name: stereo-752x480
+camera:
+  width: 752
+  height: 480
+  fx: 420.0
+  fy: 420.0
+  cx: 372.1
+  cy: 243.6
+  distortion: [-0.02, 0.004, 0.0, 0.0, 0.0]
+  depth_range: [0.5, 6.0]
+  coverage_range: 4.0
+camera_to_body:
+  translation: [0.12, 0.0, -0.03]
+  rotation_rpy_deg: [0, 10, 0]
+voxel_size: 0.2
+lattice_spacing: 0.4
+yaws:
+  count: 16
+body:
+  shape: box
+  size: [0.5, 0.5, 0.2]
+motion:
+  speed: 1.5
+  yaw_rate_deg: 60
+  vertical_moves: true
+  max_step: 1
+coverage:
+  theta_max_deg: 60
+  min_pixels: 12

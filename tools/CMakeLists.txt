@@ -1,0 +1,36 @@
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core calib3d imgproc imgcodecs)
+find_package(Boost REQUIRED COMPONENTS serialization)
+find_package(CGAL REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+if(NOT CLI11_FOUND)
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
+
+# The generator's pieces. CGAL is confined to occlusion, face_footprint and
+# swath: its headers are slow to compile.
+add_library(excov_gen_lib STATIC
+  gen/config.cpp
+  gen/camera_model.cpp
+  gen/yaw_set.cpp
+  gen/view_frustum.cpp
+  gen/occlusion.cpp
+  gen/face_footprint.cpp
+  gen/motion_primitives.cpp
+  gen/swath.cpp
+  gen/provenance.cpp
+  gen/table_builder.cpp)
+target_include_directories(excov_gen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gen)
+target_link_libraries(excov_gen_lib PUBLIC excov::format Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
+  Boost::serialization PRIVATE CGAL::CGAL)
+find_package(Threads REQUIRED)
+target_link_libraries(excov_gen_lib PUBLIC Threads::Threads)
+
+add_executable(excov-gen gen/main.cpp)
+target_link_libraries(excov-gen PRIVATE excov_gen_lib CLI11::CLI11)
+
+add_executable(excov-dump dump/main.cpp dump/footprint_image.cpp)
+target_link_libraries(excov-dump PRIVATE excov_gen_lib CLI11::CLI11)

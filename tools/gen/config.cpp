@@ -1,0 +1,285 @@
+#include "config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+
+namespace excov::gen {
+
+int Config::lattice_voxels() const { return static_cast<int>(std::lround(lattice_spacing / voxel_size)); }
+
+namespace {
+
+std::string where(const std::string& origin, const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.line < 0) return origin;
+  return origin + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+std::string show(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size());
+  return "a map";
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string origin) : origin_(std::move(origin)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& expected,
+                         const std::string& got) const {
+    throw ConfigError(where(origin_, at) + ": field '" + field + "': expected " + expected + ", got " + got);
+  }
+
+  // A map with exactly the allowed keys (unknown keys are typos, not extensions).
+  void check_map(const YAML::Node& n, const std::string& field, std::initializer_list<const char*> allowed) const {
+    if (!n.IsMap()) fail(n, field.empty() ? "(top level)" : field, "a map", show(n));
+    std::set<std::string> ok(allowed.begin(), allowed.end());
+    for (const auto& kv : n) {
+      const std::string key = kv.first.Scalar();
+      if (!ok.count(key)) {
+        std::string list;
+        for (const auto* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(kv.first, join(field, key), "one of the known fields (" + list + ")", "unknown field '" + key + "'");
+      }
+    }
+  }
+
+  YAML::Node get(const YAML::Node& map, const std::string& field, const char* key, bool required = true) const {
+    YAML::Node n = map[key];
+    if (required && !n.IsDefined()) fail(map, join(field, key), "this required field", "nothing (missing)");
+    return n;
+  }
+
+  double number(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(n, field, "a number", show(n));
+    try {
+      std::size_t used = 0;
+      const std::string s = n.Scalar();
+      const double v = std::stod(s, &used);
+      if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
+      return v;
+    } catch (const std::exception&) {
+      fail(n, field, "a number", show(n));
+    }
+  }
+
+  int integer(const YAML::Node& n, const std::string& field) const {
+    const double v = number(n, field);
+    if (v != std::floor(v) || std::fabs(v) > 1e9) fail(n, field, "a whole number", show(n));
+    return static_cast<int>(v);
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(n, field, "true or false", show(n));
+    const std::string s = n.Scalar();
+    if (s == "true") return true;
+    if (s == "false") return false;
+    fail(n, field, "true or false", show(n));
+  }
+
+  std::vector<double> numbers(const YAML::Node& n, const std::string& field, std::size_t min_n, std::size_t max_n) const {
+    const std::string want = min_n == max_n ? "a list of " + std::to_string(min_n) + " numbers"
+                                            : "a list of " + std::to_string(min_n) + " to " + std::to_string(max_n) + " numbers";
+    if (!n.IsSequence() || n.size() < min_n || n.size() > max_n) fail(n, field, want, show(n));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(number(n[i], field + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  double positive(const YAML::Node& map, const std::string& field, const char* key) const {
+    const YAML::Node n = get(map, field, key);
+    const double v = number(n, join(field, key));
+    if (!(v > 0)) fail(n, join(field, key), "a number > 0", show(n));
+    return v;
+  }
+
+  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+
+ private:
+  std::string origin_;
+};
+
+std::array<double, 3> triple(const Reader& r, const YAML::Node& n, const std::string& field) {
+  const auto v = r.numbers(n, field, 3, 3);
+  return {v[0], v[1], v[2]};
+}
+
+}  // namespace
+
+Config parse_config(const std::string& text, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(origin + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": not valid YAML: " + e.msg);
+  }
+  const Reader r(origin);
+  if (!root.IsMap()) r.fail(root, "(top level)", "a map of fields", show(root));
+  r.check_map(root, "", {"name", "camera", "camera_to_body", "voxel_size", "lattice_spacing", "yaws", "body",
+                         "motion", "coverage"});
+  Config c;
+  if (const auto n = r.get(root, "", "name", false); n.IsDefined()) {
+    if (!n.IsScalar()) r.fail(n, "name", "a string", show(n));
+    c.name = n.Scalar();
+  }
+
+  // camera
+  const YAML::Node cam = r.get(root, "", "camera");
+  r.check_map(cam, "camera", {"width", "height", "fx", "fy", "cx", "cy", "distortion", "depth_range", "coverage_range"});
+  for (auto [key, out] : {std::pair{"width", &c.camera.width}, std::pair{"height", &c.camera.height}}) {
+    const YAML::Node n = r.get(cam, "camera", key);
+    *out = r.integer(n, std::string("camera.") + key);
+    if (*out < 1 || *out > 16384) r.fail(n, std::string("camera.") + key, "a pixel count in [1, 16384]", show(n));
+  }
+  c.camera.fx = r.positive(cam, "camera", "fx");
+  c.camera.fy = r.positive(cam, "camera", "fy");
+  c.camera.cx = r.number(r.get(cam, "camera", "cx"), "camera.cx");
+  c.camera.cy = r.number(r.get(cam, "camera", "cy"), "camera.cy");
+  {
+    // The field of view must be under 180 degrees: the principal point inside
+    // the image keeps every image corner in front of the camera.
+    const YAML::Node ncx = cam["cx"], ncy = cam["cy"];
+    if (c.camera.cx < -0.5 || c.camera.cx > c.camera.width - 0.5)
+      r.fail(ncx, "camera.cx", "a principal point inside the image, [-0.5, width-0.5]", show(ncx));
+    if (c.camera.cy < -0.5 || c.camera.cy > c.camera.height - 0.5)
+      r.fail(ncy, "camera.cy", "a principal point inside the image, [-0.5, height-0.5]", show(ncy));
+  }
+  if (const auto n = r.get(cam, "camera", "distortion", false); n.IsDefined()) {
+    c.camera.distortion = r.numbers(n, "camera.distortion", 4, 8);
+    if (c.camera.distortion.size() == 6 || c.camera.distortion.size() == 7)
+      r.fail(n, "camera.distortion", "4, 5 or 8 coefficients (OpenCV k1 k2 p1 p2 [k3 [k4 k5 k6]])", show(n));
+    bool any = false;
+    for (double d : c.camera.distortion) any |= d != 0;
+    if (!any) c.camera.distortion.clear();
+  }
+  {
+    const YAML::Node n = r.get(cam, "camera", "depth_range");
+    const auto v = r.numbers(n, "camera.depth_range", 2, 2);
+    if (!(v[0] > 0)) r.fail(n, "camera.depth_range", "near > 0", std::to_string(v[0]));
+    if (!(v[0] < v[1])) r.fail(n, "camera.depth_range", "near < far", "[" + n[0].Scalar() + ", " + n[1].Scalar() + "]");
+    if (v[1] > 100) r.fail(n, "camera.depth_range", "far <= 100 m", n[1].Scalar());
+    c.camera.depth_near = v[0];
+    c.camera.depth_far = v[1];
+  }
+  c.camera.coverage_far = c.camera.depth_far;
+  if (const auto n = r.get(cam, "camera", "coverage_range", false); n.IsDefined()) {
+    c.camera.coverage_far = r.number(n, "camera.coverage_range");
+    if (!(c.camera.coverage_far > c.camera.depth_near && c.camera.coverage_far <= c.camera.depth_far))
+      r.fail(n, "camera.coverage_range", "a distance in (near, far] of camera.depth_range", show(n));
+  }
+
+  // camera mount
+  if (const auto m = r.get(root, "", "camera_to_body", false); m.IsDefined()) {
+    r.check_map(m, "camera_to_body", {"translation", "rotation_rpy_deg"});
+    if (const auto n = r.get(m, "camera_to_body", "translation", false); n.IsDefined())
+      c.camera_to_body.translation = triple(r, n, "camera_to_body.translation");
+    if (const auto n = r.get(m, "camera_to_body", "rotation_rpy_deg", false); n.IsDefined()) {
+      c.camera_to_body.rotation_rpy_deg = triple(r, n, "camera_to_body.rotation_rpy_deg");
+      for (double a : c.camera_to_body.rotation_rpy_deg)
+        if (std::fabs(a) > 90) r.fail(n, "camera_to_body.rotation_rpy_deg", "angles in [-90, 90] degrees", show(n));
+    }
+  }
+
+  // grid and lattice
+  c.voxel_size = r.positive(root, "", "voxel_size");
+  {
+    const YAML::Node n = r.get(root, "", "lattice_spacing");
+    c.lattice_spacing = r.positive(root, "", "lattice_spacing");
+    const double k = c.lattice_spacing / c.voxel_size;
+    if (std::fabs(k - std::round(k)) > 1e-9 * k || std::round(k) < 1)
+      r.fail(n, "lattice_spacing", "an integer multiple of voxel_size " + root["voxel_size"].Scalar() + " m",
+             show(n) + " (" + std::to_string(k) + " voxels)");
+  }
+  if (c.camera.depth_far / c.voxel_size > 2000)
+    r.fail(root["voxel_size"], "voxel_size", "at most 2000 voxels across the depth range", show(root["voxel_size"]));
+
+  // yaws
+  {
+    const YAML::Node y = r.get(root, "", "yaws");
+    r.check_map(y, "yaws", {"count", "angles_deg"});
+    const YAML::Node cnt = y["count"], ang = y["angles_deg"];
+    if (cnt.IsDefined() == ang.IsDefined())
+      r.fail(y, "yaws", "exactly one of yaws.count or yaws.angles_deg", cnt.IsDefined() ? "both" : "neither");
+    if (cnt.IsDefined()) {
+      c.yaws.count = r.integer(cnt, "yaws.count");
+      if (c.yaws.count != 4 && c.yaws.count != 8 && c.yaws.count != 16)
+        r.fail(cnt, "yaws.count", "4, 8 or 16 (integer-vector headings)", show(cnt));
+    } else {
+      if (!ang.IsSequence() || ang.size() == 0) r.fail(ang, "yaws.angles_deg", "a non-empty list of angles", show(ang));
+      c.yaws.angles_deg = r.numbers(ang, "yaws.angles_deg", 1, 720);
+      for (std::size_t i = 0; i < c.yaws.angles_deg.size(); ++i) {
+        const double a = c.yaws.angles_deg[i];
+        if (a < 0 || a >= 360) r.fail(ang[i], "yaws.angles_deg[" + std::to_string(i) + "]", "an angle in [0, 360)", show(ang[i]));
+        if (i > 0 && a <= c.yaws.angles_deg[i - 1])
+          r.fail(ang[i], "yaws.angles_deg[" + std::to_string(i) + "]", "angles in increasing order", show(ang[i]));
+      }
+    }
+  }
+
+  // body
+  {
+    const YAML::Node b = r.get(root, "", "body");
+    r.check_map(b, "body", {"shape", "radius", "height", "size"});
+    const YAML::Node s = r.get(b, "body", "shape");
+    if (!s.IsScalar() || (s.Scalar() != "cylinder" && s.Scalar() != "box"))
+      r.fail(s, "body.shape", "'cylinder' or 'box'", show(s));
+    if (s.Scalar() == "cylinder") {
+      c.body.shape = BodyShape::kCylinder;
+      if (b["size"].IsDefined()) r.fail(b["size"], "body.size", "no size for a cylinder (use radius, height)", show(b["size"]));
+      c.body.radius = r.positive(b, "body", "radius");
+      c.body.height = r.positive(b, "body", "height");
+    } else {
+      c.body.shape = BodyShape::kBox;
+      if (b["radius"].IsDefined()) r.fail(b["radius"], "body.radius", "no radius for a box (use size)", show(b["radius"]));
+      const YAML::Node n = r.get(b, "body", "size");
+      c.body.box_size = triple(r, n, "body.size");
+      for (double v : c.body.box_size)
+        if (!(v > 0)) r.fail(n, "body.size", "three lengths > 0", show(n));
+      c.body.height = c.body.box_size[2];
+    }
+  }
+
+  // motion
+  {
+    const YAML::Node m = r.get(root, "", "motion");
+    r.check_map(m, "motion", {"speed", "yaw_rate_deg", "vertical_moves", "max_step"});
+    c.motion.speed = r.positive(m, "motion", "speed");
+    c.motion.yaw_rate_deg = r.positive(m, "motion", "yaw_rate_deg");
+    if (const auto n = r.get(m, "motion", "vertical_moves", false); n.IsDefined())
+      c.motion.vertical_moves = r.boolean(n, "motion.vertical_moves");
+    if (const auto n = r.get(m, "motion", "max_step", false); n.IsDefined()) {
+      c.motion.max_step = r.integer(n, "motion.max_step");
+      if (c.motion.max_step < 1 || c.motion.max_step > 8) r.fail(n, "motion.max_step", "a step count in [1, 8]", show(n));
+    }
+  }
+
+  // coverage rules
+  {
+    const YAML::Node cv = r.get(root, "", "coverage");
+    r.check_map(cv, "coverage", {"theta_max_deg", "min_pixels"});
+    const YAML::Node t = r.get(cv, "coverage", "theta_max_deg");
+    c.theta_max_deg = r.number(t, "coverage.theta_max_deg");
+    if (!(c.theta_max_deg > 0 && c.theta_max_deg < 90)) r.fail(t, "coverage.theta_max_deg", "an angle in (0, 90) degrees", show(t));
+    const YAML::Node p = r.get(cv, "coverage", "min_pixels");
+    c.min_face_pixels = r.integer(p, "coverage.min_pixels");
+    if (c.min_face_pixels < 1) r.fail(p, "coverage.min_pixels", "a pixel count >= 1", show(p));
+  }
+  return c;
+}
+
+Config load_config(const std::filesystem::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw ConfigError(path.string() + ": cannot open config file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_config(ss.str(), path.string());
+}
+
+}  // namespace excov::gen

@@ -1,0 +1,72 @@
+// The camera + MAV configuration excov-gen builds a table from.
+// docs/config.md documents every field; load_config() enforces it and throws
+// ConfigError naming the file, line, field, what was expected and what was found.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace excov::gen {
+
+struct CameraConfig {
+  int width = 0, height = 0;          // pixels
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  std::vector<double> distortion;     // OpenCV order k1 k2 p1 p2 [k3 [k4 k5 k6]]; empty = none
+  double depth_near = 0, depth_far = 0;  // metres, along the optical axis
+  double coverage_far = 0;            // metres, <= depth_far; faces counted only nearer than this
+};
+
+struct CameraMount {
+  std::array<double, 3> translation{};   // camera centre in the body frame (x fwd, y left, z up), m
+  std::array<double, 3> rotation_rpy_deg{};  // roll, pitch, yaw from looking straight along body +x
+};
+
+enum class BodyShape { kCylinder, kBox };
+
+struct BodyConfig {
+  BodyShape shape = BodyShape::kCylinder;
+  double radius = 0, height = 0;          // cylinder, metres
+  std::array<double, 3> box_size{};       // box: length (x), width (y), height (z), metres
+};
+
+struct MotionConfig {
+  double speed = 0;          // m/s for straight moves
+  double yaw_rate_deg = 0;   // deg/s for turns on the spot
+  bool vertical_moves = false;
+  int max_step = 1;          // straight moves reach lattice points up to this many steps (Chebyshev)
+};
+
+struct YawConfig {
+  int count = 0;                     // integer-vector headings: 4, 8 or 16
+  std::vector<double> angles_deg;    // or an explicit list (then count == 0)
+};
+
+struct Config {
+  std::string name;
+  CameraConfig camera;
+  CameraMount camera_to_body;
+  double voxel_size = 0;       // metres
+  double lattice_spacing = 0;  // metres, an integer multiple of voxel_size
+  YawConfig yaws;
+  BodyConfig body;
+  MotionConfig motion;
+  double theta_max_deg = 0;    // viewing-angle limit of a good face
+  int min_face_pixels = 0;     // p: pixel-area limit of a good face
+
+  [[nodiscard]] int lattice_voxels() const;  // lattice spacing in voxels
+};
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Reads and validates a YAML config. Throws ConfigError on any problem.
+Config load_config(const std::filesystem::path& path);
+// Same, from text (`origin` names it in errors).
+Config parse_config(const std::string& yaml_text, const std::string& origin);
+
+}  // namespace excov::gen

@@ -1,0 +1,70 @@
+// excov-gen: camera + MAV config in, verified table file out.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <span>
+#include <unistd.h>
+
+#include "config.hpp"
+#include "excov/format/verify.hpp"
+#include "excov/format/writer.hpp"
+#include "table_builder.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"excov-gen: build the state-lattice and view-frustum tables of a camera + MAV config\n"
+               "into a verified, memory-mappable excov table file (see docs/config.md, docs/format.md)."};
+  std::string config_path, out_path;
+  unsigned threads = 0;
+  bool quiet = false;
+  app.add_option("-c,--config", config_path, "YAML camera + MAV config")->required()->check(CLI::ExistingFile);
+  app.add_option("-o,--out", out_path, "table file to write (written atomically)")->required();
+  app.add_option("-j,--threads", threads, "worker threads, 0 = all cores")->default_val(0)->capture_default_str();
+  app.add_flag("-q,--quiet", quiet, "no progress output");
+  app.set_version_flag("--version", "excov-gen 0.1.0 (table format 1.0)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const excov::gen::Config config = excov::gen::load_config(config_path);
+    excov::gen::BuildOptions opt;
+    opt.threads = threads;
+    if (!quiet) opt.progress = [](const std::string& line) { std::cerr << "excov-gen: " << line << "\n"; };
+    const auto built = excov::gen::build_table(config, opt);
+    const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(built.image.data()),
+                                           built.image.size() * 8);
+    // Never write a file the runtime would reject.
+    if (const auto err = excov::format::verify(bytes)) {
+      std::cerr << "excov-gen: internal error: generated table fails verification: " << err->to_string() << "\n";
+      return 4;
+    }
+    excov::format::TableWriter::write_file_atomically(out_path, bytes);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!quiet) {
+      std::uint64_t vox = 0, pairs = 0, spans = 0;
+      for (const auto& f : built.frustums) {
+        vox += f.voxels;
+        pairs += f.occlusion_pairs;
+        spans += f.spans;
+      }
+      std::fprintf(stderr,
+                   "excov-gen: wrote %s: %.1f MiB, %zu stored frustums, %llu voxels, %llu occlusion pairs, "
+                   "%llu spans, %zu primitives, in %.1f s\n",
+                   out_path.c_str(), static_cast<double>(bytes.size()) / (1 << 20), built.frustums.size(),
+                   static_cast<unsigned long long>(vox), static_cast<unsigned long long>(pairs),
+static_cast<unsigned long long>(spans), built.primitives, secs);
+    }
+  } catch (const excov::gen::ConfigError& e) {
+    std::cerr << "excov-gen: invalid config: " << e.what() << "\n";
+    return 4;
+  } catch (const std::exception& e) {
+    std::cerr << "excov-gen: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

@@ -1,0 +1,27 @@
+// The provenance record of a table file: the full generation config as a
+// Boost.Serialization XML archive, plus the generator version. It is the only
+// Boost-encoded part of a table; the runtime never needs to read it.
+#pragma once
+
+#include <string>
+
+#include "config.hpp"
+
+namespace excov::gen {
+
+inline constexpr const char* kGeneratorVersion = "excov-gen 0.1.0";
+
+struct Provenance {
+  std::string generator_version;
+  Config config;
+};
+
+// Canonical XML archive of the config alone: its FNV-1a 64 is the file's config signature.
+std::string config_archive(const Config& c);
+std::string provenance_archive(const Provenance& p);
+// Throws std::runtime_error when the text is not a provenance archive.
+Provenance read_provenance(const std::string& xml);
+// The config as YAML that excov-gen accepts again.
+std::string config_to_yaml(const Config& c);
+
+}  // namespace excov::gen

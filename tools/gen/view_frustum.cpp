@@ -1,0 +1,83 @@
+#include "view_frustum.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace excov::gen {
+
+CameraPose camera_pose(const Config& c, const Yaw& yaw) {
+  const double deg = M_PI / 180.0;
+  const auto& rpy = c.camera_to_body.rotation_rpy_deg;
+  // Optical frame looking along body +x: camera x = -body y, y = -body z, z = body x.
+  Eigen::Matrix3d R_bo;
+  R_bo << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  const Eigen::Matrix3d R_mount = (Eigen::AngleAxisd(rpy[2] * deg, Eigen::Vector3d::UnitZ()) *
+                                   Eigen::AngleAxisd(rpy[1] * deg, Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(rpy[0] * deg, Eigen::Vector3d::UnitX()))
+                                      .toRotationMatrix();
+  Eigen::Matrix3d R_wb;
+  R_wb << yaw.cos, -yaw.sin, 0, yaw.sin, yaw.cos, 0, 0, 0, 1;
+  const Eigen::Vector3d t(c.camera_to_body.translation[0], c.camera_to_body.translation[1],
+                          c.camera_to_body.translation[2]);
+  CameraPose p;
+  p.centre = Eigen::Vector3d(0.5, 0.5, 0.5) + R_wb * (t / c.voxel_size);
+  p.R_wc = R_wb * R_mount * R_bo;
+  return p;
+}
+
+ViewFrustum::ViewFrustum(const Config& c, const CameraModel& cam, const CameraPose& pose)
+    : pose_(pose), near_(c.camera.depth_near / c.voxel_size), far_(c.camera.depth_far / c.voxel_size) {
+  std::array<Eigen::Vector3d, 4> d;
+  for (int i = 0; i < 4; ++i) d[i] = pose.R_wc * Eigen::Vector3d(cam.corner_rays()[i].x(), cam.corner_rays()[i].y(), 1);
+  const Eigen::Vector3d axis = pose.R_wc.col(2);
+  for (int i = 0; i < 4; ++i) {
+    Eigen::Vector3d n = d[i].cross(d[(i + 1) % 4]);
+    if (n.dot(axis) < 0) n = -n;
+    side_normals_[i] = n;
+  }
+  Eigen::Vector3d lo = pose.centre, hi = pose.centre;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d corner = pose.centre + d[i] * far_;  // d has unit z: depth far_
+    lo = lo.cwiseMin(corner);
+    hi = hi.cwiseMax(corner);
+  }
+  for (int a = 0; a < 3; ++a) {
+    // Voxel centres at i + 0.5 inside [lo, hi].
+    box_min_[a] = static_cast<int>(std::floor(lo[a] - 0.5)) - 1;
+    box_max_[a] = static_cast<int>(std::ceil(hi[a] - 0.5)) + 1;
+  }
+}
+
+bool ViewFrustum::contains(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d r = p - pose_.centre;
+  const double z = r.dot(pose_.R_wc.col(2));
+  if (!(z > near_ && z < far_)) return false;
+  return sees_direction(r);
+}
+
+bool ViewFrustum::sees_direction(const Eigen::Vector3d& r) const {
+  for (const auto& n : side_normals_)
+    if (!(n.dot(r) > 0)) return false;
+  return true;
+}
+
+std::vector<FrustumVoxel> frustum_voxels(const ViewFrustum& f) {
+  std::vector<FrustumVoxel> out;
+  const auto lo = f.box_min(), hi = f.box_max();
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i) {
+        const Eigen::Vector3d p(i + 0.5, j + 0.5, k + 0.5);
+        if (f.contains(p)) out.push_back({{i, j, k}, (p - f.pose().centre).squaredNorm()});
+      }
+  std::sort(out.begin(), out.end(), [](const FrustumVoxel& a, const FrustumVoxel& b) {
+    if (a.distance2 != b.distance2) return a.distance2 < b.distance2;
+    if (a.offset[2] != b.offset[2]) return a.offset[2] < b.offset[2];
+    if (a.offset[1] != b.offset[1]) return a.offset[1] < b.offset[1];
+    return a.offset[0] < b.offset[0];
+  });
+  return out;
+}
+
+}  // namespace excov::gen

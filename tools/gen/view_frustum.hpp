@@ -1,0 +1,53 @@
+// One yaw's view frustum in voxel units. The MAV position is the centre of
+// voxel (0,0,0), i.e. the point (0.5, 0.5, 0.5); voxel (i,j,k) is the cube
+// [i,i+1] x [j,j+1] x [k,k+1]. World z is up.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "camera_model.hpp"
+#include "config.hpp"
+#include "yaw_set.hpp"
+
+namespace excov::gen {
+
+struct CameraPose {
+  Eigen::Vector3d centre;  // camera centre, voxel units
+  Eigen::Matrix3d R_wc;    // columns: camera x (right), y (down), z (forward) in the world frame
+};
+
+// Camera pose for the MAV at voxel (0,0,0) with heading `yaw`.
+CameraPose camera_pose(const Config& c, const Yaw& yaw);
+
+class ViewFrustum {
+ public:
+  ViewFrustum(const Config& c, const CameraModel& cam, const CameraPose& pose);
+
+  [[nodiscard]] const CameraPose& pose() const { return pose_; }
+  // Strictly inside all six planes (near/far measured along the optical axis).
+  [[nodiscard]] bool contains(const Eigen::Vector3d& p) const;
+  // Strictly inside the four side planes: a direction the camera can see.
+  [[nodiscard]] bool sees_direction(const Eigen::Vector3d& d) const;
+  // Integer voxel box holding every frustum voxel (inclusive).
+  [[nodiscard]] std::array<int, 3> box_min() const { return box_min_; }
+  [[nodiscard]] std::array<int, 3> box_max() const { return box_max_; }
+
+ private:
+  CameraPose pose_;
+  std::array<Eigen::Vector3d, 4> side_normals_;  // inward
+  double near_, far_;                            // voxel units
+  std::array<int, 3> box_min_, box_max_;
+};
+
+struct FrustumVoxel {
+  std::array<int, 3> offset;  // voxel offset from the MAV voxel
+  double distance2;           // squared distance camera centre -> voxel centre, voxel units
+};
+
+// V_psi: voxels whose centre is strictly inside the frustum, sorted by
+// increasing distance from the camera centre; ties by (dz, dy, dx).
+std::vector<FrustumVoxel> frustum_voxels(const ViewFrustum& f);
+
+}  // namespace excov::gen
