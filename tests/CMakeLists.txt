@@ -1,1 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+set(EXCOV_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR})
+
+function(excov_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE excov_gen_lib GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES})
+  target_compile_definitions(${name} PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+excov_test(test_crc32c format/test_crc32c.cpp)
+excov_test(test_corruption format/test_corruption.cpp)
+excov_test(test_config gen/test_config.cpp)
+excov_test(test_bruteforce gen/test_bruteforce.cpp)
+excov_test(test_roundtrip gen/test_roundtrip.cpp)
+
+# The verifier under ASan + UBSan: formats/ is header-only, so sanitising the
+# test's own translation units covers every line of it.
+if(EXCOV_SANITIZE)
+  add_executable(test_corruption_asan format/test_corruption.cpp format/test_crc32c.cpp)
+  target_link_libraries(test_corruption_asan PRIVATE excov_gen_lib GTest::gtest_main)
+  target_include_directories(test_corruption_asan PRIVATE ${EXCOV_TEST_INCLUDES})
+  target_compile_options(test_corruption_asan PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(test_corruption_asan PRIVATE -fsanitize=address,undefined)
+  add_test(NAME corruption_under_asan_ubsan COMMAND test_corruption_asan)
+endif()
+
+# The command-line tools, end to end.
+add_test(NAME cli_end_to_end
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:excov-gen> $<TARGET_FILE:excov-dump>
+          ${PROJECT_SOURCE_DIR})

@@ -20,6 +20,11 @@ CameraModel::CameraModel(const CameraConfig& c) : cfg_(c), width_(c.width), heig
   for (int v = 0; v < height_; ++v)
     for (int u = 0; u < width_; ++u) px.emplace_back(u, v);
   rays_ = undistort(px);
+  dirs_.reserve(px.size());
+  for (std::size_t i = 0; i < px.size(); ++i)
+    dirs_.push_back(c.distortion.empty()
+                        ? Eigen::Vector3d(c.fy * (px[i].x() - c.cx), c.fx * (px[i].y() - c.cy), c.fx * c.fy)
+                        : Eigen::Vector3d(rays_[i].x(), rays_[i].y(), 1.0));
   const double w = width_ - 0.5, h = height_ - 0.5;
   const auto cr = undistort({{-0.5, -0.5}, {w, -0.5}, {w, h}, {-0.5, h}});
   for (int i = 0; i < 4; ++i) corners_[i] = cr[i];

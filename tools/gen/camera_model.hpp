@@ -26,6 +26,13 @@ class CameraModel {
   // distortion coefficients.
   [[nodiscard]] const std::vector<Eigen::Vector2d>& pixel_rays() const { return rays_; }
 
+  // Direction (camera frame) of the ray through each pixel centre, row-major.
+  // For a pinhole camera (fy (u - cx), fx (v - cy), fx fy): no division, so
+  // with the usual half-integer principal points every component is exact
+  // and the exact predicates downstream see the true ray. With distortion,
+  // (x, y, 1) of the undistorted normalised coordinates.
+  [[nodiscard]] const std::vector<Eigen::Vector3d>& pixel_directions() const { return dirs_; }
+
   // Normalised rays through the four outer image corners (-0.5,-0.5),
   // (w-0.5,-0.5), (w-0.5,h-0.5), (-0.5,h-0.5): the frustum's side edges.
   [[nodiscard]] const std::array<Eigen::Vector2d, 4>& corner_rays() const { return corners_; }
@@ -43,6 +50,7 @@ class CameraModel {
   CameraConfig cfg_;
   int width_, height_;
   std::vector<Eigen::Vector2d> rays_;
+  std::vector<Eigen::Vector3d> dirs_;
   std::array<Eigen::Vector2d, 4> corners_;
 };
 

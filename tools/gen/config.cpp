@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
@@ -11,6 +12,40 @@
 namespace excov::gen {
 
 int Config::lattice_voxels() const { return static_cast<int>(std::lround(lattice_spacing / voxel_size)); }
+
+namespace {
+// Shortest round-trip decimal of v as mantissa * 10^exp10, if it fits.
+bool as_decimal(double v, long long& mant, int& exp10) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific);
+  std::string s(buf, r.ptr);
+  const auto e = s.find('e');
+  exp10 = std::stoi(s.substr(e + 1));
+  std::string digits;
+  for (char ch : s.substr(0, e))
+    if (ch != '.') digits += ch;
+  const bool neg = !digits.empty() && digits[0] == '-';
+  if (neg) digits.erase(0, 1);
+  if (digits.size() > 17) return false;
+  exp10 -= static_cast<int>(digits.size()) - 1;
+  mant = std::stoll(digits) * (neg ? -1 : 1);
+  return true;
+}
+}  // namespace
+
+double decimal_ratio(double a, double b) {
+  long long ma, mb;
+  int ea, eb;
+  if (!as_decimal(a, ma, ea) || !as_decimal(b, mb, eb) || mb == 0) return a / b;
+  // (ma / mb) * 10^(ea - eb) with both operands exact integers below 2^53:
+  // IEEE division of exact operands is correctly rounded.
+  int d = ea - eb;
+  long double num = static_cast<long double>(ma), den = static_cast<long double>(mb);
+  for (; d > 0; --d) num *= 10;
+  for (; d < 0; ++d) den *= 10;
+  if (std::fabs(num) >= 9007199254740992.0L || std::fabs(den) >= 9007199254740992.0L) return a / b;
+  return static_cast<double>(num) / static_cast<double>(den);
+}
 
 namespace {
 
@@ -165,6 +200,8 @@ Config parse_config(const std::string& text, const std::string& origin) {
     if (!(v[0] > 0)) r.fail(n, "camera.depth_range", "near > 0", std::to_string(v[0]));
     if (!(v[0] < v[1])) r.fail(n, "camera.depth_range", "near < far", "[" + n[0].Scalar() + ", " + n[1].Scalar() + "]");
     if (v[1] > 100) r.fail(n, "camera.depth_range", "far <= 100 m", n[1].Scalar());
+    // Every corner of a frustum voxel must be in front of the camera; checked
+    // against voxel_size below.
     c.camera.depth_near = v[0];
     c.camera.depth_far = v[1];
   }
@@ -197,6 +234,9 @@ Config parse_config(const std::string& text, const std::string& origin) {
       r.fail(n, "lattice_spacing", "an integer multiple of voxel_size " + root["voxel_size"].Scalar() + " m",
              show(n) + " (" + std::to_string(k) + " voxels)");
   }
+  if (c.camera.depth_near < c.voxel_size)
+    r.fail(cam["depth_range"], "camera.depth_range", "near >= voxel_size (" + root["voxel_size"].Scalar() +
+           " m), so that every face of a frustum voxel lies in front of the camera", cam["depth_range"][0].Scalar());
   if (c.camera.depth_far / c.voxel_size > 2000)
     r.fail(root["voxel_size"], "voxel_size", "at most 2000 voxels across the depth range", show(root["voxel_size"]));
 

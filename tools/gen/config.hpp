@@ -64,6 +64,12 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// a / b for two decimals as written in a config, correctly rounded: 0.3 / 0.1
+// is exactly 3, where plain double division gives 2.9999999999999996. Used
+// wherever a config length is compared with voxel coordinates, so that a
+// voxel centre lying exactly on the near plane is decided as the maths says.
+double decimal_ratio(double a, double b);
+
 // Reads and validates a YAML config. Throws ConfigError on any problem.
 Config load_config(const std::filesystem::path& path);
 // Same, from text (`origin` names it in errors).

@@ -18,11 +18,11 @@ std::vector<std::vector<FaceFootprint>> face_footprints(const std::vector<Frustu
   const int W = camera.width(), H = camera.height();
   const Eigen::Vector3d& C = pose.centre;
   const P3 c(C.x(), C.y(), C.z());
-  // Second point of every pixel's ray: C + R_wc * (x, y, 1).
+  // Second point of every pixel's ray: C + R_wc * direction.
   std::vector<P3> ray_point;
-  ray_point.reserve(camera.pixel_rays().size());
-  for (const auto& r : camera.pixel_rays()) {
-    const Eigen::Vector3d q = C + pose.R_wc * Eigen::Vector3d(r.x(), r.y(), 1.0);
+  ray_point.reserve(camera.pixel_directions().size());
+  for (const auto& d : camera.pixel_directions()) {
+    const Eigen::Vector3d q = C + pose.R_wc * d;
     ray_point.emplace_back(q.x(), q.y(), q.z());
   }
   const double cos_max = std::cos(config.theta_max_deg * M_PI / 180.0);

@@ -112,7 +112,7 @@ BuildResult build_table(const Config& c, const BuildOptions& opt) {
     const std::vector<FrustumVoxel> vox = frustum_voxels(frustum);
     const std::size_t n = vox.size();
     if (n >= (1u << 30)) throw std::runtime_error("frustum has too many voxels for the format (voxel_size too small?)");
-    const double cov2 = std::pow(c.camera.coverage_far / s, 2);
+    const double cov2 = std::pow(decimal_ratio(c.camera.coverage_far, s), 2);
     std::size_t ncov = 0;
     while (ncov < n && vox[ncov].distance2 < cov2) ++ncov;
 

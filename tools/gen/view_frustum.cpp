@@ -27,7 +27,12 @@ CameraPose camera_pose(const Config& c, const Yaw& yaw) {
 }
 
 ViewFrustum::ViewFrustum(const Config& c, const CameraModel& cam, const CameraPose& pose)
-    : pose_(pose), near_(c.camera.depth_near / c.voxel_size), far_(c.camera.depth_far / c.voxel_size) {
+    : pose_(pose),
+      near_(decimal_ratio(c.camera.depth_near, c.voxel_size)),
+      far_(decimal_ratio(c.camera.depth_far, c.voxel_size)),
+      pinhole_(c.camera.distortion.empty()),
+      fx_(c.camera.fx), fy_(c.camera.fy), left_(c.camera.cx + 0.5), right_(c.camera.width - 0.5 - c.camera.cx),
+      top_(c.camera.cy + 0.5), bottom_(c.camera.height - 0.5 - c.camera.cy) {
   std::array<Eigen::Vector3d, 4> d;
   for (int i = 0; i < 4; ++i) d[i] = pose.R_wc * Eigen::Vector3d(cam.corner_rays()[i].x(), cam.corner_rays()[i].y(), 1);
   const Eigen::Vector3d axis = pose.R_wc.col(2);
@@ -57,6 +62,14 @@ bool ViewFrustum::contains(const Eigen::Vector3d& p) const {
 }
 
 bool ViewFrustum::sees_direction(const Eigen::Vector3d& r) const {
+  if (pinhole_) {
+    // Strictly inside the image rectangle [-0.5, w-0.5] x [-0.5, h-0.5]:
+    // fx X / Z + cx > -0.5 etc., multiplied out so that exact inputs give
+    // exact decisions (a centre exactly on a side plane is outside).
+    const Eigen::Vector3d p = pose_.R_wc.transpose() * r;
+    return p.z() > 0 && fx_ * p.x() > -left_ * p.z() && fx_ * p.x() < right_ * p.z() && fy_ * p.y() > -top_ * p.z() &&
+           fy_ * p.y() < bottom_ * p.z();
+  }
   for (const auto& n : side_normals_)
     if (!(n.dot(r) > 0)) return false;
   return true;

@@ -38,6 +38,8 @@ class ViewFrustum {
   CameraPose pose_;
   std::array<Eigen::Vector3d, 4> side_normals_;  // inward
   double near_, far_;                            // voxel units
+  bool pinhole_;
+  double fx_, fy_, left_, right_, top_, bottom_;  // image-space side planes of a pinhole camera
   std::array<int, 3> box_min_, box_max_;
 };
 

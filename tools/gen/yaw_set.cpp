@@ -47,6 +47,13 @@ YawSet make_yaw_set(const YawConfig& c) {
     y.angle_rad = a * M_PI / 180.0;
     y.cos = std::cos(y.angle_rad);
     y.sin = std::sin(y.angle_rad);
+    if (std::fmod(a, 90.0) == 0) {  // exact axis headings: cos(pi/2) is not 0 in double
+      const int q = static_cast<int>(a / 90.0);
+      y.cos = q == 0 ? 1 : q == 2 ? -1 : 0;
+      y.sin = q == 1 ? 1 : q == 3 ? -1 : 0;
+      y.heading_x = static_cast<int>(y.cos);
+      y.heading_y = static_cast<int>(y.sin);
+    }
     y.frustum = -1;
     for (int ci = 0; ci < static_cast<int>(s.canonical.size()) && y.frustum < 0; ++ci) {
       const double base = c.angles_deg[static_cast<std::size_t>(s.canonical[ci])];

@@ -1,0 +1,39 @@
+# Sourced by scripts/test and scripts/demo: installs the Debian packages excov
+# needs when any is missing (one apt-get update, non-interactive). Works on a
+# minimal Debian 12 root (debootstrap --variant=minbase bookworm) as root.
+EXCOV_APT_PACKAGES=(
+  ca-certificates g++ make cmake git ccache pkg-config
+  libeigen3-dev libboost-serialization-dev libcgal-dev libgmp-dev libmpfr-dev
+  libopencv-core-dev libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+  libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+excov_ensure_packages() {
+  local missing=()
+  local p
+  for p in "${EXCOV_APT_PACKAGES[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+      missing+=("$p")
+    fi
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "excov: installing missing Debian packages: ${missing[*]}" >&2
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null 2>&1; then sudo=(sudo); else
+      echo "excov: not root and no sudo: install these packages first: ${missing[*]}" >&2
+      return 1
+    fi
+  fi
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+# Configures and builds the tree in build/ (Release, all cores, ccache when present).
+excov_build() {
+  local jobs
+  jobs=$(nproc 2>/dev/null || echo 2)
+  export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j "$jobs"
+}

@@ -1,0 +1,378 @@
+// Every entry of a tiny table against brute force written here from the
+// definitions in ../shared/BRIEF.md, sharing no code with the generator:
+// frustum membership by plane tests, occlusion by dense sampling of the
+// segment plus a float distance, footprints by point-in-projected-quad,
+// good/bad by direct angle and pixel counts, swaths by a float distance
+// minimised over the motion.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <set>
+#include <tuple>
+
+#include "excov/format/verify.hpp"
+#include "support/tiny_table.hpp"
+
+namespace fmt = excov::format;
+using V3 = std::array<double, 3>;
+using Key = std::array<int, 3>;
+
+namespace {
+
+// Tiny config, worked by hand: voxel 0.1 m, so in voxel units the camera sits
+// 1.0 ahead of the MAV voxel centre, near 1.5, far 10, coverage 8, f = 40 px.
+constexpr double kNear = 1.5, kFar = 10, kCoverage = 8, kF = 40, kCx = 31.5, kCy = 23.5;
+constexpr int kW = 64, kH = 48;
+
+struct Cam {
+  V3 c, x, y, z;  // centre and axes (right, down, forward), voxel units
+};
+
+Cam camera_for(const fmt::YawRecord& y) {
+  const double n = std::hypot(y.heading_x, y.heading_y);
+  const double cs = y.heading_x / n, sn = y.heading_y / n;
+  return {{0.5 + cs, 0.5 + sn, 0.5}, {sn, -cs, 0}, {0, 0, -1}, {cs, sn, 0}};
+}
+
+double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+V3 centre(const Key& k) { return {k[0] + 0.5, k[1] + 0.5, k[2] + 0.5}; }
+
+bool in_frustum(const Cam& cam, const V3& p) {
+  const V3 r = sub(p, cam.c);
+  const double X = dot(r, cam.x), Y = dot(r, cam.y), Z = dot(r, cam.z);
+  if (!(Z > kNear && Z < kFar)) return false;
+  const double u = kF * X / Z + kCx, v = kF * Y / Z + kCy;
+  return u > -0.5 && u < kW - 0.5 && v > -0.5 && v < kH - 0.5;
+}
+
+// Distance from point p to the closed unit cube of voxel k.
+double dist_point_cube(const V3& p, const Key& k) {
+  double s = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double d = std::max({k[a] - p[a], 0.0, p[a] - (k[a] + 1)});
+    s += d * d;
+  }
+  return std::sqrt(s);
+}
+
+// min over t in [t0, t1] of a convex f(t), by golden-section search.
+template <class F>
+double convex_min(F f, double t0, double t1) {
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  double a = t0, b = t1;
+  for (int i = 0; i < 200 && b - a > 1e-15; ++i) {
+    const double m1 = b - g * (b - a), m2 = a + g * (b - a);
+    if (f(m1) < f(m2)) b = m2;
+    else a = m1;
+  }
+  return std::min({f(a), f(b), f(t0), f(t1)});
+}
+
+struct Table {
+  excov::test::BuiltTable t = excov::test::build(excov::test::tiny_config());
+};
+const Table& table() {
+  static const Table t;
+  return t;
+}
+
+Key rotated(const fmt::VoxelRecord& r, unsigned q) {
+  int dx = r.dx, dy = r.dy;
+  fmt::rotate_quarter(dx, dy, q);
+  return {dx, dy, r.dz};
+}
+
+}  // namespace
+
+TEST(BruteForce, FrustumMembershipAndOrderForEveryYaw) {
+  const auto& tv = table().t.view;
+  ASSERT_EQ(tv.yaws().size(), 16u);
+  for (std::size_t k = 0; k < tv.yaws().size(); ++k) {
+    const auto& y = tv.yaws()[k];
+    const Cam cam = camera_for(y);
+    std::set<Key> expect;
+    for (int z = -12; z <= 12; ++z)
+      for (int j = -14; j <= 14; ++j)
+        for (int i = -14; i <= 14; ++i)
+          if (in_frustum(cam, centre({i, j, z}))) expect.insert({i, j, z});
+    const auto& f = tv.frustums()[y.frustum];
+    std::set<Key> got;
+    double last = -1;
+    for (const auto& r : f.voxels.records) {
+      const Key key = rotated(r, y.quarter_turns);
+      got.insert(key);
+      const double d = std::sqrt(dot(sub(centre(key), cam.c), sub(centre(key), cam.c)));
+      // Stored distances are the true ones (rounded to um) and sorted.
+      EXPECT_NEAR(r.distance_um, d * 1e5, 1.0) << "yaw " << k;
+      EXPECT_GE(d, last - 1e-9) << "yaw " << k << ": voxels not in distance order";
+      last = d;
+    }
+    EXPECT_EQ(got.size(), f.voxels.records.size()) << "duplicate offsets";
+    EXPECT_EQ(got, expect) << "yaw " << k;
+    EXPECT_GT(expect.size(), 300u);  // the test is not vacuous
+  }
+}
+
+TEST(BruteForce, OcclusionListsMatchSampledSegments) {
+  const auto& tv = table().t.view;
+  for (unsigned k = 0; k < 16; k += 3) {  // every stored frustum, most quarter turns
+    const auto& y = tv.yaws()[k];
+    const Cam cam = camera_for(y);
+    const auto& f = tv.frustums()[y.frustum];
+    const std::size_t n = f.voxels.records.size();
+    std::vector<Key> keys(n);
+    std::map<Key, std::uint32_t> index;
+    for (std::uint32_t i = 0; i < n; ++i) index[keys[i] = rotated(f.voxels.records[i], y.quarter_turns)] = i;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> table_pairs;  // (v, u): v hides u
+    for (std::uint32_t v = 0; v < n; ++v)
+      for (std::uint32_t u : f.occluded_by(v)) table_pairs.insert({v, u});
+    std::size_t touches = 0, pairs = 0;
+    for (std::uint32_t u = 0; u < n; ++u) {
+      const V3 e = centre(keys[u]);
+      // Dense sampling: every voxel containing a sample point is hit.
+      std::set<std::uint32_t> sampled;
+      const int samples = 4000;
+      for (int s = 0; s <= samples; ++s) {
+        const double t = static_cast<double>(s) / samples;
+        const V3 p{cam.c[0] + t * (e[0] - cam.c[0]), cam.c[1] + t * (e[1] - cam.c[1]), cam.c[2] + t * (e[2] - cam.c[2])};
+        const Key cell{static_cast<int>(std::floor(p[0])), static_cast<int>(std::floor(p[1])), static_cast<int>(std::floor(p[2]))};
+        if (auto it = index.find(cell); it != index.end() && it->second != u) sampled.insert(it->second);
+      }
+      for (std::uint32_t v : sampled) EXPECT_TRUE(table_pairs.count({v, u})) << "yaw " << k << ": sampled hit " << v << " -> " << u << " missing";
+      // Every other voxel: in the table exactly when the segment touches its cube.
+      for (std::uint32_t v = 0; v < n; ++v) {
+        if (v == u) continue;
+        const double d = convex_min([&](double t) {
+          const V3 p{cam.c[0] + t * (e[0] - cam.c[0]), cam.c[1] + t * (e[1] - cam.c[1]), cam.c[2] + t * (e[2] - cam.c[2])};
+          return dist_point_cube(p, keys[v]);
+        }, 0.0, 1.0);
+        const bool in_table = table_pairs.count({v, u}) != 0;
+        pairs += in_table;
+        if (in_table && !sampled.count(v)) {
+          // A corner/edge touch the samples missed: the float distance must be ~0.
+          ++touches;
+          EXPECT_LT(d, 1e-9) << "yaw " << k << ": table says " << v << " hides " << u << " but distance " << d;
+        }
+        if (!in_table) {
+          EXPECT_GT(d, 1e-12) << "yaw " << k << ": " << v << " touches segment to " << u << " but not in O(v)";
+        }
+      }
+    }
+    EXPECT_EQ(pairs, table_pairs.size());
+    EXPECT_GT(pairs, 2 * n);  // not vacuous
+    // Sampling resolution is the limit only for exact touches (edges, corners).
+    RecordProperty("touches_yaw_" + std::to_string(k), static_cast<int>(touches));
+  }
+}
+
+TEST(BruteForce, FaceFootprintsAndFlags) {
+  const auto& tv = table().t.view;
+  const double cos70 = std::cos(70.0 * M_PI / 180.0);
+  for (unsigned k = 0; k < 16; k += 5) {
+    const auto& y = tv.yaws()[k];
+    const Cam cam = camera_for(y);
+    const auto& f = tv.frustums()[y.frustum];
+    std::size_t faces_checked = 0, edge_pixels = 0, good = 0;
+    for (std::uint32_t vi = 0; vi < f.voxels.records.size(); ++vi) {
+      const Key key = rotated(f.voxels.records[vi], y.quarter_turns);
+      const V3 c = centre(key);
+      const bool in_cov = std::sqrt(dot(sub(c, cam.c), sub(c, cam.c))) < kCoverage;
+      EXPECT_EQ(in_cov, vi < f.record->coverage_voxel_count) << "yaw " << k << " voxel " << vi;
+      // Table faces of this voxel, by world direction.
+      std::map<int, const fmt::FaceRecord*> tfaces;
+      std::map<int, std::uint32_t> tface_index;
+      for (std::uint32_t fi = f.face_begin(vi); fi < f.voxels.records[vi].face_end; ++fi) {
+        const int dir = static_cast<int>(fmt::rotate_quarter(static_cast<fmt::FaceDir>(f.faces.records[fi].dir), y.quarter_turns));
+        tfaces[dir] = &f.faces.records[fi];
+        tface_index[dir] = fi;
+      }
+      for (int dir = 0; dir < 6; ++dir) {
+        const int a = dir / 2;
+        const bool pos = dir % 2;
+        const double plane = pos ? key[a] + 1 : key[a];
+        std::set<std::pair<int, int>> expect, on_edge;
+        if (in_cov && (pos ? cam.c[a] > plane : cam.c[a] < plane)) {
+          // Project the face corners (cyclic order) and test every pixel centre.
+          const int b = (a + 1) % 3, cc = (a + 2) % 3;
+          std::array<std::array<double, 2>, 4> q;
+          const int bs[4] = {0, 1, 1, 0}, cs[4] = {0, 0, 1, 1};
+          for (int i = 0; i < 4; ++i) {
+            V3 p;
+            p[a] = plane;
+            p[b] = key[b] + bs[i];
+            p[cc] = key[cc] + cs[i];
+            const V3 r = sub(p, cam.c);
+            const double Z = dot(r, cam.z);
+            ASSERT_GT(Z, 0);
+            q[i] = {kF * dot(r, cam.x) / Z + kCx, kF * dot(r, cam.y) / Z + kCy};
+          }
+          double area2 = 0;
+          for (int i = 0; i < 4; ++i) area2 += q[i][0] * q[(i + 1) % 4][1] - q[(i + 1) % 4][0] * q[i][1];
+          const double sgn = area2 > 0 ? 1 : -1;
+          for (int py = 0; py < kH; ++py)
+            for (int px = 0; px < kW; ++px) {
+              bool in = true, edge = false;
+              for (int i = 0; i < 4; ++i) {
+                const auto& p0 = q[i];
+                const auto& p1 = q[(i + 1) % 4];
+                const double cr = sgn * ((p1[0] - p0[0]) * (py - p0[1]) - (p1[1] - p0[1]) * (px - p0[0]));
+                const double len = std::hypot(p1[0] - p0[0], p1[1] - p0[1]);
+                if (std::fabs(cr) <= 1e-9 * std::max(1.0, len)) edge = true;
+                else if (cr < 0) in = false;
+              }
+              if (in) expect.insert({py, px});
+              if (in && edge) on_edge.insert({py, px});
+            }
+        }
+        std::set<std::pair<int, int>> got;
+        if (tfaces.count(dir)) {
+          for (const auto& s : f.spans_of_face(tface_index[dir]))
+            for (int x = s.x_begin; x < s.x_end; ++x) got.insert({s.row, x});
+          EXPECT_EQ(tfaces[dir]->pixel_count, got.size());
+        }
+        // Pixels exactly on a projected edge are decided by the exact 3D
+        // predicate; the 2D float test may say either. All others must agree.
+        std::set<std::pair<int, int>> diff;
+        std::set_symmetric_difference(expect.begin(), expect.end(), got.begin(), got.end(), std::inserter(diff, diff.end()));
+        for (const auto& p : diff) EXPECT_TRUE(on_edge.count(p)) << "yaw " << k << " voxel " << vi << " dir " << dir << " pixel (" << p.second << "," << p.first << ")";
+        edge_pixels += diff.size();
+        if (got.empty()) {
+          EXPECT_FALSE(tfaces.count(dir)) << "face with no pixels stored";
+          continue;
+        }
+        ++faces_checked;
+        // good: angle to the ray from the voxel centre < 70 deg, >= 4 pixels.
+        V3 nrm{0, 0, 0};
+        nrm[a] = pos ? 1 : -1;
+        const V3 to_cam = sub(cam.c, c);
+        const bool angle_ok = std::acos(dot(nrm, to_cam) / std::sqrt(dot(to_cam, to_cam))) < 70.0 * M_PI / 180.0;
+        ASSERT_NE(std::fabs(dot(nrm, to_cam) / std::sqrt(dot(to_cam, to_cam)) - cos70), 0.0);
+        const bool want_good = angle_ok && got.size() >= 4;
+        EXPECT_EQ((tfaces[dir]->flags & fmt::kFaceGood) != 0, want_good) << "yaw " << k << " voxel " << vi << " dir " << dir;
+        good += want_good;
+      }
+    }
+    EXPECT_GT(faces_checked, 400u);
+    EXPECT_GT(good, 100u);
+    RecordProperty("edge_pixels_yaw_" + std::to_string(k), static_cast<int>(edge_pixels));
+  }
+}
+
+TEST(BruteForce, FootprintsOfTheFirstLayerTileTheImage) {
+  // Faces sharing an edge must not leave cracks. A pixel ray enters every
+  // voxel it crosses through a face on the camera side, so the footprints of
+  // all frustum voxels cover every pixel whose ray crosses frustum voxels:
+  // all pixels at least 8 px (0.2 rad, a whole voxel at 5 voxels depth)
+  // inside the border.
+  const auto& tv = table().t.view;
+  const auto& f = tv.frustums()[0];
+  std::vector<char> covered(kW * kH, 0);
+  for (const auto& s : f.spans.records)
+    for (int x = s.x_begin; x < s.x_end; ++x) covered[s.row * kW + x] = 1;
+  int holes = 0;
+  for (int y = 8; y < kH - 8; ++y)
+    for (int x = 8; x < kW - 8; ++x) holes += !covered[y * kW + x];
+  EXPECT_EQ(holes, 0);
+}
+
+TEST(BruteForce, SwathsMatchTheSweptCylinder) {
+  const auto& tv = table().t.view;
+  const double r = 1.5, hh = 0.5;  // 0.15 m radius, 0.1 m height, in voxels
+  std::size_t ambiguous = 0;
+  ASSERT_GT(tv.primitives().size(), 16u * 3);
+  for (std::size_t p = 0; p < tv.primitives().size(); ++p) {
+    const auto& pr = tv.primitives()[p];
+    std::set<Key> got;
+    for (const auto& v : tv.swath_of(p)) got.insert({v.dx, v.dy, v.dz});
+    const V3 D{double(pr.dx), double(pr.dy), double(pr.dz)};
+    for (int k = -4; k <= 4; ++k)
+      for (int j = -6; j <= 6; ++j)
+        for (int i = -6; i <= 6; ++i) {
+          // t-range where the body's z extent [zc - hh, zc + hh] meets [k, k+1].
+          double t0 = 0, t1 = 1;
+          const double lo = k - hh - 0.5, hi = k + 1 + hh - 0.5;
+          if (D[2] == 0) {
+            if (0 < lo || 0 > hi) { EXPECT_FALSE(got.count({i, j, k})); continue; }
+          } else {
+            double a = lo / D[2], b = hi / D[2];
+            if (a > b) std::swap(a, b);
+            t0 = std::max(t0, a);
+            t1 = std::min(t1, b);
+            if (t0 > t1) { EXPECT_FALSE(got.count({i, j, k})); continue; }
+          }
+          const double d = convex_min([&](double t) {
+            const double x = 0.5 + t * D[0], y = 0.5 + t * D[1];
+            const double dx = std::max({i - x, 0.0, x - (i + 1)}), dy = std::max({j - y, 0.0, y - (j + 1)});
+            return std::sqrt(dx * dx + dy * dy);
+          }, t0, t1);
+          const bool in = got.count({i, j, k}) != 0;
+          if (std::fabs(d - r) < 1e-9) { ++ambiguous; continue; }  // tangent: exact rationals decide
+          EXPECT_EQ(in, d < r) << "primitive " << p << " voxel (" << i << "," << j << "," << k << ") distance " << d;
+        }
+    // Turns: a cylinder turning on the spot sweeps only itself.
+    if (pr.kind == 0) {
+      EXPECT_EQ(got.size(), tv.swath_of(0).size());
+    }
+  }
+  RecordProperty("tangent_cases", static_cast<int>(ambiguous));
+}
+
+TEST(BruteForce, TangentSwathVoxelsAreIncluded) {
+  // Worked by hand: the MAV centre is at x = 0.5 voxel, radius 1.5 voxels, so
+  // the disk reaches x = 2.0 exactly: voxel i = 2 ([2,3]) touches it and is in
+  // the swath of a turn; voxel i = 3 is not. Same on every side.
+  const auto& tv = table().t.view;
+  std::set<Key> turn;
+  for (const auto& v : tv.swath_of(0)) turn.insert({v.dx, v.dy, v.dz});
+  ASSERT_EQ(tv.primitives()[0].kind, 0);
+  EXPECT_TRUE(turn.count({2, 0, 0}));
+  EXPECT_TRUE(turn.count({-2, 0, 0}));
+  EXPECT_TRUE(turn.count({0, 2, 0}));
+  EXPECT_FALSE(turn.count({3, 0, 0}));
+  EXPECT_FALSE(turn.count({2, 2, 0}));  // corner (2,2) is 1.5*sqrt(2) away
+  EXPECT_TRUE(turn.count({1, 1, 0}));   // corner (1,1) is 0.5*sqrt(2) away
+  // z: centre 0.5, half height 0.5 -> [0, 1]: touches voxels k = -1 and k = 1.
+  EXPECT_TRUE(turn.count({0, 0, 1}));
+  EXPECT_TRUE(turn.count({0, 0, -1}));
+  EXPECT_FALSE(turn.count({0, 0, 2}));
+  // Voxels of a turn: k in {-1,0,1} x disk squares. Disk (closed, r = 1.5,
+  // centre (0.5,0.5)): the 3x3 block [-1,1]^2 (distance <= 0.5 sqrt 2) plus
+  // the four tangent squares (+-2,0), (0,+-2); (2,1) is sqrt(1.5^2+0.5^2)
+  // = 1.58 away -> 13 squares.
+  EXPECT_FALSE(turn.count({2, 1, 0}));
+  EXPECT_EQ(turn.size(), 3u * 13u);
+}
+
+TEST(BruteForce, PrimitivesForHeadingZero) {
+  // Worked by hand for yaw 0 (heading (1,0)), hfov = 2 atan(32/40) = 77.3 deg,
+  // vfov = 2 atan(24/40) = 61.9 deg, max_step 2, vertical moves on:
+  // lattice directions with gcd 1 within +-38.66 deg horizontally and
+  // +-30.96 deg vertically: (1,0,0), (2,1,0), (2,-1,0), (2,0,1), (2,0,-1)
+  // [elevation 26.6 deg], (2,1,1)? elevation atan(1/sqrt5) = 24.1 deg: in,
+  // but its camera-frame direction must be inside both image axes at once:
+  // X/Z = 0.5, Y/Z = 0.5 -> u = 51.5, v = 3.5: inside. So 4 diagonal-up/down
+  // combinations (2,+-1,+-1) too. Plus two turns.
+  const auto& tv = table().t.view;
+  std::set<Key> straight;
+  int turns = 0;
+  for (const auto& p : tv.primitives_of_yaw(0)) {
+    if (p.kind == 0) ++turns;
+    else straight.insert({p.dx, p.dy, p.dz});
+  }
+  EXPECT_EQ(turns, 2);
+  const std::set<Key> want{{1, 0, 0}, {2, 1, 0}, {2, -1, 0}, {2, 0, 1}, {2, 0, -1},
+                           {2, 1, 1}, {2, 1, -1}, {2, -1, 1}, {2, -1, -1}};
+  EXPECT_EQ(straight, want);
+  for (const auto& p : tv.primitives_of_yaw(0)) {
+    if (p.kind == 0) {
+      EXPECT_EQ(p.cost_ms, 296u);  // atan(1/2) = 26.565 deg at 90 deg/s = 295.2 ms, rounded up
+    } else {
+      const double len = std::sqrt(double(p.dx * p.dx + p.dy * p.dy + p.dz * p.dz)) * 0.1;
+      EXPECT_EQ(p.cost_ms, static_cast<std::uint32_t>(std::ceil(len * 1000 - 1e-9)));
+      EXPECT_EQ(p.length_um, static_cast<std::uint32_t>(std::llround(len * 1e6)));
+    }
+  }
+}

@@ -1,0 +1,141 @@
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "config.hpp"
+#include "provenance.hpp"
+#include "support/tiny_table.hpp"
+
+using excov::gen::ConfigError;
+using excov::gen::parse_config;
+
+namespace {
+
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string s = excov::test::kTinyYaml;
+  const auto at = s.find(from);
+  if (at == std::string::npos) throw std::logic_error("test setup: '" + from + "' not in the tiny config");
+  return s.replace(at, from.size(), to);
+}
+
+// The error text for a config, or "" if it parsed.
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_config(yaml, "cam.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_error(const std::string& yaml, std::initializer_list<const char*> parts) {
+  const std::string e = error_of(yaml);
+  ASSERT_FALSE(e.empty()) << "config was accepted:\n" << yaml;
+  EXPECT_EQ(e.rfind("cam.yaml:", 0), 0u) << e;  // names the file (and line)
+  for (const char* p : parts) EXPECT_NE(e.find(p), std::string::npos) << "missing '" << p << "' in: " << e;
+}
+
+}  // namespace
+
+TEST(Config, TinyAndShippedConfigsParse) {
+  const auto c = excov::test::tiny_config();
+  EXPECT_EQ(c.camera.width, 64);
+  EXPECT_DOUBLE_EQ(c.camera.coverage_far, 0.8);
+  EXPECT_EQ(c.lattice_voxels(), 1);
+  EXPECT_EQ(c.yaws.count, 16);
+  for (const char* f : {"reference.yaml", "stereo-752x480.yaml"})
+    EXPECT_NO_THROW(excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/" + f)) << f;
+}
+
+TEST(Config, ErrorNamesLineFieldExpectedAndActual) {
+  const std::string e = error_of(replaced("fx: 40", "fx: -5"));
+  // fx is on line 5, column 7 of the tiny config.
+  EXPECT_EQ(e, "cam.yaml:5:7: field 'camera.fx': expected a number > 0, got '-5'");
+}
+
+TEST(Config, MissingField) { expect_error(replaced("  fy: 40\n", ""), {"camera.fy", "required", "missing"}); }
+TEST(Config, UnknownField) { expect_error(replaced("  fy: 40\n", "  fy: 40\n  fz: 3\n"), {"camera.fz", "unknown field 'fz'"}); }
+TEST(Config, UnknownTopLevelField) { expect_error(replaced("name: tiny", "nmae: tiny"), {"nmae", "unknown field"}); }
+TEST(Config, WrongType) { expect_error(replaced("width: 64", "width: wide"), {"camera.width", "a number", "'wide'"}); }
+TEST(Config, NotAWholeNumber) { expect_error(replaced("width: 64", "width: 64.5"), {"camera.width", "whole number", "'64.5'"}); }
+TEST(Config, WrongShape) { expect_error(replaced("depth_range: [0.15, 1.0]", "depth_range: 1.0"), {"camera.depth_range", "a list of 2 numbers"}); }
+TEST(Config, VoxelSizeNotPositive) {
+  expect_error(replaced("voxel_size: 0.1", "voxel_size: 0"), {"voxel_size", "> 0", "'0'"});
+  expect_error(replaced("voxel_size: 0.1", "voxel_size: -0.1"), {"voxel_size", "> 0", "'-0.1'"});
+}
+TEST(Config, FieldOfViewOf180OrMore) {
+  // A pinhole image always spans less than 180 degrees: the only ways to ask
+  // for more are a principal point outside the image (which puts image
+  // corners behind the camera once rotated) or a distortion model that folds.
+  expect_error(replaced("cx: 31.5", "cx: 99"), {"camera.cx", "principal point inside the image", "'99'"});
+}
+TEST(Config, NearNotBeforeFar) {
+  expect_error(replaced("depth_range: [0.15, 1.0]", "depth_range: [1.0, 1.0]"), {"camera.depth_range", "near < far"});
+  expect_error(replaced("depth_range: [0.15, 1.0]", "depth_range: [2.0, 1.0]"), {"camera.depth_range", "near < far"});
+}
+TEST(Config, NearInsideOneVoxel) {
+  expect_error(replaced("depth_range: [0.15, 1.0]", "depth_range: [0.05, 1.0]"), {"camera.depth_range", "near >= voxel_size"});
+}
+TEST(Config, CoverageRangeOutsideDepthRange) {
+  expect_error(replaced("coverage_range: 0.8", "coverage_range: 1.5"), {"camera.coverage_range", "(near, far]"});
+}
+TEST(Config, LatticeNotAMultipleOfTheVoxel) {
+  expect_error(replaced("lattice_spacing: 0.1", "lattice_spacing: 0.15"),
+               {"lattice_spacing", "integer multiple of voxel_size 0.1", "'0.15'", "1.5"});
+}
+TEST(Config, ThetaMaxOutOfRange) {
+  expect_error(replaced("theta_max_deg: 70", "theta_max_deg: 90"), {"coverage.theta_max_deg", "(0, 90)", "'90'"});
+  expect_error(replaced("theta_max_deg: 70", "theta_max_deg: 0"), {"coverage.theta_max_deg", "(0, 90)", "'0'"});
+}
+TEST(Config, EmptyYawSet) {
+  expect_error(replaced("  count: 16\n", "  angles_deg: []\n"), {"yaws.angles_deg", "non-empty"});
+  expect_error(replaced("  count: 16\n", "  count: 6\n"), {"yaws.count", "4, 8 or 16", "'6'"});
+  expect_error(replaced("yaws:\n  count: 16\n", "yaws: {}\n"), {"yaws", "exactly one of"});
+  expect_error(replaced("  count: 16\n", ""), {"'yaws'", "expected a map, got nothing"});
+}
+TEST(Config, YawAnglesMustIncrease) {
+  expect_error(replaced("  count: 16\n", "  angles_deg: [0, 90, 45]\n"), {"yaws.angles_deg[2]", "increasing", "'45'"});
+}
+TEST(Config, BodyShape) {
+  expect_error(replaced("shape: cylinder", "shape: sphere"), {"body.shape", "'cylinder' or 'box'", "'sphere'"});
+}
+TEST(Config, NotYaml) {
+  const std::string e = error_of("camera: [1, 2\n");
+  EXPECT_NE(e.find("cam.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find("not valid YAML"), std::string::npos) << e;
+}
+TEST(Config, MissingFile) {
+  try {
+    excov::gen::load_config("/nonexistent/cam.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/cam.yaml: cannot open"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, CanonicalYamlRoundTrips) {
+  for (const char* f : {"reference.yaml", "stereo-752x480.yaml"}) {
+    const auto a = excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/" + f);
+    const auto y = excov::gen::config_to_yaml(a);
+    const auto b = parse_config(y, "roundtrip");
+    EXPECT_EQ(excov::gen::config_to_yaml(b), y) << f;
+    EXPECT_EQ(excov::gen::config_archive(b), excov::gen::config_archive(a)) << f;
+  }
+}
+
+TEST(Config, ProvenanceArchiveRoundTrips) {
+  const auto c = excov::test::tiny_config();
+  const auto xml = excov::gen::provenance_archive({excov::gen::kGeneratorVersion, c});
+  const auto p = excov::gen::read_provenance(xml);
+  EXPECT_EQ(p.generator_version, excov::gen::kGeneratorVersion);
+  EXPECT_EQ(excov::gen::config_to_yaml(p.config), excov::gen::config_to_yaml(c));
+  EXPECT_THROW(excov::gen::read_provenance("<not an archive>"), std::runtime_error);
+}
+
+TEST(Config, DecimalRatioIsCorrectlyRounded) {
+  EXPECT_EQ(excov::gen::decimal_ratio(0.3, 0.1), 3.0);  // plain division: 2.9999999999999996
+  EXPECT_EQ(excov::gen::decimal_ratio(0.15, 0.1), 1.5);
+  EXPECT_EQ(excov::gen::decimal_ratio(4.0, 0.1), 40.0);
+  EXPECT_EQ(excov::gen::decimal_ratio(0.7, 0.2), 3.5);
+  EXPECT_EQ(excov::gen::decimal_ratio(1.0, 3.0), 1.0 / 3.0);
+}

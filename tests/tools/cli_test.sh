@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# End-to-end checks of excov-gen and excov-dump: exit codes, messages, outputs.
+set -u
+GEN=$1 DUMP=$2 SRC=$3
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0
+check() {  # check DESCRIPTION EXPECTED_RC ACTUAL_RC
+  if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fails=$((fails + 1)); else echo "ok: $1"; fi
+}
+contains() {  # contains DESCRIPTION FILE PATTERN
+  if grep -q -- "$3" "$2"; then echo "ok: $1"; else echo "FAIL: $1: '$3' not in:"; cat "$2"; fails=$((fails + 1)); fi
+}
+
+sed -n '/^inline const char\* kTinyYaml = R"(/,/^)";/p' "$SRC/tests/support/tiny_table.hpp" | sed '1s/.*R"(//; $d' > "$T/tiny.yaml"
+[ -s "$T/tiny.yaml" ] || { echo "FAIL: could not extract the tiny config"; exit 1; }
+
+"$GEN" --help > "$T/out" 2>&1; check "excov-gen --help" 0 $?
+contains "help lists --config" "$T/out" "--config"
+"$DUMP" --help > "$T/out" 2>&1; check "excov-dump --help" 0 $?
+contains "help lists exit codes" "$T/out" "Exit codes"
+"$GEN" > "$T/out" 2>&1; check "excov-gen without arguments is a usage error" 2 $?
+
+sed 's/fx: 40/fx: -40/' "$T/tiny.yaml" > "$T/bad.yaml"
+"$GEN" -q --config "$T/bad.yaml" --out "$T/bad.excov" 2> "$T/err"; check "bad config rejected" 4 $?
+contains "error names file, line and field" "$T/err" "bad.yaml:5:7: field 'camera.fx': expected a number > 0, got '-40'"
+[ ! -e "$T/bad.excov" ] && ls "$T" | grep -vq partial && echo "ok: nothing written for a bad config" || { echo "FAIL: output left behind"; fails=$((fails + 1)); }
+
+"$GEN" --config "$T/tiny.yaml" --out "$T/a.excov" 2> "$T/err"; check "generate tiny table" 0 $?
+contains "progress on stderr" "$T/err" "occlusion 100%"
+"$GEN" -q -j 1 --config "$T/tiny.yaml" --out "$T/b.excov"; check "generate again, one thread" 0 $?
+cmp -s "$T/a.excov" "$T/b.excov"; check "byte-identical output" 0 $?
+ls "$T" | grep -q partial && { echo "FAIL: temporary file left"; fails=$((fails + 1)); }
+
+"$DUMP" --verify "$T/a.excov" > "$T/out"; check "verify good file" 0 $?
+contains "verify says OK" "$T/out" "OK (format 1.0"
+"$DUMP" "$T/a.excov" > "$T/out"; check "summary" 0 $?
+contains "summary has yaws" "$T/out" "yaws (16; 4 stored frustums"
+contains "summary has provenance" "$T/out" "name: tiny"
+contains "summary lists primitives" "$T/out" "straight"
+"$DUMP" --json "$T/a.excov" > "$T/out"; check "json summary" 0 $?
+contains "json has sections" "$T/out" '"sections":\[{"type":"frustums"\|"sections":\[{"type":"metadata"'
+"$DUMP" "$T/a.excov" --yaw 4 --voxel 0 > "$T/out"; check "one voxel" 0 $?
+contains "voxel shows occlusion list" "$T/out" "occludes"
+contains "voxel shows faces" "$T/out" "face "
+"$DUMP" "$T/a.excov" --yaw 1 --png "$T/f.png" > /dev/null; check "png" 0 $?
+head -c 8 "$T/f.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "png has PNG magic" 0 $?
+"$DUMP" "$T/a.excov" --yaw 99 --voxel 0 2> "$T/err"; check "yaw out of range" 2 $?
+contains "yaw error names the range" "$T/err" "expected a yaw bin in \[0, 15\], got 99"
+
+cp "$T/a.excov" "$T/c.excov"
+printf '\xff' | dd of="$T/c.excov" bs=1 seek=5000 conv=notrunc 2>/dev/null
+"$DUMP" --verify "$T/c.excov" 2> "$T/err"; check "corrupted file rejected" 4 $?
+contains "corruption error names a section and byte" "$T/err" "invalid table file: section .* @ byte"
+head -c 1000 "$T/a.excov" > "$T/d.excov"
+"$DUMP" --verify "$T/d.excov" 2> "$T/err"; check "truncated file rejected" 4 $?
+contains "truncation error" "$T/err" "file_size (truncated or extended file?)"
+"$DUMP" --verify "$T/missing.excov" 2> "$T/err"; check "missing file is an I/O error" 3 $?
+
+echo "$fails failed"
+[ "$fails" -eq 0 ]
