@@ -1,7 +1,7 @@
 # A global-shutter stereo pair as flown on many research MAVs (e.g. two
 # 752x480 MT9V034 sensors, ~100 deg lens, rectified to a pinhole with
 # residual radial distortion), 0.2 m voxels for a coarser, faster map,
-# camera tilted 10 degrees down, 3D lattice with vertical moves.
+# a box body, and a 3D lattice: climbs and descents within the vertical FOV.
 name: stereo-752x480
 camera:
   width: 752
@@ -15,7 +15,7 @@ camera:
   coverage_range: 4.0
 camera_to_body:
   translation: [0.12, 0.0, -0.03]
-  rotation_rpy_deg: [0, 10, 0]
+  rotation_rpy_deg: [0, 0, 0]
 voxel_size: 0.2
 lattice_spacing: 0.4
 yaws:
@@ -27,7 +27,7 @@ motion:
   speed: 1.5
   yaw_rate_deg: 60
   vertical_moves: true
-  max_step: 1
+  max_step: 2
 coverage:
   theta_max_deg: 60
   min_pixels: 12

@@ -376,3 +376,76 @@ TEST(BruteForce, PrimitivesForHeadingZero) {
     }
   }
 }
+
+TEST(BruteForce, BoxSwathsMatchTheSweptBox) {
+  // A 0.25 x 0.15 x 0.1 m box (2.5 x 1.5 x 1 voxels): straight moves keep
+  // the yaw, so the swept shape is the box translated; a voxel is in the
+  // swath when the rotated rectangle meets its square for some t. The
+  // separating-axis gap (max over the 4 axes) is convex in t for a
+  // translation, so golden-section search finds its minimum.
+  auto c = excov::test::tiny_config();
+  c.body.shape = excov::gen::BodyShape::kBox;
+  c.body.box_size = {0.25, 0.15, 0.1};
+  c.body.height = 0.1;
+  const auto t = excov::test::build(c);
+  const auto& tv = t.view;
+  const double hx = 1.25, hy = 0.75, hh = 0.5;
+  std::size_t checked = 0, tangent = 0;
+  for (std::size_t p = 0; p < tv.primitives().size(); ++p) {
+    const auto& pr = tv.primitives()[p];
+    std::set<Key> got;
+    for (const auto& v : tv.swath_of(p)) got.insert({v.dx, v.dy, v.dz});
+    const auto& y = tv.yaws()[pr.start_yaw];
+    const double n = std::hypot(y.heading_x, y.heading_y);
+    const double cs = y.heading_x / n, sn = y.heading_y / n;
+    if (pr.kind == 0) {
+      // Turn: the circumscribed cylinder, radius = half diagonal.
+      const double r = std::hypot(hx, hy);
+      for (const auto& k : got) {
+        const double dx = std::max({k[0] - 0.5, 0.0, 0.5 - (k[0] + 1)}), dy = std::max({k[1] - 0.5, 0.0, 0.5 - (k[1] + 1)});
+        EXPECT_LE(std::hypot(dx, dy), r + 1e-12);
+      }
+      continue;
+    }
+    const double D[3] = {double(pr.dx), double(pr.dy), double(pr.dz)};
+    for (int k = -4; k <= 4; ++k)
+      for (int j = -6; j <= 6; ++j)
+        for (int i = -6; i <= 6; ++i) {
+          double t0 = 0, t1 = 1;
+          const double lo = k - hh - 0.5, hi = k + 1 + hh - 0.5;
+          if (D[2] == 0) {
+            if (0 < lo || 0 > hi) continue;
+          } else {
+            double a = lo / D[2], b = hi / D[2];
+            if (a > b) std::swap(a, b);
+            t0 = std::max(t0, a);
+            t1 = std::min(t1, b);
+            if (t0 > t1) continue;
+          }
+          auto gap = [&](double tt) {
+            const double x = 0.5 + tt * D[0], yy = 0.5 + tt * D[1];
+            const double ax[4][2] = {{1, 0}, {0, 1}, {cs, sn}, {-sn, cs}};
+            double g = -1e300;
+            for (const auto& a : ax) {
+              // Projections of the square and of the rectangle on axis a.
+              double sq_lo = 1e300, sq_hi = -1e300;
+              for (int cc = 0; cc < 4; ++cc) {
+                const double pr2 = (i + (cc & 1)) * a[0] + (j + (cc >> 1)) * a[1];
+                sq_lo = std::min(sq_lo, pr2);
+                sq_hi = std::max(sq_hi, pr2);
+              }
+              const double centre = x * a[0] + yy * a[1];
+              const double ext = hx * std::fabs(cs * a[0] + sn * a[1]) + hy * std::fabs(-sn * a[0] + cs * a[1]);
+              g = std::max({g, sq_lo - (centre + ext), (centre - ext) - sq_hi});
+            }
+            return g;
+          };
+          const double g = convex_min(gap, t0, t1);
+          if (std::fabs(g) < 1e-9) { ++tangent; continue; }
+          EXPECT_EQ(got.count({i, j, k}) != 0, g < 0) << "primitive " << p << " voxel (" << i << "," << j << "," << k << ") gap " << g;
+          ++checked;
+        }
+  }
+  EXPECT_GT(checked, 10000u);
+  RecordProperty("tangent_cases", static_cast<int>(tangent));
+}

@@ -219,7 +219,11 @@ int main(int argc, char** argv) {
   app.add_flag("--verify", verify_only, "verify everything (structure and checksums); exit 0 only if sound");
   app.add_option("--yaw", yaw, "yaw bin for --voxel and --png");
   app.add_option("--voxel", voxel, "print this frustum voxel's offset, distance, occlusion list and face spans");
-  app.add_option("--png", png, "write the face footprints of the first visible layer of --yaw as a PNG");
+  app.add_option("--png", png, "write the face footprints (first visible layer) of --yaw over a floor + wall scene as a PNG");
+  excov::dump::Scene scene;
+  app.add_option("--floor", scene.floor_drop_m, "--png scene: floor this far below the MAV, metres")->capture_default_str();
+  app.add_option("--wall", scene.wall_m, "--png scene: wall this far ahead, metres")->capture_default_str();
+  app.add_flag("--all-occupied", scene.all_occupied, "--png: every frustum voxel occupied instead of floor + wall");
   app.add_flag("--json", json, "machine-readable output");
   app.add_flag("-q,--quiet", quiet, "with --verify: print nothing, just the exit code");
   app.set_version_flag("--version", "excov-dump 0.1.0 (table format 1.0)");
@@ -265,7 +269,7 @@ int main(int argc, char** argv) {
   }
   if (!png.empty()) {
     try {
-      excov::dump::write_footprint_png(t, static_cast<unsigned>(yaw), png);
+      excov::dump::write_footprint_png(t, static_cast<unsigned>(yaw), png, scene);
     } catch (const std::exception& e) {
       std::cerr << "excov-dump: " << e.what() << "\n";
       return kExitIo;

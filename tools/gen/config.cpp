@@ -197,7 +197,7 @@ Config parse_config(const std::string& text, const std::string& origin) {
   {
     const YAML::Node n = r.get(cam, "camera", "depth_range");
     const auto v = r.numbers(n, "camera.depth_range", 2, 2);
-    if (!(v[0] > 0)) r.fail(n, "camera.depth_range", "near > 0", std::to_string(v[0]));
+    if (!(v[0] > 0)) r.fail(n, "camera.depth_range", "near > 0", show(n[0]));
     if (!(v[0] < v[1])) r.fail(n, "camera.depth_range", "near < far", "[" + n[0].Scalar() + ", " + n[1].Scalar() + "]");
     if (v[1] > 100) r.fail(n, "camera.depth_range", "far <= 100 m", n[1].Scalar());
     // Every corner of a frustum voxel must be in front of the camera; checked
@@ -256,9 +256,12 @@ Config parse_config(const std::string& text, const std::string& origin) {
       c.yaws.angles_deg = r.numbers(ang, "yaws.angles_deg", 1, 720);
       for (std::size_t i = 0; i < c.yaws.angles_deg.size(); ++i) {
         const double a = c.yaws.angles_deg[i];
-        if (a < 0 || a >= 360) r.fail(ang[i], "yaws.angles_deg[" + std::to_string(i) + "]", "an angle in [0, 360)", show(ang[i]));
-        if (i > 0 && a <= c.yaws.angles_deg[i - 1])
-          r.fail(ang[i], "yaws.angles_deg[" + std::to_string(i) + "]", "angles in increasing order", show(ang[i]));
+        // The file stores integer micro-degrees: angles must stay distinct and below 360 there.
+        if (a < 0 || std::llround(a * 1e6) >= 360'000'000)
+          r.fail(ang[i], "yaws.angles_deg[" + std::to_string(i) + "]", "an angle in [0, 360)", show(ang[i]));
+        if (i > 0 && std::llround(a * 1e6) <= std::llround(c.yaws.angles_deg[i - 1] * 1e6))
+          r.fail(ang[i], "yaws.angles_deg[" + std::to_string(i) + "]",
+                 "angles in increasing order, at least 1e-6 degrees apart", show(ang[i]));
       }
     }
   }
@@ -278,6 +281,7 @@ Config parse_config(const std::string& text, const std::string& origin) {
     } else {
       c.body.shape = BodyShape::kBox;
       if (b["radius"].IsDefined()) r.fail(b["radius"], "body.radius", "no radius for a box (use size)", show(b["radius"]));
+      if (b["height"].IsDefined()) r.fail(b["height"], "body.height", "no height for a box (size is length, width, height)", show(b["height"]));
       const YAML::Node n = r.get(b, "body", "size");
       c.body.box_size = triple(r, n, "body.size");
       for (double v : c.body.box_size)
@@ -306,7 +310,7 @@ Config parse_config(const std::string& text, const std::string& origin) {
     r.check_map(cv, "coverage", {"theta_max_deg", "min_pixels"});
     const YAML::Node t = r.get(cv, "coverage", "theta_max_deg");
     c.theta_max_deg = r.number(t, "coverage.theta_max_deg");
-    if (!(c.theta_max_deg > 0 && c.theta_max_deg < 90)) r.fail(t, "coverage.theta_max_deg", "an angle in (0, 90) degrees", show(t));
+    if (!(c.theta_max_deg > 0 && std::llround(c.theta_max_deg * 1e6) < 90'000'000)) r.fail(t, "coverage.theta_max_deg", "an angle in (0, 90) degrees", show(t));
     const YAML::Node p = r.get(cv, "coverage", "min_pixels");
     c.min_face_pixels = r.integer(p, "coverage.min_pixels");
     if (c.min_face_pixels < 1) r.fail(p, "coverage.min_pixels", "a pixel count >= 1", show(p));

@@ -29,7 +29,9 @@ std::vector<std::vector<FaceFootprint>> face_footprints(const std::vector<Frustu
   const Eigen::Matrix3d R_cw = pose.R_wc.transpose();
 
   std::vector<std::vector<FaceFootprint>> out(end - begin);
-  std::vector<Eigen::Vector3d> probe(8);
+  // With distortion the projected edges bend: probe 8 points per edge.
+  const int per_edge = camera.config().distortion.empty() ? 1 : 8;
+  std::vector<Eigen::Vector3d> probe(static_cast<std::size_t>(4 * per_edge));
   for (std::size_t u = begin; u < end; ++u) {
     const auto& o = voxels[u].offset;
     const Eigen::Vector3d centre(o[0] + 0.5, o[1] + 0.5, o[2] + 0.5);
@@ -52,12 +54,13 @@ std::vector<std::vector<FaceFootprint>> face_footprints(const std::vector<Frustu
       Eigen::Vector3d fc = centre;
       fc[a] = plane;
       const auto inside_sign = CGAL::orientation(c, P3(fc.x(), fc.y(), fc.z()), A[0], A[1]);
-      // Pixel box from the projected corners and edge midpoints, 2 px margin
-      // for distortion bending the edges.
-      for (int i = 0; i < 4; ++i) {
-        probe[2 * i] = R_cw * (q[i] - C);
-        probe[2 * i + 1] = R_cw * ((q[i] + q[(i + 1) % 4]) * 0.5 - C);
-      }
+      // Pixel box from the projected corners (and edge points), with a margin
+      // for rounding and for distortion bending the edges between probes.
+      for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < per_edge; ++k) {
+          const double t = static_cast<double>(k) / per_edge;
+          probe[static_cast<std::size_t>(i * per_edge + k)] = R_cw * (q[i] * (1 - t) + q[(i + 1) % 4] * t - C);
+        }
       const auto px = camera.project(probe);
       double u0 = 1e18, u1 = -1e18, v0 = 1e18, v1 = -1e18;
       for (const auto& p : px) {
@@ -66,7 +69,7 @@ std::vector<std::vector<FaceFootprint>> face_footprints(const std::vector<Frustu
         v0 = std::min(v0, p.y());
         v1 = std::max(v1, p.y());
       }
-      const int margin = camera.config().distortion.empty() ? 1 : 2;
+      const int margin = camera.config().distortion.empty() ? 1 : 3;
       const int x0 = std::max(0, static_cast<int>(std::floor(u0)) - margin);
       const int x1 = std::min(W - 1, static_cast<int>(std::ceil(u1)) + margin);
       const int y0 = std::max(0, static_cast<int>(std::floor(v0)) - margin);

@@ -3,8 +3,9 @@
 // A face is a candidate when the camera centre is strictly on its outer side.
 // Its footprint is the set of pixels whose centre's ray (undistorted through
 // the camera model) meets the closed face square, decided with CGAL's exact
-// orientation predicate; faces that share an edge therefore partition the
-// pixels on it consistently, with no cracks. A face is good when the angle
+// orientation predicate; faces that share an edge therefore leave no cracks:
+// a pixel exactly on the shared edge belongs to both (closed faces), never
+// to neither. A face is good when the angle
 // between its outward normal and the ray from its voxel's centre to the
 // camera is under theta_max and it has at least p pixels.
 #pragma once

@@ -60,7 +60,9 @@ int main(int argc, char** argv) {
 static_cast<unsigned long long>(spans), built.primitives, secs);
     }
   } catch (const excov::gen::ConfigError& e) {
-    std::cerr << "excov-gen: invalid config: " << e.what() << "\n";
+    const std::string what = e.what();
+    // Errors found after parsing (e.g. by the camera model) do not carry the file name yet.
+    std::cerr << "excov-gen: invalid config: " << (what.rfind(config_path, 0) == 0 ? "" : config_path + ": ") << what << "\n";
     return 4;
   } catch (const std::exception& e) {
     std::cerr << "excov-gen: " << e.what() << "\n";

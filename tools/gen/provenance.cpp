@@ -57,8 +57,9 @@ void serialize(A& a, excov::gen::Provenance& p, unsigned) {
 namespace excov::gen {
 
 namespace {
-// No archive header tracking or locale: byte-identical output for a config.
-constexpr unsigned kArchiveFlags = 0;
+// No archive header: Boost writes its own library version there, which would
+// make the provenance bytes (and so the file) depend on the Boost release.
+constexpr unsigned kArchiveFlags = boost::archive::no_header;
 
 std::string num(double v) {
   char buf[64];

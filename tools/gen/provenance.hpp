@@ -16,12 +16,13 @@ struct Provenance {
   Config config;
 };
 
-// Canonical XML archive of the config alone: its FNV-1a 64 is the file's config signature.
+// XML archive of the config alone.
 std::string config_archive(const Config& c);
 std::string provenance_archive(const Provenance& p);
 // Throws std::runtime_error when the text is not a provenance archive.
 Provenance read_provenance(const std::string& xml);
-// The config as YAML that excov-gen accepts again.
+// The config as canonical YAML that excov-gen accepts again; its FNV-1a 64
+// is the table's config signature (independent of the Boost version).
 std::string config_to_yaml(const Config& c);
 
 }  // namespace excov::gen

@@ -111,7 +111,7 @@ BuildResult build_table(const Config& c, const BuildOptions& opt) {
     const ViewFrustum frustum(c, cam, pose);
     const std::vector<FrustumVoxel> vox = frustum_voxels(frustum);
     const std::size_t n = vox.size();
-    if (n >= (1u << 30)) throw std::runtime_error("frustum has too many voxels for the format (voxel_size too small?)");
+    if (n >= (1u << 31)) throw std::runtime_error("frustum has too many voxels for the format (voxel_size too small?)");
     const double cov2 = std::pow(decimal_ratio(c.camera.coverage_far, s), 2);
     std::size_t ncov = 0;
     while (ncov < n && vox[ncov].distance2 < cov2) ++ncov;

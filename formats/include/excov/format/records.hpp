@@ -46,7 +46,7 @@ struct FileHeader {
   std::uint64_t section_table_offset;  // 64-aligned
   std::uint32_t section_count;
   std::uint32_t section_entry_size;    // sizeof(SectionEntry) for 1.x
-  std::uint64_t config_signature;      // FNV-1a 64 of the canonical config archive
+  std::uint64_t config_signature;      // FNV-1a 64 of the canonical config YAML (config_to_yaml)
   std::uint32_t section_table_crc;     // CRC-32C of the section table bytes
   std::uint32_t flags;                 // 0 in 1.0
   std::uint32_t reserved;              // 0
@@ -97,7 +97,7 @@ static_assert(offsetof(TableMetadata, swath_voxel_count) == 56);
 
 struct YawRecord {
   std::int32_t angle_udeg;       // [0, 360e6), counter-clockwise from world +x
-  std::int16_t heading_x;        // integer heading vector (0,0 for an explicit angle)
+  std::int16_t heading_x;        // integer heading vector; (0,0) for an explicit angle off the axes
   std::int16_t heading_y;
   std::uint16_t frustum;         // stored frustum this yaw uses
   std::uint8_t quarter_turns;    // rotate the frustum's offsets by this many +90 deg about z

@@ -209,6 +209,8 @@ inline std::optional<VerifyError> TableView::open(std::span<const std::byte> byt
   if (hdr.file_size != n)
     return fail("header", offsetof(FileHeader, file_size),
                 expect("file_size (truncated or extended file?)", str(n), str(hdr.file_size)));
+  if (hdr.flags != 0)
+    return fail("header", offsetof(FileHeader, flags), expect("flags", "0", str(std::uint64_t{hdr.flags})));
   if (hdr.section_entry_size != sizeof(SectionEntry))
     return fail("header", offsetof(FileHeader, section_entry_size),
                 expect("section_entry_size", str(std::uint64_t{sizeof(SectionEntry)}), str(std::uint64_t{hdr.section_entry_size})));
@@ -447,6 +449,16 @@ inline std::optional<VerifyError> TableView::open(std::span<const std::byte> byt
 
     const std::string vs = "frustum_voxels" + fs;
     const auto& vox = fr.voxels.records;
+    {
+      // Offsets must be unique: a duplicate would be counted twice by every query.
+      std::vector<std::uint64_t> keys(vox.size());
+      for (std::size_t i = 0; i < vox.size(); ++i)
+        keys[i] = (std::uint64_t(std::uint16_t(vox[i].dx)) << 32) | (std::uint64_t(std::uint16_t(vox[i].dy)) << 16) |
+                  std::uint16_t(vox[i].dz);
+      std::sort(keys.begin(), keys.end());
+      if (std::adjacent_find(keys.begin(), keys.end()) != keys.end())
+        return fail(vs, fr.voxels.file_offset, "duplicate voxel offsets");
+    }
     for (std::size_t i = 0; i < vox.size(); ++i) {
       const VoxelRecord& v = vox[i];
       const std::uint64_t vo = fr.voxels.file_offset + i * sizeof(VoxelRecord);
@@ -544,6 +556,10 @@ inline std::optional<VerifyError> TableView::open(std::span<const std::byte> byt
     }
     out.frustums_.push_back(fr);
   }
+  for (const auto& s : out.sections_)
+    if (is_per_frustum(s.type) && s.index >= m.frustum_count)
+      return fail(std::string(section_name(s.type)) + "[" + str(std::uint64_t{s.index}) + "]", hdr.section_table_offset,
+                  expect("frustum index", "< frustum_count " + str(std::uint64_t{m.frustum_count}), str(std::uint64_t{s.index})));
   if (max_voxels != m.max_frustum_voxels)
     return fail("metadata", out.sections_.empty() ? 0 : find(SectionType::kMetadata, 0)->offset + offsetof(TableMetadata, max_frustum_voxels),
                 expect("max_frustum_voxels", str(std::uint64_t{max_voxels}), str(std::uint64_t{m.max_frustum_voxels})));

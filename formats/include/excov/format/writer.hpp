@@ -2,9 +2,13 @@
 // after the header and section table, fills in sizes and CRC-32C checksums,
 // and writes the result atomically (temporary file in the same directory,
 // then rename), so an interrupted run never leaves a file that looks valid.
+// (The atomic write uses POSIX getpid; everything else is standard C++.)
 #pragma once
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -102,8 +106,10 @@ class TableWriter {
   }
 
   static void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes) {
-    const std::filesystem::path tmp =
-        path.string() + ".partial-" + std::to_string(std::hash<std::string>{}(path.string()) % 100000);
+    // Unique per process and call, so concurrent writers never share a temporary.
+    static std::atomic<unsigned> counter{0};
+    const std::filesystem::path tmp = path.string() + ".partial-" + std::to_string(::getpid()) + "-" +
+                                      std::to_string(counter.fetch_add(1));
     {
       std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
       if (!f) throw std::runtime_error(tmp.string() + ": cannot create file for writing");
