@@ -23,6 +23,8 @@ add_library(excov_format INTERFACE)
 add_library(excov::format ALIAS excov_format)
 target_include_directories(excov_format INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/formats/include)
 
+add_subdirectory(runtime)
+
 if(EXCOV_TOOLS)
   add_subdirectory(tools)
 endif()

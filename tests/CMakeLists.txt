@@ -17,6 +17,16 @@ excov_test(test_config gen/test_config.cpp)
 excov_test(test_bruteforce gen/test_bruteforce.cpp)
 excov_test(test_roundtrip gen/test_roundtrip.cpp)
 
+excov_test(test_queries runtime/test_queries.cpp)
+target_link_libraries(test_queries PRIVATE excov::runtime)
+
+# "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME query_core_is_integer_only
+    COMMAND bash -c "objdump -d \"$1\" > /tmp/excov-core-$$.s && test -s /tmp/excov-core-$$.s && ! grep -Eq '%[xy]mm|%st|\\bf(ld|st|add|mul)' /tmp/excov-core-$$.s; rc=$?; rm -f /tmp/excov-core-$$.s; exit $rc"
+            _ $<TARGET_OBJECTS:excov_query_core>)
+endif()
+
 # The verifier under ASan + UBSan: formats/ is header-only, so sanitising the
 # test's own translation units covers every line of it.
 if(EXCOV_SANITIZE)

@@ -1,0 +1,19 @@
+# The on-board library: standard library only (plus formats/, header-only).
+add_library(excov_query_core OBJECT src/query_core.cpp)
+target_link_libraries(excov_query_core PUBLIC excov::format)
+target_include_directories(excov_query_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  # No SSE/x87 registers in the query cores: "integer only" is enforced by the compiler.
+  target_compile_options(excov_query_core PRIVATE -mgeneral-regs-only)
+endif()
+set_target_properties(excov_query_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(excov_runtime STATIC
+  src/mapped_file.cpp
+  src/tables.cpp
+  src/voxel_map.cpp
+  $<TARGET_OBJECTS:excov_query_core>)
+add_library(excov::runtime ALIAS excov_runtime)
+target_include_directories(excov_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(excov_runtime PUBLIC excov::format)
+set_target_properties(excov_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)

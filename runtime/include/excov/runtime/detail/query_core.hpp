@@ -1,0 +1,30 @@
+// The integer-only cores of the queries, compiled in their own translation
+// unit with floating point forbidden in generated code (see runtime/CMakeLists.txt
+// and the `query_core_is_integer_only` test). They read a dense box of packed
+// map cells gathered by the templates in queries.hpp.
+#pragma once
+
+#include <cstdint>
+
+#include "excov/runtime/tables.hpp"
+
+namespace excov::detail {
+
+// Alg. 1: unknown voxels of the frustum not in O(v) of any occupied v.
+// `occluded` has room for one byte per frustum voxel.
+std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* occluded);
+
+struct CoverageBuffers {
+  std::uint64_t* rows;        // height * words_per_row bits
+  std::uint16_t* row_filled;  // pixels set per row
+  std::uint32_t* seen;        // nullable: receives (voxel << 3 | world dir) of counted faces
+};
+
+// Alg. 2: good, not yet observed, visible faces of occupied voxels; every
+// drawn face occludes. Faces whose neighbour across them is occupied are
+// interior: never drawn, never counted. Returns the count; `seen_count`
+// receives how many entries went to `seen`.
+std::uint32_t coverage_core(const YawFrame& yaw, const format::TableMetadata& m, const std::uint8_t* cells,
+                            const CoverageBuffers& buffers, std::uint32_t* seen_count);
+
+}  // namespace excov::detail

@@ -1,0 +1,49 @@
+// The map interface the queries read through: a compile-time concept, so an
+// adapter costs nothing at run time. docs/runtime.md has an example adapter.
+//
+// A map provides
+//   voxel_size_um()            the voxel edge, micrometres (must equal the table's)
+//   key_range()                the keys it can address (queries refuse states
+//                              whose frustum leaves it)
+//   label(key)                 unknown / free / occupied
+//   observed_faces(key)        six bits, bit d for face direction d (world frame)
+//   mark_faces_observed(k, m)  OR the face bits `m` into voxel k
+// and optionally, for speed,
+//   gather(box, out)           one byte per key of `box` (x fastest, then y,
+//                              then z): label in bits 0-1, observed faces in
+//                              bits 2-7. Queries gather the frustum's box
+//                              once instead of looking up every voxel.
+#pragma once
+
+#include <concepts>
+#include <cstdint>
+
+#include "excov/format/records.hpp"
+#include "excov/runtime/voxel_key.hpp"
+
+namespace excov {
+
+enum class Label : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
+
+// Face bit d (d = format::FaceDir: -x, +x, -y, +y, -z, +z) in world directions.
+constexpr std::uint8_t face_bit(format::FaceDir d) { return static_cast<std::uint8_t>(1u << static_cast<unsigned>(d)); }
+inline constexpr std::uint8_t kAllFaces = 0x3F;
+
+template <class M>
+concept OccupancyMap = requires(const M& m, M& w, VoxelKey k, std::uint8_t faces) {
+  { m.voxel_size_um() } -> std::convertible_to<std::uint32_t>;
+  { m.key_range() } -> std::convertible_to<KeyBox>;
+  { m.label(k) } -> std::same_as<Label>;
+  { m.observed_faces(k) } -> std::convertible_to<std::uint8_t>;
+  w.mark_faces_observed(k, faces);
+};
+
+template <class M>
+concept GatheringMap = OccupancyMap<M> && requires(const M& m, const KeyBox& b, std::uint8_t* out) { m.gather(b, out); };
+
+// Packed per-voxel byte of a gathered box.
+constexpr std::uint8_t pack_cell(Label l, std::uint8_t observed_faces) {
+  return static_cast<std::uint8_t>(static_cast<unsigned>(l) | ((observed_faces & kAllFaces) << 2));
+}
+
+}  // namespace excov

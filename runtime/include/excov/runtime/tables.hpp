@@ -1,0 +1,84 @@
+// The on-board view of a table file: memory-mapped, verified before use, and
+// shared read-only by any number of query threads.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "excov/format/records.hpp"
+#include "excov/format/strong_id.hpp"
+#include "excov/format/verify.hpp"
+#include "excov/runtime/mapped_file.hpp"
+#include "excov/runtime/result.hpp"
+#include "excov/runtime/voxel_key.hpp"
+
+namespace excov {
+
+struct OpenOptions {
+  // Structural checks always run; CRC-32C of every section by default. Off
+  // saves ~30 ms on the reference table for trusted storage.
+  bool verify_checksums = true;
+};
+
+// One yaw as queries see it: its stored frustum, how to rotate it, and where
+// each of its voxels lands in the dense box a query gathers from the map.
+struct YawFrame {
+  const format::TableView::Frustum* frustum;
+  unsigned quarter_turns;
+  // Bounding box of this yaw's (rotated) voxel offsets grown by one voxel on
+  // every side (so a voxel's six neighbours are inside too), and its size.
+  KeyBox box;
+  std::int32_t size_x, size_y, size_z;
+  // Per frustum voxel: its index in the dense box, x fastest.
+  std::span<const std::uint32_t> dense_index;
+  [[nodiscard]] std::size_t box_volume() const { return std::size_t(size_x) * size_y * size_z; }
+};
+
+class Tables {
+ public:
+  // Maps and verifies `path`. Never throws, never crashes on a bad file.
+  static Result<Tables> open(const std::string& path, const OpenOptions& options = {});
+  // Verifies a caller-owned, 8-byte aligned buffer that outlives the Tables.
+  static Result<Tables> from_memory(std::span<const std::byte> bytes, const std::string& name,
+                                    const OpenOptions& options = {});
+
+  Tables(Tables&&) noexcept = default;
+  Tables& operator=(Tables&&) noexcept = default;
+
+  [[nodiscard]] const format::TableView& view() const { return view_; }
+  [[nodiscard]] const format::TableMetadata& metadata() const { return view_.metadata(); }
+  [[nodiscard]] std::uint32_t voxel_size_um() const { return metadata().voxel_size_um; }
+  [[nodiscard]] std::size_t yaw_count() const { return frames_.size(); }
+  [[nodiscard]] bool valid(YawBin y) const { return y.value() < frames_.size(); }
+  // Precondition: valid(y).
+  [[nodiscard]] const YawFrame& yaw(YawBin y) const { return frames_[y.value()]; }
+  // The largest frustum: max(I) of goal selection's lazy evaluation.
+  [[nodiscard]] std::uint32_t max_frustum_voxels() const { return metadata().max_frustum_voxels; }
+  [[nodiscard]] const std::string& name() const { return name_; }
+  // Largest gathered box over all yaws, in voxels (scratch sizing).
+  [[nodiscard]] std::size_t max_box_volume() const { return max_box_; }
+  // Heap bytes the runtime derived from the file at open (the dense indices).
+  [[nodiscard]] std::size_t derived_bytes() const;
+
+ private:
+  Tables() = default;
+  static Result<Tables> finish(Tables t, std::span<const std::byte> bytes, const OpenOptions& o);
+
+  MappedFile file_;
+  format::TableView view_;
+  std::vector<YawFrame> frames_;
+  std::vector<std::vector<std::uint32_t>> dense_index_;
+  std::string name_;
+  std::size_t max_box_ = 0;
+};
+
+// Offset of a stored frustum voxel for a yaw that uses it with `quarter_turns`.
+inline VoxelKey rotated_offset(const format::VoxelRecord& r, unsigned quarter_turns) {
+  int dx = r.dx, dy = r.dy;
+  format::rotate_quarter(dx, dy, quarter_turns);
+  return {dx, dy, r.dz};
+}
+
+}  // namespace excov

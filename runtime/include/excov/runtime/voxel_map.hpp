@@ -1,0 +1,72 @@
+// The default occupancy map: dense 16^3 blocks in a hash map keyed by block
+// index. Per voxel a 16-bit integer log-odds value and one byte holding the
+// label (2 bits) and the six observed-face bits. Unallocated blocks are
+// unknown. Satisfies GatheringMap: gather() copies a box of voxels in 16-byte
+// runs, one hash lookup per block, which is what the queries need.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <unordered_map>
+
+#include "excov/runtime/occupancy_map.hpp"
+#include "excov/runtime/voxel_key.hpp"
+
+namespace excov {
+
+class VoxelMap {
+ public:
+  static constexpr int kBlockBits = 4;  // 16 voxels per block edge
+  static constexpr int kBlockEdge = 1 << kBlockBits;
+  static constexpr int kBlockVoxels = kBlockEdge * kBlockEdge * kBlockEdge;
+
+  // Log-odds in units of 1/256 (so +/-32767 is +/-128 in natural log-odds),
+  // clamped to [min, max] as in OctoMap.
+  struct LogOddsLimits {
+    std::int16_t min = -512, max = 896;  // ~ p 0.12 .. 0.97
+  };
+
+  explicit VoxelMap(std::uint32_t voxel_size_um);
+  VoxelMap(std::uint32_t voxel_size_um, LogOddsLimits limits);
+
+  [[nodiscard]] std::uint32_t voxel_size_um() const { return voxel_um_; }
+  [[nodiscard]] KeyBox key_range() const { return kKeyRange; }
+
+  [[nodiscard]] Label label(VoxelKey k) const;
+  [[nodiscard]] std::uint8_t observed_faces(VoxelKey k) const;
+  [[nodiscard]] std::int16_t log_odds(VoxelKey k) const;
+
+  // Sets a label directly (tests, ground truth, map import). Keys outside
+  // key_range() are ignored.
+  void set_label(VoxelKey k, Label l);
+  // Adds `delta` to the voxel's log-odds (clamped); the voxel becomes known:
+  // occupied when log-odds > 0, else free.
+  void integrate(VoxelKey k, std::int16_t delta);
+  void mark_faces_observed(VoxelKey k, std::uint8_t faces);
+  void clear_observed_faces();
+
+  [[nodiscard]] std::size_t block_count() const { return blocks_.size(); }
+  [[nodiscard]] std::size_t memory_bytes() const { return blocks_.size() * sizeof(Block); }
+
+  struct Block {
+    std::int16_t log_odds[kBlockVoxels];
+    std::uint8_t state[kBlockVoxels];  // bits 0-1 Label, bits 2-7 observed faces
+  };
+
+  // Dense copy of a box (see GatheringMap): block by block, 16-byte runs.
+  void gather(const KeyBox& box, std::uint8_t* out) const;
+
+ private:
+  static std::uint64_t block_id(std::int32_t bx, std::int32_t by, std::int32_t bz);
+  static int local(VoxelKey k);
+  [[nodiscard]] const Block* find(VoxelKey k) const;
+  Block* get_or_add(VoxelKey k);
+
+  std::uint32_t voxel_um_;
+  LogOddsLimits limits_;
+  std::unordered_map<std::uint64_t, std::unique_ptr<Block>> blocks_;
+};
+
+static_assert(GatheringMap<VoxelMap>);
+
+}  // namespace excov

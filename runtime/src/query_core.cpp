@@ -1,0 +1,107 @@
+// Integer-only by construction: this file is compiled with
+// -mgeneral-regs-only on x86-64 (no SSE/x87 registers at all), and a test
+// disassembles it to make sure.
+#include "excov/runtime/detail/query_core.hpp"
+
+#include <cstring>
+
+namespace excov::detail {
+
+namespace {
+constexpr std::uint8_t kLabelMask = 3, kOccupied = 2, kUnknown = 0;
+
+inline bool occupied(std::uint8_t c) { return (c & kLabelMask) == kOccupied; }
+
+unsigned popcount64(std::uint64_t x) { return static_cast<unsigned>(__builtin_popcountll(x)); }
+}  // namespace
+
+std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* occluded) {
+  const auto& f = *yaw.frustum;
+  const std::uint32_t n = static_cast<std::uint32_t>(f.voxels.records.size());
+  const std::uint32_t* idx = yaw.dense_index.data();
+  const format::VoxelRecord* vox = f.voxels.records.data();
+  const std::uint32_t* occ = f.occlusion.records.data();
+  std::memset(occluded, 0, n);
+  // Only occupied voxels occlude; the map is mostly free and unknown, so
+  // walking their O(v) lists beats walking every voxel's occluders.
+  std::uint32_t begin = 0;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    const std::uint32_t end = vox[v].occluded_end;
+    if (occupied(cells[idx[v]]))
+      for (std::uint32_t k = begin; k < end; ++k) occluded[occ[k]] = 1;
+    begin = end;
+  }
+  std::uint32_t gain = 0;
+  for (std::uint32_t v = 0; v < n; ++v) gain += ((cells[idx[v]] & kLabelMask) == kUnknown) & (occluded[v] ^ 1u);
+  return gain;
+}
+
+std::uint32_t coverage_core(const YawFrame& yaw, const format::TableMetadata& m, const std::uint8_t* cells,
+                            const CoverageBuffers& b, std::uint32_t* seen_count) {
+  const auto& f = *yaw.frustum;
+  const unsigned width = m.image_width, height = m.image_height;
+  const unsigned wpr = (width + 63) / 64;
+  std::memset(b.rows, 0, sizeof(std::uint64_t) * wpr * height);
+  std::memset(b.row_filled, 0, sizeof(std::uint16_t) * height);
+  unsigned full_rows = 0;
+
+  // Stored face direction -> world direction, and the dense-box step to the
+  // neighbour across each world face.
+  std::uint8_t world[6];
+  for (unsigned d = 0; d < 6; ++d)
+    world[d] = static_cast<std::uint8_t>(format::rotate_quarter(static_cast<format::FaceDir>(d), yaw.quarter_turns));
+  const std::int64_t sx = 1, sy = yaw.size_x, sz = std::int64_t{yaw.size_x} * yaw.size_y;
+  const std::int64_t step[6] = {-sx, sx, -sy, sy, -sz, sz};
+
+  const std::uint32_t* idx = yaw.dense_index.data();
+  const format::VoxelRecord* vox = f.voxels.records.data();
+  const format::FaceRecord* faces = f.faces.records.data();
+  const format::SpanRecord* spans = f.spans.records.data();
+  const std::uint32_t n = f.record->coverage_voxel_count;
+  std::uint32_t gain = 0, seen = 0;
+  std::uint32_t face_begin = 0;
+  for (std::uint32_t v = 0; v < n && full_rows < height; ++v) {
+    const std::uint32_t face_end = vox[v].face_end;
+    const std::uint8_t c = cells[idx[v]];
+    if (!occupied(c) || face_begin == face_end) {
+      face_begin = face_end;
+      continue;
+    }
+    const unsigned observed = c >> 2;
+    for (std::uint32_t fi = face_begin; fi < face_end; ++fi) {
+      const format::FaceRecord& face = faces[fi];
+      const unsigned wd = world[face.dir];
+      if (occupied(cells[static_cast<std::int64_t>(idx[v]) + step[wd]])) continue;  // interior face
+      bool visible = false;
+      for (std::uint32_t s = fi == 0 ? 0 : faces[fi - 1].span_end; s < face.span_end; ++s) {
+        const format::SpanRecord& sp = spans[s];
+        if (b.row_filled[sp.row] == width) continue;
+        std::uint64_t* row = b.rows + std::size_t{sp.row} * wpr;
+        const unsigned w0 = sp.x_begin >> 6, w1 = (sp.x_end - 1u) >> 6;
+        unsigned added = 0;
+        for (unsigned w = w0; w <= w1; ++w) {
+          const unsigned lo = w == w0 ? (sp.x_begin & 63u) : 0u;
+          const unsigned hi = w == w1 ? ((sp.x_end - 1u) & 63u) : 63u;
+          const std::uint64_t mask = (~std::uint64_t{0} >> (63u - hi)) & (~std::uint64_t{0} << lo);
+          const std::uint64_t fresh = mask & ~row[w];
+          row[w] |= fresh;
+          added += popcount64(fresh);
+        }
+        if (added) {
+          visible = true;
+          b.row_filled[sp.row] = static_cast<std::uint16_t>(b.row_filled[sp.row] + added);
+          full_rows += b.row_filled[sp.row] == width;
+        }
+      }
+      if (visible && (face.flags & format::kFaceGood) && !(observed & (1u << wd))) {
+        ++gain;
+        if (b.seen) b.seen[seen++] = (v << 3) | wd;
+      }
+    }
+    face_begin = face_end;
+  }
+  *seen_count = seen;
+  return gain;
+}
+
+}  // namespace excov::detail

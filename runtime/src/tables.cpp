@@ -1,0 +1,65 @@
+#include "excov/runtime/tables.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace excov {
+
+Result<Tables> Tables::open(const std::string& path, const OpenOptions& options) {
+  auto f = MappedFile::open(path);
+  if (!f) return f.error();
+  Tables t;
+  t.file_ = std::move(f.value());
+  t.name_ = path;
+  const auto bytes = t.file_.bytes();
+  return finish(std::move(t), bytes, options);
+}
+
+Result<Tables> Tables::from_memory(std::span<const std::byte> bytes, const std::string& name, const OpenOptions& options) {
+  Tables t;
+  t.name_ = name;
+  return finish(std::move(t), bytes, options);
+}
+
+Result<Tables> Tables::finish(Tables t, std::span<const std::byte> bytes, const OpenOptions& o) {
+  if (auto err = format::TableView::open(bytes, t.view_, {o.verify_checksums}))
+    return Error{ErrorCode::kInvalidTable, t.name_ + ": invalid table file: " + err->to_string()};
+  for (const auto& y : t.view_.yaws()) {
+    YawFrame fr{};
+    fr.frustum = &t.view_.frustums()[y.frustum];
+    fr.quarter_turns = y.quarter_turns;
+    constexpr auto lo = std::numeric_limits<std::int32_t>::min(), hi = std::numeric_limits<std::int32_t>::max();
+    KeyBox b{{hi, hi, hi}, {lo, lo, lo}};
+    for (const auto& r : fr.frustum->voxels.records) {
+      const VoxelKey k = rotated_offset(r, y.quarter_turns);
+      b.min = {std::min(b.min.x, k.x), std::min(b.min.y, k.y), std::min(b.min.z, k.z)};
+      b.max = {std::max(b.max.x, k.x), std::max(b.max.y, k.y), std::max(b.max.z, k.z)};
+    }
+    if (fr.frustum->voxels.records.empty()) b = {{0, 0, 0}, {0, 0, 0}};
+    fr.box = {{b.min.x - 1, b.min.y - 1, b.min.z - 1}, {b.max.x + 1, b.max.y + 1, b.max.z + 1}};
+    fr.size_x = fr.box.max.x - fr.box.min.x + 1;
+    fr.size_y = fr.box.max.y - fr.box.min.y + 1;
+    fr.size_z = fr.box.max.z - fr.box.min.z + 1;
+    auto& idx = t.dense_index_.emplace_back();
+    idx.reserve(fr.frustum->voxels.records.size());
+    for (const auto& r : fr.frustum->voxels.records) {
+      const VoxelKey k = rotated_offset(r, y.quarter_turns);
+      idx.push_back(static_cast<std::uint32_t>(((k.z - fr.box.min.z) * fr.size_y + (k.y - fr.box.min.y)) * fr.size_x +
+                                               (k.x - fr.box.min.x)));
+    }
+    t.max_box_ = std::max(t.max_box_, fr.box_volume());
+    t.frames_.push_back(fr);
+  }
+  // The inner vectors' buffers do not move when the outer one grows or when
+  // Tables is moved, so the spans stay valid.
+  for (std::size_t i = 0; i < t.frames_.size(); ++i) t.frames_[i].dense_index = t.dense_index_[i];
+  return t;
+}
+
+std::size_t Tables::derived_bytes() const {
+  std::size_t n = frames_.capacity() * sizeof(YawFrame);
+  for (const auto& v : dense_index_) n += v.capacity() * sizeof(std::uint32_t);
+  return n;
+}
+
+}  // namespace excov

@@ -1,0 +1,106 @@
+#include "excov/runtime/voxel_map.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace excov {
+
+VoxelMap::VoxelMap(std::uint32_t voxel_size_um) : VoxelMap(voxel_size_um, LogOddsLimits{}) {}
+VoxelMap::VoxelMap(std::uint32_t voxel_size_um, LogOddsLimits limits) : voxel_um_(voxel_size_um), limits_(limits) {}
+
+std::uint64_t VoxelMap::block_id(std::int32_t bx, std::int32_t by, std::int32_t bz) {
+  // Block coordinates fit 17 bits signed (keys are < 2^20); 21 bits each.
+  constexpr std::uint64_t m = (1u << 21) - 1;
+  return (static_cast<std::uint64_t>(bx) & m) | ((static_cast<std::uint64_t>(by) & m) << 21) |
+         ((static_cast<std::uint64_t>(bz) & m) << 42);
+}
+
+int VoxelMap::local(VoxelKey k) {
+  const int m = kBlockEdge - 1;
+  return ((k.z & m) << (2 * kBlockBits)) | ((k.y & m) << kBlockBits) | (k.x & m);
+}
+
+const VoxelMap::Block* VoxelMap::find(VoxelKey k) const {
+  const auto it = blocks_.find(block_id(k.x >> kBlockBits, k.y >> kBlockBits, k.z >> kBlockBits));
+  return it == blocks_.end() ? nullptr : it->second.get();
+}
+
+VoxelMap::Block* VoxelMap::get_or_add(VoxelKey k) {
+  auto& p = blocks_[block_id(k.x >> kBlockBits, k.y >> kBlockBits, k.z >> kBlockBits)];
+  if (!p) {
+    p = std::make_unique<Block>();
+    std::memset(p.get(), 0, sizeof(Block));
+  }
+  return p.get();
+}
+
+Label VoxelMap::label(VoxelKey k) const {
+  if (!kKeyRange.contains(k)) return Label::kUnknown;
+  const Block* b = find(k);
+  return b ? static_cast<Label>(b->state[local(k)] & 3u) : Label::kUnknown;
+}
+
+std::uint8_t VoxelMap::observed_faces(VoxelKey k) const {
+  if (!kKeyRange.contains(k)) return 0;
+  const Block* b = find(k);
+  return b ? static_cast<std::uint8_t>(b->state[local(k)] >> 2) : 0;
+}
+
+std::int16_t VoxelMap::log_odds(VoxelKey k) const {
+  if (!kKeyRange.contains(k)) return 0;
+  const Block* b = find(k);
+  return b ? b->log_odds[local(k)] : 0;
+}
+
+void VoxelMap::set_label(VoxelKey k, Label l) {
+  if (!kKeyRange.contains(k)) return;
+  Block* b = get_or_add(k);
+  std::uint8_t& s = b->state[local(k)];
+  s = static_cast<std::uint8_t>((s & ~3u) | static_cast<unsigned>(l));
+  b->log_odds[local(k)] = l == Label::kOccupied ? limits_.max : l == Label::kFree ? limits_.min : 0;
+}
+
+void VoxelMap::integrate(VoxelKey k, std::int16_t delta) {
+  if (!kKeyRange.contains(k)) return;
+  Block* b = get_or_add(k);
+  const int i = local(k);
+  const int v = std::clamp<int>(b->log_odds[i] + delta, limits_.min, limits_.max);
+  b->log_odds[i] = static_cast<std::int16_t>(v);
+  const Label l = v > 0 ? Label::kOccupied : Label::kFree;
+  b->state[i] = static_cast<std::uint8_t>((b->state[i] & ~3u) | static_cast<unsigned>(l));
+}
+
+void VoxelMap::mark_faces_observed(VoxelKey k, std::uint8_t faces) {
+  if (!kKeyRange.contains(k) || faces == 0) return;
+  Block* b = get_or_add(k);
+  b->state[local(k)] |= static_cast<std::uint8_t>((faces & kAllFaces) << 2);
+}
+
+void VoxelMap::clear_observed_faces() {
+  for (auto& [id, b] : blocks_)
+    for (auto& s : b->state) s &= 3u;
+}
+
+void VoxelMap::gather(const KeyBox& box, std::uint8_t* out) const {
+  const std::int64_t sx = box.max.x - box.min.x + 1, sy = box.max.y - box.min.y + 1, sz = box.max.z - box.min.z + 1;
+  std::memset(out, 0, static_cast<std::size_t>(sx * sy * sz));  // unknown, nothing observed
+  const int m = kBlockEdge - 1;
+  for (std::int32_t bz = box.min.z >> kBlockBits; bz <= box.max.z >> kBlockBits; ++bz)
+    for (std::int32_t by = box.min.y >> kBlockBits; by <= box.max.y >> kBlockBits; ++by)
+      for (std::int32_t bx = box.min.x >> kBlockBits; bx <= box.max.x >> kBlockBits; ++bx) {
+        const auto it = blocks_.find(block_id(bx, by, bz));
+        if (it == blocks_.end()) continue;
+        const Block& b = *it->second;
+        // The part of this block inside the box.
+        const std::int32_t x0 = std::max(box.min.x, bx << kBlockBits), x1 = std::min(box.max.x, (bx << kBlockBits) + m);
+        const std::int32_t y0 = std::max(box.min.y, by << kBlockBits), y1 = std::min(box.max.y, (by << kBlockBits) + m);
+        const std::int32_t z0 = std::max(box.min.z, bz << kBlockBits), z1 = std::min(box.max.z, (bz << kBlockBits) + m);
+        const auto run = static_cast<std::size_t>(x1 - x0 + 1);
+        for (std::int32_t z = z0; z <= z1; ++z)
+          for (std::int32_t y = y0; y <= y1; ++y)
+            std::memcpy(out + ((z - box.min.z) * sy + (y - box.min.y)) * sx + (x0 - box.min.x),
+                        &b.state[((z & m) << (2 * kBlockBits)) | ((y & m) << kBlockBits) | (x0 & m)], run);
+      }
+}
+
+}  // namespace excov
