@@ -1,5 +1,20 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(OpenCV REQUIRED COMPONENTS core calib3d imgproc imgcodecs)
+# OpenCVConfig.cmake ships only in Debian's umbrella libopencv-dev (which
+# pulls every module, VTK included); scripts/deps.sh installs just the four
+# module packages we use, so find those directly when the config is absent.
+find_package(OpenCV QUIET COMPONENTS core calib3d imgproc imgcodecs)
+if(NOT OpenCV_FOUND)
+  find_path(OpenCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+  set(OpenCV_LIBS)
+  foreach(m core calib3d imgproc imgcodecs)
+    find_library(OpenCV_${m}_LIBRARY opencv_${m} REQUIRED)
+    add_library(opencv_${m}_imported UNKNOWN IMPORTED)
+    set_target_properties(opencv_${m}_imported PROPERTIES IMPORTED_LOCATION ${OpenCV_${m}_LIBRARY}
+      INTERFACE_INCLUDE_DIRECTORIES ${OpenCV_INCLUDE_DIR})
+    list(APPEND OpenCV_LIBS opencv_${m}_imported)
+  endforeach()
+  message(STATUS "OpenCV: module libraries found directly (${OpenCV_INCLUDE_DIR})")
+endif()
 find_package(Boost REQUIRED COMPONENTS serialization)
 find_package(CGAL REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -34,3 +49,11 @@ target_link_libraries(excov-gen PRIVATE excov_gen_lib CLI11::CLI11)
 
 add_executable(excov-dump dump/main.cpp dump/footprint_image.cpp)
 target_link_libraries(excov-dump PRIVATE excov_gen_lib CLI11::CLI11)
+
+# Benchmarks (Google Benchmark): figures recorded in docs/benchmarks.md.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_queries bench/bench_queries.cpp)
+  target_link_libraries(bench_queries PRIVATE excov_gen_lib excov::runtime benchmark::benchmark)
+  target_compile_definitions(bench_queries PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
