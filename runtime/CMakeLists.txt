@@ -17,3 +17,13 @@ add_library(excov::runtime ALIAS excov_runtime)
 target_include_directories(excov_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(excov_runtime PUBLIC excov::format)
 set_target_properties(excov_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Optional: queries on an octomap::OcTree (Debian liboctomap-dev).
+find_package(octomap QUIET)
+if(octomap_FOUND)
+  add_library(excov_octomap INTERFACE)
+  add_library(excov::octomap ALIAS excov_octomap)
+  target_include_directories(excov_octomap INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/octomap/include ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(excov_octomap INTERFACE excov::runtime ${OCTOMAP_LIBRARIES})
+  message(STATUS "excov: OctoMap adapter enabled")
+endif()

@@ -42,3 +42,13 @@ endif()
 add_test(NAME cli_end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:excov-gen> $<TARGET_FILE:excov-dump>
           ${PROJECT_SOURCE_DIR})
+
+# The runtime alone: headers + libexcov_runtime.a, no heavy dependency.
+add_test(NAME runtime_links_only_std
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/embed_test.sh ${CMAKE_CXX_COMPILER} $<TARGET_FILE:excov_runtime>
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen> $<TARGET_FILE:excov-dump>)
+
+if(TARGET excov::octomap)
+  excov_test(test_octomap runtime/test_octomap.cpp)
+  target_link_libraries(test_octomap PRIVATE excov::octomap)
+endif()

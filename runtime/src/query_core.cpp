@@ -23,13 +23,13 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
   const std::uint32_t* occ = f.occlusion.records.data();
   std::memset(occluded, 0, n);
   // Only occupied voxels occlude; the map is mostly free and unknown, so
-  // walking their O(v) lists beats walking every voxel's occluders.
-  std::uint32_t begin = 0;
+  // walking their O(v) lists beats walking every voxel's occluders. The
+  // 20-byte voxel records are read only for occupied voxels: the hot loop
+  // streams the 4-byte dense index and the gathered cells.
   for (std::uint32_t v = 0; v < n; ++v) {
-    const std::uint32_t end = vox[v].occluded_end;
-    if (occupied(cells[idx[v]]))
-      for (std::uint32_t k = begin; k < end; ++k) occluded[occ[k]] = 1;
-    begin = end;
+    if (!occupied(cells[idx[v]])) continue;
+    const std::uint32_t begin = v == 0 ? 0 : vox[v - 1].occluded_end, end = vox[v].occluded_end;
+    for (std::uint32_t k = begin; k < end; ++k) occluded[occ[k]] = 1;
   }
   std::uint32_t gain = 0;
   for (std::uint32_t v = 0; v < n; ++v) gain += ((cells[idx[v]] & kLabelMask) == kUnknown) & (occluded[v] ^ 1u);
@@ -59,14 +59,10 @@ std::uint32_t coverage_core(const YawFrame& yaw, const format::TableMetadata& m,
   const format::SpanRecord* spans = f.spans.records.data();
   const std::uint32_t n = f.record->coverage_voxel_count;
   std::uint32_t gain = 0, seen = 0;
-  std::uint32_t face_begin = 0;
   for (std::uint32_t v = 0; v < n && full_rows < height; ++v) {
-    const std::uint32_t face_end = vox[v].face_end;
     const std::uint8_t c = cells[idx[v]];
-    if (!occupied(c) || face_begin == face_end) {
-      face_begin = face_end;
-      continue;
-    }
+    if (!occupied(c)) continue;  // records are read for occupied voxels only
+    const std::uint32_t face_begin = v == 0 ? 0 : vox[v - 1].face_end, face_end = vox[v].face_end;
     const unsigned observed = c >> 2;
     for (std::uint32_t fi = face_begin; fi < face_end; ++fi) {
       const format::FaceRecord& face = faces[fi];
@@ -98,7 +94,6 @@ std::uint32_t coverage_core(const YawFrame& yaw, const format::TableMetadata& m,
         if (b.seen) b.seen[seen++] = (v << 3) | wd;
       }
     }
-    face_begin = face_end;
   }
   *seen_count = seen;
   return gain;

@@ -327,7 +327,10 @@ void report_memory() {
     for (std::size_t v = 0; v < f.voxels.records.size(); ++v)
       if ((box[y.dense_index[v]] & 3) == 2) occ_entries += f.occluded_by(v).size();
     const std::size_t n = f.voxels.records.size();
-    ig += double(box.size() + n * (sizeof(format::VoxelRecord) + 4 + 1 + 1) + occ_entries * 4);
+    std::size_t occupied = 0;
+    for (std::size_t v = 0; v < n; ++v) occupied += (box[y.dense_index[v]] & 3) == 2;
+    // box (gather) + dense index and occluded marks per voxel + records and O(v) of occupied voxels
+    ig += double(box.size() + n * (4 + 1 + 1) + occupied * 2 * sizeof(format::VoxelRecord) + occ_entries * 4);
     std::size_t face_bytes = 0;
     for (std::size_t v = 0; v < f.record->coverage_voxel_count; ++v)
       if ((box[y.dense_index[v]] & 3) == 2) {
@@ -335,7 +338,9 @@ void report_memory() {
         for (std::uint32_t fi = f.face_begin(v); fi < f.voxels.records[v].face_end; ++fi)
           face_bytes += f.spans_of_face(fi).size() * sizeof(format::SpanRecord);
       }
-    cg += double(box.size() + f.record->coverage_voxel_count * (sizeof(format::VoxelRecord) + 4 + 1) + face_bytes +
+    std::size_t occ_cov = 0;
+    for (std::size_t v = 0; v < f.record->coverage_voxel_count; ++v) occ_cov += (box[y.dense_index[v]] & 3) == 2;
+    cg += double(box.size() + f.record->coverage_voxel_count * (4 + 1) + occ_cov * 2 * sizeof(format::VoxelRecord) + face_bytes +
                  (t.metadata().image_width + 63) / 64 * 8 * t.metadata().image_height);
   }
   const std::size_t size = t.view().header().file_size;
@@ -351,6 +356,13 @@ void report_memory() {
   }
   if (::mincore(base, size, vec.data()) == 0)
     for (auto v : vec) resident_after += v & 1;
+  std::size_t box_min = SIZE_MAX, box_max = 0;
+  for (const auto& s : w.states) {
+    box_min = std::min(box_min, t.yaw(s.yaw).box_volume());
+    box_max = std::max(box_max, t.yaw(s.yaw).box_volume());
+  }
+  std::printf("gathered box per query: %zu to %zu voxels (frustum: %u voxels at most)\n", box_min, box_max,
+              t.max_frustum_voxels());
   std::printf("bytes read per query (avg over %zu yaws): information_gain %.0f KiB, coverage_gain %.0f KiB\n", w.states.size(),
               ig / w.states.size() / 1024, cg / w.states.size() / 1024);
   std::printf("table file %.1f MiB; resident after open+verify %.1f MiB, after a sweep of all yaws %.1f MiB; "

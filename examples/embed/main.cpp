@@ -1,0 +1,40 @@
+// A minimal on-board consumer: map a table, build a map with one wall, ask
+// the three queries. Builds against the runtime alone (no CGAL, OpenCV,
+// Boost): see tests/tools/embed_test.sh.
+//   embed TABLE.excov
+#include <cstdio>
+
+#include "excov/runtime/queries.hpp"
+#include "excov/runtime/voxel_map.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: %s TABLE.excov\n", argv[0]);
+    return 2;
+  }
+  auto tables = excov::Tables::open(argv[1]);
+  if (!tables) {
+    std::fprintf(stderr, "%s\n", tables.error().message.c_str());
+    return 4;
+  }
+  excov::VoxelMap map(tables->voxel_size_um());
+  excov::QueryScratch scratch(*tables);
+  const excov::LatticeState s{{0, 0, 0}, excov::YawBin(0)};
+
+  // Empty map: everything in the frustum is unknown and unoccluded.
+  const auto empty = excov::information_gain(map, *tables, s, scratch);
+  // A wall 5 voxels ahead (yaw 0 looks along +x).
+  for (int z = -20; z <= 20; ++z)
+    for (int y = -40; y <= 40; ++y) map.set_label({5, y, z}, excov::Label::kOccupied);
+  const auto wall_gain = excov::information_gain(map, *tables, s, scratch);
+  const auto cover = excov::coverage_gain(map, *tables, s, scratch);
+  const auto marked = excov::mark_observed(map, *tables, s, scratch);
+  const auto again = excov::coverage_gain(map, *tables, s, scratch);
+  if (!empty || !wall_gain || !cover || !marked || !again) {
+    std::fprintf(stderr, "query failed\n");
+    return 1;
+  }
+  std::printf("I_empty=%u I_wall=%u C=%u marked=%u C_after=%u\n", empty.value(), wall_gain.value(), cover.value(),
+              marked.value(), again.value());
+  return 0;
+}

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The runtime links nothing beyond the C++ standard library: build the embed
+# example with only the runtime's and formats' headers and libexcov_runtime.a,
+# check what the binary needs at run time, and run it on a generated table.
+set -eu
+CXX=$1 LIB=$2 SRC=$3 GEN=$4 DUMP=$5
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+if grep -rEn '#include <(CGAL|boost|opencv2|Eigen|yaml-cpp|CLI)/' "$SRC/runtime" "$SRC/formats"; then
+  echo "FAIL: runtime/ or formats/ includes a heavy dependency"; exit 1
+fi
+"$CXX" -std=c++20 -O2 -I"$SRC/runtime/include" -I"$SRC/formats/include" "$SRC/examples/embed/main.cpp" "$LIB" -o "$T/embed"
+if ldd "$T/embed" | grep -Ev 'linux-vdso|ld-linux|libc\.so|libm\.so|libstdc\+\+|libgcc_s' | grep -q .; then
+  echo "FAIL: the runtime pulled in other libraries:"; ldd "$T/embed"; exit 1
+fi
+sed -n '/^inline const char\* kTinyYaml = R"(/,/^)";/p' "$SRC/tests/support/tiny_table.hpp" | sed '1s/.*R"(//; $d' > "$T/tiny.yaml"
+"$GEN" -q --config "$T/tiny.yaml" --out "$T/tiny.excov"
+out=$("$T/embed" "$T/tiny.excov")
+echo "$out"
+# In an empty map I(s) is the frustum's voxel count, as excov-dump reports it.
+voxels=$("$DUMP" "$T/tiny.excov" | awk '/^yaws/ {f=1; next} f && $1 == "0" {print $6; exit}')
+get() { sed "s/.*$1=\([0-9]*\).*/\1/" <<< "$out"; }
+[ "$(get I_empty)" = "$voxels" ] || { echo "FAIL: empty-map gain $(get I_empty), frustum has $voxels voxels"; exit 1; }
+[ "$(get I_wall)" -lt "$voxels" ] || { echo "FAIL: a wall hid nothing"; exit 1; }
+[ "$(get C)" -gt 0 ] || { echo "FAIL: a wall in view gave no coverage"; exit 1; }
+[ "$(get marked)" = "$(get C)" ] || { echo "FAIL: mark_observed returned $(get marked), coverage_gain $(get C)"; exit 1; }
+[ "$(get C_after)" = 0 ] || { echo "FAIL: coverage after mark_observed should be 0"; exit 1; }
+echo "ok: embed example built against the runtime alone and ran"
