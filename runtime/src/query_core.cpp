@@ -15,24 +15,27 @@ inline bool occupied(std::uint8_t c) { return (c & kLabelMask) == kOccupied; }
 unsigned popcount64(std::uint64_t x) { return static_cast<unsigned>(__builtin_popcountll(x)); }
 }  // namespace
 
-std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* occluded) {
+std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state) {
   const auto& f = *yaw.frustum;
   const std::uint32_t n = static_cast<std::uint32_t>(f.voxels.records.size());
   const std::uint32_t* idx = yaw.dense_index.data();
   const format::VoxelRecord* vox = f.voxels.records.data();
   const std::uint32_t* occ = f.occlusion.records.data();
-  std::memset(occluded, 0, n);
-  // Only occupied voxels occlude; the map is mostly free and unknown, so
-  // walking their O(v) lists beats walking every voxel's occluders. The
-  // 20-byte voxel records are read only for occupied voxels: the hot loop
-  // streams the 4-byte dense index and the gathered cells.
+  // state[v]: bit 0 occluded, bits 1-2 label. One pass over the gathered
+  // cells in frustum order: record each label and, for an occupied voxel,
+  // mark O(v) (only occupied voxels occlude; the map is mostly free and
+  // unknown). The 20-byte voxel records are read for occupied voxels only.
+  std::memset(state, 0, n);
   for (std::uint32_t v = 0; v < n; ++v) {
-    if (!occupied(cells[idx[v]])) continue;
+    const std::uint8_t c = cells[idx[v]] & kLabelMask;
+    state[v] = static_cast<std::uint8_t>(state[v] | (c << 1));
+    if (c != kOccupied) continue;
     const std::uint32_t begin = v == 0 ? 0 : vox[v - 1].occluded_end, end = vox[v].occluded_end;
-    for (std::uint32_t k = begin; k < end; ++k) occluded[occ[k]] = 1;
+    for (std::uint32_t k = begin; k < end; ++k) state[occ[k]] |= 1u;
   }
+  // Unknown (label 0) and not occluded: state exactly 0. A sequential pass.
   std::uint32_t gain = 0;
-  for (std::uint32_t v = 0; v < n; ++v) gain += ((cells[idx[v]] & kLabelMask) == kUnknown) & (occluded[v] ^ 1u);
+  for (std::uint32_t v = 0; v < n; ++v) gain += state[v] == 0;
   return gain;
 }
 

@@ -304,6 +304,19 @@ void BM_CoverageGain_FloatZBuffer(benchmark::State& st) {
   for (auto _ : st)
     benchmark::DoNotOptimize(coverage_z_buffer(w.map, w.tables, w.states[i++ % w.states.size()], depth, owner, faces, good));
 }
+// The map half of a query alone: copying the frustum's box out of the VoxelMap.
+void BM_GatherBox(benchmark::State& st) {
+  auto& w = World::get();
+  std::vector<std::uint8_t> box(w.tables.max_box_volume());
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const auto& s = w.states[i++ % w.states.size()];
+    const auto& y = w.tables.yaw(s.yaw);
+    w.map.gather({s.position + y.box.min, s.position + y.box.max}, box.data());
+    benchmark::DoNotOptimize(box.data());
+  }
+}
+BENCHMARK(BM_GatherBox)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_InformationGain)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_InformationGain_PaperAlg1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_InformationGain_FloatRayMarching)->Unit(benchmark::kMicrosecond);

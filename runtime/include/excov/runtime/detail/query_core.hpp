@@ -11,8 +11,8 @@
 namespace excov::detail {
 
 // Alg. 1: unknown voxels of the frustum not in O(v) of any occupied v.
-// `occluded` has room for one byte per frustum voxel.
-std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* occluded);
+// `state` has room for one byte per frustum voxel.
+std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state);
 
 struct CoverageBuffers {
   std::uint64_t* rows;        // height * words_per_row bits
