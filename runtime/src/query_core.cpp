@@ -12,7 +12,14 @@ constexpr std::uint8_t kLabelMask = 3, kOccupied = 2, kUnknown = 0;
 
 inline bool occupied(std::uint8_t c) { return (c & kLabelMask) == kOccupied; }
 
-unsigned popcount64(std::uint64_t x) { return static_cast<unsigned>(__builtin_popcountll(x)); }
+// Inline SWAR popcount: baseline x86-64 has no POPCNT, and the libgcc
+// fallback is a call per word.
+inline unsigned popcount64(std::uint64_t x) {
+  x = x - ((x >> 1) & 0x5555555555555555ull);
+  x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+  x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0Full;
+  return static_cast<unsigned>((x * 0x0101010101010101ull) >> 56);
+}
 }  // namespace
 
 std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state) {
@@ -33,9 +40,18 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
     const std::uint32_t begin = v == 0 ? 0 : vox[v - 1].occluded_end, end = vox[v].occluded_end;
     for (std::uint32_t k = begin; k < end; ++k) state[occ[k]] |= 1u;
   }
-  // Unknown (label 0) and not occluded: state exactly 0. A sequential pass.
-  std::uint32_t gain = 0;
-  for (std::uint32_t v = 0; v < n; ++v) gain += state[v] == 0;
+  // Unknown (label 0) and not occluded: state exactly 0. Counted eight bytes
+  // at a time (SWAR: no SIMD registers in this file): a byte of t has its
+  // high bit clear exactly when the byte of x is zero.
+  std::uint32_t gain = 0, v = 0;
+  constexpr std::uint64_t k7f = 0x7F7F7F7F7F7F7F7Full, k80 = 0x8080808080808080ull;
+  for (; v + 8 <= n; v += 8) {
+    std::uint64_t x;
+    std::memcpy(&x, state + v, 8);
+    const std::uint64_t t = ((x & k7f) + k7f) | x;
+    gain += popcount64(~t & k80);
+  }
+  for (; v < n; ++v) gain += state[v] == 0;
   return gain;
 }
 
