@@ -13,11 +13,15 @@
 #include <tuple>
 
 #include "excov/format/verify.hpp"
+#include "support/float_reference.hpp"
 #include "support/tiny_table.hpp"
 
 namespace fmt = excov::format;
-using V3 = std::array<double, 3>;
 using Key = std::array<int, 3>;
+using excov::test::Cam;
+using excov::test::dot;
+using excov::test::sub;
+using excov::test::V3;
 
 namespace {
 
@@ -26,18 +30,8 @@ namespace {
 constexpr double kNear = 1.5, kFar = 10, kCoverage = 8, kF = 40, kCx = 31.5, kCy = 23.5;
 constexpr int kW = 64, kH = 48;
 
-struct Cam {
-  V3 c, x, y, z;  // centre and axes (right, down, forward), voxel units
-};
+Cam camera_for(const fmt::YawRecord& y) { return excov::test::tiny_camera(0, 0, 0, y.heading_x, y.heading_y); }
 
-Cam camera_for(const fmt::YawRecord& y) {
-  const double n = std::hypot(y.heading_x, y.heading_y);
-  const double cs = y.heading_x / n, sn = y.heading_y / n;
-  return {{0.5 + cs, 0.5 + sn, 0.5}, {sn, -cs, 0}, {0, 0, -1}, {cs, sn, 0}};
-}
-
-double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 V3 centre(const Key& k) { return {k[0] + 0.5, k[1] + 0.5, k[2] + 0.5}; }
 
 bool in_frustum(const Cam& cam, const V3& p) {
@@ -195,36 +189,14 @@ TEST(BruteForce, FaceFootprintsAndFlags) {
         const double plane = pos ? key[a] + 1 : key[a];
         std::set<std::pair<int, int>> expect, on_edge;
         if (in_cov && (pos ? cam.c[a] > plane : cam.c[a] < plane)) {
-          // Project the face corners (cyclic order) and test every pixel centre.
-          const int b = (a + 1) % 3, cc = (a + 2) % 3;
-          std::array<std::array<double, 2>, 4> q;
-          const int bs[4] = {0, 1, 1, 0}, cs[4] = {0, 0, 1, 1};
-          for (int i = 0; i < 4; ++i) {
-            V3 p;
-            p[a] = plane;
-            p[b] = key[b] + bs[i];
-            p[cc] = key[cc] + cs[i];
-            const V3 r = sub(p, cam.c);
-            const double Z = dot(r, cam.z);
-            ASSERT_GT(Z, 0);
-            q[i] = {kF * dot(r, cam.x) / Z + kCx, kF * dot(r, cam.y) / Z + kCy};
-          }
-          double area2 = 0;
-          for (int i = 0; i < 4; ++i) area2 += q[i][0] * q[(i + 1) % 4][1] - q[(i + 1) % 4][0] * q[i][1];
-          const double sgn = area2 > 0 ? 1 : -1;
+          // Project the face corners and test every pixel centre (corners are
+          // in front: near >= 1 voxel).
+          const auto q = excov::test::project_face(cam, key, dir, kF, kCx, kCy);
           for (int py = 0; py < kH; ++py)
             for (int px = 0; px < kW; ++px) {
-              bool in = true, edge = false;
-              for (int i = 0; i < 4; ++i) {
-                const auto& p0 = q[i];
-                const auto& p1 = q[(i + 1) % 4];
-                const double cr = sgn * ((p1[0] - p0[0]) * (py - p0[1]) - (p1[1] - p0[1]) * (px - p0[0]));
-                const double len = std::hypot(p1[0] - p0[0], p1[1] - p0[1]);
-                if (std::fabs(cr) <= 1e-9 * std::max(1.0, len)) edge = true;
-                else if (cr < 0) in = false;
-              }
-              if (in) expect.insert({py, px});
-              if (in && edge) on_edge.insert({py, px});
+              bool edge = false;
+              if (excov::test::in_quad(q, px, py, &edge)) expect.insert({py, px});
+              if (edge) on_edge.insert({py, px});
             }
         }
         std::set<std::pair<int, int>> got;
@@ -292,16 +264,10 @@ TEST(BruteForce, SwathsMatchTheSweptCylinder) {
       for (int j = -6; j <= 6; ++j)
         for (int i = -6; i <= 6; ++i) {
           // t-range where the body's z extent [zc - hh, zc + hh] meets [k, k+1].
-          double t0 = 0, t1 = 1;
-          const double lo = k - hh - 0.5, hi = k + 1 + hh - 0.5;
-          if (D[2] == 0) {
-            if (0 < lo || 0 > hi) { EXPECT_FALSE(got.count({i, j, k})); continue; }
-          } else {
-            double a = lo / D[2], b = hi / D[2];
-            if (a > b) std::swap(a, b);
-            t0 = std::max(t0, a);
-            t1 = std::min(t1, b);
-            if (t0 > t1) { EXPECT_FALSE(got.count({i, j, k})); continue; }
+          double t0, t1;
+          if (!excov::test::z_overlap(k, hh, D[2], t0, t1)) {
+            EXPECT_FALSE(got.count({i, j, k}));
+            continue;
           }
           const double d = convex_min([&](double t) {
             const double x = 0.5 + t * D[0], y = 0.5 + t * D[1];
@@ -411,17 +377,8 @@ TEST(BruteForce, BoxSwathsMatchTheSweptBox) {
     for (int k = -4; k <= 4; ++k)
       for (int j = -6; j <= 6; ++j)
         for (int i = -6; i <= 6; ++i) {
-          double t0 = 0, t1 = 1;
-          const double lo = k - hh - 0.5, hi = k + 1 + hh - 0.5;
-          if (D[2] == 0) {
-            if (0 < lo || 0 > hi) continue;
-          } else {
-            double a = lo / D[2], b = hi / D[2];
-            if (a > b) std::swap(a, b);
-            t0 = std::max(t0, a);
-            t1 = std::min(t1, b);
-            if (t0 > t1) continue;
-          }
+          double t0, t1;
+          if (!excov::test::z_overlap(k, hh, D[2], t0, t1)) continue;
           auto gap = [&](double tt) {
             const double x = 0.5 + tt * D[0], yy = 0.5 + tt * D[1];
             const double ax[4][2] = {{1, 0}, {0, 1}, {cs, sn}, {-sn, cs}};

@@ -15,6 +15,7 @@
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/tables.hpp"
 #include "excov/runtime/voxel_map.hpp"
+#include "support/float_reference.hpp"
 #include "support/tiny_table.hpp"
 
 namespace fmt = excov::format;
@@ -23,7 +24,10 @@ using excov::LatticeState;
 using excov::VoxelKey;
 using excov::VoxelMap;
 using excov::YawBin;
-using V3 = std::array<double, 3>;
+using excov::test::Cam;
+using excov::test::dot;
+using excov::test::sub;
+using excov::test::V3;
 
 namespace {
 
@@ -41,17 +45,10 @@ Fixture& fx() {
   return f;
 }
 
-struct Cam {
-  V3 c, x, y, z;
-};
 Cam camera_at(const excov::Tables& t, LatticeState s) {
   const auto& y = t.view().yaws()[s.yaw.value()];
-  const double n = std::hypot(y.heading_x, y.heading_y);
-  const double cs = y.heading_x / n, sn = y.heading_y / n;
-  return {{s.position.x + 0.5 + cs, s.position.y + 0.5 + sn, s.position.z + 0.5}, {sn, -cs, 0}, {0, 0, -1}, {cs, sn, 0}};
+  return excov::test::tiny_camera(s.position.x, s.position.y, s.position.z, y.heading_x, y.heading_y);
 }
-double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 V3 centre(const VoxelKey& k) { return {k.x + 0.5, k.y + 0.5, k.z + 0.5}; }
 
 // The frustum's voxels in world keys (from the table: membership is tested
@@ -147,32 +144,12 @@ std::uint32_t coverage_by_z_buffer(const VoxelMap& map, const excov::Tables& t, 
       VoxelKey nb = k;
       (a == 0 ? nb.x : a == 1 ? nb.y : nb.z) += pos ? 1 : -1;
       if (map.label(nb) == Label::kOccupied) continue;  // interior face
-      const int b = (a + 1) % 3, cc = (a + 2) % 3;
-      std::array<std::array<double, 2>, 4> q;
-      const int bs[4] = {0, 1, 1, 0}, cs[4] = {0, 0, 1, 1};
-      for (int i = 0; i < 4; ++i) {
-        V3 p;
-        p[a] = plane;
-        p[b] = kk[b] + bs[i];
-        p[cc] = kk[cc] + cs[i];
-        const V3 r = sub(p, cam.c);
-        const double Z = dot(r, cam.z);
-        q[i] = {kF * dot(r, cam.x) / Z + kCx, kF * dot(r, cam.y) / Z + kCy};
-      }
-      double area2 = 0;
-      for (int i = 0; i < 4; ++i) area2 += q[i][0] * q[(i + 1) % 4][1] - q[(i + 1) % 4][0] * q[i][1];
-      const double sgn = area2 > 0 ? 1 : -1;
+      const auto q = excov::test::project_face(cam, {k.x, k.y, k.z}, dir, kF, kCx, kCy);
       const int id = static_cast<int>(faces.size());
       int count = 0;
       for (int py = 0; py < kH; ++py)
         for (int px = 0; px < kW; ++px) {
-          bool in = true;
-          for (int i = 0; i < 4 && in; ++i) {
-            const auto& p0 = q[i];
-            const auto& p1 = q[(i + 1) % 4];
-            in = sgn * ((p1[0] - p0[0]) * (py - p0[1]) - (p1[1] - p0[1]) * (px - p0[0])) >= 0;
-          }
-          if (!in) continue;
+          if (!excov::test::in_quad(q, px, py)) continue;
           ++count;
           // Depth along the pixel ray to the face plane.
           const double x = (px - kCx) / kF, y = (py - kCy) / kF;

@@ -74,25 +74,18 @@ std::string list(const V& v) {
 }
 }  // namespace
 
-std::string config_archive(const Config& c) {
+template <class T>
+std::string xml_archive(const char* root, T value) {
   std::ostringstream os;
   {
     boost::archive::xml_oarchive oa(os, kArchiveFlags);
-    Config copy = c;
-    oa << boost::serialization::make_nvp("config", copy);
-  }
+    oa << boost::serialization::make_nvp(root, value);
+  }  // the archive closes its root element on destruction
   return os.str();
 }
 
-std::string provenance_archive(const Provenance& p) {
-  std::ostringstream os;
-  {
-    boost::archive::xml_oarchive oa(os, kArchiveFlags);
-    Provenance copy = p;
-    oa << boost::serialization::make_nvp("provenance", copy);
-  }
-  return os.str();
-}
+std::string config_archive(const Config& c) { return xml_archive("config", c); }
+std::string provenance_archive(const Provenance& p) { return xml_archive("provenance", p); }
 
 Provenance read_provenance(const std::string& xml) {
   Provenance p;
