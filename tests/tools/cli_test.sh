@@ -27,7 +27,12 @@ contains "error names file, line and field" "$T/err" "bad.yaml:5:7: field 'camer
 [ ! -e "$T/bad.excov" ] && ls "$T" | grep -vq partial && echo "ok: nothing written for a bad config" || { echo "FAIL: output left behind"; fails=$((fails + 1)); }
 
 "$GEN" --config "$T/tiny.yaml" --out "$T/a.excov" 2> "$T/err"; check "generate tiny table" 0 $?
-contains "progress on stderr" "$T/err" "occlusion 100%"
+grep -q "occlusion [0-9]*%" "$T/err" && { echo "FAIL: progress printed to a non-terminal"; fails=$((fails + 1)); }
+contains "summary line on stderr" "$T/err" "excov-gen: wrote"
+"$GEN" --progress --config "$T/tiny.yaml" --out "$T/p.excov" 2> "$T/err"; check "generate with --progress" 0 $?
+contains "progress on request" "$T/err" "occlusion 100%"
+"$GEN" --version > "$T/out"; check "excov-gen --version" 0 $?
+contains "version names the format" "$T/out" "table format 1.0"
 "$GEN" -q -j 1 --config "$T/tiny.yaml" --out "$T/b.excov"; check "generate again, one thread" 0 $?
 cmp -s "$T/a.excov" "$T/b.excov"; check "byte-identical output" 0 $?
 ls "$T" | grep -q partial && { echo "FAIL: temporary file left"; fails=$((fails + 1)); }

@@ -17,12 +17,14 @@ int main(int argc, char** argv) {
                "into a verified, memory-mappable excov table file (see docs/config.md, docs/format.md)."};
   std::string config_path, out_path;
   unsigned threads = 0;
-  bool quiet = false;
+  bool quiet = false, progress = false;
   app.add_option("-c,--config", config_path, "YAML camera + MAV config")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--out", out_path, "table file to write (written atomically)")->required();
   app.add_option("-j,--threads", threads, "worker threads, 0 = all cores")->default_val(0)->capture_default_str();
-  app.add_flag("-q,--quiet", quiet, "no progress output");
+  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.add_flag("--progress", progress, "progress lines on stderr even when it is not a terminal");
   app.set_version_flag("--version", "excov-gen 0.1.0 (table format 1.0)");
+  app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error, 4 invalid config.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -34,7 +36,9 @@ int main(int argc, char** argv) {
     const excov::gen::Config config = excov::gen::load_config(config_path);
     excov::gen::BuildOptions opt;
     opt.threads = threads;
-    if (!quiet) opt.progress = [](const std::string& line) { std::cerr << "excov-gen: " << line << "\n"; };
+    // Progress only where someone watches: a terminal, or asked for.
+    if (!quiet && (progress || ::isatty(2)))
+      opt.progress = [](const std::string& line) { std::cerr << "excov-gen: " << line << "\n"; };
     const auto built = excov::gen::build_table(config, opt);
     const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(built.image.data()),
                                            built.image.size() * 8);
