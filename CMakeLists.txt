@@ -19,15 +19,40 @@ option(EXCOV_SANITIZE "Build formats tests with ASan+UBSan too" ON)
 add_compile_options(-Wall -Wextra)
 
 # formats/: header-only, standard library only.
+include(GNUInstallDirs)
+
 add_library(excov_format INTERFACE)
 add_library(excov::format ALIAS excov_format)
-target_include_directories(excov_format INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/formats/include)
+target_include_directories(excov_format INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/formats/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(excov_format PROPERTIES EXPORT_NAME format)
+target_compile_features(excov_format INTERFACE cxx_std_20)  # consumers need C++20 too
 
 add_subdirectory(runtime)
 
 if(EXCOV_TOOLS)
   add_subdirectory(tools)
 endif()
+# Install: the runtime (library, headers, CMake package excov::runtime,
+# pkg-config excov) and the tools.
+include(CMakePackageConfigHelpers)
+install(TARGETS excov_format excov_runtime EXPORT excovTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY formats/include/ runtime/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT excovTargets NAMESPACE excov:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/excov)
+configure_package_config_file(cmake/excovConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/excovConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/excov)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/excovConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/excovConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/excovConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/excov)
+# Relocatable: the prefix is found relative to the .pc file itself.
+file(RELATIVE_PATH EXCOV_PC_TO_PREFIX "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+configure_file(cmake/excov.pc.in ${CMAKE_CURRENT_BINARY_DIR}/excov.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/excov.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(EXCOV_TOOLS)
+  install(TARGETS excov-gen excov-dump RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
 if(EXCOV_TESTS)
   enable_testing()
   add_subdirectory(tests)

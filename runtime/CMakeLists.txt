@@ -1,7 +1,7 @@
 # The on-board library: standard library only (plus formats/, header-only).
 add_library(excov_query_core OBJECT src/query_core.cpp)
 target_link_libraries(excov_query_core PUBLIC excov::format)
-target_include_directories(excov_query_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(excov_query_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # No SSE/x87 registers in the query cores: "integer only" is enforced by the compiler.
   target_compile_options(excov_query_core PRIVATE -mgeneral-regs-only)
@@ -14,9 +14,10 @@ add_library(excov_runtime STATIC
   src/voxel_map.cpp
   $<TARGET_OBJECTS:excov_query_core>)
 add_library(excov::runtime ALIAS excov_runtime)
-target_include_directories(excov_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(excov_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(excov_runtime PUBLIC excov::format)
-set_target_properties(excov_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(excov_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME runtime OUTPUT_NAME excov_runtime)
 
 # Optional: queries on an octomap::OcTree (Debian liboctomap-dev).
 find_package(octomap QUIET)

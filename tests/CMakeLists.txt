@@ -52,3 +52,8 @@ if(TARGET excov::octomap)
   excov_test(test_octomap runtime/test_octomap.cpp)
   target_link_libraries(test_octomap PRIVATE excov::octomap)
 endif()
+
+# cmake --install and a consumer built against the installed package.
+add_test(NAME install_and_consume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          $<TARGET_FILE:excov-gen>)
