@@ -20,6 +20,29 @@ excov_test(test_roundtrip gen/test_roundtrip.cpp)
 excov_test(test_queries runtime/test_queries.cpp)
 target_link_libraries(test_queries PRIVATE excov::runtime)
 
+excov_test(test_concurrency runtime/test_concurrency.cpp)
+target_link_libraries(test_concurrency PRIVATE excov::runtime)
+
+# The runtime under sanitizers: its sources are compiled into the test
+# binaries with the sanitizer flags (the generator that builds the test
+# tables is not instrumented; it runs before any thread starts).
+set(EXCOV_RUNTIME_SOURCES ${PROJECT_SOURCE_DIR}/runtime/src/mapped_file.cpp ${PROJECT_SOURCE_DIR}/runtime/src/tables.cpp
+    ${PROJECT_SOURCE_DIR}/runtime/src/voxel_map.cpp ${PROJECT_SOURCE_DIR}/runtime/src/query_core.cpp)
+function(excov_sanitized_test name flags)
+  add_executable(${name} ${ARGN} ${EXCOV_RUNTIME_SOURCES})
+  target_link_libraries(${name} PRIVATE excov_gen_lib GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES} ${PROJECT_SOURCE_DIR}/runtime/include)
+  target_compile_definitions(${name} PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(${name} PRIVATE ${flags} -fno-omit-frame-pointer -O1 -g)
+  target_link_options(${name} PRIVATE ${flags})
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+if(EXCOV_SANITIZE)
+  excov_sanitized_test(test_runtime_asan "-fsanitize=address,undefined;-fno-sanitize-recover=all"
+                       runtime/test_queries.cpp runtime/test_concurrency.cpp)
+  excov_sanitized_test(test_concurrency_tsan "-fsanitize=thread" runtime/test_concurrency.cpp)
+endif()
+
 # "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_test(NAME query_core_is_integer_only
