@@ -80,3 +80,11 @@ endif()
 add_test(NAME install_and_consume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           $<TARGET_FILE:excov-gen>)
+
+# libFuzzer (clang, ASan + UBSan): verify() + accessors + queries, and the
+# config parser, for a bounded time (EXCOV_FUZZ_SECONDS, default 60).
+set(EXCOV_FUZZ_SECONDS 60 CACHE STRING "Seconds the fuzz test runs the table target (the config target half that)")
+add_test(NAME fuzz_table_and_config
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen> ${EXCOV_FUZZ_SECONDS}
+          ${PROJECT_BINARY_DIR}/fuzz)
+set_tests_properties(fuzz_table_and_config PROPERTIES TIMEOUT 600)

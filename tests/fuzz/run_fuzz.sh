@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang + ASan + UBSan and runs each for a
+# bounded time on a seed corpus of small generated tables / shipped configs.
+#   run_fuzz.sh SRC GEN SECONDS [OUT_DIR]
+# Prints executions and exits non-zero on any crash (the crashing input is
+# kept in OUT_DIR: turn it into a regression test).
+set -eu
+SRC=$1 GEN=$2 SECS=$3 OUT=${4:-$(mktemp -d)}
+CXX=${CLANGXX:-clang++}
+command -v "$CXX" >/dev/null || { echo "SKIP: $CXX not installed"; exit 0; }
+mkdir -p "$OUT/corpus-table" "$OUT/corpus-config" "$OUT/crashes"
+FLAGS="-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
+INC="-I$SRC/formats/include -I$SRC/runtime/include -I$SRC/tools/gen"
+$CXX $FLAGS $INC "$SRC/tests/fuzz/fuzz_table.cpp" "$SRC"/runtime/src/*.cpp -o "$OUT/fuzz_table"
+$CXX $FLAGS $INC "$SRC/tests/fuzz/fuzz_config.cpp" "$SRC/tools/gen/config.cpp" -lyaml-cpp -o "$OUT/fuzz_config"
+# Seeds: two micro tables (few voxels, so mutations hit every section).
+for v in 1 2; do
+  cat > "$OUT/micro$v.yaml" <<YAML
+name: micro$v
+camera: {width: $((8 * v)), height: $((6 * v)), fx: $((5 * v)), fy: $((5 * v)), cx: $((4 * v)).5, cy: $((3 * v)).5, depth_range: [0.1, 0.4]}
+camera_to_body: {translation: [0.05, 0, 0]}
+voxel_size: 0.1
+lattice_spacing: 0.1
+yaws: {count: $((4 * v))}
+body: {shape: cylinder, radius: 0.1, height: 0.1}
+motion: {speed: 1, yaw_rate_deg: 90, max_step: 1}
+coverage: {theta_max_deg: 70, min_pixels: 2}
+YAML
+  "$GEN" -q --config "$OUT/micro$v.yaml" --out "$OUT/corpus-table/micro$v.excov"
+  cp "$OUT/micro$v.yaml" "$OUT/corpus-config/"
+done
+cp "$SRC"/data/configs/*.yaml "$OUT/corpus-config/"
+max=$(stat -c %s "$OUT"/corpus-table/* | sort -n | tail -1)
+rc=0
+for target in table config; do
+  secs=$SECS
+  [ "$target" = config ] && secs=$(( (SECS + 1) / 2 ))
+  if ! "$OUT/fuzz_$target" -max_total_time="$secs" -max_len=$((max + 256)) -print_final_stats=1 \
+        -artifact_prefix="$OUT/crashes/$target-" "$OUT/corpus-$target" > "$OUT/$target.log" 2>&1; then
+    echo "FAIL: fuzz_$target crashed; input kept in $OUT/crashes/"; tail -40 "$OUT/$target.log"; rc=1
+  fi
+  echo "fuzz_$target: $(grep -o 'stat::number_of_executed_units: *[0-9]*' "$OUT/$target.log" | grep -o '[0-9]*$') executions in ${secs} s, $(ls "$OUT/crashes" | grep -c "^$target-" || true) crashes"
+done
+exit $rc
