@@ -15,6 +15,7 @@ endif()
 option(EXCOV_TOOLS "Build excov-gen and excov-dump (needs CGAL, OpenCV, Boost, yaml-cpp, CLI11)" ON)
 option(EXCOV_TESTS "Build the tests" ON)
 option(EXCOV_SANITIZE "Build formats tests with ASan+UBSan too" ON)
+option(EXCOV_CROSS_CHECK "Build the runtime-only golden check (tests/cross), e.g. when cross-compiling" OFF)
 
 add_compile_options(-Wall -Wextra)
 
@@ -29,6 +30,9 @@ set_target_properties(excov_format PROPERTIES EXPORT_NAME format)
 target_compile_features(excov_format INTERFACE cxx_std_20)  # consumers need C++20 too
 
 add_subdirectory(runtime)
+if(EXCOV_CROSS_CHECK OR EXCOV_TESTS)
+  add_subdirectory(tests/cross)
+endif()
 
 if(EXCOV_TOOLS)
   add_subdirectory(tools)

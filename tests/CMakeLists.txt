@@ -88,3 +88,9 @@ add_test(NAME fuzz_table_and_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen> ${EXCOV_FUZZ_SECONDS}
           ${PROJECT_BINARY_DIR}/fuzz)
 set_tests_properties(fuzz_table_and_config PROPERTIES TIMEOUT 600)
+
+# The runtime cross-compiled for aarch64 and run under qemu on an x86-64 table.
+add_test(NAME runtime_on_aarch64_under_qemu
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cross/run_aarch64.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen>
+          $<TARGET_FILE:runtime_golden> ${PROJECT_BINARY_DIR}/aarch64)
+set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES TIMEOUT 600)

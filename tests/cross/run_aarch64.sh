@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The runtime on aarch64: cross-compile it (g++-aarch64-linux-gnu), run the
+# runtime-only golden check under qemu-aarch64 on a table generated on this
+# x86-64 machine, and compare with the answers computed here.
+#   run_aarch64.sh SRC GEN HOST_GOLDEN_EXE WORK_DIR
+set -eu
+SRC=$1 GEN=$2 HOST=$3 W=$4
+command -v aarch64-linux-gnu-g++ >/dev/null && command -v qemu-aarch64 >/dev/null ||
+  { echo "SKIP: g++-aarch64-linux-gnu or qemu-user not installed"; exit 0; }
+mkdir -p "$W"
+sed -n '/^inline const char\* kTinyYaml = R"(/,/^)";/p' "$SRC/tests/support/tiny_table.hpp" | sed '1s/.*R"(//; $d' > "$W/tiny.yaml"
+"$GEN" -q --config "$W/tiny.yaml" --out "$W/tiny.excov"
+"$HOST" "$W/tiny.excov" "$W/golden.txt" --write
+cmake -S "$SRC" -B "$W/build" -DCMAKE_TOOLCHAIN_FILE="$SRC/cmake/aarch64-linux-gnu.cmake" -DCMAKE_BUILD_TYPE=Release \
+  -DEXCOV_TOOLS=OFF -DEXCOV_TESTS=OFF -DEXCOV_CROSS_CHECK=ON > "$W/configure.log"
+cmake --build "$W/build" -j 2 > "$W/build.log"
+# ELF e_machine (bytes 18-19) must be EM_AARCH64 = 0xb7.
+[ "$(od -An -tx1 -j 18 -N 2 "$W/build/tests/cross/runtime_golden" | tr -d ' ')" = "b700" ] ||
+  { echo "FAIL: runtime_golden is not an aarch64 binary"; exit 1; }
+qemu-aarch64 -L /usr/aarch64-linux-gnu "$W/build/tests/cross/runtime_golden" "$W/tiny.excov" "$W/golden.txt"
