@@ -38,6 +38,14 @@ function(excov_sanitized_test name flags)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 if(EXCOV_SANITIZE)
+  # The generator itself under ASan + UBSan (excov_gen_lib_asan, see tools/).
+  add_executable(test_generator_asan gen/test_config.cpp gen/test_bruteforce.cpp gen/test_roundtrip.cpp)
+  target_link_libraries(test_generator_asan PRIVATE excov_gen_lib_asan GTest::gtest_main)
+  target_include_directories(test_generator_asan PRIVATE ${EXCOV_TEST_INCLUDES})
+  target_compile_definitions(test_generator_asan PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME test_generator_asan COMMAND test_generator_asan)
+  set_tests_properties(test_generator_asan PROPERTIES TIMEOUT 900)
+
   excov_sanitized_test(test_runtime_asan "-fsanitize=address,undefined;-fno-sanitize-recover=all"
                        runtime/test_queries.cpp runtime/test_concurrency.cpp)
   excov_sanitized_test(test_concurrency_tsan "-fsanitize=thread" runtime/test_concurrency.cpp)

@@ -27,7 +27,7 @@ endif()
 
 # The generator's pieces. CGAL is confined to occlusion, face_footprint and
 # swath: its headers are slow to compile.
-add_library(excov_gen_lib STATIC
+set(EXCOV_GEN_SOURCES
   gen/config.cpp
   gen/camera_model.cpp
   gen/yaw_set.cpp
@@ -38,11 +38,22 @@ add_library(excov_gen_lib STATIC
   gen/swath.cpp
   gen/provenance.cpp
   gen/table_builder.cpp)
+add_library(excov_gen_lib STATIC ${EXCOV_GEN_SOURCES})
 target_include_directories(excov_gen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gen)
 target_link_libraries(excov_gen_lib PUBLIC excov::format Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
   Boost::serialization PRIVATE CGAL::CGAL)
 find_package(Threads REQUIRED)
 target_link_libraries(excov_gen_lib PUBLIC Threads::Threads)
+
+# The same generator under ASan + UBSan, for tests/ (test_generator_asan).
+if(EXCOV_TESTS AND EXCOV_SANITIZE)
+  add_library(excov_gen_lib_asan STATIC ${EXCOV_GEN_SOURCES})
+  target_include_directories(excov_gen_lib_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gen)
+  target_link_libraries(excov_gen_lib_asan PUBLIC excov::format Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
+    Boost::serialization Threads::Threads PRIVATE CGAL::CGAL)
+  target_compile_options(excov_gen_lib_asan PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(excov_gen_lib_asan PUBLIC -fsanitize=address,undefined)
+endif()
 
 add_executable(excov-gen gen/main.cpp)
 target_link_libraries(excov-gen PRIVATE excov_gen_lib CLI11::CLI11)
