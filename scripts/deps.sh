@@ -35,6 +35,8 @@ excov_build() {
   local jobs
   jobs=$(nproc 2>/dev/null || echo 2)
   export CCACHE_DIR="${CCACHE_DIR:-$HOME/.cache/ccache}"
+  # Relative paths in the cache keys: a clone in another folder (CI) reuses the cache.
+  export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build build -j "$jobs"
 }

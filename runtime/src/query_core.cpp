@@ -63,6 +63,7 @@ std::uint32_t coverage_core(const YawFrame& yaw, const format::TableMetadata& m,
   std::memset(b.rows, 0, sizeof(std::uint64_t) * wpr * height);
   std::memset(b.row_filled, 0, sizeof(std::uint16_t) * height);
   unsigned full_rows = 0;
+  const std::uint64_t last_full = (width & 63u) ? (~std::uint64_t{0} >> (64u - (width & 63u))) : ~std::uint64_t{0};
 
   // Stored face direction -> world direction, and the dense-box step to the
   // neighbour across each world face.
@@ -90,22 +91,23 @@ std::uint32_t coverage_core(const YawFrame& yaw, const format::TableMetadata& m,
       bool visible = false;
       for (std::uint32_t s = fi == 0 ? 0 : faces[fi - 1].span_end; s < face.span_end; ++s) {
         const format::SpanRecord& sp = spans[s];
-        if (b.row_filled[sp.row] == width) continue;
+        std::uint16_t& full_words = b.row_filled[sp.row];
+        if (full_words == wpr) continue;  // nothing left to see in this row
         std::uint64_t* row = b.rows + std::size_t{sp.row} * wpr;
         const unsigned w0 = sp.x_begin >> 6, w1 = (sp.x_end - 1u) >> 6;
-        unsigned added = 0;
         for (unsigned w = w0; w <= w1; ++w) {
           const unsigned lo = w == w0 ? (sp.x_begin & 63u) : 0u;
           const unsigned hi = w == w1 ? ((sp.x_end - 1u) & 63u) : 63u;
           const std::uint64_t mask = (~std::uint64_t{0} >> (63u - hi)) & (~std::uint64_t{0} << lo);
           const std::uint64_t fresh = mask & ~row[w];
-          row[w] |= fresh;
-          added += popcount64(fresh);
-        }
-        if (added) {
+          if (!fresh) continue;
           visible = true;
-          b.row_filled[sp.row] = static_cast<std::uint16_t>(b.row_filled[sp.row] + added);
-          full_rows += b.row_filled[sp.row] == width;
+          row[w] |= fresh;
+          // Count words as they fill up; a row is done when all are full.
+          if (row[w] == (w + 1 == wpr ? last_full : ~std::uint64_t{0})) {
+            ++full_words;
+            full_rows += full_words == wpr;
+          }
         }
       }
       if (visible && (face.flags & format::kFaceGood) && !(observed & (1u << wd))) {

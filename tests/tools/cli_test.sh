@@ -31,6 +31,8 @@ grep -q "occlusion [0-9]*%" "$T/err" && { echo "FAIL: progress printed to a non-
 contains "summary line on stderr" "$T/err" "excov-gen: wrote"
 "$GEN" --progress --config "$T/tiny.yaml" --out "$T/p.excov" 2> "$T/err"; check "generate with --progress" 0 $?
 contains "progress on request" "$T/err" "occlusion 100%"
+"$GEN" -q --json --config "$T/tiny.yaml" --out "$T/j.excov" > "$T/out"; check "generate with --json" 0 $?
+contains "json figures" "$T/out" '"frustums":\[{"voxels":'
 "$GEN" --version > "$T/out"; check "excov-gen --version" 0 $?
 contains "version names the format" "$T/out" "table format 1.0"
 "$GEN" -q -j 1 --config "$T/tiny.yaml" --out "$T/b.excov"; check "generate again, one thread" 0 $?

@@ -17,12 +17,13 @@ int main(int argc, char** argv) {
                "into a verified, memory-mappable excov table file (see docs/config.md, docs/format.md)."};
   std::string config_path, out_path;
   unsigned threads = 0;
-  bool quiet = false, progress = false;
+  bool quiet = false, progress = false, json = false;
   app.add_option("-c,--config", config_path, "YAML camera + MAV config")->required()->check(CLI::ExistingFile);
   app.add_option("-o,--out", out_path, "table file to write (written atomically)")->required();
   app.add_option("-j,--threads", threads, "worker threads, 0 = all cores")->default_val(0)->capture_default_str();
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.add_flag("--progress", progress, "progress lines on stderr even when it is not a terminal");
+  app.add_flag("--json", json, "print the table's figures as JSON on stdout");
   app.set_version_flag("--version", "excov-gen 0.1.0 (table format 1.0)");
   app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error, 4 invalid config.");
   try {
@@ -49,6 +50,19 @@ int main(int argc, char** argv) {
     }
     excov::format::TableWriter::write_file_atomically(out_path, bytes);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (json) {
+      std::printf("{\"file\":\"%s\",\"bytes\":%zu,\"seconds\":%.3f,\"primitives\":%zu,\"swath_voxels\":%zu,\"frustums\":[",
+                  out_path.c_str(), bytes.size(), secs, built.primitives, built.swath_voxels);
+      for (std::size_t i = 0; i < built.frustums.size(); ++i) {
+        const auto& f = built.frustums[i];
+        std::printf("%s{\"voxels\":%u,\"coverage_voxels\":%u,\"occlusion_pairs\":%llu,\"faces\":%llu,\"good_faces\":%llu,"
+                    "\"spans\":%llu,\"pixels\":%llu}",
+                    i ? "," : "", f.voxels, f.coverage_voxels, static_cast<unsigned long long>(f.occlusion_pairs),
+                    static_cast<unsigned long long>(f.faces), static_cast<unsigned long long>(f.good_faces),
+                    static_cast<unsigned long long>(f.spans), static_cast<unsigned long long>(f.pixels));
+      }
+      std::printf("]}\n");
+    }
     if (!quiet) {
       std::uint64_t vox = 0, pairs = 0, spans = 0;
       for (const auto& f : built.frustums) {

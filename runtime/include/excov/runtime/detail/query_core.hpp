@@ -16,7 +16,7 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
 
 struct CoverageBuffers {
   std::uint64_t* rows;        // height * words_per_row bits
-  std::uint16_t* row_filled;  // pixels set per row
+  std::uint16_t* row_filled;  // full 64-bit words per row
   std::uint32_t* seen;        // nullable: receives (voxel << 3 | world dir) of counted faces
 };
 
