@@ -72,7 +72,7 @@ endif()
 # The command-line tools, end to end.
 add_test(NAME cli_end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:excov-gen> $<TARGET_FILE:excov-dump>
-          ${PROJECT_SOURCE_DIR})
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-sim>)
 
 # The runtime alone: headers + libexcov_runtime.a, no heavy dependency.
 add_test(NAME runtime_links_only_std
@@ -102,3 +102,6 @@ add_test(NAME runtime_on_aarch64_under_qemu
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cross/run_aarch64.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen>
           $<TARGET_FILE:runtime_golden> ${PROJECT_BINARY_DIR}/aarch64)
 set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES TIMEOUT 600)
+
+excov_test(test_worlds sim/test_worlds.cpp)
+target_link_libraries(test_worlds PRIVATE excov_sim_lib)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end checks of excov-gen and excov-dump: exit codes, messages, outputs.
 set -u
-GEN=$1 DUMP=$2 SRC=$3
+GEN=$1 DUMP=$2 SRC=$3 SIM=${4:-}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fails=0
@@ -63,6 +63,17 @@ head -c 1000 "$T/a.excov" > "$T/d.excov"
 "$DUMP" --verify "$T/d.excov" 2> "$T/err"; check "truncated file rejected" 4 $?
 contains "truncation error" "$T/err" "file_size (truncated or extended file?)"
 "$DUMP" --verify "$T/missing.excov" 2> "$T/err"; check "missing file is an I/O error" 3 $?
+
+if [ -n "$SIM" ]; then
+  "$SIM" --help > "$T/out" 2>&1; check "excov-sim --help" 0 $?
+  "$SIM" world --out "$T/office.png" --ply "$T/office.ply" > "$T/out"; check "excov-sim world (office)" 0 $?
+  contains "world summary" "$T/out" "office-seed1: 200 x 150 x 30 voxels"
+  head -c 8 "$T/office.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "world PNG" 0 $?
+  head -1 "$T/office.ply" | grep -q '^ply$'; check "world PLY" 0 $?
+  printf 'FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1 2 3\n' > "$T/bad.pcd"
+  "$SIM" world --load "$T/bad.pcd" --out "$T/bad.png" 2> "$T/err"; check "truncated PCD rejected" 4 $?
+  contains "PCD error names file and line" "$T/err" "bad.pcd:line 6: truncated"
+fi
 
 echo "$fails failed"
 [ "$fails" -eq 0 ]

@@ -35,7 +35,8 @@ class VoxelGrid {
  public:
   explicit constexpr VoxelGrid(std::uint32_t voxel_size_um) : voxel_um_(voxel_size_um) {}
   [[nodiscard]] constexpr std::uint32_t voxel_size_um() const { return voxel_um_; }
-  [[nodiscard]] double voxel_size() const { return voxel_um_ * 1e-6; }
+  // Division, not * 1e-6: 100000 / 1e6 is the double nearest 0.1, 100000 * 1e-6 is not.
+  [[nodiscard]] double voxel_size() const { return voxel_um_ / 1e6; }
 
   // The voxel holding the point, or nullopt for non-finite or out-of-range input.
   [[nodiscard]] std::optional<VoxelKey> key(double x, double y, double z) const {

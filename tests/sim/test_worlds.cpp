@@ -1,0 +1,201 @@
+// Worlds: the procedural office (deterministic, closed, connected) and the
+// loaders, on small files written here with hand-computed voxels, on bad
+// files, and on the real environments in ../shared/data (skipped if absent).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <queue>
+
+#include "office_world.hpp"
+#include "world_loader.hpp"
+
+using excov::VoxelKey;
+using excov::sim::WorldGrid;
+
+namespace {
+
+std::string tmp_file(const std::string& name, const std::string& content) {
+  const auto dir = std::filesystem::temp_directory_path() / ("excov-worlds-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto p = (dir / name).string();
+  std::ofstream(p, std::ios::binary) << content;
+  return p;
+}
+
+std::string error_of(const std::string& path, const excov::sim::LoadOptions& o = {}) {
+  try {
+    excov::sim::load_world(path, o);
+  } catch (const excov::sim::WorldError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Free voxels reachable from the start (6-connected), and whether the fill
+// touched the grid's border (it must not: worlds are closed).
+std::size_t flood(const WorldGrid& w, bool& leaked) {
+  std::vector<char> seen(static_cast<std::size_t>(w.size_x()) * w.size_y() * w.size_z(), 0);
+  auto id = [&](VoxelKey k) {
+    return (static_cast<std::size_t>(k.z - w.min().z) * w.size_y() + (k.y - w.min().y)) * w.size_x() + (k.x - w.min().x);
+  };
+  std::queue<VoxelKey> q;
+  q.push(w.start);
+  seen[id(w.start)] = 1;
+  std::size_t n = 0;
+  leaked = false;
+  while (!q.empty()) {
+    const VoxelKey k = q.front();
+    q.pop();
+    ++n;
+    const VoxelKey nb[6] = {{k.x - 1, k.y, k.z}, {k.x + 1, k.y, k.z}, {k.x, k.y - 1, k.z},
+                            {k.x, k.y + 1, k.z}, {k.x, k.y, k.z - 1}, {k.x, k.y, k.z + 1}};
+    for (const auto& m : nb) {
+      if (!w.inside(m)) {
+        leaked = true;
+        continue;
+      }
+      if (w.occupied(m) || seen[id(m)]) continue;
+      seen[id(m)] = 1;
+      q.push(m);
+    }
+  }
+  return n;
+}
+
+const std::string kData = std::string(EXCOV_SOURCE_DIR) + "/../shared/data/environments/";
+
+}  // namespace
+
+TEST(OfficeWorld, DeterministicPerSeedAndSized) {
+  const auto a = excov::sim::make_office({}), b = excov::sim::make_office({});
+  EXPECT_EQ(a.fingerprint(), b.fingerprint());
+  excov::sim::OfficeParams p;
+  p.seed = 2;
+  EXPECT_NE(excov::sim::make_office(p).fingerprint(), a.fingerprint());
+  EXPECT_EQ(a.size_x(), 200);
+  EXPECT_EQ(a.size_y(), 150);
+  EXPECT_EQ(a.size_z(), 30);
+  EXPECT_FALSE(a.occupied(a.start));
+  EXPECT_EQ(a.start.z, 10);  // 1 m: the paper's flight height
+}
+
+TEST(OfficeWorld, ClosedAndConnectedThroughDoors) {
+  for (std::uint32_t seed : {1u, 2u, 3u, 7u}) {
+    excov::sim::OfficeParams p;
+    p.seed = seed;
+    const auto w = excov::sim::make_office(p);
+    bool leaked = false;
+    const std::size_t reach = flood(w, leaked);
+    EXPECT_FALSE(leaked) << "seed " << seed << ": free space reaches the border";
+    const std::size_t free = static_cast<std::size_t>(w.size_x()) * w.size_y() * w.size_z() - w.occupied_count();
+    // Every room has a door: nearly all free space is reachable from the
+    // corridor (what is not: cells boxed in by furniture against walls).
+    EXPECT_GT(reach, free * 98 / 100) << "seed " << seed << ": " << reach << " of " << free;
+  }
+}
+
+TEST(WorldLoader, PcdAsciiVoxelsByHand) {
+  // 0.1 m voxels: (0.05, 0.05, 0.05) -> (0,0,0); (1.01, -0.01, 0.3) -> (10,-1,3):
+  // the fields are F4, and 0.3 as a float32 is 0.300000012, above the voxel
+  // boundary at 0.3 (as a double it would be 0.29999999999999999, below it).
+  const auto path = tmp_file("a.pcd",
+                             "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\n"
+                             "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n0.05 0.05 0.05\n1.01 -0.01 0.3\n0.05 0.05 0.05\n");
+  const auto w = excov::sim::load_world(path);
+  EXPECT_EQ(w.occupied_count(), 2u);
+  EXPECT_TRUE(w.occupied({0, 0, 0}));
+  EXPECT_TRUE(w.occupied({10, -1, 3}));
+  EXPECT_EQ(w.min(), (VoxelKey{-1, -2, -1}));  // one voxel of margin
+  EXPECT_EQ(w.max(), (VoxelKey{11, 1, 4}));
+  EXPECT_FALSE(w.occupied(w.start));
+}
+
+TEST(WorldLoader, PcdBinaryFloatAndDoubleAndExtraFields) {
+  std::string hdr = "VERSION 0.7\nFIELDS x y z intensity\nSIZE 8 8 8 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n";
+  std::string body;
+  const double pts[2][3] = {{0.25, 0.35, 0.45}, {-0.25, 0.05, 1.95}};
+  for (const auto& p : pts) {
+    body.append(reinterpret_cast<const char*>(p), 24);
+    const float intensity = 7;
+    body.append(reinterpret_cast<const char*>(&intensity), 4);
+  }
+  const auto w = excov::sim::load_world(tmp_file("b.pcd", hdr + body));
+  EXPECT_EQ(w.occupied_count(), 2u);
+  EXPECT_TRUE(w.occupied({2, 3, 4}));
+  EXPECT_TRUE(w.occupied({-3, 0, 19}));
+  // Truncated binary data names the byte offset.
+  const std::string e = error_of(tmp_file("c.pcd", hdr + body.substr(0, 40)));
+  EXPECT_NE(e.find("c.pcd:byte " + std::to_string(hdr.size() + 40) + ": truncated binary data"), std::string::npos) << e;
+}
+
+TEST(WorldLoader, BadFilesNameFileAndLine) {
+  const std::string head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n";
+  auto e = error_of(tmp_file("t.pcd", head + "0 0 0\n"));
+  EXPECT_NE(e.find("t.pcd:line 9: truncated: header says 2 points, file has 1"), std::string::npos) << e;
+  e = error_of(tmp_file("n.pcd", head + "0 0 0\n1 nan 2\n"));
+  EXPECT_NE(e.find("n.pcd:line 10: point is not finite"), std::string::npos) << e;
+  e = error_of(tmp_file("x.pcd", head + "0 0 0\n1 two 2\n"));
+  EXPECT_NE(e.find("x.pcd:line 10: expected a number, got 'two'"), std::string::npos) << e;
+  e = error_of(tmp_file("h.pcd", "VERSION 0.7\nFIELDS x y z\nbogus line\n"));
+  EXPECT_NE(e.find("h.pcd:line 3: not a PCD header line"), std::string::npos) << e;
+  e = error_of(tmp_file("e.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n"));
+  EXPECT_NE(e.find("e.pcd: PCD has no points (empty cloud)"), std::string::npos) << e;
+  e = error_of(tmp_file("f.bt", "not an octree\n"));
+  EXPECT_NE(e.find("f.bt:line 1: not an OctoMap binary (.bt) file"), std::string::npos) << e;
+  e = error_of(tmp_file("g.stlx", "x"));
+  EXPECT_NE(e.find("unknown world file type '.stlx'"), std::string::npos) << e;
+  EXPECT_NE(error_of("/nonexistent/w.pcd").find("/nonexistent/w.pcd: cannot open file"), std::string::npos);
+}
+
+TEST(WorldLoader, TransformFloorCeilingAndStart) {
+  const auto path = tmp_file("t2.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1.05 0.05 0.55\n1.05 0.05 1.55\n");
+  excov::sim::LoadOptions o;
+  o.yaw_deg = 90;  // (1.05, 0.05) -> (-0.05, 1.05)
+  o.translate = {0, 0, 1};
+  o.add_floor = o.add_ceiling = true;
+  const auto w = excov::sim::load_world(path, o);
+  EXPECT_TRUE(w.occupied({-1, 10, 15}));
+  EXPECT_TRUE(w.occupied({-1, 10, 25}));
+  EXPECT_TRUE(w.occupied({w.min().x, w.min().y, 14}));  // floor slab under the lowest point
+  EXPECT_TRUE(w.occupied({w.max().x, w.max().y, 26}));  // ceiling slab above the highest
+  o.start = {std::array<double, 3>{-0.05, 1.05, 1.55}};
+  EXPECT_NE(error_of(path, o).find("requested start is outside the world or occupied"), std::string::npos);
+}
+
+TEST(RealEnvironments, Geb079MatchesItsDocumentedVoxelCount) {
+  if (!std::filesystem::exists(kData + "geb079.bt")) GTEST_SKIP() << kData << " not found: shared data absent";
+  excov::sim::LoadOptions o;
+  o.voxel_size_um = 80000;
+  const auto w = excov::sim::load_world(kData + "geb079.bt", o);
+  // SOURCES.md: 185,673 occupied voxels at 0.08 m, x [-8.00, 30.96], z [-0.32, 2.80].
+  EXPECT_EQ(w.occupied_count(), 185673u);
+  EXPECT_EQ(w.min().x + 1, -100);  // -8.00 / 0.08
+  EXPECT_EQ(w.min().z + 1, -4);    // -0.32 / 0.08
+  bool leaked = false;
+  (void)flood(w, leaked);  // a real scan has gaps: just check it runs
+  EXPECT_FALSE(w.occupied(w.start));
+}
+
+TEST(RealEnvironments, PointCloudsWithinTheirDocumentedBoxes) {
+  struct Case {
+    const char* file;
+    double lo[3], hi[3];
+  } cases[] = {{"office_surface.pcd", {-9.56, -14.13, -0.65}, {9.83, 14.34, 2.56}},
+               {"christmore.pcd", {-5.19, -18.40, -1.27}, {5.19, 18.31, 36.97}}};
+  for (const auto& c : cases) {
+    if (!std::filesystem::exists(kData + c.file)) GTEST_SKIP() << kData << " not found: shared data absent";
+    excov::sim::LoadOptions o;
+    o.add_floor = true;
+    const auto w = excov::sim::load_world(kData + c.file, o);
+    // Occupied keys (inside the 1-voxel margin) cover the documented box.
+    const double s = 0.1;
+    EXPECT_EQ(w.min().x + 1, static_cast<int>(std::floor(c.lo[0] / s))) << c.file;
+    EXPECT_EQ(w.max().y - 1, static_cast<int>(std::floor(c.hi[1] / s))) << c.file;
+    EXPECT_EQ(w.max().z - 1, static_cast<int>(std::floor(c.hi[2] / s))) << c.file;
+    EXPECT_GT(w.occupied_count(), 10000u) << c.file;
+  }
+}

@@ -1,0 +1,61 @@
+// excov-sim: the simulator. This version has the world subcommand; the depth
+// camera, mapping, metric and experiment runner are the next steps (issue 4).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "office_world.hpp"
+#include "world_loader.hpp"
+#include "world_view.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"excov-sim: simulated exploration and coverage (worlds, depth camera, mapping, metric)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "excov-sim 0.1.0");
+  app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error, 4 invalid input file.");
+
+  auto* world = app.add_subcommand("world", "build or load a world and draw it (top view PNG, PLY)");
+  std::string load, png, ply;
+  excov::sim::OfficeParams office;
+  excov::sim::LoadOptions lo;
+  double voxel = 0.1;
+  world->add_option("--load", load, "world file made by others: .bt, .ot or .pcd (default: the procedural office)");
+  world->add_option("--seed", office.seed, "procedural office seed")->capture_default_str();
+  world->add_option("--voxel", voxel, "voxel size, metres")->capture_default_str()->check(CLI::PositiveNumber);
+  world->add_flag("--floor", lo.add_floor, "--load: close the scan with a floor slab");
+  world->add_flag("--ceiling", lo.add_ceiling, "--load: close the scan with a ceiling slab");
+  world->add_option("--yaw", lo.yaw_deg, "--load: rotate the world about z, degrees")->capture_default_str();
+  world->add_option("--translate", lo.translate, "--load: then translate it, metres (x y z)")->expected(3);
+  world->add_option("--out", png, "top view PNG to write")->required();
+  world->add_option("--ply", ply, "also write the occupied voxel centres as an ASCII PLY");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    const auto um = static_cast<std::uint32_t>(std::llround(voxel * 1e6));
+    excov::sim::WorldGrid w;
+    if (load.empty()) {
+      office.voxel_size_um = um;
+      w = excov::sim::make_office(office);
+    } else {
+      lo.voxel_size_um = um;
+      w = excov::sim::load_world(load, lo);
+    }
+    excov::sim::write_top_view_png(w, png);
+    if (!ply.empty()) excov::sim::write_ply(w, ply);
+    std::printf("%s: %d x %d x %d voxels of %.3f m, %zu occupied, start voxel (%d, %d, %d); wrote %s%s%s\n", w.name.c_str(),
+                w.size_x(), w.size_y(), w.size_z(), voxel, w.occupied_count(), w.start.x, w.start.y, w.start.z, png.c_str(),
+                ply.empty() ? "" : " and ", ply.c_str());
+  } catch (const excov::sim::WorldError& e) {
+    std::cerr << "excov-sim: invalid world file: " << e.what() << "\n";
+    return 4;
+  } catch (const std::exception& e) {
+    std::cerr << "excov-sim: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

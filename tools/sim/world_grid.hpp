@@ -1,0 +1,54 @@
+// The simulator's ground truth: a dense occupancy grid (occupied / free)
+// over a box of voxel keys, with a start voxel. Voxel (x,y,z) of size s
+// covers [x s, (x+1) s) like everywhere in excov. Outside the box is free
+// space that no one can reach (worlds are closed by their walls).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "excov/runtime/voxel_key.hpp"
+
+namespace excov::sim {
+
+class WorldGrid {
+ public:
+  WorldGrid() = default;
+  WorldGrid(std::uint32_t voxel_size_um, VoxelKey min, std::int32_t nx, std::int32_t ny, std::int32_t nz);
+
+  [[nodiscard]] std::uint32_t voxel_size_um() const { return voxel_um_; }
+  [[nodiscard]] double voxel_size() const { return voxel_um_ / 1e6; }  // nearest double to the size
+  [[nodiscard]] VoxelKey min() const { return min_; }
+  [[nodiscard]] VoxelKey max() const { return {min_.x + nx_ - 1, min_.y + ny_ - 1, min_.z + nz_ - 1}; }
+  [[nodiscard]] std::int32_t size_x() const { return nx_; }
+  [[nodiscard]] std::int32_t size_y() const { return ny_; }
+  [[nodiscard]] std::int32_t size_z() const { return nz_; }
+  [[nodiscard]] bool inside(VoxelKey k) const {
+    return k.x >= min_.x && k.y >= min_.y && k.z >= min_.z && k.x < min_.x + nx_ && k.y < min_.y + ny_ && k.z < min_.z + nz_;
+  }
+  [[nodiscard]] bool occupied(VoxelKey k) const { return inside(k) && cells_[index(k)] != 0; }
+  void set_occupied(VoxelKey k, bool occ = true) {
+    if (inside(k)) cells_[index(k)] = occ ? 1 : 0;
+  }
+  // Fills the inclusive key box (clipped to the grid).
+  void fill(VoxelKey a, VoxelKey b, bool occ = true);
+  [[nodiscard]] std::size_t occupied_count() const;
+
+  VoxelKey start{};  // a free voxel the MAV starts in
+  std::string name;
+
+  // FNV-1a of the dimensions and cells: equal for equal worlds.
+  [[nodiscard]] std::uint64_t fingerprint() const;
+
+ private:
+  [[nodiscard]] std::size_t index(VoxelKey k) const {
+    return (static_cast<std::size_t>(k.z - min_.z) * ny_ + (k.y - min_.y)) * nx_ + (k.x - min_.x);
+  }
+  std::uint32_t voxel_um_ = 0;
+  VoxelKey min_{};
+  std::int32_t nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<std::uint8_t> cells_;
+};
+
+}  // namespace excov::sim

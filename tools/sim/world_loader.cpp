@@ -1,0 +1,263 @@
+#include "world_loader.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+namespace excov::sim {
+
+namespace {
+
+using P3 = std::array<double, 3>;
+
+[[noreturn]] void fail(const std::string& path, const std::string& where, const std::string& what) {
+  throw WorldError(path + (where.empty() ? "" : ":" + where) + ": " + what);
+}
+
+std::string extension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+// Points of a PCD file (v0.7 / v0.6 header; DATA ascii or binary; x y z as F4 or F8).
+std::vector<P3> read_pcd(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) fail(path, "", "cannot open file");
+  std::vector<std::string> fields;
+  std::vector<int> sizes, counts;
+  std::vector<char> types;
+  std::size_t points = 0, width = 0, height = 1;
+  std::string data, line;
+  int line_no = 0;
+  bool have_points = false;
+  while (std::getline(f, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    auto rest = [&]() {
+      std::vector<std::string> v;
+      for (std::string t; ls >> t;) v.push_back(t);
+      return v;
+    };
+    auto num = [&](const std::string& t) -> long long {
+      try {
+        std::size_t used = 0;
+        const long long v = std::stoll(t, &used);
+        if (used != t.size() || v < 0) throw std::invalid_argument(t);
+        return v;
+      } catch (const std::exception&) {
+        fail(path, "line " + std::to_string(line_no), "header field " + key + ": expected a count, got '" + t + "'");
+      }
+    };
+    if (key == "VERSION") continue;
+    if (key == "FIELDS") fields = rest();
+    else if (key == "SIZE") for (const auto& t : rest()) sizes.push_back(static_cast<int>(num(t)));
+    else if (key == "TYPE") for (const auto& t : rest()) types.push_back(t.empty() ? '?' : t[0]);
+    else if (key == "COUNT") for (const auto& t : rest()) counts.push_back(static_cast<int>(num(t)));
+    else if (key == "WIDTH") width = static_cast<std::size_t>(num(rest().at(0)));
+    else if (key == "HEIGHT") height = static_cast<std::size_t>(num(rest().at(0)));
+    else if (key == "VIEWPOINT") continue;
+    else if (key == "POINTS") { points = static_cast<std::size_t>(num(rest().at(0))); have_points = true; }
+    else if (key == "DATA") { auto r = rest(); data = r.empty() ? "" : r[0]; break; }
+    else fail(path, "line " + std::to_string(line_no), "not a PCD header line: '" + line.substr(0, 40) + "'");
+  }
+  if (data.empty()) fail(path, "line " + std::to_string(line_no), "no DATA line: not a PCD file, or truncated header");
+  if (fields.empty()) fail(path, "", "PCD header has no FIELDS line");
+  if (counts.empty()) counts.assign(fields.size(), 1);
+  if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
+    fail(path, "", "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths");
+  if (!have_points) points = width * height;
+  int ix = -1, iy = -1, iz = -1;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (fields[i] == "x") ix = static_cast<int>(i);
+    if (fields[i] == "y") iy = static_cast<int>(i);
+    if (fields[i] == "z") iz = static_cast<int>(i);
+  }
+  if (ix < 0 || iy < 0 || iz < 0) fail(path, "", "PCD has no x, y and z fields");
+  for (int i : {ix, iy, iz})
+    if (types[static_cast<std::size_t>(i)] != 'F' || (sizes[static_cast<std::size_t>(i)] != 4 && sizes[static_cast<std::size_t>(i)] != 8))
+      fail(path, "", "PCD field '" + fields[static_cast<std::size_t>(i)] + "': expected type F size 4 or 8");
+  if (points == 0) fail(path, "", "PCD has no points (empty cloud)");
+  std::vector<P3> out;
+  out.reserve(points);
+  if (data == "ascii") {
+    std::size_t columns = 0;
+    for (int c : counts) columns += static_cast<std::size_t>(c);
+    std::vector<std::size_t> col(fields.size());
+    for (std::size_t i = 0, c = 0; i < fields.size(); c += static_cast<std::size_t>(counts[i]), ++i) col[i] = c;
+    while (out.size() < points && std::getline(f, line)) {
+      ++line_no;
+      if (line.empty() || line == "\r") continue;
+      std::istringstream ls(line);
+      std::vector<double> v;
+      for (std::string t; ls >> t;) {
+        char* end = nullptr;
+        const double d = std::strtod(t.c_str(), &end);
+        if (end == t.c_str() || *end) fail(path, "line " + std::to_string(line_no), "expected a number, got '" + t + "'");
+        v.push_back(d);
+      }
+      if (v.size() != columns)
+        fail(path, "line " + std::to_string(line_no),
+             "expected " + std::to_string(columns) + " values, got " + std::to_string(v.size()));
+      // A field declared F4 holds a float32, as PCL reads it: 0.3 is 0.300000012.
+      auto value = [&](int field) {
+        const double d = v[col[static_cast<std::size_t>(field)]];
+        return sizes[static_cast<std::size_t>(field)] == 4 ? static_cast<double>(static_cast<float>(d)) : d;
+      };
+      const P3 p{value(ix), value(iy), value(iz)};
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        fail(path, "line " + std::to_string(line_no), "point is not finite (NaN or infinity)");
+      out.push_back(p);
+    }
+    if (out.size() < points)
+      fail(path, "line " + std::to_string(line_no),
+           "truncated: header says " + std::to_string(points) + " points, file has " + std::to_string(out.size()));
+  } else if (data == "binary") {
+    std::size_t stride = 0;
+    std::vector<std::size_t> off(fields.size());
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      off[i] = stride;
+      stride += static_cast<std::size_t>(sizes[i]) * static_cast<std::size_t>(counts[i]);
+    }
+    const auto start = static_cast<std::size_t>(f.tellg());
+    std::vector<char> buf(points * stride);
+    f.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    if (static_cast<std::size_t>(f.gcount()) != buf.size())
+      fail(path, "byte " + std::to_string(start + static_cast<std::size_t>(f.gcount())),
+           "truncated binary data: expected " + std::to_string(buf.size()) + " bytes for " + std::to_string(points) +
+               " points, got " + std::to_string(f.gcount()));
+    auto read = [&](std::size_t p, int field) {
+      const char* at = buf.data() + p * stride + off[static_cast<std::size_t>(field)];
+      if (sizes[static_cast<std::size_t>(field)] == 4) {
+        float v;
+        std::memcpy(&v, at, 4);
+        return static_cast<double>(v);
+      }
+      double v;
+      std::memcpy(&v, at, 8);
+      return v;
+    };
+    for (std::size_t p = 0; p < points; ++p) {
+      const P3 q{read(p, ix), read(p, iy), read(p, iz)};
+      if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2]))
+        fail(path, "byte " + std::to_string(start + p * stride), "point " + std::to_string(p) + " is not finite (NaN or infinity)");
+      out.push_back(q);
+    }
+  } else {
+    fail(path, "line " + std::to_string(line_no), "DATA '" + data + "' not supported (ascii or binary)");
+  }
+  return out;
+}
+
+// Occupied cubes of an octree: centre and edge length.
+std::vector<std::pair<P3, double>> read_octree(const std::string& path) {
+  std::unique_ptr<octomap::OcTree> tree;
+  if (extension(path) == "bt") {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) fail(path, "", "cannot open file");
+    std::string first;
+    std::getline(f, first);
+    if (first.rfind("# Octomap OcTree binary file", 0) != 0) fail(path, "line 1", "not an OctoMap binary (.bt) file");
+    f.seekg(0);
+    tree = std::make_unique<octomap::OcTree>(0.1);
+    if (!tree->readBinary(f)) fail(path, "", "OctoMap could not read the tree (truncated or corrupt)");
+  } else {
+    std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(path));
+    auto* ot = dynamic_cast<octomap::OcTree*>(t.get());
+    if (!ot) fail(path, "", "not an OctoMap OcTree (.ot) file, or truncated");
+    t.release();
+    tree.reset(ot);
+  }
+  std::vector<std::pair<P3, double>> out;
+  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it)
+    if (tree->isNodeOccupied(*it)) out.push_back({{it.getX(), it.getY(), it.getZ()}, it.getSize()});
+  if (out.empty()) fail(path, "", "the octree has no occupied voxels (empty)");
+  return out;
+}
+
+}  // namespace
+
+WorldGrid load_world(const std::string& path, const LoadOptions& o) {
+  const std::string ext = extension(path);
+  std::vector<std::pair<P3, double>> cubes;  // edge 0: a point
+  if (ext == "pcd") {
+    for (const auto& p : read_pcd(path)) cubes.push_back({p, 0.0});
+  } else if (ext == "bt" || ext == "ot") {
+    cubes = read_octree(path);
+  } else {
+    fail(path, "", "unknown world file type '." + ext + "' (expected .bt, .ot or .pcd)");
+  }
+  const double s = o.voxel_size_um / 1e6, c = std::cos(o.yaw_deg * M_PI / 180), sn = std::sin(o.yaw_deg * M_PI / 180);
+  auto transform = [&](const P3& p) {
+    return P3{c * p[0] - sn * p[1] + o.translate[0], sn * p[0] + c * p[1] + o.translate[1], p[2] + o.translate[2]};
+  };
+  // Keys of the voxels each point (or cube) occupies.
+  std::vector<VoxelKey> keys;
+  for (const auto& [p0, edge] : cubes) {
+    const P3 p = transform(p0);
+    if (edge <= s) {
+      keys.push_back({static_cast<std::int32_t>(std::floor(p[0] / s)), static_cast<std::int32_t>(std::floor(p[1] / s)),
+                      static_cast<std::int32_t>(std::floor(p[2] / s))});
+      continue;
+    }
+    // A large leaf: every voxel whose centre lies inside it (rotation ignored
+    // for the cube's extent: exact for yaw multiples of 90 degrees).
+    const double h = edge / 2;
+    for (double z = p[2] - h + s / 2; z < p[2] + h; z += s)
+      for (double y = p[1] - h + s / 2; y < p[1] + h; y += s)
+        for (double x = p[0] - h + s / 2; x < p[0] + h; x += s)
+          keys.push_back({static_cast<std::int32_t>(std::floor(x / s)), static_cast<std::int32_t>(std::floor(y / s)),
+                          static_cast<std::int32_t>(std::floor(z / s))});
+  }
+  VoxelKey lo{INT32_MAX, INT32_MAX, INT32_MAX}, hi{INT32_MIN, INT32_MIN, INT32_MIN};
+  for (const auto& k : keys) {
+    if (!kKeyRange.contains(k)) fail(path, "", "a point lies outside excov's key range (coordinates too large)");
+    lo = {std::min(lo.x, k.x), std::min(lo.y, k.y), std::min(lo.z, k.z)};
+    hi = {std::max(hi.x, k.x), std::max(hi.y, k.y), std::max(hi.z, k.z)};
+  }
+  // One voxel of margin, plus the optional floor and ceiling slabs.
+  const VoxelKey gmin{lo.x - 1, lo.y - 1, lo.z - 1 - (o.add_floor ? 1 : 0)};
+  const VoxelKey gmax{hi.x + 1, hi.y + 1, hi.z + 1 + (o.add_ceiling ? 1 : 0)};
+  WorldGrid w(o.voxel_size_um, gmin, gmax.x - gmin.x + 1, gmax.y - gmin.y + 1, gmax.z - gmin.z + 1);
+  w.name = path.substr(path.find_last_of('/') + 1);
+  for (const auto& k : keys) w.set_occupied(k);
+  if (o.add_floor) w.fill({gmin.x, gmin.y, lo.z - 1}, {gmax.x, gmax.y, lo.z - 1});
+  if (o.add_ceiling) w.fill({gmin.x, gmin.y, hi.z + 1}, {gmax.x, gmax.y, hi.z + 1});
+  // Start: as asked, or the free voxel nearest to the box centre at 1 m above its floor.
+  VoxelKey want;
+  if (o.start) {
+    const P3& p = *o.start;
+    want = {static_cast<std::int32_t>(std::floor(p[0] / s)), static_cast<std::int32_t>(std::floor(p[1] / s)),
+            static_cast<std::int32_t>(std::floor(p[2] / s))};
+    if (!w.inside(want) || w.occupied(want)) fail(path, "", "the requested start is outside the world or occupied");
+    w.start = want;
+    return w;
+  }
+  want = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2, std::min(hi.z, lo.z + static_cast<std::int32_t>(std::lround(1.0 / s)))};
+  long best = std::numeric_limits<long>::max();
+  for (std::int32_t z = gmin.z + 1; z < gmax.z; ++z)
+    for (std::int32_t y = gmin.y + 1; y < gmax.y; ++y)
+      for (std::int32_t x = gmin.x + 1; x < gmax.x; ++x) {
+        const long d = long(x - want.x) * (x - want.x) + long(y - want.y) * (y - want.y) + 4L * (z - want.z) * (z - want.z);
+        if (d < best && !w.occupied({x, y, z})) {
+          best = d;
+          w.start = {x, y, z};
+        }
+      }
+  if (best == std::numeric_limits<long>::max()) fail(path, "", "no free voxel inside the world for a start");
+  return w;
+}
+
+}  // namespace excov::sim

@@ -1,0 +1,36 @@
+// Worlds made by others: OctoMap .bt / .ot and PCD point clouds (ascii and
+// binary, x y z fields) voxelised at a chosen resolution, with an optional
+// floor and ceiling to close a walls-only scan, a world-frame transform and a
+// start. Bad files (truncated, wrong header, NaNs, empty) throw WorldError
+// naming the file and the line or byte offset.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "world_grid.hpp"
+
+namespace excov::sim {
+
+class WorldError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct LoadOptions {
+  std::uint32_t voxel_size_um = 100000;
+  bool add_floor = false;    // a slab one voxel below the lowest point
+  bool add_ceiling = false;  // and one above the highest
+  double yaw_deg = 0;        // world frame: rotate about z, then translate
+  std::array<double, 3> translate{};
+  // Start position in metres (after the transform); default: the free voxel
+  // nearest to the centre of the box at 1 m above its floor.
+  std::optional<std::array<double, 3>> start;
+};
+
+// By extension: .bt, .ot, .pcd.
+WorldGrid load_world(const std::string& path, const LoadOptions& options = {});
+
+}  // namespace excov::sim
