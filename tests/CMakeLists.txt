@@ -105,3 +105,5 @@ set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES TIMEOUT 600)
 
 excov_test(test_worlds sim/test_worlds.cpp)
 target_link_libraries(test_worlds PRIVATE excov_sim_lib)
+excov_test(test_sensor sim/test_sensor.cpp)
+target_link_libraries(test_sensor PRIVATE excov_sim_lib)

@@ -1,0 +1,137 @@
+// The depth camera against a brute-force ray/box intersection, a wall at a
+// distance worked out by hand, and the beam integrator's free / occupied /
+// untouched classification on that wall.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "beam_integrator.hpp"
+#include "config.hpp"
+#include "depth_camera.hpp"
+#include "support/tiny_table.hpp"
+
+using excov::VoxelKey;
+using excov::sim::WorldGrid;
+
+namespace {
+excov::gen::Config reference() {
+  return excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml");
+}
+WorldGrid wall_world() {
+  // Wall: voxels x = 30 (the face at x = 3.0 m), spanning y, z widely.
+  WorldGrid w(100000, {0, -60, -40}, 40, 140, 100);
+  w.fill({30, -60, -40}, {30, 79, 59});
+  w.start = {10, 10, 10};
+  return w;
+}
+}  // namespace
+
+TEST(DepthCamera, WallAtAKnownDistance) {
+  const auto c = reference();
+  const excov::sim::DepthCamera cam(c);
+  const auto w = wall_world();
+  // MAV at voxel (10,10,10): centre x = 1.05 m, camera 0.1 m ahead: 1.15 m;
+  // yaw 0 looks along +x, so every pixel sees the wall at depth 3.0 - 1.15.
+  const auto pose = excov::sim::lattice_camera_pose(c, {10, 10, 10}, 0);
+  EXPECT_NEAR(pose.centre.x(), 1.15, 1e-12);
+  const auto img = cam.render(w, pose);
+  ASSERT_EQ(img.width, 640);
+  for (int v = 0; v < img.height; v += 7)
+    for (int u = 0; u < img.width; u += 7) ASSERT_NEAR(img.at(u, v), 1.85, 1e-6) << u << "," << v;
+  // Beyond the range: nothing.
+  const auto far_pose = excov::sim::lattice_camera_pose(c, {-30, 10, 10}, 0);  // 5.9 m away, range 4 m
+  const auto none = cam.render(w, far_pose);
+  for (float d : none.depth) ASSERT_EQ(d, 0.f);
+}
+
+TEST(DepthCamera, MatchesBruteForceRayBoxIntersection) {
+  const auto c = excov::test::tiny_config();  // 64x48, f = 40, range 0.15-1.0 m
+  const excov::sim::DepthCamera cam(c);
+  WorldGrid w(100000, {-15, -15, -12}, 30, 30, 24);
+  std::mt19937 rng(11);
+  for (int i = 0; i < 400; ++i) w.set_occupied({static_cast<int>(rng() % 30) - 15, static_cast<int>(rng() % 30) - 15,
+                                               static_cast<int>(rng() % 24) - 12});
+  for (std::size_t yaw : {0u, 1u, 2u, 5u, 11u}) {
+    const VoxelKey at{0, 0, 0};
+    w.set_occupied(at, false);
+    const auto pose = excov::sim::lattice_camera_pose(c, at, yaw);
+    const auto img = cam.render(w, pose, 2);
+    int hits = 0;
+    for (int v = 0; v < img.height; ++v)
+      for (int u = 0; u < img.width; ++u) {
+        // Brute force: slab test against every occupied voxel's open cube
+        // (the ray must enter its interior: t0 < t1), nearest entry; in voxel
+        // units, where the tiny config's geometry is exact.
+        const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d((u - 31.5) / 40.0, (v - 23.5) / 40.0, 1.0);
+        const Eigen::Vector3d o = pose.centre / 0.1;
+        double best = INFINITY;
+        for (int z = w.min().z; z <= w.max().z; ++z)
+          for (int y = w.min().y; y <= w.max().y; ++y)
+            for (int x = w.min().x; x <= w.max().x; ++x) {
+              if (!w.occupied({x, y, z})) continue;
+              double t0 = 0, t1 = INFINITY;
+              const double lo[3] = {double(x), double(y), double(z)};
+              for (int a = 0; a < 3 && t0 < t1; ++a) {
+                if (d[a] == 0) {
+                  if (!(o[a] > lo[a] && o[a] < lo[a] + 1)) t0 = INFINITY;
+                  continue;
+                }
+                double ta = (lo[a] - o[a]) / d[a], tb = (lo[a] + 1 - o[a]) / d[a];
+                if (ta > tb) std::swap(ta, tb);
+                t0 = std::max(t0, ta);
+                t1 = std::min(t1, tb);
+              }
+              if (t0 < t1 && t0 > 0) best = std::min(best, t0);
+            }
+        best *= 0.1;
+        const double want = best <= 1.0 && best >= 0.15 ? best : 0.0;
+        const double got = img.at(u, v);
+        ASSERT_NEAR(got, want, 1e-6) << "yaw " << yaw << " pixel " << u << "," << v;
+        hits += want > 0;
+      }
+    EXPECT_GT(hits, 100) << "yaw " << yaw;
+  }
+}
+
+TEST(DepthCamera, NoiseIsSeededAndGrowsWithDepth) {
+  const auto c = reference();
+  excov::sim::DepthNoise n;
+  n.enabled = true;
+  const excov::sim::DepthCamera cam(c, n);
+  const auto w = wall_world();
+  const auto pose = excov::sim::lattice_camera_pose(c, {10, 10, 10}, 0);
+  const auto a = cam.render(w, pose, 2, 3), b = cam.render(w, pose, 1, 3), d = cam.render(w, pose, 2, 4);
+  EXPECT_EQ(a.depth, cam.render(w, pose, 2, 3).depth);  // same frame, same noise
+  EXPECT_NE(a.depth, d.depth);
+  double sum2 = 0;
+  for (float z : a.depth) sum2 += (z - 1.85) * (z - 1.85);
+  const double sigma = std::sqrt(sum2 / a.depth.size()), want = 0.0012 + 0.0019 * (1.85 - 0.4) * (1.85 - 0.4);
+  EXPECT_NEAR(sigma, want, want * 0.05);
+  (void)b;
+}
+
+TEST(BeamIntegrator, FreeInFrontOccupiedAtTheWallUntouchedBehind) {
+  const auto c = reference();
+  const excov::sim::DepthCamera cam(c);
+  const auto w = wall_world();
+  const auto pose = excov::sim::lattice_camera_pose(c, {10, 10, 10}, 0);
+  const auto img = cam.render(w, pose);
+  excov::VoxelMap map(100000);
+  excov::sim::BeamIntegrator integ(cam.model(), {});
+  EXPECT_GT(integ.integrate(map, img, pose), 1000u);
+  // Along the optical axis (y = 10, z = 10): camera at x = 1.15 m, wall face
+  // at 3.0 m, sigma 0.05 m. Voxel 29 spans [2.9, 3.0]: its far end is within
+  // sigma of the return -> occupied; voxel 30 spans [3.0, 3.1], starts within
+  // sigma -> occupied; voxel 31 starts 0.1 > sigma behind -> untouched.
+  for (int x = 12; x <= 28; ++x) EXPECT_EQ(map.label({x, 10, 10}), excov::Label::kFree) << x;
+  EXPECT_EQ(map.label({29, 10, 10}), excov::Label::kOccupied);
+  EXPECT_EQ(map.label({30, 10, 10}), excov::Label::kOccupied);
+  EXPECT_EQ(map.label({31, 10, 10}), excov::Label::kUnknown);
+  // A view with no returns clears free space to the 4 m range and no further.
+  excov::VoxelMap open(100000);
+  const WorldGrid empty(100000, {0, 0, 0}, 1, 1, 1);
+  excov::sim::BeamIntegrator(cam.model(), {}).integrate(open, cam.render(empty, pose), pose);
+  EXPECT_EQ(open.label({45, 10, 10}), excov::Label::kFree);   // 4.5 m - 1.15 = 3.35 m ahead
+  EXPECT_EQ(open.label({55, 10, 10}), excov::Label::kUnknown);  // 5.35 m ahead
+}

@@ -1,0 +1,38 @@
+// Integrates a depth image into the runtime's VoxelMap with the paper's
+// beam-based inverse sensor model. Along each pixel's beam (exact voxel
+// traversal): voxels wholly at least sigma in front of the measured depth ->
+// free (log-odds += l_free); voxels within sigma of it -> occupied (+= l_occ);
+// at least sigma behind -> untouched. A pixel without a return clears free
+// space up to the range. Every voxel is updated at most once per image
+// (occupied wins over free), as a beam-per-pixel model would otherwise count
+// the many beams through a near voxel many times.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "depth_camera.hpp"
+#include "excov/runtime/voxel_map.hpp"
+
+namespace excov::sim {
+
+struct BeamModel {
+  double sigma = 0.05;           // metres
+  std::int16_t l_occ = 216;      // log-odds * 256 of p_occupied = 0.7
+  std::int16_t l_free = -102;    // log-odds * 256 of p_free = 0.4
+  double max_range = 4.0;        // beams without a return clear up to here
+};
+
+class BeamIntegrator {
+ public:
+  BeamIntegrator(const gen::CameraModel& camera, BeamModel model) : camera_(camera), model_(model) {}
+  // Returns the number of voxels updated.
+  std::size_t integrate(VoxelMap& map, const DepthImage& image, const CameraPose& pose);
+
+ private:
+  const gen::CameraModel& camera_;
+  BeamModel model_;
+  std::vector<std::uint8_t> marks_;  // per-image dedupe over the box around the camera
+};
+
+}  // namespace excov::sim

@@ -1,0 +1,93 @@
+#include "depth_camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "view_frustum.hpp"
+#include "yaw_set.hpp"
+
+namespace excov::sim {
+
+CameraPose lattice_camera_pose(const gen::Config& c, VoxelKey position, std::size_t yaw_index) {
+  const auto ys = gen::make_yaw_set(c.yaws);
+  const gen::CameraPose p = gen::camera_pose(c, ys.yaws.at(yaw_index));  // voxel units, MAV voxel (0,0,0)
+  const double s = c.voxel_size;
+  return {(p.centre + Eigen::Vector3d(position.x, position.y, position.z)) * s, p.R_wc};
+}
+
+DepthCamera::DepthCamera(const gen::Config& c, DepthNoise noise)
+    : model_(c.camera), near_(c.camera.depth_near), far_(c.camera.depth_far), noise_(noise) {}
+
+double trace_depth(const WorldGrid& w, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_depth) {
+  // In voxel units: the grid is the unit lattice, t stays the depth parameter.
+  const double s = w.voxel_size();
+  const Eigen::Vector3d o = origin / s;
+  const double t_max_all = max_depth / s;
+  int p[3], step[3];
+  double t_next[3];
+  for (int a = 0; a < 3; ++a) {
+    p[a] = static_cast<int>(std::floor(o[a]));
+    step[a] = dir[a] > 0 ? 1 : -1;
+    t_next[a] = dir[a] != 0 ? (p[a] + (dir[a] > 0 ? 1 : 0) - o[a]) / dir[a] : INFINITY;
+  }
+  double t = 0;
+  // The camera's own voxel never blocks its view. Where the ray crosses two
+  // or three planes at once (through an edge or a corner) it steps all those
+  // axes together: only voxels whose interior the ray enters can block it,
+  // so an edge graze is not a hit, whichever way the tie would have gone.
+  for (;;) {
+    t = std::min({t_next[0], t_next[1], t_next[2]});
+    if (t > t_max_all) return 0;
+    for (int a = 0; a < 3; ++a)
+      if (t_next[a] == t) {
+        // Recomputed from the plane, not accumulated: equal crossings stay
+        // exactly equal, so ties are seen.
+        p[a] += step[a];
+        t_next[a] = (p[a] + (step[a] > 0 ? 1 : 0) - o[a]) / dir[a];
+      }
+    const VoxelKey k{p[0], p[1], p[2]};
+    if (!w.inside(k)) {
+      // Leaving the grid for good? Only if moving away from it on that axis.
+      const VoxelKey lo = w.min(), hi = w.max();
+      const int kk[3] = {k.x, k.y, k.z}, l[3] = {lo.x, lo.y, lo.z}, h[3] = {hi.x, hi.y, hi.z};
+      bool gone = false;
+      for (int b = 0; b < 3; ++b) gone |= (kk[b] < l[b] && step[b] < 0) || (kk[b] > h[b] && step[b] > 0);
+      if (gone) return 0;
+      continue;
+    }
+    if (w.occupied(k)) return t * s;
+  }
+}
+
+DepthImage DepthCamera::render(const WorldGrid& w, const CameraPose& pose, unsigned threads, std::uint32_t frame) const {
+  DepthImage img;
+  img.width = model_.width();
+  img.height = model_.height();
+  img.depth.assign(static_cast<std::size_t>(img.width) * img.height, 0.f);
+  const auto& rays = model_.pixel_rays();
+  auto rows = [&](int v0, int v1) {
+    std::mt19937 rng(noise_.seed * 2654435761u + frame * 40503u + static_cast<std::uint32_t>(v0));
+    std::normal_distribution<double> gauss(0, 1);
+    for (int v = v0; v < v1; ++v)
+      for (int u = 0; u < img.width; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * img.width + u;
+        const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
+        double z = trace_depth(w, pose.centre, d, far_);
+        if (z > 0 && z < near_) z = 0;  // too close to measure
+        if (z > 0 && noise_.enabled) z += gauss(rng) * (noise_.a + noise_.b * (z - noise_.c) * (z - noise_.c));
+        img.depth[i] = static_cast<float>(z > 0 && z <= far_ ? z : 0.0);
+      }
+  };
+  threads = std::max(1u, threads);
+  std::vector<std::thread> pool;
+  const int per = (img.height + static_cast<int>(threads) - 1) / static_cast<int>(threads);
+  for (unsigned t = 1; t < threads; ++t)
+    pool.emplace_back(rows, std::min(img.height, static_cast<int>(t) * per), std::min(img.height, static_cast<int>(t + 1) * per));
+  rows(0, std::min(img.height, per));
+  for (auto& t : pool) t.join();
+  return img;
+}
+
+}  // namespace excov::sim

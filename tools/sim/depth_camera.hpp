@@ -1,0 +1,58 @@
+// The simulated depth camera: exact ray traversal (Amanatides-Woo) of the
+// ground-truth grid for every pixel, with the config's intrinsics (and
+// distortion) and depth range, optional Kinect-like noise, rows split over
+// threads. Depth is along the optical axis, metres; 0 where nothing is hit
+// within the range.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "camera_model.hpp"
+#include "config.hpp"
+#include "world_grid.hpp"
+
+namespace excov::sim {
+
+struct CameraPose {
+  Eigen::Vector3d centre;  // metres, world frame
+  Eigen::Matrix3d R_wc;    // columns: camera x (right), y (down), z (forward)
+};
+
+// Camera pose of the MAV at lattice voxel `position` with the yaw set's yaw k.
+CameraPose lattice_camera_pose(const gen::Config& c, VoxelKey position, std::size_t yaw_index);
+
+struct DepthNoise {
+  bool enabled = false;
+  // sigma(z) = a + b (z - c)^2 metres (Nguyen et al. 2012 for a Kinect).
+  double a = 0.0012, b = 0.0019, c = 0.4;
+  std::uint32_t seed = 1;
+};
+
+struct DepthImage {
+  int width = 0, height = 0;
+  std::vector<float> depth;  // row-major
+  [[nodiscard]] float at(int u, int v) const { return depth[static_cast<std::size_t>(v) * width + u]; }
+};
+
+class DepthCamera {
+ public:
+  DepthCamera(const gen::Config& c, DepthNoise noise = {});
+  [[nodiscard]] DepthImage render(const WorldGrid& w, const CameraPose& pose, unsigned threads = 2,
+                                  std::uint32_t frame = 0) const;
+  [[nodiscard]] const gen::CameraModel& model() const { return model_; }
+  [[nodiscard]] double near() const { return near_; }
+  [[nodiscard]] double far() const { return far_; }
+
+ private:
+  gen::CameraModel model_;
+  double near_, far_;
+  DepthNoise noise_;
+};
+
+// Depth of the first occupied voxel along a ray, or 0: origin in metres, the
+// direction's camera-frame z component 1 so the ray parameter is depth.
+double trace_depth(const WorldGrid& w, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_depth);
+
+}  // namespace excov::sim
