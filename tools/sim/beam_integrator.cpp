@@ -14,11 +14,9 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
   const int R = static_cast<int>(std::ceil(range + sig)) + 2;
   const VoxelKey c{static_cast<int>(std::floor(o.x())), static_cast<int>(std::floor(o.y())), static_cast<int>(std::floor(o.z()))};
   const int n = 2 * R + 1;
-  marks_.assign(static_cast<std::size_t>(n) * n * n, 0);
-  auto mark = [&](int x, int y, int z, std::uint8_t m) {
-    auto& cell = marks_[(static_cast<std::size_t>(z - c.z + R) * n + (y - c.y + R)) * n + (x - c.x + R)];
-    if (m > cell) cell = m;
-  };
+  // Marks stay zero between images: only the touched cells are reset at the end.
+  if (marks_.size() != static_cast<std::size_t>(n) * n * n) marks_.assign(static_cast<std::size_t>(n) * n * n, 0);
+  touched_.clear();
   const auto& rays = camera_.pixel_rays();
   for (int v = 0; v < img.height; ++v)
     for (int u = 0; u < img.width; ++u) {
@@ -26,41 +24,49 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
       const double z = img.depth[i] / s;  // 0: no return
       const double t_end = z > 0 ? z + sig : range;
       const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
-      int p[3], step[3];
-      double t_next[3];
-      for (int a = 0; a < 3; ++a) {
-        p[a] = static_cast<int>(std::floor(o[a]));
-        step[a] = d[a] > 0 ? 1 : -1;
-        t_next[a] = d[a] != 0 ? (p[a] + (d[a] > 0 ? 1 : 0) - o[a]) / d[a] : INFINITY;
+      // Traversal with an incremental cell index into the marks cube and
+      // accumulated crossings (fast); crossings within 1e-9 of each other
+      // count as one edge or corner crossing.
+      std::int64_t step_idx[3], cell;
+      double t_next[3], t_delta[3];
+      const std::int64_t stride[3] = {1, n, std::int64_t{n} * n};
+      {
+        const int px = static_cast<int>(std::floor(o[0])), py = static_cast<int>(std::floor(o[1])),
+                  pz = static_cast<int>(std::floor(o[2]));
+        cell = (static_cast<std::int64_t>(pz - c.z + R) * n + (py - c.y + R)) * n + (px - c.x + R);
+        const int pp[3] = {px, py, pz};
+        for (int a = 0; a < 3; ++a) {
+          step_idx[a] = d[a] > 0 ? stride[a] : -stride[a];
+          t_delta[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
+          t_next[a] = d[a] != 0 ? (pp[a] + (d[a] > 0 ? 1 : 0) - o[a]) / d[a] : INFINITY;
+        }
       }
       double t_in = 0;
       for (;;) {
         const double t_out = std::min({t_next[0], t_next[1], t_next[2]});
-        // The voxel p spans depths [t_in, t_out] along this beam.
-        if (z > 0 && t_out > z - sig) {
-          if (t_in < z + sig) mark(p[0], p[1], p[2], 2);
-        } else {
-          mark(p[0], p[1], p[2], 1);
+        // The voxel spans depths [t_in, t_out] along this beam.
+        const std::uint8_t m = (z > 0 && t_out > z - sig) ? (t_in < z + sig ? 2 : 0) : 1;
+        if (m) {
+          std::uint8_t& mc = marks_[static_cast<std::size_t>(cell)];
+          if (mc == 0) touched_.push_back(static_cast<std::uint32_t>(cell));
+          if (m > mc) mc = m;
         }
         if (t_out >= t_end) break;
         t_in = t_out;
-        for (int a = 0; a < 3; ++a)  // through an edge or corner: step all tied axes (as the depth camera does)
-          if (t_next[a] == t_out) {
-            p[a] += step[a];
-            t_next[a] = (p[a] + (step[a] > 0 ? 1 : 0) - o[a]) / d[a];  // from the plane: exact ties
+        const double tie = t_out + 1e-9 * (1 + t_out);
+        for (int a = 0; a < 3; ++a)
+          if (t_next[a] <= tie) {
+            cell += step_idx[a];
+            t_next[a] += t_delta[a];
           }
       }
     }
-  std::size_t updated = 0;
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const std::uint8_t m = marks_[(static_cast<std::size_t>(z) * n + y) * n + x];
-        if (!m) continue;
-        map.integrate({c.x + x - R, c.y + y - R, c.z + z - R}, m == 2 ? model_.l_occ : model_.l_free);
-        ++updated;
-      }
-  return updated;
+  for (const std::uint32_t i : touched_) {
+    const int x = static_cast<int>(i % n), y = static_cast<int>(i / n % n), z = static_cast<int>(i / n / n);
+    map.integrate({c.x + x - R, c.y + y - R, c.z + z - R}, marks_[i] == 2 ? model_.l_occ : model_.l_free);
+    marks_[i] = 0;
+  }
+  return touched_.size();
 }
 
 }  // namespace excov::sim

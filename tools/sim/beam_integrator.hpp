@@ -32,7 +32,8 @@ class BeamIntegrator {
  private:
   const gen::CameraModel& camera_;
   BeamModel model_;
-  std::vector<std::uint8_t> marks_;  // per-image dedupe over the box around the camera
+  std::vector<std::uint8_t> marks_;     // per-image dedupe over the box around the camera
+  std::vector<std::uint32_t> touched_;  // cells marked in this image
 };
 
 }  // namespace excov::sim

@@ -1,0 +1,87 @@
+// Depth rendering and map integration at full 640x480 resolution on the
+// default office world, with OctoMap's insertPointCloud on the same images
+// at the same resolution as the baseline, in the same run.
+//   ./build/tools/bench_mapping
+#include <benchmark/benchmark.h>
+#include <octomap/OcTree.h>
+
+#include <memory>
+
+#include "beam_integrator.hpp"
+#include "config.hpp"
+#include "depth_camera.hpp"
+#include "office_world.hpp"
+
+namespace {
+using namespace excov;
+
+struct Scene {
+  gen::Config config = gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml");
+  sim::WorldGrid world = sim::make_office({});
+  sim::DepthCamera camera{config};
+  std::vector<sim::CameraPose> poses;
+  std::vector<sim::DepthImage> images;
+  static Scene& get() {
+    static std::unique_ptr<Scene> s = [] {
+      auto p = std::make_unique<Scene>();
+      for (std::size_t yaw = 0; yaw < 16; ++yaw) {
+        p->poses.push_back(sim::lattice_camera_pose(p->config, p->world.start, yaw));
+        p->images.push_back(p->camera.render(p->world, p->poses.back(), 2));
+      }
+      return p;
+    }();
+    return *s;
+  }
+};
+
+void BM_RenderDepth(benchmark::State& st) {
+  auto& s = Scene::get();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    auto img = s.camera.render(s.world, s.poses[i++ % 16], static_cast<unsigned>(st.range(0)));
+    benchmark::DoNotOptimize(img.depth.data());
+  }
+}
+BENCHMARK(BM_RenderDepth)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_IntegrateBeamModel(benchmark::State& st) {
+  auto& s = Scene::get();
+  VoxelMap map(s.world.voxel_size_um());
+  sim::BeamIntegrator integ(s.camera.model(), {});
+  std::size_t i = 0, updated = 0;
+  for (auto _ : st) {
+    updated += integ.integrate(map, s.images[i % 16], s.poses[i % 16]);
+    ++i;
+  }
+  st.counters["voxels_updated"] = double(updated) / double(st.iterations());
+  st.counters["Hz"] = benchmark::Counter(double(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_IntegrateBeamModel)->Unit(benchmark::kMillisecond);
+
+void BM_OctoMapInsertPointCloud(benchmark::State& st) {
+  auto& s = Scene::get();
+  // The same beams as points in the world frame; beams without a return get
+  // a point at the 4 m range so that OctoMap clears the same free space.
+  std::vector<octomap::Pointcloud> clouds(16);
+  const auto& rays = s.camera.model().pixel_rays();
+  for (std::size_t k = 0; k < 16; ++k)
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      const double z = s.images[k].depth[i] > 0 ? s.images[k].depth[i] : 4.0;
+      const Eigen::Vector3d p = s.poses[k].centre + s.poses[k].R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0) * z;
+      clouds[k].push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    }
+  octomap::OcTree tree(s.world.voxel_size());
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const auto& c = s.poses[i % 16].centre;
+    tree.insertPointCloud(clouds[i % 16], octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
+                                                           static_cast<float>(c.z())), 4.0);
+    ++i;
+  }
+  st.counters["Hz"] = benchmark::Counter(double(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_OctoMapInsertPointCloud)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
