@@ -71,7 +71,7 @@ endif()
 
 # excov-sim (issue 4, in progress): worlds so far.
 add_library(excov_sim_lib STATIC sim/world_grid.cpp sim/office_world.cpp sim/world_loader.cpp sim/world_view.cpp
-  sim/depth_camera.cpp sim/beam_integrator.cpp)
+  sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp)
 target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(excov_sim_lib PUBLIC excov::runtime excov_gen_lib ${OpenCV_LIBS})
 if(TARGET excov::octomap)

@@ -9,6 +9,7 @@
 
 #include "beam_integrator.hpp"
 #include "config.hpp"
+#include "coverage_metric.hpp"
 #include "depth_camera.hpp"
 #include "office_world.hpp"
 
@@ -81,6 +82,16 @@ void BM_OctoMapInsertPointCloud(benchmark::State& st) {
   st.counters["Hz"] = benchmark::Counter(double(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_OctoMapInsertPointCloud)->Unit(benchmark::kMillisecond);
+
+// The independent metric's renderer: one pose of the office.
+void BM_CoverageMetricObserve(benchmark::State& st) {
+  auto& s = Scene::get();
+  sim::CoverageMetric m(s.world, s.config);
+  std::size_t i = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(m.faces_seen(s.poses[i++ % 16]).size());
+  st.counters["exposed_faces"] = double(m.exposed_count());
+}
+BENCHMARK(BM_CoverageMetricObserve)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,0 +1,156 @@
+#include "coverage_metric.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+namespace excov::sim {
+
+namespace {
+const int kStep[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+}
+
+CoverageMetric::CoverageMetric(const WorldGrid& truth, const gen::Config& config) : truth_(truth), config_(config) {
+  // Free space connected to the start.
+  const VoxelKey lo = truth.min();
+  auto id = [&](VoxelKey k) {
+    return (static_cast<std::size_t>(k.z - lo.z) * truth.size_y() + (k.y - lo.y)) * truth.size_x() + (k.x - lo.x);
+  };
+  reachable_.assign(static_cast<std::size_t>(truth.size_x()) * truth.size_y() * truth.size_z(), 0);
+  std::queue<VoxelKey> q;
+  if (truth.inside(truth.start) && !truth.occupied(truth.start)) {
+    q.push(truth.start);
+    reachable_[id(truth.start)] = 1;
+  }
+  while (!q.empty()) {
+    const VoxelKey k = q.front();
+    q.pop();
+    ++reachable_count_;
+    for (const auto& st : kStep) {
+      const VoxelKey m{k.x + st[0], k.y + st[1], k.z + st[2]};
+      if (!truth.inside(m) || truth.occupied(m) || reachable_[id(m)]) continue;
+      reachable_[id(m)] = 1;
+      q.push(m);
+    }
+  }
+  // Exposed faces: occupied voxel, reachable free neighbour across the face.
+  for (std::int32_t z = lo.z; z <= truth.max().z; ++z)
+    for (std::int32_t y = lo.y; y <= truth.max().y; ++y)
+      for (std::int32_t x = lo.x; x <= truth.max().x; ++x) {
+        if (!truth.occupied({x, y, z})) continue;
+        for (int d = 0; d < 6; ++d) {
+          const VoxelKey m{x + kStep[d][0], y + kStep[d][1], z + kStep[d][2]};
+          if (truth.inside(m) && reachable_[id(m)]) exposed_.insert(pack({{x, y, z}, d}));
+        }
+      }
+}
+
+std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
+  const auto& cam = config_.camera;
+  const int W = cam.width, H = cam.height;
+  const double s = truth_.voxel_size();
+  const Eigen::Vector3d C = pose.centre / s;  // voxel units
+  const Eigen::Matrix3d Rcw = pose.R_wc.transpose();
+  const double near = cam.depth_near / s, cov = cam.coverage_far / s;
+  const double cos_max = std::cos(config_.theta_max_deg * M_PI / 180.0);
+  const gen::CameraModel model(cam);
+  const bool pinhole = cam.distortion.empty();
+  auto project = [&](const Eigen::Vector3d& pw, Eigen::Vector2d& uv) {
+    const Eigen::Vector3d pc = Rcw * (pw - C);
+    if (pc.z() <= 1e-9) return false;
+    if (pinhole) uv = {cam.fx * pc.x() / pc.z() + cam.cx, cam.fy * pc.y() / pc.z() + cam.cy};
+    else uv = model.project({pc})[0];
+    return true;
+  };
+  // Candidate faces: occupied voxels within the coverage range whose
+  // neighbour across the face is free and whose outer side the camera is on.
+  struct Cand {
+    Face f;
+    std::array<Eigen::Vector2d, 4> q;
+    double plane;
+    int pixels = 0;
+    bool good_angle;
+  };
+  std::vector<Cand> cands;
+  const int r = static_cast<int>(std::ceil(cov)) + 1;
+  const VoxelKey c0{static_cast<int>(std::floor(C.x())), static_cast<int>(std::floor(C.y())), static_cast<int>(std::floor(C.z()))};
+  for (int z = c0.z - r; z <= c0.z + r; ++z)
+    for (int y = c0.y - r; y <= c0.y + r; ++y)
+      for (int x = c0.x - r; x <= c0.x + r; ++x) {
+        const VoxelKey k{x, y, z};
+        if (!truth_.occupied(k)) continue;
+        const Eigen::Vector3d centre(x + 0.5, y + 0.5, z + 0.5);
+        const Eigen::Vector3d to_cam = C - centre;
+        const double dist = to_cam.norm();
+        if (dist >= cov || (Rcw * (centre - C)).z() <= near) continue;
+        for (int d = 0; d < 6; ++d) {
+          const int a = d / 2;
+          const bool pos = d & 1;
+          const double plane = pos ? (a == 0 ? x : a == 1 ? y : z) + 1 : (a == 0 ? x : a == 1 ? y : z);
+          if (!(pos ? C[a] > plane : C[a] < plane)) continue;
+          if (truth_.occupied({x + kStep[d][0], y + kStep[d][1], z + kStep[d][2]})) continue;  // interior
+          Cand cd{{k, d}, {}, plane, 0, (pos ? 1 : -1) * to_cam[a] > cos_max * dist};
+          const int b = (a + 1) % 3, c = (a + 2) % 3, bs[4] = {0, 1, 1, 0}, cs[4] = {0, 0, 1, 1};
+          bool ok = true;
+          for (int i = 0; i < 4 && ok; ++i) {
+            Eigen::Vector3d p;
+            p[a] = plane;
+            p[b] = (b == 0 ? x : b == 1 ? y : z) + bs[i];
+            p[c] = (c == 0 ? x : c == 1 ? y : z) + cs[i];
+            ok = project(p, cd.q[i]);
+          }
+          if (ok) cands.push_back(cd);
+        }
+      }
+  // Per-pixel depth test over all candidate faces.
+  std::vector<double> depth(static_cast<std::size_t>(W) * H, INFINITY);
+  std::vector<int> owner(static_cast<std::size_t>(W) * H, -1);
+  const auto& rays = model.pixel_rays();
+  for (std::size_t id = 0; id < cands.size(); ++id) {
+    auto& cd = cands[id];
+    double u0 = 1e18, u1 = -1e18, v0 = 1e18, v1 = -1e18;
+    for (const auto& p : cd.q) {
+      u0 = std::min(u0, p.x()); u1 = std::max(u1, p.x()); v0 = std::min(v0, p.y()); v1 = std::max(v1, p.y());
+    }
+    double area2 = 0;
+    for (int i = 0; i < 4; ++i) area2 += cd.q[i].x() * cd.q[(i + 1) % 4].y() - cd.q[(i + 1) % 4].x() * cd.q[i].y();
+    const double sg = area2 > 0 ? 1 : -1;
+    const int a = cd.f.dir / 2;
+    for (int py = std::max(0, static_cast<int>(std::floor(v0))); py <= std::min(H - 1, static_cast<int>(std::ceil(v1))); ++py)
+      for (int px = std::max(0, static_cast<int>(std::floor(u0))); px <= std::min(W - 1, static_cast<int>(std::ceil(u1))); ++px) {
+        bool in = true;
+        for (int i = 0; i < 4 && in; ++i) {
+          const auto& p0 = cd.q[i];
+          const auto& p1 = cd.q[(i + 1) % 4];
+          in = sg * ((p1.x() - p0.x()) * (py - p0.y()) - (p1.y() - p0.y()) * (px - p0.x())) >= 0;
+        }
+        if (!in) continue;
+        ++cd.pixels;
+        const std::size_t pi = static_cast<std::size_t>(py) * W + px;
+        const Eigen::Vector3d dw = pose.R_wc * Eigen::Vector3d(rays[pi].x(), rays[pi].y(), 1.0);
+        const double t = (cd.plane - C[a]) / dw[a];
+        if (t < depth[pi]) {
+          depth[pi] = t;
+          owner[pi] = static_cast<int>(id);
+        }
+      }
+  }
+  std::vector<char> visible(cands.size(), 0);
+  for (int o : owner)
+    if (o >= 0) visible[static_cast<std::size_t>(o)] = 1;
+  std::vector<Face> out;
+  for (std::size_t id = 0; id < cands.size(); ++id)
+    if (visible[id] && cands[id].good_angle && cands[id].pixels >= config_.min_face_pixels) out.push_back(cands[id].f);
+  return out;
+}
+
+std::size_t CoverageMetric::observe(const CameraPose& pose) {
+  std::size_t fresh = 0;
+  for (const Face& f : faces_seen(pose)) {
+    const auto key = pack(f);
+    if (exposed_.count(key) && observed_.insert(key).second) ++fresh;
+  }
+  return fresh;
+}
+
+}  // namespace excov::sim

@@ -1,0 +1,66 @@
+// The independent coverage metric: "% voxel faces observed", computed from
+// the ground truth and the poses actually flown, with its own floating-point
+// renderer. It shares no code with the tables or the runtime queries.
+//
+// Exposed faces: faces of occupied truth voxels whose neighbour across the
+// face is free and connected through free space to the start (6-connected).
+// A face is observed from a pose when (1) the angle between its outward
+// normal and the ray from its voxel centre to the camera is under theta_max,
+// (2) its projected area, as pixel centres inside the projected quad and the
+// image, is at least p pixels, (3) at least one of those pixels is not hidden
+// by nearer truth geometry (a per-pixel depth test), and (4) its voxel centre
+// is within the coverage range and in front of the near plane.
+#pragma once
+
+#include <cstdint>
+#include <unordered_set>
+#include <vector>
+
+#include "config.hpp"
+#include "depth_camera.hpp"
+#include "world_grid.hpp"
+
+namespace excov::sim {
+
+// A voxel face: voxel key and direction 0..5 (-x, +x, -y, +y, -z, +z).
+struct Face {
+  VoxelKey voxel;
+  int dir;
+};
+
+class CoverageMetric {
+ public:
+  CoverageMetric(const WorldGrid& truth, const gen::Config& config);
+
+  [[nodiscard]] std::size_t exposed_count() const { return exposed_.size(); }
+  [[nodiscard]] std::size_t observed_count() const { return observed_.size(); }
+  [[nodiscard]] double observed_percent() const {
+    return exposed_.empty() ? 0.0 : 100.0 * static_cast<double>(observed_.size()) / static_cast<double>(exposed_.size());
+  }
+  [[nodiscard]] bool exposed(const Face& f) const { return exposed_.count(pack(f)) != 0; }
+  [[nodiscard]] bool observed(const Face& f) const { return observed_.count(pack(f)) != 0; }
+  // Free voxels reachable from the start.
+  [[nodiscard]] std::size_t reachable_free_count() const { return reachable_count_; }
+
+  // Renders the truth from `pose` and marks the exposed faces it observes.
+  // Returns how many were new.
+  std::size_t observe(const CameraPose& pose);
+  // The faces `pose` observes (exposed or not), without marking anything.
+  std::vector<Face> faces_seen(const CameraPose& pose) const;
+
+ private:
+  // 20 bits per axis (worlds stay within +-2^19 voxels) and 3 for the direction.
+  static std::uint64_t pack(const Face& f) {
+    constexpr std::uint64_t m = (1u << 20) - 1, off = 1u << 19;
+    return (((std::uint64_t(f.voxel.x) + off) & m) << 43) | (((std::uint64_t(f.voxel.y) + off) & m) << 23) |
+           (((std::uint64_t(f.voxel.z) + off) & m) << 3) | static_cast<std::uint64_t>(f.dir);
+  }
+
+  const WorldGrid& truth_;
+  gen::Config config_;
+  std::vector<char> reachable_;  // per truth cell
+  std::size_t reachable_count_ = 0;
+  std::unordered_set<std::uint64_t> exposed_, observed_;
+};
+
+}  // namespace excov::sim
