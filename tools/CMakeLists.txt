@@ -71,7 +71,7 @@ endif()
 
 # excov-sim (issue 4, in progress): worlds so far.
 add_library(excov_sim_lib STATIC sim/world_grid.cpp sim/office_world.cpp sim/world_loader.cpp sim/world_view.cpp
-  sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp)
+  sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp)
 target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(excov_sim_lib PUBLIC excov::runtime excov_gen_lib ${OpenCV_LIBS})
 if(TARGET excov::octomap)
@@ -81,6 +81,7 @@ else()
 endif()
 add_executable(excov-sim sim/main.cpp)
 target_link_libraries(excov-sim PRIVATE excov_sim_lib CLI11::CLI11)
+target_compile_definitions(excov-sim PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(benchmark_FOUND)
   add_executable(bench_mapping bench/bench_mapping.cpp)

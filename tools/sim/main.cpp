@@ -1,11 +1,17 @@
-// excov-sim: the simulator. This version has the world subcommand; the depth
-// camera, mapping, metric and experiment runner are the next steps (issue 4).
+// excov-sim: the simulator. `world` builds or loads a world and draws it;
+// `run` flies a scripted pilot with the depth camera, the beam-model map and
+// the independent coverage metric. The planner comes in a later issue.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
 
+#include <filesystem>
+#include <fstream>
+
+#include "config.hpp"
 #include "office_world.hpp"
+#include "pilot_run.hpp"
 #include "world_loader.hpp"
 #include "world_view.hpp"
 
@@ -30,10 +36,52 @@ int main(int argc, char** argv) {
   world->add_option("--out", png, "top view PNG to write")->required();
   world->add_option("--ply", ply, "also write the occupied voxel centres as an ASCII PLY");
 
+  auto* run = app.add_subcommand("run", "fly a scripted random-walk pilot through a world: metrics, CSV, picture");
+  std::string config_path = std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml", run_load, out_dir = "out/run";
+  excov::sim::RunOptions ro;
+  run->add_option("--config", config_path, "camera + MAV config")->capture_default_str()->check(CLI::ExistingFile);
+  run->add_option("--load", run_load, "world file (.bt, .ot, .pcd); default: the procedural office");
+  run->add_option("--seed", ro.seed, "pilot (and office) seed")->capture_default_str();
+  run->add_option("--steps", ro.steps, "moves to fly")->capture_default_str();
+  run->add_flag("--noise", ro.noise, "Kinect-like depth noise");
+  run->add_option("--out", out_dir, "output folder: report.json, steps.csv, coverage.png")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (run->parsed()) {
+    try {
+      const auto cfg = excov::gen::load_config(config_path);
+      const auto um = static_cast<std::uint32_t>(std::llround(cfg.voxel_size * 1e6));
+      excov::sim::WorldGrid w;
+      if (run_load.empty()) {
+        excov::sim::OfficeParams op;
+        op.voxel_size_um = um;
+        w = excov::sim::make_office(op);
+      } else {
+        excov::sim::LoadOptions l;
+        l.voxel_size_um = um;
+        w = excov::sim::load_world(run_load, l);
+      }
+      std::filesystem::create_directories(out_dir);
+      const auto rep = excov::sim::run_random_walk(w, cfg, ro, out_dir + "/coverage.png");
+      std::ofstream(out_dir + "/report.json") << excov::sim::to_json(rep);
+      std::ofstream(out_dir + "/steps.csv") << excov::sim::to_csv(rep);
+      std::cout << excov::sim::to_json(rep);
+      std::cerr << "excov-sim: wrote " << out_dir << "/report.json, steps.csv, coverage.png\n";
+      return rep.collisions == 0 ? 0 : 1;
+    } catch (const excov::gen::ConfigError& e) {
+      std::cerr << "excov-sim: invalid config: " << e.what() << "\n";
+      return 4;
+    } catch (const excov::sim::WorldError& e) {
+      std::cerr << "excov-sim: invalid world file: " << e.what() << "\n";
+      return 4;
+    } catch (const std::exception& e) {
+      std::cerr << "excov-sim: " << e.what() << "\n";
+      return 3;
+    }
   }
   try {
     const auto um = static_cast<std::uint32_t>(std::llround(voxel * 1e6));

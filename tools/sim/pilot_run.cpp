@@ -1,0 +1,163 @@
+#include "pilot_run.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "beam_integrator.hpp"
+#include "camera_model.hpp"
+#include "coverage_metric.hpp"
+#include "depth_camera.hpp"
+#include "excov/format/writer.hpp"
+#include "motion_primitives.hpp"
+#include "provenance.hpp"
+#include "swath.hpp"
+#include "yaw_set.hpp"
+
+namespace excov::sim {
+
+namespace {
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void draw_picture(const WorldGrid& w, const CoverageMetric& m, const std::vector<RunStep>& steps, const std::string& path) {
+  const int ppv = 3, W = w.size_x(), H = w.size_y();
+  cv::Mat img(H * ppv, W * ppv, CV_8UC3, cv::Scalar(255, 255, 255));
+  // Per column: exposed wall faces observed (green) or not (red), like Fig. 7.
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      int exposed = 0, seen = 0;
+      for (int z = w.min().z; z <= w.max().z; ++z)
+        for (int d = 0; d < 4; ++d) {
+          const Face f{{w.min().x + x, w.min().y + y, z}, d};
+          if (m.exposed(f)) {
+            ++exposed;
+            seen += m.observed(f);
+          }
+        }
+      if (!exposed) continue;
+      const double r = static_cast<double>(seen) / exposed;
+      const cv::Scalar col(40, static_cast<int>(60 + 160 * r), static_cast<int>(220 * (1 - r)));
+      cv::rectangle(img, cv::Rect(x * ppv, (H - 1 - y) * ppv, ppv, ppv), col, cv::FILLED);
+    }
+  for (std::size_t i = 1; i < steps.size(); ++i) {
+    auto px = [&](const VoxelKey& k) {
+      return cv::Point((k.x - w.min().x) * ppv + ppv / 2, (H - 1 - (k.y - w.min().y)) * ppv + ppv / 2);
+    };
+    cv::line(img, px(steps[i - 1].position), px(steps[i].position), cv::Scalar(200, 80, 0), 1, cv::LINE_AA);
+  }
+  if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write PNG");
+}
+}  // namespace
+
+RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, const RunOptions& o,
+                          const std::string& picture_path) {
+  const gen::CameraModel cam(config.camera);
+  const auto ys = gen::make_yaw_set(config.yaws);
+  auto prims = gen::make_primitives(config, cam, ys);
+  for (auto& p : prims) p.swath = gen::swath_voxels(config, ys.yaws[static_cast<std::size_t>(p.start_yaw)], p);
+  DepthNoise noise;
+  noise.enabled = o.noise;
+  noise.seed = o.seed;
+  const DepthCamera camera(config, noise);
+  BeamModel bm;
+  bm.max_range = config.camera.depth_far;
+  BeamIntegrator integ(camera.model(), bm);
+  VoxelMap map(truth.voxel_size_um());
+  CoverageMetric metric(truth, config);
+  std::mt19937 rng(o.seed);
+
+  RunReport rep;
+  rep.world = truth.name;
+  rep.pilot = "random-walk";
+  rep.seed = o.seed;
+  rep.config_signature = format::fnv1a64(gen::config_to_yaml(config));
+  VoxelKey pos = truth.start;
+  int yaw = 0;
+  double path = 0;
+  auto free_swath = [&](const gen::MotionPrimitive& p) {
+    for (const auto& v : p.swath)
+      if (truth.occupied({pos.x + v[0], pos.y + v[1], pos.z + v[2]})) return false;
+    return true;
+  };
+  for (std::size_t step = 0; step <= o.steps; ++step) {
+    const CameraPose pose = lattice_camera_pose(config, pos, static_cast<std::size_t>(yaw));
+    auto t0 = std::chrono::steady_clock::now();
+    const DepthImage img = camera.render(truth, pose, o.threads, static_cast<std::uint32_t>(step));
+    const double t_render = ms_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    integ.integrate(map, img, pose);
+    const double t_int = ms_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    metric.observe(pose);
+    const double t_met = ms_since(t0);
+    rep.steps.push_back({pos, yaw, path, metric.observed_count(), t_render, t_int, t_met});
+    if (step == o.steps) break;
+    // Next move: straight moves twice as likely as turns, only collision-free ones.
+    std::vector<const gen::MotionPrimitive*> ok;
+    for (const auto& p : prims)
+      if (p.start_yaw == yaw && free_swath(p)) {
+        ok.push_back(&p);
+        if (p.kind == format::PrimitiveKind::kStraight) ok.push_back(&p);
+      }
+    if (ok.empty()) break;  // boxed in
+    const auto& p = *ok[rng() % ok.size()];
+    // Executing it: the truth check again, counted (the pilot never errs, a planner might).
+    if (!free_swath(p)) ++rep.collisions;
+    pos = {pos.x + p.offset[0], pos.y + p.offset[1], pos.z + p.offset[2]};
+    yaw = p.end_yaw;
+    path += p.length_um / 1e6;
+  }
+  rep.exposed_faces = metric.exposed_count();
+  rep.observed_faces = metric.observed_count();
+  rep.observed_percent = metric.observed_percent();
+  rep.path_m = path;
+  // Exploration completeness: reachable free truth voxels the map knows as free.
+  std::size_t known = 0, total = 0;
+  for (int z = truth.min().z; z <= truth.max().z; ++z)
+    for (int y = truth.min().y; y <= truth.max().y; ++y)
+      for (int x = truth.min().x; x <= truth.max().x; ++x)
+        if (!truth.occupied({x, y, z})) {
+          ++total;
+          known += map.label({x, y, z}) == Label::kFree;
+        }
+  (void)total;
+  rep.known_free_percent = metric.reachable_free_count() ? 100.0 * static_cast<double>(known) / metric.reachable_free_count() : 0;
+  if (!picture_path.empty()) draw_picture(truth, metric, rep.steps, picture_path);
+  return rep;
+}
+
+std::string to_json(const RunReport& r) {
+  std::ostringstream o;
+  double render = 0, integ = 0, met = 0;
+  for (const auto& s : r.steps) render += s.render_ms, integ += s.integrate_ms, met += s.metric_ms;
+  const double n = r.steps.empty() ? 1 : static_cast<double>(r.steps.size());
+  char sig[32];
+  std::snprintf(sig, sizeof sig, "%016llx", static_cast<unsigned long long>(r.config_signature));
+  o << "{\"world\":\"" << r.world << "\",\"pilot\":\"" << r.pilot << "\",\"seed\":" << r.seed << ",\"config_signature\":\""
+    << sig << "\",\"states\":" << r.steps.size() << ",\"exposed_faces\":" << r.exposed_faces << ",\"observed_faces\":"
+    << r.observed_faces << ",\"observed_percent\":" << r.observed_percent << ",\"known_free_percent\":" << r.known_free_percent
+    << ",\"path_m\":" << r.path_m << ",\"collisions\":" << r.collisions << ",\"ms_per_state\":{\"render\":" << render / n
+    << ",\"integrate\":" << integ / n << ",\"metric\":" << met / n << "}}\n";
+  return o.str();
+}
+
+std::string to_csv(const RunReport& r) {
+  std::ostringstream o;
+  o << "step,x,y,z,yaw,path_m,faces_observed,render_ms,integrate_ms,metric_ms\n";
+  for (std::size_t i = 0; i < r.steps.size(); ++i) {
+    const auto& s = r.steps[i];
+    o << i << "," << s.position.x << "," << s.position.y << "," << s.position.z << "," << s.yaw << "," << s.path_m << ","
+      << s.faces_observed << "," << s.render_ms << "," << s.integrate_ms << "," << s.metric_ms << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace excov::sim

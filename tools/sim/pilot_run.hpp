@@ -1,0 +1,52 @@
+// A scripted run through a world: a pilot picks lattice moves (the config's
+// motion primitives), every executed state is collision-checked against the
+// ground truth with the primitive's swath, rendered, integrated into the
+// runtime's VoxelMap and scored by the independent coverage metric. The
+// planner issue replaces the pilot; everything else stays.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "world_grid.hpp"
+
+namespace excov::sim {
+
+struct RunOptions {
+  std::size_t steps = 200;
+  std::uint32_t seed = 1;
+  bool noise = false;
+  unsigned threads = 2;
+};
+
+struct RunStep {
+  VoxelKey position;
+  int yaw;
+  double path_m;
+  std::size_t faces_observed;
+  double render_ms, integrate_ms, metric_ms;
+};
+
+struct RunReport {
+  std::string world, pilot;
+  std::uint64_t config_signature = 0;
+  std::uint32_t seed = 0;
+  std::size_t exposed_faces = 0, observed_faces = 0;
+  double observed_percent = 0;
+  double known_free_percent = 0;  // reachable free truth voxels the map knows as free
+  double path_m = 0;
+  std::size_t collisions = 0;     // executed moves whose swath hit truth geometry (must be 0)
+  std::vector<RunStep> steps;
+};
+
+// Random-walk pilot: at each state, a uniformly chosen collision-free move
+// (by the truth: it is a test pilot), preferring straight moves.
+RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, const RunOptions& options,
+                          const std::string& picture_path = "");
+
+std::string to_json(const RunReport& r);
+std::string to_csv(const RunReport& r);
+
+}  // namespace excov::sim
