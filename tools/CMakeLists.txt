@@ -39,7 +39,7 @@ set(EXCOV_GEN_SOURCES
   gen/provenance.cpp
   gen/table_builder.cpp)
 add_library(excov_gen_lib STATIC ${EXCOV_GEN_SOURCES})
-target_include_directories(excov_gen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gen)
+target_include_directories(excov_gen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gen ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(excov_gen_lib PUBLIC excov::format Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
   Boost::serialization PRIVATE CGAL::CGAL)
 find_package(Threads REQUIRED)

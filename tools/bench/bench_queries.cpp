@@ -264,19 +264,16 @@ void BM_InformationGain(benchmark::State& st) {
   st.counters["gain_avg"] = double(sum) / double(st.iterations());
 }
 // One state over and over: the table's part stays in cache (best case).
-void BM_InformationGain_SameState(benchmark::State& st) {
+template <class Query>
+void same_state(benchmark::State& st, Query query) {
   auto& w = World::get();
   QueryScratch scratch(w.tables);
   const auto s = w.states[static_cast<std::size_t>(st.range(0))];
-  for (auto _ : st) benchmark::DoNotOptimize(information_gain(w.map, w.tables, s, scratch).value());
+  for (auto _ : st) benchmark::DoNotOptimize(query(w.map, w.tables, s, scratch).value());
 }
+void BM_InformationGain_SameState(benchmark::State& st) { same_state(st, information_gain<VoxelMap>); }
+void BM_CoverageGain_SameState(benchmark::State& st) { same_state(st, coverage_gain<VoxelMap>); }
 BENCHMARK(BM_InformationGain_SameState)->Arg(3)->Arg(12)->Unit(benchmark::kMicrosecond);
-void BM_CoverageGain_SameState(benchmark::State& st) {
-  auto& w = World::get();
-  QueryScratch scratch(w.tables);
-  const auto s = w.states[static_cast<std::size_t>(st.range(0))];
-  for (auto _ : st) benchmark::DoNotOptimize(coverage_gain(w.map, w.tables, s, scratch).value());
-}
 BENCHMARK(BM_CoverageGain_SameState)->Arg(3)->Unit(benchmark::kMicrosecond);
 void BM_InformationGain_PaperAlg1(benchmark::State& st) {
   auto& w = World::get();

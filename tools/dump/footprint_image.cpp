@@ -1,5 +1,7 @@
 #include "footprint_image.hpp"
 
+#include "png_file.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -45,13 +47,7 @@ void write_footprint_png(const format::TableView& t, unsigned yaw, const std::st
         }
     }
   }
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, img);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
-  }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  tools::write_png(path, img);
 }
 
 }  // namespace excov::dump

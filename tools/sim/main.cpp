@@ -15,6 +15,26 @@
 #include "world_loader.hpp"
 #include "world_view.hpp"
 
+namespace {
+// Runs a subcommand and maps its errors to exit codes: 4 for a bad input
+// file (config or world), 3 for anything else (I/O).
+template <class Fn>
+int guarded(Fn&& fn) {
+  try {
+    return fn();
+  } catch (const excov::gen::ConfigError& e) {
+    std::cerr << "excov-sim: invalid config: " << e.what() << "\n";
+    return 4;
+  } catch (const excov::sim::WorldError& e) {
+    std::cerr << "excov-sim: invalid world file: " << e.what() << "\n";
+    return 4;
+  } catch (const std::exception& e) {
+    std::cerr << "excov-sim: " << e.what() << "\n";
+    return 3;
+  }
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"excov-sim: simulated exploration and coverage (worlds, depth camera, mapping, metric)"};
   app.require_subcommand(1);
@@ -52,7 +72,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (run->parsed()) {
-    try {
+    return guarded([&] {
       const auto cfg = excov::gen::load_config(config_path);
       const auto um = static_cast<std::uint32_t>(std::llround(cfg.voxel_size * 1e6));
       excov::sim::WorldGrid w;
@@ -72,18 +92,9 @@ int main(int argc, char** argv) {
       std::cout << excov::sim::to_json(rep);
       std::cerr << "excov-sim: wrote " << out_dir << "/report.json, steps.csv, coverage.png\n";
       return rep.collisions == 0 ? 0 : 1;
-    } catch (const excov::gen::ConfigError& e) {
-      std::cerr << "excov-sim: invalid config: " << e.what() << "\n";
-      return 4;
-    } catch (const excov::sim::WorldError& e) {
-      std::cerr << "excov-sim: invalid world file: " << e.what() << "\n";
-      return 4;
-    } catch (const std::exception& e) {
-      std::cerr << "excov-sim: " << e.what() << "\n";
-      return 3;
-    }
+    });
   }
-  try {
+  return guarded([&] {
     const auto um = static_cast<std::uint32_t>(std::llround(voxel * 1e6));
     excov::sim::WorldGrid w;
     if (load.empty()) {
@@ -98,12 +109,6 @@ int main(int argc, char** argv) {
     std::printf("%s: %d x %d x %d voxels of %.3f m, %zu occupied, start voxel (%d, %d, %d); wrote %s%s%s\n", w.name.c_str(),
                 w.size_x(), w.size_y(), w.size_z(), voxel, w.occupied_count(), w.start.x, w.start.y, w.start.z, png.c_str(),
                 ply.empty() ? "" : " and ", ply.c_str());
-  } catch (const excov::sim::WorldError& e) {
-    std::cerr << "excov-sim: invalid world file: " << e.what() << "\n";
-    return 4;
-  } catch (const std::exception& e) {
-    std::cerr << "excov-sim: " << e.what() << "\n";
-    return 3;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -16,6 +16,7 @@
 #include "depth_camera.hpp"
 #include "excov/format/writer.hpp"
 #include "motion_primitives.hpp"
+#include "png_file.hpp"
 #include "provenance.hpp"
 #include "swath.hpp"
 #include "yaw_set.hpp"
@@ -53,7 +54,7 @@ void draw_picture(const WorldGrid& w, const CoverageMetric& m, const std::vector
     };
     cv::line(img, px(steps[i - 1].position), px(steps[i].position), cv::Scalar(200, 80, 0), 1, cv::LINE_AA);
   }
-  if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write PNG");
+  tools::write_png(path, img);
 }
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "world_view.hpp"
 
+#include "png_file.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -34,13 +36,7 @@ void write_top_view_png(const WorldGrid& w, const std::string& path, int ppv) {
     }
   const int sx = w.start.x - w.min().x, sy = w.start.y - w.min().y;
   cv::circle(img, cv::Point(sx * ppv + ppv / 2, (H - 1 - sy) * ppv + ppv / 2), 3 * ppv, cv::Scalar(0, 0, 230), cv::FILLED);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, img);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot write PNG: " + e.what());
-  }
-  if (!ok) throw std::runtime_error(path + ": cannot write PNG");
+  tools::write_png(path, img);
 }
 
 void write_ply(const WorldGrid& w, const std::string& path) {
