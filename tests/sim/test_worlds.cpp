@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <queue>
+#include <set>
 
 #include "office_world.hpp"
 #include "world_loader.hpp"
@@ -198,4 +199,96 @@ TEST(RealEnvironments, PointCloudsWithinTheirDocumentedBoxes) {
     EXPECT_EQ(w.max().z - 1, static_cast<int>(std::floor(c.hi[2] / s))) << c.file;
     EXPECT_GT(w.occupied_count(), 10000u) << c.file;
   }
+}
+
+namespace {
+// One triangle in the plane z = 1/16 m with vertices (1/16,1/16), (5/16,1/16),
+// (1/16,5/16), at 0.125 m voxels: every coordinate is a dyadic number, so the
+// geometry is exact. By hand, in layer z = 0: the hypotenuse x + y = 3/8
+// passes through the voxel corners (1/4, 1/8) and (1/8, 1/4), so the closed
+// cubes (2,1) and (1,2) touch it; with (0,0), (1,0), (2,0), (0,1), (1,1),
+// (0,2) that is 8 voxels, and no other layer.
+const std::set<std::array<int, 3>> kTriangleVoxels{{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0},
+                                                   {1, 1, 0}, {0, 2, 0}, {2, 1, 0}, {1, 2, 0}};
+std::set<std::array<int, 3>> occupied_set(const WorldGrid& w) {
+  std::set<std::array<int, 3>> s;
+  for (int z = w.min().z; z <= w.max().z; ++z)
+    for (int y = w.min().y; y <= w.max().y; ++y)
+      for (int x = w.min().x; x <= w.max().x; ++x)
+        if (w.occupied({x, y, z})) s.insert({x, y, z});
+  return s;
+}
+excov::sim::LoadOptions eighth() {
+  excov::sim::LoadOptions o;
+  o.voxel_size_um = 125000;
+  return o;
+}
+}  // namespace
+
+TEST(MeshLoaders, OneTriangleExactlyInEveryFormat) {
+  const std::string stl_ascii = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0.0625 0.0625 0.0625\n"
+                                "vertex 0.3125 0.0625 0.0625\nvertex 0.0625 0.3125 0.0625\nendloop\nendfacet\nendsolid t\n";
+  std::string stl_bin(80, ' ');
+  const std::uint32_t one = 1;
+  stl_bin.append(reinterpret_cast<const char*>(&one), 4);
+  const float tri[12] = {0, 0, 1, 0.0625f, 0.0625f, 0.0625f, 0.3125f, 0.0625f, 0.0625f, 0.0625f, 0.3125f, 0.0625f};
+  stl_bin.append(reinterpret_cast<const char*>(tri), 48);
+  stl_bin.append(2, '\0');
+  const std::string obj = "# one triangle\nv 0.0625 0.0625 0.0625\nv 0.3125 0.0625 0.0625\nv 0.0625 0.3125 0.0625\nf 1 2 3\n";
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                          "0.0625 0.0625 0.0625\n0.3125 0.0625 0.0625\n0.0625 0.3125 0.0625\n3 0 1 2\n";
+  for (const auto& [name, content] : std::vector<std::pair<std::string, std::string>>{
+           {"a.stl", stl_ascii}, {"b.stl", stl_bin}, {"c.obj", obj}, {"d.ply", ply}}) {
+    const auto w = excov::sim::load_world(tmp_file(name, content), eighth());
+    EXPECT_EQ(occupied_set(w), kTriangleVoxels) << name;
+  }
+}
+
+TEST(MeshLoaders, PlyBinaryPointCloudAndObjPolygons) {
+  std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+                    "property double z\nproperty uchar red\nend_header\n";
+  const double pts[2][3] = {{0.0625, 0.0625, 0.0625}, {1.0625, 0.0625, 0.0625}};
+  for (const auto& p : pts) {
+    ply.append(reinterpret_cast<const char*>(p), 24);
+    ply.push_back('\x7f');
+  }
+  auto w = excov::sim::load_world(tmp_file("p.ply", ply), eighth());
+  EXPECT_EQ(occupied_set(w), (std::set<std::array<int, 3>>{{0, 0, 0}, {8, 0, 0}}));
+  // A quad as one polygon (fanned) with a negative (relative) index.
+  const std::string obj = "v 0.0625 0.0625 0.0625\nv 0.1875 0.0625 0.0625\nv 0.1875 0.1875 0.0625\nv 0.0625 0.1875 0.0625\n"
+                          "f 1/1 2/2 3/3 -1\n";
+  w = excov::sim::load_world(tmp_file("q.obj", obj), eighth());
+  EXPECT_EQ(occupied_set(w), (std::set<std::array<int, 3>>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}));
+}
+
+TEST(MeshLoaders, BadFilesNameFileAndPlace) {
+  std::string stl_bin(80, ' ');
+  const std::uint32_t two = 2;
+  stl_bin.append(reinterpret_cast<const char*>(&two), 4);
+  stl_bin.append(60, '\0');  // 2 triangles need 100 bytes
+  auto e = error_of(tmp_file("t.stl", stl_bin));
+  EXPECT_NE(e.find("t.stl:byte 80: binary STL says 2 triangles (184 bytes) but the file has 144 bytes"), std::string::npos) << e;
+  e = error_of(tmp_file("u.stl", "solid x\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"));
+  EXPECT_NE(e.find("u.stl:line 4: truncated: a facet ends after 2 vertices"), std::string::npos) << e;
+  e = error_of(tmp_file("n.stl", "solid x\nvertex 0 0 nan\nvertex 1 0 0\nvertex 0 1 0\n"));
+  EXPECT_NE(e.find("n.stl:line 2: vertex is not finite"), std::string::npos) << e;
+  e = error_of(tmp_file("i.obj", "v 0 0 0\nv 1 0 0\nf 1 2 7\n"));
+  EXPECT_NE(e.find("i.obj:line 3: face index 7 outside the 2 vertices so far"), std::string::npos) << e;
+  e = error_of(tmp_file("e.obj", "# nothing\n"));
+  EXPECT_NE(e.find("e.obj: OBJ has no faces (empty)"), std::string::npos) << e;
+  e = error_of(tmp_file("h.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"));
+  EXPECT_NE(e.find("h.ply:line 4: truncated header"), std::string::npos) << e;
+  e = error_of(tmp_file("r.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+                                 "end_header\n0 0 0\n"));
+  EXPECT_NE(e.find("r.ply:line 8: truncated: element vertex has fewer than 2 rows"), std::string::npos) << e;
+  e = error_of(tmp_file("m.ply", "plx\n"));
+  EXPECT_NE(e.find("m.ply:line 1: not a PLY file"), std::string::npos) << e;
+}
+
+TEST(WorldLoader, StrayFarPointIsAClearErrorNotAnOutOfMemory) {
+  const auto path = tmp_file("far.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n5000 5000 5000\n");
+  const auto e = error_of(path);
+  EXPECT_NE(e.find("far.pcd: the world's box is"), std::string::npos) << e;
+  EXPECT_NE(e.find("at most 2e9"), std::string::npos) << e;
 }

@@ -1,5 +1,7 @@
 #include "world_loader.hpp"
 
+#include "mesh_files.hpp"
+
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -192,12 +194,16 @@ std::vector<std::pair<P3, double>> read_octree(const std::string& path) {
 WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   const std::string ext = extension(path);
   std::vector<std::pair<P3, double>> cubes;  // edge 0: a point
+  MeshData mesh;
   if (ext == "pcd") {
     for (const auto& p : read_pcd(path)) cubes.push_back({p, 0.0});
   } else if (ext == "bt" || ext == "ot") {
     cubes = read_octree(path);
+  } else if (ext == "stl" || ext == "obj" || ext == "ply") {
+    mesh = ext == "stl" ? read_stl(path) : ext == "obj" ? read_obj(path) : read_ply(path);
+    for (const auto& p : mesh.points) cubes.push_back({p, 0.0});
   } else {
-    fail(path, "", "unknown world file type '." + ext + "' (expected .bt, .ot or .pcd)");
+    fail(path, "", "unknown world file type '." + ext + "' (expected .bt, .ot, .pcd, .ply, .stl or .obj)");
   }
   const double s = o.voxel_size_um / 1e6, c = std::cos(o.yaw_deg * M_PI / 180), sn = std::sin(o.yaw_deg * M_PI / 180);
   auto transform = [&](const P3& p) {
@@ -221,6 +227,12 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
           keys.push_back({static_cast<std::int32_t>(std::floor(x / s)), static_cast<std::int32_t>(std::floor(y / s)),
                           static_cast<std::int32_t>(std::floor(z / s))});
   }
+  // Triangles: every voxel whose closed cube meets one (exact predicates).
+  for (auto& t : mesh.triangles)
+    for (auto& v : t) v = transform(v);
+  const auto tri_keys = voxelize_triangles(mesh.triangles, s);
+  keys.insert(keys.end(), tri_keys.begin(), tri_keys.end());
+  if (keys.empty()) fail(path, "", "nothing to voxelise (empty)");
   VoxelKey lo{INT32_MAX, INT32_MAX, INT32_MAX}, hi{INT32_MIN, INT32_MIN, INT32_MIN};
   for (const auto& k : keys) {
     if (!kKeyRange.contains(k)) fail(path, "", "a point lies outside excov's key range (coordinates too large)");
@@ -230,6 +242,10 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   // One voxel of margin, plus the optional floor and ceiling slabs.
   const VoxelKey gmin{lo.x - 1, lo.y - 1, lo.z - 1 - (o.add_floor ? 1 : 0)};
   const VoxelKey gmax{hi.x + 1, hi.y + 1, hi.z + 1 + (o.add_ceiling ? 1 : 0)};
+  const double volume = double(gmax.x - gmin.x + 1) * double(gmax.y - gmin.y + 1) * double(gmax.z - gmin.z + 1);
+  if (volume > 2e9)
+    fail(path, "", "the world's box is " + std::to_string(static_cast<long long>(volume)) +
+                       " voxels at this resolution (at most 2e9): stray points far away, or a coarser --voxel needed");
   WorldGrid w(o.voxel_size_um, gmin, gmax.x - gmin.x + 1, gmax.y - gmin.y + 1, gmax.z - gmin.z + 1);
   w.name = path.substr(path.find_last_of('/') + 1);
   for (const auto& k : keys) w.set_occupied(k);
@@ -247,9 +263,9 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   }
   want = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2, std::min(hi.z, lo.z + static_cast<std::int32_t>(std::lround(1.0 / s)))};
   long best = std::numeric_limits<long>::max();
-  for (std::int32_t z = gmin.z + 1; z < gmax.z; ++z)
-    for (std::int32_t y = gmin.y + 1; y < gmax.y; ++y)
-      for (std::int32_t x = gmin.x + 1; x < gmax.x; ++x) {
+  for (std::int32_t z = gmin.z; z <= gmax.z; ++z)
+    for (std::int32_t y = gmin.y; y <= gmax.y; ++y)
+      for (std::int32_t x = gmin.x; x <= gmax.x; ++x) {
         const long d = long(x - want.x) * (x - want.x) + long(y - want.y) * (y - want.y) + 4L * (z - want.z) * (z - want.z);
         if (d < best && !w.occupied({x, y, z})) {
           best = d;

@@ -1,5 +1,7 @@
-// Worlds made by others: OctoMap .bt / .ot and PCD point clouds (ascii and
-// binary, x y z fields) voxelised at a chosen resolution, with an optional
+// Worlds made by others: OctoMap .bt / .ot, PCD point clouds (ascii and
+// binary, x y z fields), PLY point clouds and meshes, STL (ascii and binary)
+// and OBJ meshes (a voxel is occupied when its closed cube meets a triangle,
+// decided exactly), voxelised at a chosen resolution, with an optional
 // floor and ceiling to close a walls-only scan, a world-frame transform and a
 // start. Bad files (truncated, wrong header, NaNs, empty) throw WorldError
 // naming the file and the line or byte offset.
@@ -30,7 +32,7 @@ struct LoadOptions {
   std::optional<std::array<double, 3>> start;
 };
 
-// By extension: .bt, .ot, .pcd.
+// By extension: .bt, .ot, .pcd, .ply, .stl, .obj.
 WorldGrid load_world(const std::string& path, const LoadOptions& options = {});
 
 }  // namespace excov::sim
