@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   excov::sim::OfficeParams office;
   excov::sim::LoadOptions lo;
   double voxel = 0.1;
-  world->add_option("--load", load, "world file made by others: .bt, .ot or .pcd (default: the procedural office)");
+  world->add_option("--load", load, "world file made by others: .bt, .ot, .pcd, .ply, .stl or .obj (default: the procedural office)");
   world->add_option("--seed", office.seed, "procedural office seed")->capture_default_str();
   world->add_option("--voxel", voxel, "voxel size, metres")->capture_default_str()->check(CLI::PositiveNumber);
   world->add_flag("--floor", lo.add_floor, "--load: close the scan with a floor slab");
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   std::string config_path = std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml", run_load, out_dir = "out/run";
   excov::sim::RunOptions ro;
   run->add_option("--config", config_path, "camera + MAV config")->capture_default_str()->check(CLI::ExistingFile);
-  run->add_option("--load", run_load, "world file (.bt, .ot, .pcd); default: the procedural office");
+  run->add_option("--load", run_load, "world file (.bt, .ot, .pcd, .ply, .stl, .obj); default: the procedural office");
   run->add_option("--seed", ro.seed, "pilot (and office) seed")->capture_default_str();
   run->add_option("--steps", ro.steps, "moves to fly")->capture_default_str();
   run->add_flag("--noise", ro.noise, "Kinect-like depth noise");
