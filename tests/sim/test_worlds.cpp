@@ -290,5 +290,12 @@ TEST(WorldLoader, StrayFarPointIsAClearErrorNotAnOutOfMemory) {
   const auto path = tmp_file("far.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n5000 5000 5000\n");
   const auto e = error_of(path);
   EXPECT_NE(e.find("far.pcd: the world's box is"), std::string::npos) << e;
-  EXPECT_NE(e.find("at most 2e9"), std::string::npos) << e;
+  EXPECT_NE(e.find("(at most 2000000000)"), std::string::npos) << e;
+}
+
+TEST(WorldLoader, FuzzRegressionPointsWithoutACount) {
+  // Found by fuzz_world: "POINTS" with no value threw std::out_of_range
+  // past the loader's WorldError contract.
+  const auto e = error_of(tmp_file("fz.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS \nDATA ascii\n"));
+  EXPECT_NE(e.find("fz.pcd:line 4: header field POINTS: expected one count"), std::string::npos) << e;
 }

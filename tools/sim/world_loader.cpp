@@ -63,15 +63,20 @@ std::vector<P3> read_pcd(const std::string& path) {
         fail(path, "line " + std::to_string(line_no), "header field " + key + ": expected a count, got '" + t + "'");
       }
     };
+    auto one = [&]() {  // the single value of WIDTH / HEIGHT / POINTS
+      const auto v = rest();
+      if (v.size() != 1) fail(path, "line " + std::to_string(line_no), "header field " + key + ": expected one count");
+      return num(v[0]);
+    };
     if (key == "VERSION") continue;
     if (key == "FIELDS") fields = rest();
     else if (key == "SIZE") for (const auto& t : rest()) sizes.push_back(static_cast<int>(num(t)));
     else if (key == "TYPE") for (const auto& t : rest()) types.push_back(t.empty() ? '?' : t[0]);
     else if (key == "COUNT") for (const auto& t : rest()) counts.push_back(static_cast<int>(num(t)));
-    else if (key == "WIDTH") width = static_cast<std::size_t>(num(rest().at(0)));
-    else if (key == "HEIGHT") height = static_cast<std::size_t>(num(rest().at(0)));
+    else if (key == "WIDTH") width = static_cast<std::size_t>(one());
+    else if (key == "HEIGHT") height = static_cast<std::size_t>(one());
     else if (key == "VIEWPOINT") continue;
-    else if (key == "POINTS") { points = static_cast<std::size_t>(num(rest().at(0))); have_points = true; }
+    else if (key == "POINTS") { points = static_cast<std::size_t>(one()); have_points = true; }
     else if (key == "DATA") { auto r = rest(); data = r.empty() ? "" : r[0]; break; }
     else fail(path, "line " + std::to_string(line_no), "not a PCD header line: '" + line.substr(0, 40) + "'");
   }
@@ -230,6 +235,21 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   // Triangles: every voxel whose closed cube meets one (exact predicates).
   for (auto& t : mesh.triangles)
     for (auto& v : t) v = transform(v);
+  {
+    // Size the box before voxelising: a huge triangle must fail fast, not loop.
+    double lo3[3] = {INFINITY, INFINITY, INFINITY}, hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (const auto& t : mesh.triangles)
+      for (const auto& v : t)
+        for (int a = 0; a < 3; ++a) lo3[a] = std::min(lo3[a], v[a]), hi3[a] = std::max(hi3[a], v[a]);
+    if (!mesh.triangles.empty()) {
+      const double vol = (std::floor(hi3[0] / s) - std::floor(lo3[0] / s) + 3) * (std::floor(hi3[1] / s) - std::floor(lo3[1] / s) + 3) *
+                         (std::floor(hi3[2] / s) - std::floor(lo3[2] / s) + 3);
+      if (!(vol <= o.max_voxels))
+        fail(path, "", "the mesh's box is " + std::to_string(static_cast<long long>(std::min(vol, 9e18))) +
+                           " voxels at this resolution (at most " + std::to_string(static_cast<long long>(o.max_voxels)) +
+                           "): a coarser --voxel is needed");
+    }
+  }
   const auto tri_keys = voxelize_triangles(mesh.triangles, s);
   keys.insert(keys.end(), tri_keys.begin(), tri_keys.end());
   if (keys.empty()) fail(path, "", "nothing to voxelise (empty)");
@@ -243,9 +263,9 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   const VoxelKey gmin{lo.x - 1, lo.y - 1, lo.z - 1 - (o.add_floor ? 1 : 0)};
   const VoxelKey gmax{hi.x + 1, hi.y + 1, hi.z + 1 + (o.add_ceiling ? 1 : 0)};
   const double volume = double(gmax.x - gmin.x + 1) * double(gmax.y - gmin.y + 1) * double(gmax.z - gmin.z + 1);
-  if (volume > 2e9)
-    fail(path, "", "the world's box is " + std::to_string(static_cast<long long>(volume)) +
-                       " voxels at this resolution (at most 2e9): stray points far away, or a coarser --voxel needed");
+  if (volume > o.max_voxels)
+    fail(path, "", "the world's box is " + std::to_string(static_cast<long long>(volume)) + " voxels at this resolution (at most " +
+                       std::to_string(static_cast<long long>(o.max_voxels)) + "): stray points far away, or a coarser --voxel needed");
   WorldGrid w(o.voxel_size_um, gmin, gmax.x - gmin.x + 1, gmax.y - gmin.y + 1, gmax.z - gmin.z + 1);
   w.name = path.substr(path.find_last_of('/') + 1);
   for (const auto& k : keys) w.set_occupied(k);

@@ -30,6 +30,9 @@ struct LoadOptions {
   // Start position in metres (after the transform); default: the free voxel
   // nearest to the centre of the box at 1 m above its floor.
   std::optional<std::array<double, 3>> start;
+  // Largest world box accepted, in voxels (a stray far point would otherwise
+  // ask for gigabytes).
+  double max_voxels = 2e9;
 };
 
 // By extension: .bt, .ot, .pcd, .ply, .stl, .obj.
