@@ -252,17 +252,21 @@ std::uint32_t coverage_z_buffer(const VoxelMap& map, const Tables& t, LatticeSta
 
 // ---- benchmarks ---------------------------------------------------------------
 
-void BM_InformationGain(benchmark::State& st) {
+// The fast queries, cycling through the 16 yaws at the boundary state.
+template <class Query>
+void sweep(benchmark::State& st, Query query) {
   auto& w = World::get();
   QueryScratch scratch(w.tables);
   std::size_t i = 0;
   std::uint64_t sum = 0;
   for (auto _ : st) {
-    auto r = information_gain(w.map, w.tables, w.states[i++ % w.states.size()], scratch);
+    auto r = query(w.map, w.tables, w.states[i++ % w.states.size()], scratch);
     benchmark::DoNotOptimize(sum += r.value());
   }
   st.counters["gain_avg"] = double(sum) / double(st.iterations());
 }
+void BM_InformationGain(benchmark::State& st) { sweep(st, information_gain<VoxelMap>); }
+void BM_CoverageGain(benchmark::State& st) { sweep(st, coverage_gain<VoxelMap>); }
 // One state over and over: the table's part stays in cache (best case).
 template <class Query>
 void same_state(benchmark::State& st, Query query) {
@@ -287,17 +291,6 @@ void BM_InformationGain_FloatRayMarching(benchmark::State& st) {
   std::vector<std::uint8_t> box, inf;
   std::size_t i = 0;
   for (auto _ : st) benchmark::DoNotOptimize(information_gain_ray_marching(w.map, w.tables, w.states[i++ % w.states.size()], box, inf));
-}
-void BM_CoverageGain(benchmark::State& st) {
-  auto& w = World::get();
-  QueryScratch scratch(w.tables);
-  std::size_t i = 0;
-  std::uint64_t sum = 0;
-  for (auto _ : st) {
-    auto r = coverage_gain(w.map, w.tables, w.states[i++ % w.states.size()], scratch);
-    benchmark::DoNotOptimize(sum += r.value());
-  }
-  st.counters["gain_avg"] = double(sum) / double(st.iterations());
 }
 void BM_CoverageGain_PaperAlg2(benchmark::State& st) {
   auto& w = World::get();
