@@ -42,7 +42,11 @@ TEST(DepthCamera, WallAtAKnownDistance) {
   // Beyond the range: nothing.
   const auto far_pose = excov::sim::lattice_camera_pose(c, {-30, 10, 10}, 0);  // 5.9 m away, range 4 m
   const auto none = cam.render(w, far_pose);
-  for (float d : none.depth) ASSERT_EQ(d, 0.f);
+  for (float d : none.depth) ASSERT_EQ(d, excov::sim::kNoReturn);
+  // Nearer than the 0.3 m near limit: too close, which is not a miss.
+  const auto near_pose = excov::sim::lattice_camera_pose(c, {27, 10, 10}, 0);  // camera at 2.85 m, wall at 3.0 m
+  const auto close = cam.render(w, near_pose);
+  for (float d : close.depth) ASSERT_EQ(d, excov::sim::kTooClose);
 }
 
 TEST(DepthCamera, MatchesBruteForceRayBoxIntersection) {
@@ -85,10 +89,11 @@ TEST(DepthCamera, MatchesBruteForceRayBoxIntersection) {
               if (t0 < t1 && t0 > 0) best = std::min(best, t0);
             }
         best *= 0.1;
-        const double want = best <= 1.0 && best >= 0.15 ? best : 0.0;
         const double got = img.at(u, v);
-        ASSERT_NEAR(got, want, 1e-6) << "yaw " << yaw << " pixel " << u << "," << v;
-        hits += want > 0;
+        if (best > 1.0) ASSERT_EQ(got, excov::sim::kNoReturn) << "yaw " << yaw << " pixel " << u << "," << v;
+        else if (best < 0.15) ASSERT_EQ(got, excov::sim::kTooClose) << "yaw " << yaw << " pixel " << u << "," << v;
+        else ASSERT_NEAR(got, best, 1e-6) << "yaw " << yaw << " pixel " << u << "," << v;
+        hits += best <= 1.0 && best >= 0.15;
       }
     EXPECT_GT(hits, 100) << "yaw " << yaw;
   }
@@ -134,4 +139,9 @@ TEST(BeamIntegrator, FreeInFrontOccupiedAtTheWallUntouchedBehind) {
   excov::sim::BeamIntegrator(cam.model(), {}).integrate(open, cam.render(empty, pose), pose);
   EXPECT_EQ(open.label({45, 10, 10}), excov::Label::kFree);   // 4.5 m - 1.15 = 3.35 m ahead
   EXPECT_EQ(open.label({55, 10, 10}), excov::Label::kUnknown);  // 5.35 m ahead
+  // Too close to measure: nothing is cleared (it is not a miss).
+  excov::VoxelMap close(100000);
+  const auto near_pose = excov::sim::lattice_camera_pose(c, {27, 10, 10}, 0);
+  EXPECT_EQ(excov::sim::BeamIntegrator(cam.model(), {}).integrate(close, cam.render(w, near_pose), near_pose), 0u);
+  EXPECT_EQ(close.label({40, 10, 10}), excov::Label::kUnknown);
 }

@@ -70,7 +70,8 @@ if [ -n "$SIM" ]; then
   contains "world summary" "$T/out" "office-seed1: 200 x 150 x 30 voxels"
   head -c 8 "$T/office.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "world PNG" 0 $?
   head -1 "$T/office.ply" | grep -q '^ply$'; check "world PLY" 0 $?
-  "$SIM" run --steps 8 --out "$T/run" > "$T/out" 2> "$T/err"; check "excov-sim run (8 moves)" 0 $?
+  "$SIM" run --steps 8 --snapshots 4 --out "$T/run" > "$T/out" 2> "$T/err"; check "excov-sim run (8 moves)" 0 $?
+  [ -s "$T/run/depth-00004.png" ] && [ -s "$T/run/map-00008.png" ]; check "snapshots every 4 states" 0 $?
   contains "run report: no collisions" "$T/run/report.json" '"collisions":0'
   contains "run report: states" "$T/run/report.json" '"states":9'
   grep -q '"observed_faces":0,' "$T/run/report.json" && { echo "FAIL: a run observed nothing"; fails=$((fails + 1)); }

@@ -67,7 +67,9 @@ void BM_OctoMapInsertPointCloud(benchmark::State& st) {
   const auto& rays = s.camera.model().pixel_rays();
   for (std::size_t k = 0; k < 16; ++k)
     for (std::size_t i = 0; i < rays.size(); ++i) {
-      const double z = s.images[k].depth[i] > 0 ? s.images[k].depth[i] : 4.0;
+      const float zi = s.images[k].depth[i];
+      if (zi == sim::kTooClose) continue;
+      const double z = std::isinf(zi) ? 4.0 : zi;
       const Eigen::Vector3d p = s.poses[k].centre + s.poses[k].R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0) * z;
       clouds[k].push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
     }

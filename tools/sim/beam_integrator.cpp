@@ -21,8 +21,10 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
   for (int v = 0; v < img.height; ++v)
     for (int u = 0; u < img.width; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * img.width + u;
-      const double z = img.depth[i] / s;  // 0: no return
-      const double t_end = z > 0 ? z + sig : range;
+      if (img.depth[i] == kTooClose) continue;  // no information along this beam
+      const bool miss = std::isinf(img.depth[i]);
+      const double z = miss ? 0 : img.depth[i] / s;  // 0 below: a miss clears to the range
+      const double t_end = miss ? range : z + sig;
       const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
       // Traversal with an incremental cell index into the marks cube and
       // accumulated crossings (fast); crossings within 1e-9 of each other

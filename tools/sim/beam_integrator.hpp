@@ -2,8 +2,9 @@
 // beam-based inverse sensor model. Along each pixel's beam (exact voxel
 // traversal): voxels wholly at least sigma in front of the measured depth ->
 // free (log-odds += l_free); voxels within sigma of it -> occupied (+= l_occ);
-// at least sigma behind -> untouched. A pixel without a return clears free
-// space up to the range. Every voxel is updated at most once per image
+// at least sigma behind -> untouched. A pixel without a return (kNoReturn)
+// clears free space up to the range; a pixel too close to measure
+// (kTooClose) tells nothing and is skipped. Every voxel is updated at most once per image
 // (occupied wins over free), as a beam-per-pixel model would otherwise count
 // the many beams through a near voxel many times.
 #pragma once

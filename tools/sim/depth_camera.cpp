@@ -75,9 +75,16 @@ DepthImage DepthCamera::render(const WorldGrid& w, const CameraPose& pose, unsig
         const std::size_t i = static_cast<std::size_t>(v) * img.width + u;
         const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
         double z = trace_depth(w, pose.centre, d, far_);
-        if (z > 0 && z < near_) z = 0;  // too close to measure
-        if (z > 0 && noise_.enabled) z += gauss(rng) * (noise_.a + noise_.b * (z - noise_.c) * (z - noise_.c));
-        img.depth[i] = static_cast<float>(z > 0 && z <= far_ ? z : 0.0);
+        if (z == 0) {
+          img.depth[i] = kNoReturn;
+          continue;
+        }
+        if (z < near_) {
+          img.depth[i] = kTooClose;
+          continue;
+        }
+        if (noise_.enabled) z += gauss(rng) * (noise_.a + noise_.b * (z - noise_.c) * (z - noise_.c));
+        img.depth[i] = z <= far_ ? static_cast<float>(z) : kNoReturn;
       }
   };
   threads = std::max(1u, threads);

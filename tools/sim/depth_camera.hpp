@@ -1,8 +1,10 @@
 // The simulated depth camera: exact ray traversal (Amanatides-Woo) of the
 // ground-truth grid for every pixel, with the config's intrinsics (and
 // distortion) and depth range, optional Kinect-like noise, rows split over
-// threads. Depth is along the optical axis, metres; 0 where nothing is hit
-// within the range.
+// threads. Depth is along the optical axis, metres. Two kinds of pixel carry
+// no depth, as on a real RGB-D camera, but mean different things:
+//   kNoReturn (+infinity): nothing within the range: free space up to it;
+//   kTooClose (0): something nearer than the near limit: no information.
 #pragma once
 
 #include <Eigen/Core>
@@ -30,6 +32,9 @@ struct DepthNoise {
   std::uint32_t seed = 1;
 };
 
+inline constexpr float kNoReturn = __builtin_inff();
+inline constexpr float kTooClose = 0.f;
+
 struct DepthImage {
   int width = 0, height = 0;
   std::vector<float> depth;  // row-major
@@ -51,7 +56,8 @@ class DepthCamera {
   DepthNoise noise_;
 };
 
-// Depth of the first occupied voxel along a ray, or 0: origin in metres, the
+// Depth of the first occupied voxel along a ray, or 0 when there is none
+// within max_depth: origin in metres, the
 // direction's camera-frame z component 1 so the ray parameter is depth.
 double trace_depth(const WorldGrid& w, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_depth);
 

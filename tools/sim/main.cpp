@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
   run->add_option("--steps", ro.steps, "moves to fly")->capture_default_str();
   run->add_flag("--noise", ro.noise, "Kinect-like depth noise");
   run->add_option("--out", out_dir, "output folder: report.json, steps.csv, coverage.png")->capture_default_str();
+  run->add_option("--snapshots", ro.snapshot_every, "every N states, write depth-NNNNN.png and map-NNNNN.png (0: none)")
+      ->capture_default_str();
 
   try {
     app.parse(argc, argv);
@@ -86,6 +88,7 @@ int main(int argc, char** argv) {
         w = excov::sim::load_world(run_load, l);
       }
       std::filesystem::create_directories(out_dir);
+      ro.snapshot_dir = out_dir;
       const auto rep = excov::sim::run_random_walk(w, cfg, ro, out_dir + "/coverage.png");
       std::ofstream(out_dir + "/report.json") << excov::sim::to_json(rep);
       std::ofstream(out_dir + "/steps.csv") << excov::sim::to_csv(rep);

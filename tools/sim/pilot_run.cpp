@@ -28,6 +28,32 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Depth in metres as grey (near dark, far light; no return white, too close black).
+void write_depth_png(const DepthImage& img, double far, const std::string& path) {
+  cv::Mat m(img.height, img.width, CV_8UC1);
+  for (int v = 0; v < img.height; ++v)
+    for (int u = 0; u < img.width; ++u) {
+      const float z = img.at(u, v);
+      m.at<std::uint8_t>(v, u) = z == kTooClose ? 0 : std::isinf(z) ? 255 : static_cast<std::uint8_t>(std::min(254.0, 20 + 220 * z / far));
+    }
+  tools::write_png(path, m);
+}
+
+// The map at one height: unknown grey, free white, occupied black; the MAV red.
+void write_map_slice_png(const VoxelMap& map, const WorldGrid& w, VoxelKey mav, const std::string& path) {
+  const int ppv = 3, W = w.size_x(), H = w.size_y();
+  cv::Mat img(H * ppv, W * ppv, CV_8UC3);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const Label l = map.label({w.min().x + x, w.min().y + y, mav.z});
+      const cv::Scalar c = l == Label::kOccupied ? cv::Scalar(0, 0, 0) : l == Label::kFree ? cv::Scalar(255, 255, 255) : cv::Scalar(150, 150, 150);
+      cv::rectangle(img, cv::Rect(x * ppv, (H - 1 - y) * ppv, ppv, ppv), c, cv::FILLED);
+    }
+  cv::circle(img, cv::Point((mav.x - w.min().x) * ppv + 1, (H - 1 - (mav.y - w.min().y)) * ppv + 1), 2 * ppv, cv::Scalar(0, 0, 230),
+             cv::FILLED);
+  tools::write_png(path, img);
+}
+
 void draw_picture(const WorldGrid& w, const CoverageMetric& m, const std::vector<RunStep>& steps, const std::string& path) {
   const int ppv = 3, W = w.size_x(), H = w.size_y();
   cv::Mat img(H * ppv, W * ppv, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -100,6 +126,12 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
     metric.observe(pose);
     const double t_met = ms_since(t0);
     rep.steps.push_back({pos, yaw, path, metric.observed_count(), t_render, t_int, t_met});
+    if (o.snapshot_every && step % o.snapshot_every == 0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%05zu", step);
+      write_depth_png(img, config.camera.depth_far, o.snapshot_dir + "/depth-" + name + ".png");
+      write_map_slice_png(map, truth, pos, o.snapshot_dir + "/map-" + name + ".png");
+    }
     if (step == o.steps) break;
     // Next move: straight moves twice as likely as turns, only collision-free ones.
     std::vector<const gen::MotionPrimitive*> ok;

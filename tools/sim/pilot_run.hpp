@@ -19,6 +19,10 @@ struct RunOptions {
   std::uint32_t seed = 1;
   bool noise = false;
   unsigned threads = 2;
+  // Every this many states (0: never), write the depth image and a slice of
+  // the map at the MAV's height as PNGs into `snapshot_dir`.
+  std::size_t snapshot_every = 0;
+  std::string snapshot_dir;
 };
 
 struct RunStep {
