@@ -10,7 +10,8 @@ namespace {
 const int kStep[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
 }
 
-CoverageMetric::CoverageMetric(const WorldGrid& truth, const gen::Config& config) : truth_(truth), config_(config) {
+CoverageMetric::CoverageMetric(const WorldGrid& truth, const gen::Config& config)
+    : truth_(truth), config_(config), model_(config.camera) {
   // Free space connected to the start.
   const VoxelKey lo = truth.min();
   auto id = [&](VoxelKey k) {
@@ -53,7 +54,7 @@ std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
   const Eigen::Matrix3d Rcw = pose.R_wc.transpose();
   const double near = cam.depth_near / s, cov = cam.coverage_far / s;
   const double cos_max = std::cos(config_.theta_max_deg * M_PI / 180.0);
-  const gen::CameraModel model(cam);
+  const gen::CameraModel& model = model_;
   const bool pinhole = cam.distortion.empty();
   auto project = [&](const Eigen::Vector3d& pw, Eigen::Vector2d& uv) {
     const Eigen::Vector3d pc = Rcw * (pw - C);

@@ -16,6 +16,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "camera_model.hpp"
 #include "config.hpp"
 #include "depth_camera.hpp"
 #include "world_grid.hpp"
@@ -58,6 +59,7 @@ class CoverageMetric {
 
   const WorldGrid& truth_;
   gen::Config config_;
+  gen::CameraModel model_;  // pixel rays and distortion: built once, not per pose
   std::vector<char> reachable_;  // per truth cell
   std::size_t reachable_count_ = 0;
   std::unordered_set<std::uint64_t> exposed_, observed_;

@@ -86,14 +86,13 @@ void draw_picture(const WorldGrid& w, const CoverageMetric& m, const std::vector
 
 RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, const RunOptions& o,
                           const std::string& picture_path) {
-  const gen::CameraModel cam(config.camera);
-  const auto ys = gen::make_yaw_set(config.yaws);
-  auto prims = gen::make_primitives(config, cam, ys);
-  for (auto& p : prims) p.swath = gen::swath_voxels(config, ys.yaws[static_cast<std::size_t>(p.start_yaw)], p);
   DepthNoise noise;
   noise.enabled = o.noise;
   noise.seed = o.seed;
   const DepthCamera camera(config, noise);
+  const auto ys = gen::make_yaw_set(config.yaws);
+  auto prims = gen::make_primitives(config, camera.model(), ys);
+  for (auto& p : prims) p.swath = gen::swath_voxels(config, ys.yaws[static_cast<std::size_t>(p.start_yaw)], p);
   BeamModel bm;
   bm.max_range = config.camera.depth_far;
   BeamIntegrator integ(camera.model(), bm);
