@@ -72,7 +72,7 @@ endif()
 # excov-sim (issue 4, in progress): worlds so far.
 add_library(excov_sim_lib STATIC sim/world_grid.cpp sim/office_world.cpp sim/world_loader.cpp sim/world_view.cpp
   sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp
-  sim/mesh_files.cpp sim/mesh_voxelizer.cpp)
+  sim/mesh_files.cpp sim/mesh_voxelizer.cpp sim/truth_lattice.cpp sim/observable_bound.cpp)
 target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(excov_sim_lib PUBLIC excov::runtime excov_gen_lib ${OpenCV_LIBS} PRIVATE CGAL::CGAL)
 if(TARGET excov::octomap)

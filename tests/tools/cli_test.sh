@@ -70,13 +70,17 @@ if [ -n "$SIM" ]; then
   contains "world summary" "$T/out" "office-seed1: 200 x 150 x 30 voxels"
   head -c 8 "$T/office.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "world PNG" 0 $?
   head -1 "$T/office.ply" | grep -q '^ply$'; check "world PLY" 0 $?
-  "$SIM" run --steps 8 --snapshots 4 --out "$T/run" > "$T/out" 2> "$T/err"; check "excov-sim run (8 moves)" 0 $?
+  # --no-bound: the office's upper bound renders all 87k lattice states (test_bound covers it).
+  "$SIM" run --steps 8 --snapshots 4 --no-bound --out "$T/run" > "$T/out" 2> "$T/err"; check "excov-sim run (8 moves)" 0 $?
   [ -s "$T/run/depth-00004.png" ] && [ -s "$T/run/map-00008.png" ]; check "snapshots every 4 states" 0 $?
   contains "run report: no collisions" "$T/run/report.json" '"collisions":0'
   contains "run report: states" "$T/run/report.json" '"states":9'
   grep -q '"observed_faces":0,' "$T/run/report.json" && { echo "FAIL: a run observed nothing"; fails=$((fails + 1)); }
   [ "$(wc -l < "$T/run/steps.csv")" = 10 ]; check "steps.csv: header + 9 states" 0 $?
   head -c 8 "$T/run/coverage.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "coverage picture" 0 $?
+  printf 'not a bound file' > "$T/bad.bound"
+  "$SIM" run --steps 1 --bound-cache "$T/bad.bound" --out "$T/run2" 2> "$T/err"; check "damaged bound cache rejected" 4 $?
+  contains "bound error names the file" "$T/err" "bad.bound: not a valid bound file"
   printf 'FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1 2 3\n' > "$T/bad.pcd"
   "$SIM" world --load "$T/bad.pcd" --out "$T/bad.png" 2> "$T/err"; check "truncated PCD rejected" 4 $?
   contains "PCD error names file and line" "$T/err" "bad.pcd:line 6: truncated"

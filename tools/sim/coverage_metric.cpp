@@ -41,8 +41,23 @@ CoverageMetric::CoverageMetric(const WorldGrid& truth, const gen::Config& config
         if (!truth.occupied({x, y, z})) continue;
         for (int d = 0; d < 6; ++d) {
           const VoxelKey m{x + kStep[d][0], y + kStep[d][1], z + kStep[d][2]};
-          if (truth.inside(m) && reachable_[id(m)]) exposed_.insert(pack({{x, y, z}, d}));
+          if (truth.inside(m) && reachable_[id(m)]) exposed_.insert(key({{x, y, z}, d}));
         }
+      }
+  chunks_x_ = (truth.size_x() + kChunk - 1) / kChunk;
+  chunks_y_ = (truth.size_y() + kChunk - 1) / kChunk;
+  chunks_z_ = (truth.size_z() + kChunk - 1) / kChunk;
+  surface_.assign(static_cast<std::size_t>(chunks_x_) * chunks_y_ * chunks_z_, {});
+  for (std::int32_t z = lo.z; z <= truth.max().z; ++z)
+    for (std::int32_t y = lo.y; y <= truth.max().y; ++y)
+      for (std::int32_t x = lo.x; x <= truth.max().x; ++x) {
+        if (!truth.occupied({x, y, z})) continue;
+        bool surface = false;
+        for (const auto& st : kStep) surface = surface || !truth.occupied({x + st[0], y + st[1], z + st[2]});
+        if (!surface) continue;
+        const std::size_t c = (static_cast<std::size_t>((z - lo.z) / kChunk) * chunks_y_ + (y - lo.y) / kChunk) * chunks_x_ +
+                              (x - lo.x) / kChunk;
+        surface_[c].push_back({x, y, z});
       }
 }
 
@@ -75,11 +90,18 @@ std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
   std::vector<Cand> cands;
   const int r = static_cast<int>(std::ceil(cov)) + 1;
   const VoxelKey c0{static_cast<int>(std::floor(C.x())), static_cast<int>(std::floor(C.y())), static_cast<int>(std::floor(C.z()))};
-  for (int z = c0.z - r; z <= c0.z + r; ++z)
-    for (int y = c0.y - r; y <= c0.y + r; ++y)
-      for (int x = c0.x - r; x <= c0.x + r; ++x) {
-        const VoxelKey k{x, y, z};
-        if (!truth_.occupied(k)) continue;
+  const VoxelKey lo = truth_.min();
+  auto chunk_range = [&](int c, int l, int n) {
+    return std::pair{std::clamp((c - r - l) / kChunk, 0, n - 1), std::clamp((c + r - l) / kChunk, 0, n - 1)};
+  };
+  const auto [cx0, cx1] = chunk_range(c0.x, lo.x, chunks_x_);
+  const auto [cy0, cy1] = chunk_range(c0.y, lo.y, chunks_y_);
+  const auto [cz0, cz1] = chunk_range(c0.z, lo.z, chunks_z_);
+  for (int kz = cz0; kz <= cz1 && !surface_.empty(); ++kz)
+    for (int ky = cy0; ky <= cy1; ++ky)
+      for (int kx = cx0; kx <= cx1; ++kx)
+        for (const VoxelKey& k : surface_[(static_cast<std::size_t>(kz) * chunks_y_ + ky) * chunks_x_ + kx]) {
+        const int x = k.x, y = k.y, z = k.z;
         const Eigen::Vector3d centre(x + 0.5, y + 0.5, z + 0.5);
         const Eigen::Vector3d to_cam = C - centre;
         const double dist = to_cam.norm();
@@ -117,24 +139,50 @@ std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
     for (int i = 0; i < 4; ++i) area2 += cd.q[i].x() * cd.q[(i + 1) % 4].y() - cd.q[(i + 1) % 4].x() * cd.q[i].y();
     const double sg = area2 > 0 ? 1 : -1;
     const int a = cd.f.dir / 2;
-    for (int py = std::max(0, static_cast<int>(std::floor(v0))); py <= std::min(H - 1, static_cast<int>(std::ceil(v1))); ++py)
-      for (int px = std::max(0, static_cast<int>(std::floor(u0))); px <= std::min(W - 1, static_cast<int>(std::ceil(u1))); ++px) {
-        bool in = true;
-        for (int i = 0; i < 4 && in; ++i) {
-          const auto& p0 = cd.q[i];
-          const auto& p1 = cd.q[(i + 1) % 4];
-          in = sg * ((p1.x() - p0.x()) * (py - p0.y()) - (p1.y() - p0.y()) * (px - p0.x())) >= 0;
+    // Pixel centres inside the quad: every edge function >= 0 (orientation
+    // sg). For a fixed row each edge function is monotone in px, also in
+    // floating point (a difference, then a product by a constant, then a
+    // difference: each rounding is monotone), so the inside pixels of a row
+    // are one run [lo, hi], found by stepping from the line's crossing and
+    // checked with the very predicate.
+    const Eigen::Vector3d Ra = pose.R_wc.row(a).transpose();
+    for (int py = std::max(0, static_cast<int>(std::floor(v0))); py <= std::min(H - 1, static_cast<int>(std::ceil(v1))); ++py) {
+      int lo = std::max(0, static_cast<int>(std::floor(u0))), hi = std::min(W - 1, static_cast<int>(std::ceil(u1)));
+      for (int i = 0; i < 4 && lo <= hi; ++i) {
+        const auto& p0 = cd.q[i];
+        const auto& p1 = cd.q[(i + 1) % 4];
+        const double k = (p1.x() - p0.x()) * (py - p0.y()), dy = p1.y() - p0.y();
+        auto inside = [&](int px) { return sg * (k - dy * (px - p0.x())) >= 0; };
+        if (sg * dy == 0) {
+          if (!inside(lo)) hi = lo - 1;  // the whole row is on one side
+          continue;
         }
-        if (!in) continue;
-        ++cd.pixels;
+        // The crossing, clamped to the run so the steps below stay short.
+        const double cross = p0.x() + k / dy;
+        int m = std::isfinite(cross) ? static_cast<int>(std::clamp(std::floor(cross), lo - 1.0, hi + 1.0)) : lo;
+        if (sg * dy > 0) {  // inside for px up to the crossing: an upper end
+          while (m >= lo && !inside(m)) --m;
+          while (m + 1 <= hi && inside(m + 1)) ++m;
+          hi = std::min(hi, m);
+        } else {            // inside from the crossing on: a lower end
+          ++m;
+          while (m <= hi && !inside(m)) ++m;
+          while (m - 1 >= lo && inside(m - 1)) --m;
+          lo = std::max(lo, m);
+        }
+      }
+      if (lo > hi) continue;
+      cd.pixels += hi - lo + 1;
+      const double num = cd.plane - C[a];
+      for (int px = lo; px <= hi; ++px) {
         const std::size_t pi = static_cast<std::size_t>(py) * W + px;
-        const Eigen::Vector3d dw = pose.R_wc * Eigen::Vector3d(rays[pi].x(), rays[pi].y(), 1.0);
-        const double t = (cd.plane - C[a]) / dw[a];
+        const double t = num / (Ra.x() * rays[pi].x() + Ra.y() * rays[pi].y() + Ra.z());
         if (t < depth[pi]) {
           depth[pi] = t;
           owner[pi] = static_cast<int>(id);
         }
       }
+    }
   }
   std::vector<char> visible(cands.size(), 0);
   for (int o : owner)
@@ -148,8 +196,8 @@ std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
 std::size_t CoverageMetric::observe(const CameraPose& pose) {
   std::size_t fresh = 0;
   for (const Face& f : faces_seen(pose)) {
-    const auto key = pack(f);
-    if (exposed_.count(key) && observed_.insert(key).second) ++fresh;
+    const auto k = key(f);
+    if (exposed_.count(k) && observed_.insert(k).second) ++fresh;
   }
   return fresh;
 }

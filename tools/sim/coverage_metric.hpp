@@ -38,8 +38,14 @@ class CoverageMetric {
   [[nodiscard]] double observed_percent() const {
     return exposed_.empty() ? 0.0 : 100.0 * static_cast<double>(observed_.size()) / static_cast<double>(exposed_.size());
   }
-  [[nodiscard]] bool exposed(const Face& f) const { return exposed_.count(pack(f)) != 0; }
-  [[nodiscard]] bool observed(const Face& f) const { return observed_.count(pack(f)) != 0; }
+  [[nodiscard]] bool exposed(const Face& f) const { return exposed_.count(key(f)) != 0; }
+  [[nodiscard]] bool observed(const Face& f) const { return observed_.count(key(f)) != 0; }
+  // How many observed faces are in `keys` (a set of key()s).
+  [[nodiscard]] std::size_t observed_in(const std::unordered_set<std::uint64_t>& keys) const {
+    std::size_t n = 0;
+    for (auto k : observed_) n += keys.count(k);
+    return n;
+  }
   // Free voxels reachable from the start.
   [[nodiscard]] std::size_t reachable_free_count() const { return reachable_count_; }
 
@@ -49,20 +55,27 @@ class CoverageMetric {
   // The faces `pose` observes (exposed or not), without marking anything.
   std::vector<Face> faces_seen(const CameraPose& pose) const;
 
- private:
-  // 20 bits per axis (worlds stay within +-2^19 voxels) and 3 for the direction.
-  static std::uint64_t pack(const Face& f) {
+  // A face as one integer (20 bits per axis: worlds stay within +-2^19
+  // voxels; 3 bits for the direction), for sets of faces.
+  static std::uint64_t key(const Face& f) {
     constexpr std::uint64_t m = (1u << 20) - 1, off = 1u << 19;
     return (((std::uint64_t(f.voxel.x) + off) & m) << 43) | (((std::uint64_t(f.voxel.y) + off) & m) << 23) |
            (((std::uint64_t(f.voxel.z) + off) & m) << 3) | static_cast<std::uint64_t>(f.dir);
   }
 
+ private:
   const WorldGrid& truth_;
   gen::Config config_;
   gen::CameraModel model_;  // pixel rays and distortion: built once, not per pose
   std::vector<char> reachable_;  // per truth cell
   std::size_t reachable_count_ = 0;
   std::unordered_set<std::uint64_t> exposed_, observed_;
+  // Occupied voxels with a free 6-neighbour (the only ones with faces to
+  // draw), bucketed in kChunk^3 chunks of the grid, so a pose visits the
+  // surface near it instead of every cell of its range cube.
+  static constexpr int kChunk = 8;
+  std::int32_t chunks_x_ = 0, chunks_y_ = 0, chunks_z_ = 0;
+  std::vector<std::vector<VoxelKey>> surface_;
 };
 
 }  // namespace excov::sim

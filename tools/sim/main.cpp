@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <unistd.h>
 #include <iostream>
 
 #include <filesystem>
@@ -27,6 +28,9 @@ int guarded(Fn&& fn) {
     return 4;
   } catch (const excov::sim::WorldError& e) {
     std::cerr << "excov-sim: invalid world file: " << e.what() << "\n";
+    return 4;
+  } catch (const excov::sim::BoundFileError& e) {
+    std::cerr << "excov-sim: invalid bound file: " << e.what() << " (delete it to recompute)\n";
     return 4;
   } catch (const std::exception& e) {
     std::cerr << "excov-sim: " << e.what() << "\n";
@@ -61,12 +65,20 @@ int main(int argc, char** argv) {
   excov::sim::RunOptions ro;
   run->add_option("--config", config_path, "camera + MAV config")->capture_default_str()->check(CLI::ExistingFile);
   run->add_option("--load", run_load, "world file (.bt, .ot, .pcd, .ply, .stl, .obj); default: the procedural office");
-  run->add_option("--seed", ro.seed, "pilot (and office) seed")->capture_default_str();
+  run->add_option("--seed", ro.seed, "pilot (and depth noise) seed")->capture_default_str();
+  std::uint32_t run_office_seed = 1;
+  run->add_option("--office-seed", run_office_seed, "procedural office seed (without --load)")->capture_default_str();
   run->add_option("--steps", ro.steps, "moves to fly")->capture_default_str();
   run->add_flag("--noise", ro.noise, "Kinect-like depth noise");
   run->add_option("--out", out_dir, "output folder: report.json, steps.csv, coverage.png")->capture_default_str();
   run->add_option("--snapshots", ro.snapshot_every, "every N states, write depth-NNNNN.png and map-NNNNN.png (0: none)")
       ->capture_default_str();
+  bool no_bound = false, run_quiet = false;
+  std::string bound_cache;
+  run->add_flag("--no-bound", no_bound, "skip the observable-faces upper bound (it renders every reachable lattice state once)");
+  run->add_option("--bound-cache", bound_cache,
+                  "reuse the upper bound from this file when it is of the same world and config, else compute and save it there");
+  run->add_flag("--quiet", run_quiet, "no progress on stderr");
 
   try {
     app.parse(argc, argv);
@@ -81,6 +93,7 @@ int main(int argc, char** argv) {
       if (run_load.empty()) {
         excov::sim::OfficeParams op;
         op.voxel_size_um = um;
+        op.seed = run_office_seed;
         w = excov::sim::make_office(op);
       } else {
         excov::sim::LoadOptions l;
@@ -89,6 +102,12 @@ int main(int argc, char** argv) {
       }
       std::filesystem::create_directories(out_dir);
       ro.snapshot_dir = out_dir;
+      ro.bound = !no_bound;
+      ro.bound_cache = bound_cache;
+      if (!run_quiet && ::isatty(2))
+        ro.bound_progress = [](std::size_t done, std::size_t total) {
+          std::fprintf(stderr, "\rexcov-sim: upper bound: %zu / %zu lattice states rendered%s", done, total, done == total ? "\n" : "");
+        };
       const auto rep = excov::sim::run_random_walk(w, cfg, ro, out_dir + "/coverage.png");
       std::ofstream(out_dir + "/report.json") << excov::sim::to_json(rep);
       std::ofstream(out_dir + "/steps.csv") << excov::sim::to_csv(rep);

@@ -15,11 +15,9 @@
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
 #include "excov/format/writer.hpp"
-#include "motion_primitives.hpp"
 #include "png_file.hpp"
 #include "provenance.hpp"
-#include "swath.hpp"
-#include "yaw_set.hpp"
+#include "truth_lattice.hpp"
 
 namespace excov::sim {
 
@@ -54,22 +52,30 @@ void write_map_slice_png(const VoxelMap& map, const WorldGrid& w, VoxelKey mav, 
   tools::write_png(path, img);
 }
 
-void draw_picture(const WorldGrid& w, const CoverageMetric& m, const std::vector<RunStep>& steps, const std::string& path) {
+void draw_picture(const WorldGrid& w, const CoverageMetric& m, const ObservableBound* bound, const std::vector<RunStep>& steps,
+                  const std::string& path) {
   const int ppv = 3, W = w.size_x(), H = w.size_y();
   cv::Mat img(H * ppv, W * ppv, CV_8UC3, cv::Scalar(255, 255, 255));
-  // Per column: exposed wall faces observed (green) or not (red), like Fig. 7.
+  // Per column: exposed wall faces observed (green) or not (red), like Fig. 7;
+  // with the bound, only the observable ones count, and a column with none
+  // (no lattice state can see it) is grey.
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
-      int exposed = 0, seen = 0;
+      int exposed = 0, seen = 0, any = 0;
       for (int z = w.min().z; z <= w.max().z; ++z)
         for (int d = 0; d < 4; ++d) {
           const Face f{{w.min().x + x, w.min().y + y, z}, d};
-          if (m.exposed(f)) {
-            ++exposed;
-            seen += m.observed(f);
-          }
+          if (!m.exposed(f)) continue;
+          ++any;
+          if (bound && !bound->observable(f)) continue;
+          ++exposed;
+          seen += m.observed(f);
         }
-      if (!exposed) continue;
+      if (!any) continue;
+      if (!exposed) {
+        cv::rectangle(img, cv::Rect(x * ppv, (H - 1 - y) * ppv, ppv, ppv), cv::Scalar(170, 170, 170), cv::FILLED);
+        continue;
+      }
       const double r = static_cast<double>(seen) / exposed;
       const cv::Scalar col(40, static_cast<int>(60 + 160 * r), static_cast<int>(220 * (1 - r)));
       cv::rectangle(img, cv::Rect(x * ppv, (H - 1 - y) * ppv, ppv, ppv), col, cv::FILLED);
@@ -90,14 +96,14 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
   noise.enabled = o.noise;
   noise.seed = o.seed;
   const DepthCamera camera(config, noise);
-  const auto ys = gen::make_yaw_set(config.yaws);
-  auto prims = gen::make_primitives(config, camera.model(), ys);
-  for (auto& p : prims) p.swath = gen::swath_voxels(config, ys.yaws[static_cast<std::size_t>(p.start_yaw)], p);
+  const TruthLattice lattice(config, camera.model());
   BeamModel bm;
   bm.max_range = config.camera.depth_far;
   BeamIntegrator integ(camera.model(), bm);
   VoxelMap map(truth.voxel_size_um());
   CoverageMetric metric(truth, config);
+  ObservableBound bound;
+  if (o.bound) bound = observable_bound(truth, config, metric, lattice, o.threads, o.bound_cache, o.bound_progress);
   std::mt19937 rng(o.seed);
 
   RunReport rep;
@@ -108,11 +114,7 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
   VoxelKey pos = truth.start;
   int yaw = 0;
   double path = 0;
-  auto free_swath = [&](const gen::MotionPrimitive& p) {
-    for (const auto& v : p.swath)
-      if (truth.occupied({pos.x + v[0], pos.y + v[1], pos.z + v[2]})) return false;
-    return true;
-  };
+  auto free_swath = [&](const gen::MotionPrimitive& p) { return TruthLattice::swath_free(truth, pos, p); };
   for (std::size_t step = 0; step <= o.steps; ++step) {
     const CameraPose pose = lattice_camera_pose(config, pos, static_cast<std::size_t>(yaw));
     auto t0 = std::chrono::steady_clock::now();
@@ -134,8 +136,9 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
     if (step == o.steps) break;
     // Next move: straight moves twice as likely as turns, only collision-free ones.
     std::vector<const gen::MotionPrimitive*> ok;
-    for (const auto& p : prims)
-      if (p.start_yaw == yaw && free_swath(p)) {
+    const auto [first, last] = lattice.moves_of_yaw(YawBin(static_cast<std::uint16_t>(yaw)));
+    for (std::size_t i = first; i < last; ++i)
+      if (const auto& p = lattice.primitives()[i]; free_swath(p)) {
         ok.push_back(&p);
         if (p.kind == format::PrimitiveKind::kStraight) ok.push_back(&p);
       }
@@ -151,6 +154,12 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
   rep.observed_faces = metric.observed_count();
   rep.observed_percent = metric.observed_percent();
   rep.path_m = path;
+  if (o.bound) {
+    rep.reachable_states = bound.states;
+    rep.observable_faces = bound.faces.size();
+    rep.observable_percent = bound.percent();
+    rep.observed_outside_bound = metric.observed_count() - metric.observed_in(bound.faces);
+  }
   // Exploration completeness: reachable free truth voxels the map knows as free.
   std::size_t known = 0, total = 0;
   for (int z = truth.min().z; z <= truth.max().z; ++z)
@@ -162,7 +171,7 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
         }
   (void)total;
   rep.known_free_percent = metric.reachable_free_count() ? 100.0 * static_cast<double>(known) / metric.reachable_free_count() : 0;
-  if (!picture_path.empty()) draw_picture(truth, metric, rep.steps, picture_path);
+  if (!picture_path.empty()) draw_picture(truth, metric, o.bound ? &bound : nullptr, rep.steps, picture_path);
   return rep;
 }
 
@@ -176,6 +185,8 @@ std::string to_json(const RunReport& r) {
   o << "{\"world\":\"" << r.world << "\",\"pilot\":\"" << r.pilot << "\",\"seed\":" << r.seed << ",\"config_signature\":\""
     << sig << "\",\"states\":" << r.steps.size() << ",\"exposed_faces\":" << r.exposed_faces << ",\"observed_faces\":"
     << r.observed_faces << ",\"observed_percent\":" << r.observed_percent << ",\"known_free_percent\":" << r.known_free_percent
+    << ",\"reachable_states\":" << r.reachable_states << ",\"observable_faces\":" << r.observable_faces
+    << ",\"observable_percent\":" << r.observable_percent << ",\"observed_outside_bound\":" << r.observed_outside_bound
     << ",\"path_m\":" << r.path_m << ",\"collisions\":" << r.collisions << ",\"ms_per_state\":{\"render\":" << render / n
     << ",\"integrate\":" << integ / n << ",\"metric\":" << met / n << "}}\n";
   return o.str();

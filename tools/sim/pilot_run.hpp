@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "config.hpp"
+#include "observable_bound.hpp"
 #include "world_grid.hpp"
 
 namespace excov::sim {
@@ -23,6 +24,12 @@ struct RunOptions {
   // the map at the MAV's height as PNGs into `snapshot_dir`.
   std::size_t snapshot_every = 0;
   std::string snapshot_dir;
+  // The observable-faces upper bound (renders every reachable lattice state
+  // once): computed unless `bound` is false, reused from / saved to
+  // `bound_cache` when that is set.
+  bool bound = true;
+  std::string bound_cache;
+  BoundProgress bound_progress;
 };
 
 struct RunStep {
@@ -40,6 +47,11 @@ struct RunReport {
   std::size_t exposed_faces = 0, observed_faces = 0;
   double observed_percent = 0;
   double known_free_percent = 0;  // reachable free truth voxels the map knows as free
+  // The upper bound: exposed faces observable from some reachable lattice
+  // state (0 states when not computed), and observed faces outside it (must
+  // be 0: a run flies lattice states only).
+  std::size_t reachable_states = 0, observable_faces = 0, observed_outside_bound = 0;
+  double observable_percent = 0;
   double path_m = 0;
   std::size_t collisions = 0;     // executed moves whose swath hit truth geometry (must be 0)
   std::vector<RunStep> steps;

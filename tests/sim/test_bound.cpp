@@ -1,0 +1,242 @@
+// The observable-faces upper bound: which lattice states are reachable, and
+// which exposed faces some reachable state can count. Checked against a
+// naive fixed point and against geometry worked out by hand; a run may never
+// observe a face outside it; its file survives a round trip and rejects damage.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "config.hpp"
+#include "coverage_metric.hpp"
+#include "depth_camera.hpp"
+#include "observable_bound.hpp"
+#include "pilot_run.hpp"
+#include "truth_lattice.hpp"
+
+using excov::LatticeState;
+using excov::VoxelKey;
+using excov::YawBin;
+using excov::sim::CoverageMetric;
+using excov::sim::Face;
+using excov::sim::TruthLattice;
+using excov::sim::WorldGrid;
+
+namespace {
+excov::gen::Config reference() {
+  return excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml");
+}
+// A closed room (0.1 m voxels) x 1..40, y 1..30, z 1..29 under a ceiling
+// at z = 30 (its face at 3.0 m), with a slot 0.2 m wide (y 15..16) and
+// 1.5 m deep (x 41..55) in its 1.6 m thick east wall: free, so its walls are
+// exposed, but too narrow for the 0.3 m body.
+WorldGrid room_with_slot() {
+  WorldGrid w(100000, {0, 0, 0}, 57, 32, 31);
+  w.fill({0, 0, 0}, {56, 31, 0});    // floor
+  w.fill({0, 0, 30}, {56, 31, 30});  // ceiling
+  w.fill({0, 0, 0}, {0, 31, 30});    // west
+  w.fill({0, 0, 0}, {56, 0, 30});    // south
+  w.fill({0, 31, 0}, {56, 31, 30});  // north
+  w.fill({41, 0, 0}, {56, 31, 30});  // east block
+  w.fill({41, 15, 1}, {55, 16, 29}, false);  // the slot
+  w.start = {20, 15, 10};
+  return w;
+}
+std::uint64_t key(const LatticeState& s) {
+  return (static_cast<std::uint64_t>(s.position.x) << 40) | (static_cast<std::uint64_t>(s.position.y) << 20) |
+         (static_cast<std::uint64_t>(s.position.z) << 5) | s.yaw.value();
+}
+}  // namespace
+
+TEST(TruthLattice, ReachableStatesAreTheFixedPointOfTheMoves) {
+  const auto c = reference();
+  const auto w = room_with_slot();
+  const excov::gen::CameraModel cam(c.camera);
+  const TruthLattice lat(c, cam);
+  const auto bfs = lat.reachable(w, {w.start, YawBin(0)});
+  // Naive: sweep every state on the start's lattice (same parity, same
+  // height: the config has no vertical moves) until nothing changes.
+  std::set<std::uint64_t> in{key({w.start, YawBin(0)})};
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int x = w.start.x % 2; x < w.size_x(); x += 2)
+      for (int y = w.start.y % 2; y < w.size_y(); y += 2)
+        for (int yaw = 0; yaw < lat.yaw_count(); ++yaw) {
+          const LatticeState s{{x, y, w.start.z}, YawBin(static_cast<std::uint16_t>(yaw))};
+          if (!in.count(key(s))) continue;
+          for (const auto& p : lat.primitives()) {
+            if (p.start_yaw != yaw || !TruthLattice::swath_free(w, s.position, p)) continue;
+            const LatticeState t{{x + p.offset[0], y + p.offset[1], w.start.z + p.offset[2]},
+                                 YawBin(static_cast<std::uint16_t>(p.end_yaw))};
+            if (w.inside(t.position) && in.insert(key(t)).second) changed = true;
+          }
+        }
+  }
+  std::set<std::uint64_t> got;
+  for (const auto& s : bfs) {
+    EXPECT_TRUE(got.insert(key(s)).second) << "state listed twice";
+    EXPECT_EQ(s.position.z, w.start.z);
+    // The body (0.3 m) never enters the 0.2 m slot, nor comes within 0.3 m of a wall.
+    EXPECT_LE(s.position.x, 37);
+    EXPECT_GE(s.position.y, 4);
+    EXPECT_LE(s.position.y, 27);
+  }
+  EXPECT_EQ(got, in);
+  EXPECT_EQ(bfs.front(), (LatticeState{w.start, YawBin(0)}));
+  EXPECT_GT(bfs.size(), 1000u);
+}
+
+class ObservableBoundTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    config_ = new excov::gen::Config(reference());
+    world_ = new WorldGrid(room_with_slot());
+    metric_ = new CoverageMetric(*world_, *config_);
+    const excov::gen::CameraModel cam(config_->camera);
+    const TruthLattice lat(*config_, cam);
+    states_ = new std::vector<LatticeState>(lat.reachable(*world_, {world_->start, YawBin(0)}));
+    bound_ = new excov::sim::ObservableBound(excov::sim::compute_observable_bound(*world_, *config_, *metric_, *states_, 2));
+  }
+  static void TearDownTestSuite() {
+    delete bound_;
+    delete states_;
+    delete metric_;
+    delete world_;
+    delete config_;
+  }
+  static excov::gen::Config* config_;
+  static WorldGrid* world_;
+  static CoverageMetric* metric_;
+  static std::vector<LatticeState>* states_;
+  static excov::sim::ObservableBound* bound_;
+};
+excov::gen::Config* ObservableBoundTest::config_;
+WorldGrid* ObservableBoundTest::world_;
+CoverageMetric* ObservableBoundTest::metric_;
+std::vector<LatticeState>* ObservableBoundTest::states_;
+excov::sim::ObservableBound* ObservableBoundTest::bound_;
+
+TEST_F(ObservableBoundTest, IsTheUnionOfWhatReachableStatesSee) {
+  const auto& b = *bound_;
+  EXPECT_EQ(b.states, states_->size());
+  EXPECT_EQ(b.exposed_faces, metric_->exposed_count());
+  EXPECT_EQ(b.world_fingerprint, world_->fingerprint());
+  // Recomputed one state at a time on one thread: the same set.
+  std::set<std::uint64_t> u;
+  for (const auto& s : *states_)
+    for (const Face& f : metric_->faces_seen(excov::sim::lattice_camera_pose(*config_, s.position, s.yaw.value())))
+      if (metric_->exposed(f)) u.insert(CoverageMetric::key(f));
+  EXPECT_EQ(u, std::set<std::uint64_t>(b.faces.begin(), b.faces.end()));
+  EXPECT_GT(b.percent(), 20.0);
+  EXPECT_LT(b.percent(), 100.0);
+}
+
+TEST_F(ObservableBoundTest, DeepSlotWallsAreExposedButNeverObservable) {
+  // By hand: a face of the slot's south wall (plane y = 1.5 m, normal +y)
+  // whose voxel centre lies d >= 1.05 m into the slot (mouth at x = 4.1 m),
+  // seen by a camera at depth -D <= -0.2 m (the body cannot enter):
+  //  - good angle needs (y_c - 1.45) > tan(20 deg) (d + D), so
+  //    y_c - 1.5 > 0.364 (d + D) - 0.05 >= 0.332 + 0.364 D;
+  //  - an unhidden pixel needs a face point at depth d' >= d - 0.05 seen
+  //    past the mouth's far corner (y = 1.7 m): y_c - 1.5 <= 0.2 (d' + D) / d'
+  //    <= 0.2 + 0.2 D.
+  // Both cannot hold. The north wall is the mirror image.
+  std::size_t exposed = 0;
+  for (int x = 51; x <= 55; ++x)
+    for (int z = 1; z <= 29; ++z)
+      for (const Face f : {Face{{x, 14, z}, 3}, Face{{x, 17, z}, 2}}) {
+        EXPECT_TRUE(metric_->exposed(f));
+        exposed += metric_->exposed(f);
+        EXPECT_FALSE(bound_->observable(f)) << "slot wall face x=" << x << " z=" << z;
+      }
+  EXPECT_EQ(exposed, 2u * 5 * 29);
+  // The slot's back wall, straight ahead of states on y = 15 facing +x, is.
+  EXPECT_TRUE(bound_->observable({{56, 15, 10}, 0}));
+}
+
+TEST_F(ObservableBoundTest, CeilingIsOutOfReachOfALevelCameraAtOneMetre) {
+  // By hand: the camera is level at z = 1.05 m (no vertical moves); the
+  // ceiling face is 1.95 m above it and the top pixel row looks up
+  // atan(239.5 / 525) = 24.5 deg, so a pixel meets the ceiling no nearer than
+  // 1.95 / tan(24.5 deg) = 4.28 m horizontally: beyond the 4 m coverage range.
+  std::size_t exposed = 0;
+  for (int x = 1; x <= 40; ++x)
+    for (int y = 1; y <= 30; ++y) {
+      const Face f{{x, y, 30}, 4};
+      exposed += metric_->exposed(f);
+      EXPECT_FALSE(bound_->observable(f));
+    }
+  EXPECT_EQ(exposed, 40u * 30);
+  // The walls at camera height are observable somewhere.
+  EXPECT_TRUE(bound_->observable({{0, 15, 10}, 1}));
+  EXPECT_TRUE(bound_->observable({{20, 31, 10}, 2}));
+}
+
+TEST_F(ObservableBoundTest, ARunNeverObservesAFaceOutsideIt) {
+  excov::sim::RunOptions o;
+  o.steps = 60;
+  o.seed = 7;
+  const std::string cache = (std::filesystem::temp_directory_path() / "excov-test-run.bound").string();
+  std::filesystem::remove(cache);
+  save_bound(*bound_, cache);  // reused by the run: same world and config
+  o.bound_cache = cache;
+  const auto rep = excov::sim::run_random_walk(*world_, *config_, o);
+  EXPECT_GT(rep.observed_faces, 0u);
+  EXPECT_EQ(rep.observed_outside_bound, 0u);
+  EXPECT_EQ(rep.observable_faces, bound_->faces.size());
+  EXPECT_EQ(rep.reachable_states, states_->size());
+  EXPECT_LE(rep.observed_percent, rep.observable_percent);
+  std::filesystem::remove(cache);
+}
+
+TEST_F(ObservableBoundTest, FileRoundTripAndDamage) {
+  const auto dir = std::filesystem::temp_directory_path() / "excov-test-bound";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "a.bound").string();
+  save_bound(*bound_, path);
+  const auto back = excov::sim::load_bound(path);
+  EXPECT_EQ(back.faces, bound_->faces);
+  EXPECT_EQ(back.states, bound_->states);
+  EXPECT_EQ(back.exposed_faces, bound_->exposed_faces);
+  EXPECT_EQ(back.world_fingerprint, bound_->world_fingerprint);
+  EXPECT_EQ(back.config_signature, bound_->config_signature);
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto expect_rejected = [&](std::string b, const std::string& why) {
+    const std::string p = (dir / "bad.bound").string();
+    std::ofstream(p, std::ios::binary) << b;
+    try {
+      (void)excov::sim::load_bound(p);
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const excov::sim::BoundFileError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.bound"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  for (std::size_t i : {std::size_t{20}, bytes.size() / 2, bytes.size() - 1}) {
+    std::string b = bytes;
+    b[i] = static_cast<char>(b[i] ^ 0x10);
+    expect_rejected(b, "checksum");
+  }
+  expect_rejected(bytes.substr(0, bytes.size() - 8), "does not match its face count");
+  expect_rejected(bytes.substr(0, 30), "minimum");
+  std::string m = bytes;
+  m[1] = 'X';
+  expect_rejected(m, "bad magic");
+  // A cache of another world is not reused: it is recomputed and replaced.
+  auto other = *world_;
+  other.set_occupied({10, 10, 10});
+  const CoverageMetric om(other, *config_);
+  const excov::gen::CameraModel cam(config_->camera);
+  const TruthLattice lat(*config_, cam);
+  bool reused = true;
+  const auto ob = excov::sim::observable_bound(other, *config_, om, lat, 2, path, {}, &reused);
+  EXPECT_FALSE(reused);
+  EXPECT_EQ(excov::sim::load_bound(path).world_fingerprint, other.fingerprint());
+  (void)excov::sim::observable_bound(other, *config_, om, lat, 2, path, {}, &reused);
+  EXPECT_TRUE(reused);
+  EXPECT_NE(ob.world_fingerprint, bound_->world_fingerprint);
+  std::filesystem::remove_all(dir);
+}

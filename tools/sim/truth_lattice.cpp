@@ -1,0 +1,59 @@
+#include "truth_lattice.hpp"
+
+#include <queue>
+
+#include "swath.hpp"
+#include "yaw_set.hpp"
+
+namespace excov::sim {
+
+TruthLattice::TruthLattice(const gen::Config& config, const gen::CameraModel& camera) {
+  const auto ys = gen::make_yaw_set(config.yaws);
+  yaw_count_ = static_cast<int>(ys.yaws.size());
+  prims_ = gen::make_primitives(config, camera, ys);
+  for (auto& p : prims_) p.swath = gen::swath_voxels(config, ys.yaws[static_cast<std::size_t>(p.start_yaw)], p);
+  by_yaw_.assign(static_cast<std::size_t>(yaw_count_), {0, 0});
+  // make_primitives groups by start yaw in order.
+  for (std::size_t i = 0; i < prims_.size();) {
+    std::size_t j = i;
+    while (j < prims_.size() && prims_[j].start_yaw == prims_[i].start_yaw) ++j;
+    by_yaw_[static_cast<std::size_t>(prims_[i].start_yaw)] = {i, j};
+    i = j;
+  }
+}
+
+bool TruthLattice::swath_free(const WorldGrid& truth, VoxelKey from, const gen::MotionPrimitive& p) {
+  for (const auto& v : p.swath)
+    if (truth.occupied({from.x + v[0], from.y + v[1], from.z + v[2]})) return false;
+  return true;
+}
+
+std::vector<LatticeState> TruthLattice::reachable(const WorldGrid& truth, LatticeState start) const {
+  std::vector<LatticeState> out;
+  if (!truth.inside(start.position) || start.yaw.value() >= yaw_count_) return out;
+  const VoxelKey lo = truth.min();
+  auto id = [&](const LatticeState& s) {
+    const auto& k = s.position;
+    return ((static_cast<std::size_t>(k.z - lo.z) * truth.size_y() + (k.y - lo.y)) * truth.size_x() + (k.x - lo.x)) *
+               static_cast<std::size_t>(yaw_count_) +
+           s.yaw.value();
+  };
+  std::vector<bool> seen(static_cast<std::size_t>(truth.size_x()) * truth.size_y() * truth.size_z() *
+                         static_cast<std::size_t>(yaw_count_));
+  seen[id(start)] = true;
+  out.push_back(start);
+  for (std::size_t head = 0; head < out.size(); ++head) {
+    const LatticeState s = out[head];
+    const auto [b, e] = moves_of_yaw(s.yaw);
+    for (std::size_t i = b; i < e; ++i) {
+      const auto& p = prims_[i];
+      const LatticeState t{{s.position.x + p.offset[0], s.position.y + p.offset[1], s.position.z + p.offset[2]}, YawBin(static_cast<std::uint16_t>(p.end_yaw))};
+      if (!truth.inside(t.position) || seen[id(t)] || !swath_free(truth, s.position, p)) continue;
+      seen[id(t)] = true;
+      out.push_back(t);
+    }
+  }
+  return out;
+}
+
+}  // namespace excov::sim
