@@ -6,9 +6,12 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Geometry>
+
 #include "beam_integrator.hpp"
 #include "config.hpp"
 #include "depth_camera.hpp"
+#include "office_world.hpp"
 #include "support/tiny_table.hpp"
 
 using excov::VoxelKey;
@@ -144,4 +147,57 @@ TEST(BeamIntegrator, FreeInFrontOccupiedAtTheWallUntouchedBehind) {
   const auto near_pose = excov::sim::lattice_camera_pose(c, {27, 10, 10}, 0);
   EXPECT_EQ(excov::sim::BeamIntegrator(cam.model(), {}).integrate(close, cam.render(w, near_pose), near_pose), 0u);
   EXPECT_EQ(close.label({40, 10, 10}), excov::Label::kUnknown);
+}
+
+TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
+  // The office, seen from every yaw at the start, from random free lattice
+  // states (with and without noise) and from tilted, off-lattice poses whose
+  // beams cross edges and corners in every direction: the fast path's map
+  // must equal the per-beam reference's, voxel for voxel.
+  const auto c = reference();
+  excov::sim::DepthNoise noisy;
+  noisy.enabled = true;
+  const excov::sim::DepthCamera cam(c), ncam(c, noisy);
+  const auto w = excov::sim::make_office({});
+  std::vector<excov::sim::CameraPose> poses;
+  for (std::size_t yaw = 0; yaw < 16; ++yaw) poses.push_back(excov::sim::lattice_camera_pose(c, w.start, yaw));
+  // Camera centres on voxel corners, level: pixel column u = 582 has a
+  // lateral slope of exactly 1/2, so its beam crosses x and y planes at the
+  // same depths: the tie rule decides which cells it visits.
+  for (std::size_t yaw : {0u, 4u, 2u}) {
+    auto p = excov::sim::lattice_camera_pose(c, w.start, yaw);
+    p.centre = Eigen::Vector3d(2.0, 7.5, 1.0);
+    poses.push_back(p);
+  }
+  std::mt19937 rng(11);
+  while (poses.size() < 43) {
+    const VoxelKey k{static_cast<int>(rng() % 200), static_cast<int>(rng() % 150), 5 + static_cast<int>(rng() % 20)};
+    if (w.occupied(k)) continue;
+    auto p = excov::sim::lattice_camera_pose(c, k, rng() % 16);
+    if (poses.size() >= 35) {  // tilted: roll and pitch, position inside the voxel off-centre
+      p.R_wc = p.R_wc * Eigen::AngleAxisd(0.3 * (poses.size() - 38.0), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+               Eigen::AngleAxisd(0.21, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      p.centre += Eigen::Vector3d(0.013, -0.027, 0.031);
+    }
+    poses.push_back(p);
+  }
+  excov::VoxelMap fast(100000), ref(100000);
+  excov::sim::BeamIntegrator a(cam.model(), {}), b(cam.model(), {});
+  std::size_t updates = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const auto img = (i % 2 ? ncam : cam).render(w, poses[i], 2, static_cast<std::uint32_t>(i));
+    const std::size_t ua = a.integrate(fast, img, poses[i]), ub = b.integrate_reference(ref, img, poses[i]);
+    ASSERT_EQ(ua, ub) << "pose " << i;
+    updates += ua;
+  }
+  EXPECT_GT(updates, 40u * 5000);
+  std::size_t known = 0;
+  for (int z = -45; z < 75; ++z)
+    for (int y = -45; y < 195; ++y)
+      for (int x = -45; x < 245; ++x) {
+        ASSERT_EQ(fast.log_odds({x, y, z}), ref.log_odds({x, y, z})) << x << "," << y << "," << z;
+        known += fast.label({x, y, z}) != excov::Label::kUnknown;
+      }
+  EXPECT_EQ(fast.block_count(), ref.block_count());
+  EXPECT_GT(known, 100000u);
 }

@@ -59,6 +59,20 @@ void BM_IntegrateBeamModel(benchmark::State& st) {
 }
 BENCHMARK(BM_IntegrateBeamModel)->Unit(benchmark::kMillisecond);
 
+// The per-beam reference the fast path must agree with (tests/sim/test_sensor).
+void BM_IntegrateBeamModelReference(benchmark::State& st) {
+  auto& s = Scene::get();
+  VoxelMap map(s.world.voxel_size_um());
+  sim::BeamIntegrator integ(s.camera.model(), {});
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(integ.integrate_reference(map, s.images[i % 16], s.poses[i % 16]));
+    ++i;
+  }
+  st.counters["Hz"] = benchmark::Counter(double(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_IntegrateBeamModelReference)->Unit(benchmark::kMillisecond);
+
 void BM_OctoMapInsertPointCloud(benchmark::State& st) {
   auto& s = Scene::get();
   // The same beams as points in the world frame; beams without a return get

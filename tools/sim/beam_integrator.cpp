@@ -6,7 +6,7 @@
 
 namespace excov::sim {
 
-std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, const CameraPose& pose) {
+std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage& img, const CameraPose& pose) {
   const double s = map.voxel_size_um() / 1e6;
   const Eigen::Vector3d o = pose.centre / s;
   const double sig = model_.sigma / s, range = model_.max_range / s;
@@ -69,6 +69,83 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
     marks_[i] = 0;
   }
   return touched_.size();
+}
+
+// The fast path. Same traversal and the same tie rule as the reference, so
+// the same cells (the test compares maps); less work per step:
+//  - a beam's two zones are two loops, free cells (left at or before
+//    z - sigma; for a miss, every cell short of the range) and then occupied
+//    cells (up to the one left at or after z + sigma), so no per-cell
+//    decision;
+//  - marks are bits OR-ed in (1 free, 2 occupied: occupied wins, as in the
+//    reference), with no "first touch" branch: the touched cells are found
+//    afterwards by one scan of the cube, 8 bytes at a time.
+// Tried and dropped (bench_mapping): branch-free axis steps, alone (2x
+// slower: one long dependency chain per beam) and with four beams
+// interleaved (1.6x slower); the branchy step is well predicted because
+// neighbouring beams step alike.
+std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, const CameraPose& pose) {
+  const double s = map.voxel_size_um() / 1e6;
+  const Eigen::Vector3d o = pose.centre / s;
+  const double sig = model_.sigma / s, range = model_.max_range / s;
+  const int R = static_cast<int>(std::ceil(range + sig)) + 2;
+  const VoxelKey c{static_cast<int>(std::floor(o.x())), static_cast<int>(std::floor(o.y())), static_cast<int>(std::floor(o.z()))};
+  const int n = 2 * R + 1;
+  const std::size_t cube = static_cast<std::size_t>(n) * n * n;
+  // Padded to whole 8-byte words for the scan; zero between images.
+  if (marks_.size() != (cube + 7) / 8 * 8) marks_.assign((cube + 7) / 8 * 8, 0);
+  std::uint8_t* const marks = marks_.data();
+  const std::int64_t stride[3] = {1, n, std::int64_t{n} * n};
+  const int pp[3] = {static_cast<int>(std::floor(o[0])), static_cast<int>(std::floor(o[1])), static_cast<int>(std::floor(o[2]))};
+  const std::int64_t cell0 = (static_cast<std::int64_t>(pp[2] - c.z + R) * n + (pp[1] - c.y + R)) * n + (pp[0] - c.x + R);
+  const auto& rays = camera_.pixel_rays();
+  const std::size_t npx = static_cast<std::size_t>(img.width) * img.height;
+  for (std::size_t i = 0; i < npx; ++i) {
+    const float zi = img.depth[i];
+    if (zi == kTooClose) continue;  // no information along this beam
+    const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
+    std::int64_t step[3];
+    double tn[3], td[3];
+    for (int a = 0; a < 3; ++a) {
+      step[a] = d[a] > 0 ? stride[a] : -stride[a];
+      td[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
+      tn[a] = d[a] != 0 ? (pp[a] + (d[a] > 0 ? 1 : 0) - o[a]) / d[a] : INFINITY;
+    }
+    std::int64_t cell = cell0;
+    double t_out = std::min({tn[0], tn[1], tn[2]});
+    auto advance = [&] {
+      const double tie = t_out + 1e-9 * (1 + t_out);
+      for (int a = 0; a < 3; ++a)
+        if (tn[a] <= tie) {
+          cell += step[a];
+          tn[a] += td[a];
+        }
+      t_out = std::min({tn[0], tn[1], tn[2]});
+    };
+    if (std::isinf(zi)) {  // a miss: free up to and including the cell the range ends in
+      for (; t_out < range; advance()) marks[cell] |= 1;
+      marks[cell] |= 1;
+      continue;
+    }
+    const double z = zi / s;
+    for (; t_out <= z - sig; advance()) marks[cell] |= 1;
+    for (; t_out < z + sig; advance()) marks[cell] |= 2;
+    marks[cell] |= 2;
+  }
+  std::size_t updated = 0;
+  for (std::size_t w = 0; w < marks_.size(); w += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, marks + w, 8);
+    if (!word) continue;
+    for (std::size_t i = w; i < w + 8; ++i) {
+      if (!marks[i]) continue;
+      const int x = static_cast<int>(i % n), y = static_cast<int>(i / n % n), zc = static_cast<int>(i / n / n);
+      map.integrate({c.x + x - R, c.y + y - R, c.z + zc - R}, marks[i] & 2 ? model_.l_occ : model_.l_free);
+      marks[i] = 0;
+      ++updated;
+    }
+  }
+  return updated;
 }
 
 }  // namespace excov::sim

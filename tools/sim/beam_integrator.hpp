@@ -29,12 +29,16 @@ class BeamIntegrator {
   BeamIntegrator(const gen::CameraModel& camera, BeamModel model) : camera_(camera), model_(model) {}
   // Returns the number of voxels updated.
   std::size_t integrate(VoxelMap& map, const DepthImage& image, const CameraPose& pose);
+  // The same updates, written as the model reads: one traversal per beam that
+  // decides each cell's mark from its depth span. Kept as the baseline of the
+  // test (maps must be identical) and of bench_mapping.
+  std::size_t integrate_reference(VoxelMap& map, const DepthImage& image, const CameraPose& pose);
 
  private:
   const gen::CameraModel& camera_;
   BeamModel model_;
   std::vector<std::uint8_t> marks_;     // per-image dedupe over the box around the camera
-  std::vector<std::uint32_t> touched_;  // cells marked in this image
+  std::vector<std::uint32_t> touched_;  // cells marked in this image (reference path)
 };
 
 }  // namespace excov::sim
