@@ -5,7 +5,7 @@ EXCOV_APT_PACKAGES=(
   ca-certificates g++ make cmake git ccache pkg-config
   libeigen3-dev libboost-serialization-dev libcgal-dev libgmp-dev libmpfr-dev
   libopencv-core-dev libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
-  libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libyaml-cpp-dev libcli11-dev libgtest-dev googletest libgmock-dev libbenchmark-dev
   liboctomap-dev clang libclang-rt-14-dev g++-aarch64-linux-gnu qemu-user
 )
 

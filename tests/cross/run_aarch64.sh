@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The runtime on aarch64: cross-compile it (g++-aarch64-linux-gnu), run the
 # runtime-only golden check under qemu-aarch64 on a table generated on this
-# x86-64 machine, and compare with the answers computed here.
+# x86-64 machine, and compare with the answers computed here; then run the
+# format and runtime gtest suites under qemu on host-generated tables.
 #   run_aarch64.sh SRC GEN HOST_GOLDEN_EXE WORK_DIR
 set -eu
 SRC=$1 GEN=$2 HOST=$3 W=$4
@@ -10,11 +11,18 @@ command -v aarch64-linux-gnu-g++ >/dev/null && command -v qemu-aarch64 >/dev/nul
 mkdir -p "$W"
 sed -n '/^inline const char\* kTinyYaml = R"(/,/^)";/p' "$SRC/tests/support/tiny_table.hpp" | sed '1s/.*R"(//; $d' > "$W/tiny.yaml"
 "$GEN" -q --config "$W/tiny.yaml" --out "$W/tiny.excov"
+sed 's/^  min_pixels: 4$/  min_pixels: 30/' "$W/tiny.yaml" > "$W/tiny-p30.yaml"
+grep -q 'min_pixels: 30' "$W/tiny-p30.yaml" || { echo "FAIL: tiny.yaml has no 'min_pixels: 4' line to vary"; exit 1; }
+"$GEN" -q --config "$W/tiny-p30.yaml" --out "$W/tiny-p30.excov"
 "$HOST" "$W/tiny.excov" "$W/golden.txt" --write
 cmake -S "$SRC" -B "$W/build" -DCMAKE_TOOLCHAIN_FILE="$SRC/cmake/aarch64-linux-gnu.cmake" -DCMAKE_BUILD_TYPE=Release \
   -DEXCOV_TOOLS=OFF -DEXCOV_TESTS=OFF -DEXCOV_CROSS_CHECK=ON > "$W/configure.log"
-cmake --build "$W/build" -j 2 > "$W/build.log"
+cmake --build "$W/build" -j 2 > "$W/build.log" || { tail -30 "$W/build.log"; exit 1; }
 # ELF e_machine (bytes 18-19) must be EM_AARCH64 = 0xb7.
 [ "$(od -An -tx1 -j 18 -N 2 "$W/build/tests/cross/runtime_golden" | tr -d ' ')" = "b700" ] ||
   { echo "FAIL: runtime_golden is not an aarch64 binary"; exit 1; }
 qemu-aarch64 -L /usr/aarch64-linux-gnu "$W/build/tests/cross/runtime_golden" "$W/tiny.excov" "$W/golden.txt"
+for t in test_crc32c test_corruption test_queries test_concurrency; do
+  echo "== $t on aarch64 (qemu)"
+  EXCOV_TEST_TABLES="$W" qemu-aarch64 -L /usr/aarch64-linux-gnu "$W/build/tests/cross/$t" --gtest_brief=1
+done

@@ -14,7 +14,7 @@ namespace fmt = excov::format;
 namespace {
 
 const std::vector<std::uint64_t>& good_image() {
-  static const auto img = excov::gen::build_table(excov::test::tiny_config()).image;
+  static const auto img = excov::test::build(excov::test::tiny_config()).image;
   return img;
 }
 
@@ -109,7 +109,6 @@ TEST(Corruption, FutureMajorRejectedNewerMinorAccepted) {
   EXPECT_NE(e->message.find("format major version: expected 1, got 2"), std::string::npos) << e->to_string();
 
   // A 1.7 file with a section type 1.0 does not know: accepted, skipped.
-  auto t = excov::test::tiny_config();
   const auto base = good_image();
   fmt::TableView v;
   ASSERT_FALSE(fmt::TableView::open({reinterpret_cast<const std::byte*>(base.data()), base.size() * 8}, v));
