@@ -9,6 +9,8 @@
 #include <fstream>
 #include <set>
 
+#include <unistd.h>
+
 #include "config.hpp"
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
@@ -178,7 +180,7 @@ TEST_F(ObservableBoundTest, ARunNeverObservesAFaceOutsideIt) {
   excov::sim::RunOptions o;
   o.steps = 60;
   o.seed = 7;
-  const std::string cache = (std::filesystem::temp_directory_path() / "excov-test-run.bound").string();
+  const std::string cache = (std::filesystem::temp_directory_path() / ("excov-test-run-" + std::to_string(::getpid()) + ".bound")).string();
   std::filesystem::remove(cache);
   save_bound(*bound_, cache);  // reused by the run: same world and config
   o.bound_cache = cache;
@@ -192,7 +194,7 @@ TEST_F(ObservableBoundTest, ARunNeverObservesAFaceOutsideIt) {
 }
 
 TEST_F(ObservableBoundTest, FileRoundTripAndDamage) {
-  const auto dir = std::filesystem::temp_directory_path() / "excov-test-bound";
+  const auto dir = std::filesystem::temp_directory_path() / ("excov-test-bound-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "a.bound").string();
   save_bound(*bound_, path);

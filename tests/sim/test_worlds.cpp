@@ -19,10 +19,22 @@ using excov::sim::WorldGrid;
 
 namespace {
 
+// One scratch folder per test process, removed when the process ends.
+const std::filesystem::path& scratch_dir() {
+  struct Dir {
+    std::filesystem::path path = std::filesystem::temp_directory_path() / ("excov-worlds-" + std::to_string(::getpid()));
+    Dir() { std::filesystem::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir d;
+  return d.path;
+}
+
 std::string tmp_file(const std::string& name, const std::string& content) {
-  const auto dir = std::filesystem::temp_directory_path() / ("excov-worlds-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const auto p = (dir / name).string();
+  const auto p = (scratch_dir() / name).string();
   std::ofstream(p, std::ios::binary) << content;
   return p;
 }

@@ -41,6 +41,10 @@ struct World {
     format::TableWriter::write_file_atomically(
         path, {reinterpret_cast<const std::byte*>(built.image.data()), built.image.size() * 8});
     auto t = Tables::open(path.string());
+    // The mapping keeps the bytes; unlinked now, nothing is left behind even
+    // when the benchmark is interrupted.
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
     if (!t) throw std::runtime_error(t.error().message);
     const auto voxel_um = t->voxel_size_um();
     auto w = std::unique_ptr<World>(new World{path, std::move(t.value()), bench::half_explored_office(voxel_um), {}});
