@@ -181,13 +181,14 @@ TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
     }
     poses.push_back(p);
   }
-  excov::VoxelMap fast(100000), ref(100000);
-  excov::sim::BeamIntegrator a(cam.model(), {}), b(cam.model(), {});
+  excov::VoxelMap fast(100000), ref(100000), fast2(100000);
+  excov::sim::BeamIntegrator a(cam.model(), {}), b(cam.model(), {}), a2(cam.model(), {});
   std::size_t updates = 0;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const auto img = (i % 2 ? ncam : cam).render(w, poses[i], 2, static_cast<std::uint32_t>(i));
     const std::size_t ua = a.integrate(fast, img, poses[i]), ub = b.integrate_reference(ref, img, poses[i]);
     ASSERT_EQ(ua, ub) << "pose " << i;
+    ASSERT_EQ(a2.integrate(fast2, img, poses[i], 2), ub) << "pose " << i << ", 2 threads";
     updates += ua;
   }
   EXPECT_GT(updates, 40u * 5000);
@@ -196,6 +197,7 @@ TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
     for (int y = -45; y < 195; ++y)
       for (int x = -45; x < 245; ++x) {
         ASSERT_EQ(fast.log_odds({x, y, z}), ref.log_odds({x, y, z})) << x << "," << y << "," << z;
+        ASSERT_EQ(fast2.log_odds({x, y, z}), ref.log_odds({x, y, z})) << x << "," << y << "," << z << ", 2 threads";
         known += fast.label({x, y, z}) != excov::Label::kUnknown;
       }
   EXPECT_EQ(fast.block_count(), ref.block_count());

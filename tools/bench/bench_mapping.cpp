@@ -51,13 +51,13 @@ void BM_IntegrateBeamModel(benchmark::State& st) {
   sim::BeamIntegrator integ(s.camera.model(), {});
   std::size_t i = 0, updated = 0;
   for (auto _ : st) {
-    updated += integ.integrate(map, s.images[i % 16], s.poses[i % 16]);
+    updated += integ.integrate(map, s.images[i % 16], s.poses[i % 16], static_cast<unsigned>(st.range(0)));
     ++i;
   }
   st.counters["voxels_updated"] = double(updated) / double(st.iterations());
   st.counters["Hz"] = benchmark::Counter(double(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_IntegrateBeamModel)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IntegrateBeamModel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The per-beam reference the fast path must agree with (tests/sim/test_sensor).
 void BM_IntegrateBeamModelReference(benchmark::State& st) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <thread>
 
 namespace excov::sim {
 
@@ -84,7 +85,7 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
 // slower: one long dependency chain per beam) and with four beams
 // interleaved (1.6x slower); the branchy step is well predicted because
 // neighbouring beams step alike.
-std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, const CameraPose& pose) {
+std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, const CameraPose& pose, unsigned threads) {
   const double s = map.voxel_size_um() / 1e6;
   const Eigen::Vector3d o = pose.centre / s;
   const double sig = model_.sigma / s, range = model_.max_range / s;
@@ -92,56 +93,74 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
   const VoxelKey c{static_cast<int>(std::floor(o.x())), static_cast<int>(std::floor(o.y())), static_cast<int>(std::floor(o.z()))};
   const int n = 2 * R + 1;
   const std::size_t cube = static_cast<std::size_t>(n) * n * n;
-  // Padded to whole 8-byte words for the scan; zero between images.
-  if (marks_.size() != (cube + 7) / 8 * 8) marks_.assign((cube + 7) / 8 * 8, 0);
-  std::uint8_t* const marks = marks_.data();
+  // Padded to whole 8-byte words for the scan; zero between images. With two
+  // threads, each marks its half of the beams in its own cube (no sharing),
+  // and the scan ORs the two.
+  const std::size_t padded = (cube + 7) / 8 * 8;
+  const bool two = threads > 1;
+  if (marks_.size() != padded) marks_.assign(padded, 0);
+  if (two && marks2_.size() != padded) marks2_.assign(padded, 0);
   const std::int64_t stride[3] = {1, n, std::int64_t{n} * n};
   const int pp[3] = {static_cast<int>(std::floor(o[0])), static_cast<int>(std::floor(o[1])), static_cast<int>(std::floor(o[2]))};
   const std::int64_t cell0 = (static_cast<std::int64_t>(pp[2] - c.z + R) * n + (pp[1] - c.y + R)) * n + (pp[0] - c.x + R);
   const auto& rays = camera_.pixel_rays();
   const std::size_t npx = static_cast<std::size_t>(img.width) * img.height;
-  for (std::size_t i = 0; i < npx; ++i) {
-    const float zi = img.depth[i];
-    if (zi == kTooClose) continue;  // no information along this beam
-    const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
-    std::int64_t step[3];
-    double tn[3], td[3];
-    for (int a = 0; a < 3; ++a) {
-      step[a] = d[a] > 0 ? stride[a] : -stride[a];
-      td[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
-      tn[a] = d[a] != 0 ? (pp[a] + (d[a] > 0 ? 1 : 0) - o[a]) / d[a] : INFINITY;
+  auto trace = [&](std::size_t first, std::size_t last, std::uint8_t* const marks) {
+    for (std::size_t i = first; i < last; ++i) {
+      const float zi = img.depth[i];
+      if (zi == kTooClose) continue;  // no information along this beam
+      const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
+      std::int64_t step[3];
+      double tn[3], td[3];
+      for (int a = 0; a < 3; ++a) {
+        step[a] = d[a] > 0 ? stride[a] : -stride[a];
+        td[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
+        tn[a] = d[a] != 0 ? (pp[a] + (d[a] > 0 ? 1 : 0) - o[a]) / d[a] : INFINITY;
+      }
+      std::int64_t cell = cell0;
+      double t_out = std::min({tn[0], tn[1], tn[2]});
+      auto advance = [&] {
+        const double tie = t_out + 1e-9 * (1 + t_out);
+        for (int a = 0; a < 3; ++a)
+          if (tn[a] <= tie) {
+            cell += step[a];
+            tn[a] += td[a];
+          }
+        t_out = std::min({tn[0], tn[1], tn[2]});
+      };
+      if (std::isinf(zi)) {  // a miss: free up to and including the cell the range ends in
+        for (; t_out < range; advance()) marks[cell] |= 1;
+        marks[cell] |= 1;
+        continue;
+      }
+      const double z = zi / s;
+      for (; t_out <= z - sig; advance()) marks[cell] |= 1;
+      for (; t_out < z + sig; advance()) marks[cell] |= 2;
+      marks[cell] |= 2;
     }
-    std::int64_t cell = cell0;
-    double t_out = std::min({tn[0], tn[1], tn[2]});
-    auto advance = [&] {
-      const double tie = t_out + 1e-9 * (1 + t_out);
-      for (int a = 0; a < 3; ++a)
-        if (tn[a] <= tie) {
-          cell += step[a];
-          tn[a] += td[a];
-        }
-      t_out = std::min({tn[0], tn[1], tn[2]});
-    };
-    if (std::isinf(zi)) {  // a miss: free up to and including the cell the range ends in
-      for (; t_out < range; advance()) marks[cell] |= 1;
-      marks[cell] |= 1;
-      continue;
-    }
-    const double z = zi / s;
-    for (; t_out <= z - sig; advance()) marks[cell] |= 1;
-    for (; t_out < z + sig; advance()) marks[cell] |= 2;
-    marks[cell] |= 2;
+  };
+  if (two) {
+    std::thread helper(trace, npx / 2, npx, marks2_.data());
+    trace(0, npx / 2, marks_.data());
+    helper.join();
+  } else {
+    trace(0, npx, marks_.data());
   }
+  std::uint8_t* const m1 = marks_.data();
+  std::uint8_t* const m2 = two ? marks2_.data() : nullptr;
   std::size_t updated = 0;
-  for (std::size_t w = 0; w < marks_.size(); w += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, marks + w, 8);
-    if (!word) continue;
+  for (std::size_t w = 0; w < padded; w += 8) {
+    std::uint64_t a, b = 0;
+    std::memcpy(&a, m1 + w, 8);
+    if (two) std::memcpy(&b, m2 + w, 8);
+    if (!(a | b)) continue;
     for (std::size_t i = w; i < w + 8; ++i) {
-      if (!marks[i]) continue;
+      const std::uint8_t m = m1[i] | (two ? m2[i] : 0);
+      if (!m) continue;
       const int x = static_cast<int>(i % n), y = static_cast<int>(i / n % n), zc = static_cast<int>(i / n / n);
-      map.integrate({c.x + x - R, c.y + y - R, c.z + zc - R}, marks[i] & 2 ? model_.l_occ : model_.l_free);
-      marks[i] = 0;
+      map.integrate({c.x + x - R, c.y + y - R, c.z + zc - R}, m & 2 ? model_.l_occ : model_.l_free);
+      m1[i] = 0;
+      if (two) m2[i] = 0;
       ++updated;
     }
   }

@@ -27,8 +27,9 @@ struct BeamModel {
 class BeamIntegrator {
  public:
   BeamIntegrator(const gen::CameraModel& camera, BeamModel model) : camera_(camera), model_(model) {}
-  // Returns the number of voxels updated.
-  std::size_t integrate(VoxelMap& map, const DepthImage& image, const CameraPose& pose);
+  // Returns the number of voxels updated. threads: 1, or 2 to trace the two
+  // halves of the image in parallel (the same map either way).
+  std::size_t integrate(VoxelMap& map, const DepthImage& image, const CameraPose& pose, unsigned threads = 1);
   // The same updates, written as the model reads: one traversal per beam that
   // decides each cell's mark from its depth span. Kept as the baseline of the
   // test (maps must be identical) and of bench_mapping.
@@ -37,7 +38,7 @@ class BeamIntegrator {
  private:
   const gen::CameraModel& camera_;
   BeamModel model_;
-  std::vector<std::uint8_t> marks_;     // per-image dedupe over the box around the camera
+  std::vector<std::uint8_t> marks_, marks2_;  // per-image dedupe over the box around the camera (per thread)
   std::vector<std::uint32_t> touched_;  // cells marked in this image (reference path)
 };
 

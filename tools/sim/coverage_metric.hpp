@@ -48,6 +48,12 @@ class CoverageMetric {
   }
   // Free voxels reachable from the start.
   [[nodiscard]] std::size_t reachable_free_count() const { return reachable_count_; }
+  // Whether `k` is one of them.
+  [[nodiscard]] bool reachable_free(VoxelKey k) const {
+    if (!truth_.inside(k)) return false;
+    const VoxelKey lo = truth_.min();
+    return reachable_[(static_cast<std::size_t>(k.z - lo.z) * truth_.size_y() + (k.y - lo.y)) * truth_.size_x() + (k.x - lo.x)] != 0;
+  }
 
   // Renders the truth from `pose` and marks the exposed faces it observes.
   // Returns how many were new.

@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
   run->add_option("--office-seed", run_office_seed, "procedural office seed (without --load)")->capture_default_str();
   run->add_option("--steps", ro.steps, "moves to fly")->capture_default_str();
   run->add_flag("--noise", ro.noise, "Kinect-like depth noise");
+  run->add_option("--threads", ro.threads, "threads for rendering and the upper bound")->capture_default_str()->check(CLI::Range(1u, 256u));
   run->add_option("--out", out_dir, "output folder: report.json, steps.csv, coverage.png")->capture_default_str();
   run->add_option("--snapshots", ro.snapshot_every, "every N states, write depth-NNNNN.png and map-NNNNN.png (0: none)")
       ->capture_default_str();

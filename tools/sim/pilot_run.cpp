@@ -121,7 +121,7 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
     const DepthImage img = camera.render(truth, pose, o.threads, static_cast<std::uint32_t>(step));
     const double t_render = ms_since(t0);
     t0 = std::chrono::steady_clock::now();
-    integ.integrate(map, img, pose);
+    integ.integrate(map, img, pose, o.threads);
     const double t_int = ms_since(t0);
     t0 = std::chrono::steady_clock::now();
     metric.observe(pose);
@@ -161,15 +161,11 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
     rep.observed_outside_bound = metric.observed_count() - metric.observed_in(bound.faces);
   }
   // Exploration completeness: reachable free truth voxels the map knows as free.
-  std::size_t known = 0, total = 0;
+  std::size_t known = 0;
   for (int z = truth.min().z; z <= truth.max().z; ++z)
     for (int y = truth.min().y; y <= truth.max().y; ++y)
       for (int x = truth.min().x; x <= truth.max().x; ++x)
-        if (!truth.occupied({x, y, z})) {
-          ++total;
-          known += map.label({x, y, z}) == Label::kFree;
-        }
-  (void)total;
+        known += metric.reachable_free({x, y, z}) && map.label({x, y, z}) == Label::kFree;
   rep.known_free_percent = metric.reachable_free_count() ? 100.0 * static_cast<double>(known) / metric.reachable_free_count() : 0;
   if (!picture_path.empty()) draw_picture(truth, metric, o.bound ? &bound : nullptr, rep.steps, picture_path);
   return rep;
