@@ -10,6 +10,7 @@
 
 #include "excov/format/verify.hpp"
 #include "footprint_image.hpp"
+#include "json_string.hpp"
 #include "provenance.hpp"
 
 namespace fmt = excov::format;
@@ -35,19 +36,7 @@ bool read_file(const std::string& path, std::vector<std::uint64_t>& words, std::
   return true;
 }
 
-std::string json_str(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (c == '\n') o += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else o += c;
-  }
-  return o + "\"";
-}
+using excov::tools::json_str;
 
 const char* kDirName[6] = {"-x", "+x", "-y", "+y", "-z", "+z"};
 

@@ -15,6 +15,7 @@
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
 #include "excov/format/writer.hpp"
+#include "json_string.hpp"
 #include "png_file.hpp"
 #include "provenance.hpp"
 #include "truth_lattice.hpp"
@@ -108,6 +109,7 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
 
   RunReport rep;
   rep.world = truth.name;
+  rep.world_fingerprint = truth.fingerprint();
   rep.pilot = "random-walk";
   rep.seed = o.seed;
   rep.config_signature = format::fnv1a64(gen::config_to_yaml(config));
@@ -173,18 +175,33 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
 
 std::string to_json(const RunReport& r) {
   std::ostringstream o;
+  auto num = [](double v) {
+    std::ostringstream t;
+    t << v;
+    return t.str();
+  };
   double render = 0, integ = 0, met = 0;
   for (const auto& s : r.steps) render += s.render_ms, integ += s.integrate_ms, met += s.metric_ms;
   const double n = r.steps.empty() ? 1 : static_cast<double>(r.steps.size());
   char sig[32];
   std::snprintf(sig, sizeof sig, "%016llx", static_cast<unsigned long long>(r.config_signature));
-  o << "{\"world\":\"" << r.world << "\",\"pilot\":\"" << r.pilot << "\",\"seed\":" << r.seed << ",\"config_signature\":\""
-    << sig << "\",\"states\":" << r.steps.size() << ",\"exposed_faces\":" << r.exposed_faces << ",\"observed_faces\":"
-    << r.observed_faces << ",\"observed_percent\":" << r.observed_percent << ",\"known_free_percent\":" << r.known_free_percent
-    << ",\"reachable_states\":" << r.reachable_states << ",\"observable_faces\":" << r.observable_faces
-    << ",\"observable_percent\":" << r.observable_percent << ",\"observed_outside_bound\":" << r.observed_outside_bound
-    << ",\"path_m\":" << r.path_m << ",\"collisions\":" << r.collisions << ",\"ms_per_state\":{\"render\":" << render / n
-    << ",\"integrate\":" << integ / n << ",\"metric\":" << met / n << "}}\n";
+  const bool bound = r.reachable_states != 0;  // else the bound was not computed: null, not 0
+  auto or_null = [&](auto v) { return bound ? std::to_string(v) : std::string("null"); };
+  char fp[32];
+  std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(r.world_fingerprint));
+  o << "{\"world\":" << tools::json_str(r.world) << ",\"world_fingerprint\":\"" << fp << "\",\"pilot\":"
+    << tools::json_str(r.pilot) << ",\"seed\":" << r.seed << ",\"config_signature\":\"" << sig << "\",\"states\":"
+    << r.steps.size() << ",\"exposed_faces\":" << r.exposed_faces << ",\"observed_faces\":" << r.observed_faces
+    << ",\"observed_percent\":" << r.observed_percent << ",\"known_free_percent\":" << r.known_free_percent
+    << ",\"reachable_states\":" << or_null(r.reachable_states) << ",\"observable_faces\":" << or_null(r.observable_faces)
+    << ",\"observable_percent\":" << (bound ? num(r.observable_percent) : "null")
+    << ",\"observed_of_observable_percent\":"
+    << (bound && r.observable_faces ? num(100.0 * static_cast<double>(r.observed_faces - r.observed_outside_bound) /
+                                          static_cast<double>(r.observable_faces))
+                                    : "null")
+    << ",\"observed_outside_bound\":" << or_null(r.observed_outside_bound) << ",\"path_m\":" << r.path_m
+    << ",\"collisions\":" << r.collisions << ",\"ms_per_state\":{\"render\":" << render / n << ",\"integrate\":" << integ / n
+    << ",\"metric\":" << met / n << "}}\n";
   return o.str();
 }
 

@@ -42,6 +42,7 @@ struct RunStep {
 
 struct RunReport {
   std::string world, pilot;
+  std::uint64_t world_fingerprint = 0;  // WorldGrid::fingerprint()
   std::uint64_t config_signature = 0;
   std::uint32_t seed = 0;
   std::size_t exposed_faces = 0, observed_faces = 0;
