@@ -128,14 +128,17 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
           }
         t_out = std::min({tn[0], tn[1], tn[2]});
       };
+      // Loop bounds in locals: the byte stores may alias anything, so bounds
+      // read through the captures would be reloaded on every step.
       if (std::isinf(zi)) {  // a miss: free up to and including the cell the range ends in
-        for (; t_out < range; advance()) marks[cell] |= 1;
+        const double end = range;
+        for (; t_out < end; advance()) marks[cell] |= 1;
         marks[cell] |= 1;
         continue;
       }
-      const double z = zi / s;
-      for (; t_out <= z - sig; advance()) marks[cell] |= 1;
-      for (; t_out < z + sig; advance()) marks[cell] |= 2;
+      const double z = zi / s, free_end = z - sig, occ_end = z + sig;
+      for (; t_out <= free_end; advance()) marks[cell] |= 1;
+      for (; t_out < occ_end; advance()) marks[cell] |= 2;
       marks[cell] |= 2;
     }
   };
