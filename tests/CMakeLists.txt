@@ -111,3 +111,17 @@ excov_test(test_metric sim/test_metric.cpp)
 target_link_libraries(test_metric PRIVATE excov_sim_lib)
 excov_test(test_bound sim/test_bound.cpp)
 target_link_libraries(test_bound PRIVATE excov_sim_lib)
+
+# The simulator's tests under ASan + UBSan (the simulator and the generator
+# instrumented; excov_sim_lib_asan in tools/).
+if(EXCOV_SANITIZE)
+  add_executable(test_sim_asan sim/test_worlds.cpp sim/test_sensor.cpp sim/test_metric.cpp sim/test_bound.cpp)
+  target_link_libraries(test_sim_asan PRIVATE excov_sim_lib_asan GTest::gtest_main)
+  target_include_directories(test_sim_asan PRIVATE ${EXCOV_TEST_INCLUDES})
+  target_compile_definitions(test_sim_asan PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(test_sim_asan PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # Less the one-thread recomputation of the whole bound (1.7 min under ASan;
+  # the same code runs instrumented in the suite's two-thread set-up).
+  add_test(NAME test_sim_asan COMMAND test_sim_asan --gtest_filter=-ObservableBoundTest.IsTheUnionOfWhatReachableStatesSee)
+  set_tests_properties(test_sim_asan PROPERTIES TIMEOUT 900)
+endif()

@@ -69,16 +69,23 @@ if(benchmark_FOUND)
   target_compile_definitions(bench_queries PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
-# excov-sim (issue 4, in progress): worlds so far.
-add_library(excov_sim_lib STATIC sim/world_grid.cpp sim/office_world.cpp sim/world_loader.cpp sim/world_view.cpp
+# excov-sim: worlds, depth camera, beam-model mapping, the metric and its
+# upper bound, the run loop.
+set(EXCOV_SIM_SOURCES sim/world_grid.cpp sim/office_world.cpp sim/world_loader.cpp sim/world_view.cpp
   sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp
   sim/mesh_files.cpp sim/mesh_voxelizer.cpp sim/truth_lattice.cpp sim/observable_bound.cpp)
-target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
-target_link_libraries(excov_sim_lib PUBLIC excov::runtime excov_gen_lib ${OpenCV_LIBS} PRIVATE CGAL::CGAL)
-if(TARGET excov::octomap)
-  target_link_libraries(excov_sim_lib PUBLIC excov::octomap)
-else()
+if(NOT TARGET excov::octomap)
   message(FATAL_ERROR "excov-sim needs liboctomap-dev (scripts/deps.sh installs it)")
+endif()
+add_library(excov_sim_lib STATIC ${EXCOV_SIM_SOURCES})
+target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
+target_link_libraries(excov_sim_lib PUBLIC excov::runtime excov_gen_lib ${OpenCV_LIBS} excov::octomap PRIVATE CGAL::CGAL)
+# The same simulator under ASan + UBSan, on the sanitized generator (test_sim_asan).
+if(EXCOV_TESTS AND EXCOV_SANITIZE)
+  add_library(excov_sim_lib_asan STATIC ${EXCOV_SIM_SOURCES})
+  target_include_directories(excov_sim_lib_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_link_libraries(excov_sim_lib_asan PUBLIC excov::runtime excov_gen_lib_asan ${OpenCV_LIBS} excov::octomap
+    PRIVATE CGAL::CGAL)
 endif()
 add_executable(excov-sim sim/main.cpp)
 target_link_libraries(excov-sim PRIVATE excov_sim_lib CLI11::CLI11)

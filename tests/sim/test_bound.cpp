@@ -228,8 +228,11 @@ TEST_F(ObservableBoundTest, FileRoundTripAndDamage) {
   m[1] = 'X';
   expect_rejected(m, "bad magic");
   // A cache of another world is not reused: it is recomputed and replaced.
-  auto other = *world_;
-  other.set_occupied({10, 10, 10});
+  // (A small closed box, so that this stays quick under the sanitizers.)
+  WorldGrid other(100000, {0, 0, 0}, 16, 16, 31);
+  other.fill({0, 0, 0}, {15, 15, 30});
+  other.fill({1, 1, 1}, {14, 14, 29}, false);
+  other.start = {8, 8, 10};
   const CoverageMetric om(other, *config_);
   const excov::gen::CameraModel cam(config_->camera);
   const TruthLattice lat(*config_, cam);
