@@ -204,6 +204,7 @@ TEST_F(ObservableBoundTest, FileRoundTripAndDamage) {
   EXPECT_EQ(back.exposed_faces, bound_->exposed_faces);
   EXPECT_EQ(back.world_fingerprint, bound_->world_fingerprint);
   EXPECT_EQ(back.config_signature, bound_->config_signature);
+  EXPECT_EQ(back.start_key, bound_->start_key);
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto expect_rejected = [&](std::string b, const std::string& why) {
@@ -243,5 +244,11 @@ TEST_F(ObservableBoundTest, FileRoundTripAndDamage) {
   (void)excov::sim::observable_bound(other, *config_, om, lat, 2, path, {}, &reused);
   EXPECT_TRUE(reused);
   EXPECT_NE(ob.world_fingerprint, bound_->world_fingerprint);
+  // Nor one of another start in the same world: the start decides what is reachable.
+  other.start = {8, 9, 10};
+  const CoverageMetric om2(other, *config_);
+  (void)excov::sim::observable_bound(other, *config_, om2, lat, 2, path, {}, &reused);
+  EXPECT_FALSE(reused);
+  EXPECT_EQ(excov::sim::load_bound(path).start_key, excov::sim::ObservableBound::start_key_of({8, 9, 10}));
   std::filesystem::remove_all(dir);
 }

@@ -78,6 +78,10 @@ if [ -n "$SIM" ]; then
   grep -q '"observed_faces":0,' "$T/run/report.json" && { echo "FAIL: a run observed nothing"; fails=$((fails + 1)); }
   [ "$(wc -l < "$T/run/steps.csv")" = 10 ]; check "steps.csv: header + 9 states" 0 $?
   head -c 8 "$T/run/coverage.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "coverage picture" 0 $?
+  "$SIM" run --steps 1 --no-bound --start 0.05 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start in a wall rejected" 4 $?
+  contains "start error" "$T/err" "invalid start: the requested start is outside the office or in an occupied voxel"
+  "$SIM" run --steps 1 --no-bound --start 0.15 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start where the body does not fit rejected" 4 $?
+  contains "start error names the body" "$T/err" "the body (cylinder r = 0.30 m, h = 0.20 m) does not fit"
   printf 'not a bound file' > "$T/bad.bound"
   "$SIM" run --steps 1 --bound-cache "$T/bad.bound" --out "$T/run2" 2> "$T/err"; check "damaged bound cache rejected" 4 $?
   contains "bound error names the file" "$T/err" "bad.bound: not a valid bound file"

@@ -3,6 +3,7 @@
 // the independent coverage metric. The planner comes in a later issue.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <unistd.h>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "config.hpp"
 #include "office_world.hpp"
 #include "pilot_run.hpp"
+#include "truth_lattice.hpp"
 #include "world_loader.hpp"
 #include "world_view.hpp"
 
@@ -29,6 +31,9 @@ int guarded(Fn&& fn) {
   } catch (const excov::sim::WorldError& e) {
     std::cerr << "excov-sim: invalid world file: " << e.what() << "\n";
     return 4;
+  } catch (const excov::sim::StartError& e) {
+    std::cerr << "excov-sim: invalid start: " << e.what() << "\n";
+    return 4;
   } catch (const excov::sim::BoundFileError& e) {
     std::cerr << "excov-sim: invalid bound file: " << e.what() << " (delete it to recompute)\n";
     return 4;
@@ -37,13 +42,24 @@ int guarded(Fn&& fn) {
     return 3;
   }
 }
+// The options that place a world file made by others, for both subcommands.
+void add_load_options(CLI::App* cmd, excov::sim::LoadOptions& lo, std::vector<double>& start) {
+  cmd->add_flag("--floor", lo.add_floor, "--load: close the scan with a floor slab");
+  cmd->add_flag("--ceiling", lo.add_ceiling, "--load: close the scan with a ceiling slab");
+  cmd->add_option("--yaw", lo.yaw_deg, "--load: rotate the world about z, degrees")->capture_default_str();
+  cmd->add_option("--translate", lo.translate, "--load: then translate it, metres (x y z)")->expected(3);
+  cmd->add_option("--start", start,
+                  "start position, metres (x y z; after the --load transform); default: the office's start, or near the box "
+                  "centre 1 m above its floor")
+      ->expected(3);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"excov-sim: simulated exploration and coverage (worlds, depth camera, mapping, metric)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "excov-sim 0.1.0");
-  app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error, 4 invalid input file.");
+  app.footer("Exit codes: 0 ok, 1 a run broke an invariant (a collision, or a face observed outside the upper bound), 2 usage, 3 I/O error, 4 invalid input (config, world, bound file, start).");
 
   auto* world = app.add_subcommand("world", "build or load a world and draw it (top view PNG, PLY)");
   std::string load, png, ply;
@@ -53,10 +69,8 @@ int main(int argc, char** argv) {
   world->add_option("--load", load, "world file made by others: .bt, .ot, .pcd, .ply, .stl or .obj (default: the procedural office)");
   world->add_option("--seed", office.seed, "procedural office seed")->capture_default_str();
   world->add_option("--voxel", voxel, "voxel size, metres")->capture_default_str()->check(CLI::PositiveNumber);
-  world->add_flag("--floor", lo.add_floor, "--load: close the scan with a floor slab");
-  world->add_flag("--ceiling", lo.add_ceiling, "--load: close the scan with a ceiling slab");
-  world->add_option("--yaw", lo.yaw_deg, "--load: rotate the world about z, degrees")->capture_default_str();
-  world->add_option("--translate", lo.translate, "--load: then translate it, metres (x y z)")->expected(3);
+  std::vector<double> world_start;
+  add_load_options(world, lo, world_start);
   world->add_option("--out", png, "top view PNG to write")->required();
   world->add_option("--ply", ply, "also write the occupied voxel centres as an ASCII PLY");
 
@@ -65,6 +79,9 @@ int main(int argc, char** argv) {
   excov::sim::RunOptions ro;
   run->add_option("--config", config_path, "camera + MAV config")->capture_default_str()->check(CLI::ExistingFile);
   run->add_option("--load", run_load, "world file (.bt, .ot, .pcd, .ply, .stl, .obj); default: the procedural office");
+  excov::sim::LoadOptions run_lo;
+  std::vector<double> run_start;
+  add_load_options(run, run_lo, run_start);
   run->add_option("--seed", ro.seed, "pilot (and depth noise) seed")->capture_default_str();
   std::uint32_t run_office_seed = 1;
   run->add_option("--office-seed", run_office_seed, "procedural office seed (without --load)")->capture_default_str();
@@ -96,10 +113,44 @@ int main(int argc, char** argv) {
         op.voxel_size_um = um;
         op.seed = run_office_seed;
         w = excov::sim::make_office(op);
+        if (!run_start.empty()) {
+          const double s = w.voxel_size();
+          const excov::VoxelKey k{static_cast<int>(std::floor(run_start[0] / s)), static_cast<int>(std::floor(run_start[1] / s)),
+                                  static_cast<int>(std::floor(run_start[2] / s))};
+          if (!w.inside(k) || w.occupied(k))
+            throw excov::sim::StartError("the requested start is outside the office or in an occupied voxel");
+          w.start = k;
+        }
       } else {
-        excov::sim::LoadOptions l;
-        l.voxel_size_um = um;
-        w = excov::sim::load_world(run_load, l);
+        run_lo.voxel_size_um = um;
+        if (!run_start.empty()) run_lo.start = std::array<double, 3>{run_start[0], run_start[1], run_start[2]};
+        w = excov::sim::load_world(run_load, run_lo);
+      }
+      // The body must fit at the start and be able to move; a default start
+      // that does not is moved to the nearest place that does, a requested one
+      // is an error.
+      {
+        const excov::gen::CameraModel cam(cfg.camera);
+        const excov::sim::TruthLattice lattice(cfg, cam);
+        if (!lattice.can_start_at(w, w.start)) {
+          const double s = w.voxel_size();
+          auto where = [&](excov::VoxelKey k) {
+            char b[96];
+            std::snprintf(b, sizeof b, "(%.2f, %.2f, %.2f) m", (k.x + 0.5) * s, (k.y + 0.5) * s, (k.z + 0.5) * s);
+            return std::string(b);
+          };
+          char body[96];
+          if (cfg.body.shape == excov::gen::BodyShape::kCylinder)
+            std::snprintf(body, sizeof body, "cylinder r = %.2f m, h = %.2f m", cfg.body.radius, cfg.body.height);
+          else
+            std::snprintf(body, sizeof body, "box %.2f x %.2f x %.2f m", cfg.body.box_size[0], cfg.body.box_size[1], cfg.body.box_size[2]);
+          const std::string why = std::string("the body (") + body + ") does not fit at every heading, or has no collision-free move, at " +
+                                  where(w.start);
+          const auto moved = run_start.empty() ? lattice.nearest_start(w, w.start) : std::nullopt;
+          if (!moved) throw excov::sim::StartError(why + (run_start.empty() ? " nor anywhere at that height" : "") + "; choose another with --start x y z");
+          if (!run_quiet) std::cerr << "excov-sim: " << why << "; starting at " << where(*moved) << " instead\n";
+          w.start = *moved;
+        }
       }
       std::filesystem::create_directories(out_dir);
       ro.snapshot_dir = out_dir;
@@ -114,7 +165,11 @@ int main(int argc, char** argv) {
       std::ofstream(out_dir + "/steps.csv") << excov::sim::to_csv(rep);
       std::cout << excov::sim::to_json(rep);
       std::cerr << "excov-sim: wrote " << out_dir << "/report.json, steps.csv, coverage.png\n";
-      return rep.collisions == 0 ? 0 : 1;
+      // Invariants of any run: a failed one is a bug, reported as such.
+      if (rep.collisions) std::cerr << "excov-sim: " << rep.collisions << " executed moves collided with the truth\n";
+      if (rep.observed_outside_bound)
+        std::cerr << "excov-sim: " << rep.observed_outside_bound << " observed faces are outside the upper bound\n";
+      return rep.collisions == 0 && rep.observed_outside_bound == 0 ? 0 : 1;
     });
   }
   return guarded([&] {
@@ -125,6 +180,7 @@ int main(int argc, char** argv) {
       w = excov::sim::make_office(office);
     } else {
       lo.voxel_size_um = um;
+      if (!world_start.empty()) lo.start = std::array<double, 3>{world_start[0], world_start[1], world_start[2]};
       w = excov::sim::load_world(load, lo);
     }
     excov::sim::write_top_view_png(w, png);

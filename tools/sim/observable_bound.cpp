@@ -23,6 +23,7 @@ ObservableBound compute_observable_bound(const WorldGrid& truth, const gen::Conf
   ObservableBound b;
   b.world_fingerprint = truth.fingerprint();
   b.config_signature = format::fnv1a64(gen::config_to_yaml(config));
+  b.start_key = ObservableBound::start_key_of(states.empty() ? truth.start : states.front().position);
   b.states = states.size();
   b.exposed_faces = metric.exposed_count();
   std::atomic<std::size_t> next{0}, done{0};
@@ -54,6 +55,7 @@ ObservableBound observable_bound(const WorldGrid& truth, const gen::Config& conf
   if (!cache_path.empty() && std::filesystem::exists(cache_path)) {
     ObservableBound b = load_bound(cache_path);  // a damaged cache is an error, not silently redone
     if (b.world_fingerprint == truth.fingerprint() && b.config_signature == format::fnv1a64(gen::config_to_yaml(config)) &&
+        b.start_key == ObservableBound::start_key_of(truth.start) &&
         b.exposed_faces == metric.exposed_count()) {
       if (reused) *reused = true;
       return b;
@@ -67,9 +69,9 @@ ObservableBound observable_bound(const WorldGrid& truth, const gen::Config& conf
 
 namespace {
 constexpr char kMagic[8] = {'\x89', 'E', 'X', 'B', 'N', 'D', '\r', '\n'};
-constexpr std::uint32_t kVersion = 1;
-// magic, version, reserved, fingerprint, signature, states, exposed, count; keys; crc
-constexpr std::size_t kHead = 8 + 4 + 4 + 8 * 5;
+constexpr std::uint32_t kVersion = 2;  // 2: the start joined the key
+// magic, version, reserved, fingerprint, signature, start, states, exposed, count; keys; crc
+constexpr std::size_t kHead = 8 + 4 + 4 + 8 * 6;
 
 void put64(std::vector<unsigned char>& v, std::uint64_t x) {
   for (int i = 0; i < 8; ++i) v.push_back(static_cast<unsigned char>(x >> (8 * i)));
@@ -89,6 +91,7 @@ void save_bound(const ObservableBound& b, const std::string& path) {
   v.insert(v.end(), 4, 0);
   put64(v, b.world_fingerprint);
   put64(v, b.config_signature);
+  put64(v, b.start_key);
   put64(v, b.states);
   put64(v, b.exposed_faces);
   put64(v, keys.size());
@@ -116,8 +119,9 @@ ObservableBound load_bound(const std::string& path) {
   ObservableBound b;
   b.world_fingerprint = get64(&v[16]);
   b.config_signature = get64(&v[24]);
-  b.states = get64(&v[32]);
-  b.exposed_faces = get64(&v[40]);
+  b.start_key = get64(&v[32]);
+  b.states = get64(&v[40]);
+  b.exposed_faces = get64(&v[48]);
   for (std::uint64_t i = 0; i < count; ++i) b.faces.insert(get64(&v[kHead + 8 * i]));
   if (b.faces.size() > b.exposed_faces) throw bad("more observable faces than exposed ones");
   return b;

@@ -1,5 +1,6 @@
 #include "truth_lattice.hpp"
 
+#include <algorithm>
 #include <queue>
 
 #include "swath.hpp"
@@ -54,6 +55,32 @@ std::vector<LatticeState> TruthLattice::reachable(const WorldGrid& truth, Lattic
     }
   }
   return out;
+}
+
+bool TruthLattice::can_start_at(const WorldGrid& truth, VoxelKey p) const {
+  if (!truth.inside(p) || truth.occupied(p)) return false;
+  bool away = false;
+  for (const auto& m : prims_) {
+    if (m.kind == format::PrimitiveKind::kTurn) {
+      if (!swath_free(truth, p, m)) return false;
+    } else if (m.start_yaw == 0 && !away) {
+      away = swath_free(truth, p, m);
+    }
+  }
+  return away;
+}
+
+std::optional<VoxelKey> TruthLattice::nearest_start(const WorldGrid& truth, VoxelKey from) const {
+  std::vector<std::pair<long, VoxelKey>> order;
+  for (int y = truth.min().y; y <= truth.max().y; ++y)
+    for (int x = truth.min().x; x <= truth.max().x; ++x) {
+      const long dx = x - from.x, dy = y - from.y;
+      order.push_back({dx * dx + dy * dy, {x, y, from.z}});
+    }
+  std::sort(order.begin(), order.end());
+  for (const auto& [d, k] : order)
+    if (can_start_at(truth, k)) return k;
+  return std::nullopt;
 }
 
 }  // namespace excov::sim

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include "camera_model.hpp"
@@ -15,6 +17,11 @@
 #include "world_grid.hpp"
 
 namespace excov::sim {
+
+// A start the body cannot use (names the position and why).
+struct StartError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class TruthLattice {
  public:
@@ -29,6 +36,13 @@ class TruthLattice {
   // Every state reachable from `start` by collision-free moves, in BFS order
   // (the start first). Only positions inside the truth grid are kept.
   [[nodiscard]] std::vector<LatticeState> reachable(const WorldGrid& truth, LatticeState start) const;
+  // Whether the body can stand at `p` and get away: every turn in place from
+  // every yaw is collision-free (so it fits at any heading) and some straight
+  // move from yaw 0 is too.
+  [[nodiscard]] bool can_start_at(const WorldGrid& truth, VoxelKey p) const;
+  // The position nearest to `from` (same height, then by distance, then by
+  // key) where the body can start; nothing when no voxel of that height will do.
+  [[nodiscard]] std::optional<VoxelKey> nearest_start(const WorldGrid& truth, VoxelKey from) const;
 
  private:
   std::vector<gen::MotionPrimitive> prims_;
