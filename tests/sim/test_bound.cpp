@@ -90,6 +90,31 @@ TEST(TruthLattice, ReachableStatesAreTheFixedPointOfTheMoves) {
   EXPECT_GT(bfs.size(), 1000u);
 }
 
+TEST(TruthLattice, NearestStartIsTheClosestPlaceTheBodyCanUse) {
+  const auto c = reference();
+  const auto w = room_with_slot();
+  const excov::gen::CameraModel cam(c.camera);
+  const TruthLattice lat(c, cam);
+  EXPECT_TRUE(lat.can_start_at(w, w.start));
+  EXPECT_FALSE(lat.can_start_at(w, {1, 15, 10}));   // 0.15 m from the west wall: the 0.3 m body does not fit
+  EXPECT_FALSE(lat.can_start_at(w, {48, 15, 10}));  // in the slot
+  EXPECT_FALSE(lat.can_start_at(w, {0, 15, 10}));   // in the wall
+  const auto k = lat.nearest_start(w, {1, 15, 10});
+  ASSERT_TRUE(k.has_value());
+  EXPECT_EQ(k->z, 10);
+  EXPECT_TRUE(lat.can_start_at(w, *k));
+  // Brute force: nothing strictly nearer will do.
+  const long d = long(k->x - 1) * (k->x - 1) + long(k->y - 15) * (k->y - 15);
+  for (int y = 0; y < w.size_y(); ++y)
+    for (int x = 0; x < w.size_x(); ++x)
+      if (long(x - 1) * (x - 1) + long(y - 15) * (y - 15) < d) EXPECT_FALSE(lat.can_start_at(w, {x, y, 10})) << x << "," << y;
+  // A world where the body fits nowhere at that height.
+  WorldGrid tight(100000, {0, 0, 0}, 6, 6, 6);
+  tight.fill({0, 0, 0}, {5, 5, 5});
+  tight.fill({1, 1, 1}, {4, 4, 4}, false);
+  EXPECT_FALSE(lat.nearest_start(tight, {2, 2, 2}).has_value());
+}
+
 class ObservableBoundTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
