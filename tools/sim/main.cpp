@@ -53,6 +53,15 @@ void add_load_options(CLI::App* cmd, excov::sim::LoadOptions& lo, std::vector<do
                   "centre 1 m above its floor")
       ->expected(3);
 }
+// --start for the procedural office (a loaded world takes it in LoadOptions).
+void set_office_start(excov::sim::WorldGrid& w, const std::vector<double>& start) {
+  if (start.empty()) return;
+  const double s = w.voxel_size();
+  const excov::VoxelKey k{static_cast<int>(std::floor(start[0] / s)), static_cast<int>(std::floor(start[1] / s)),
+                          static_cast<int>(std::floor(start[2] / s))};
+  if (!w.inside(k) || w.occupied(k)) throw excov::sim::StartError("the requested start is outside the office or in an occupied voxel");
+  w.start = k;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -113,14 +122,7 @@ int main(int argc, char** argv) {
         op.voxel_size_um = um;
         op.seed = run_office_seed;
         w = excov::sim::make_office(op);
-        if (!run_start.empty()) {
-          const double s = w.voxel_size();
-          const excov::VoxelKey k{static_cast<int>(std::floor(run_start[0] / s)), static_cast<int>(std::floor(run_start[1] / s)),
-                                  static_cast<int>(std::floor(run_start[2] / s))};
-          if (!w.inside(k) || w.occupied(k))
-            throw excov::sim::StartError("the requested start is outside the office or in an occupied voxel");
-          w.start = k;
-        }
+        set_office_start(w, run_start);
       } else {
         run_lo.voxel_size_um = um;
         if (!run_start.empty()) run_lo.start = std::array<double, 3>{run_start[0], run_start[1], run_start[2]};
@@ -178,6 +180,7 @@ int main(int argc, char** argv) {
     if (load.empty()) {
       office.voxel_size_um = um;
       w = excov::sim::make_office(office);
+      set_office_start(w, world_start);
     } else {
       lo.voxel_size_um = um;
       if (!world_start.empty()) lo.start = std::array<double, 3>{world_start[0], world_start[1], world_start[2]};
