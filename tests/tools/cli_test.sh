@@ -70,6 +70,9 @@ if [ -n "$SIM" ]; then
   contains "world summary" "$T/out" "office-seed1: 200 x 150 x 30 voxels"
   head -c 8 "$T/office.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "world PNG" 0 $?
   head -1 "$T/office.ply" | grep -q '^ply$'; check "world PLY" 0 $?
+  "$SIM" world --out "$T/office.png" --json > "$T/out"; check "excov-sim world --json" 0 $?
+  contains "world JSON" "$T/out" '"size":\[200,150,30\],"min":\[0,0,0\],"voxel_size_m":0.1,"occupied":116328'
+  [ -z "$("$SIM" world --out "$T/office.png" --quiet)" ]; check "excov-sim world --quiet prints nothing" 0 $?
   # --no-bound: the office's upper bound renders all 87k lattice states (test_bound covers it).
   "$SIM" run --steps 8 --snapshots 4 --no-bound --out "$T/run" > "$T/out" 2> "$T/err"; check "excov-sim run (8 moves)" 0 $?
   [ -s "$T/run/depth-00004.png" ] && [ -s "$T/run/map-00008.png" ]; check "snapshots every 4 states" 0 $?

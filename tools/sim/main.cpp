@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include "config.hpp"
+#include "json_string.hpp"
 #include "office_world.hpp"
 #include "pilot_run.hpp"
 #include "truth_lattice.hpp"
@@ -82,6 +83,9 @@ int main(int argc, char** argv) {
   add_load_options(world, lo, world_start);
   world->add_option("--out", png, "top view PNG to write")->required();
   world->add_option("--ply", ply, "also write the occupied voxel centres as an ASCII PLY");
+  bool world_json = false, world_quiet = false;
+  world->add_flag("--json", world_json, "print the world's summary as JSON");
+  world->add_flag("--quiet", world_quiet, "print nothing");
 
   auto* run = app.add_subcommand("run", "fly a scripted random-walk pilot through a world: metrics, CSV, picture");
   std::string config_path = std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml", run_load, out_dir = "out/run";
@@ -188,9 +192,17 @@ int main(int argc, char** argv) {
     }
     excov::sim::write_top_view_png(w, png);
     if (!ply.empty()) excov::sim::write_ply(w, ply);
-    std::printf("%s: %d x %d x %d voxels of %.3f m, %zu occupied, start voxel (%d, %d, %d); wrote %s%s%s\n", w.name.c_str(),
-                w.size_x(), w.size_y(), w.size_z(), voxel, w.occupied_count(), w.start.x, w.start.y, w.start.z, png.c_str(),
-                ply.empty() ? "" : " and ", ply.c_str());
+    if (world_json) {
+      std::printf("{\"world\":%s,\"size\":[%d,%d,%d],\"min\":[%d,%d,%d],\"voxel_size_m\":%.6g,\"occupied\":%zu,\"start\":[%d,%d,%d],"
+                  "\"fingerprint\":\"%016llx\"}\n",
+                  excov::tools::json_str(w.name).c_str(), w.size_x(), w.size_y(), w.size_z(), w.min().x, w.min().y, w.min().z,
+                  w.voxel_size(), w.occupied_count(), w.start.x, w.start.y, w.start.z,
+                  static_cast<unsigned long long>(w.fingerprint()));
+    } else if (!world_quiet) {
+      std::printf("%s: %d x %d x %d voxels of %.3f m, %zu occupied, start voxel (%d, %d, %d); wrote %s%s%s\n", w.name.c_str(),
+                  w.size_x(), w.size_y(), w.size_z(), voxel, w.occupied_count(), w.start.x, w.start.y, w.start.z, png.c_str(),
+                  ply.empty() ? "" : " and ", ply.c_str());
+    }
     return 0;
   });
 }
