@@ -139,3 +139,35 @@ TEST(Config, DecimalRatioIsCorrectlyRounded) {
   EXPECT_EQ(excov::gen::decimal_ratio(0.7, 0.2), 3.5);
   EXPECT_EQ(excov::gen::decimal_ratio(1.0, 3.0), 1.0 / 3.0);
 }
+
+TEST(Config, SensorModelDefaultsAndValues) {
+  const auto d = excov::test::tiny_config();  // no sensor_model section: the defaults
+  EXPECT_DOUBLE_EQ(d.sensor.sigma, 0.05);
+  EXPECT_DOUBLE_EQ(d.sensor.p_occupied, 0.7);
+  EXPECT_DOUBLE_EQ(d.sensor.p_free, 0.4);
+  EXPECT_DOUBLE_EQ(d.sensor.clamp_min, 0.1192);
+  EXPECT_DOUBLE_EQ(d.sensor.clamp_max, 0.971);
+  const auto c = parse_config(std::string(excov::test::kTinyYaml) +
+                                  "sensor_model:\n  sigma: 0.08\n  p_occupied: 0.9\n  p_free: 0.3\n  clamp: [0.2, 0.8]\n",
+                              "cam.yaml");
+  EXPECT_DOUBLE_EQ(c.sensor.sigma, 0.08);
+  EXPECT_DOUBLE_EQ(c.sensor.p_occupied, 0.9);
+  EXPECT_DOUBLE_EQ(c.sensor.p_free, 0.3);
+  EXPECT_DOUBLE_EQ(c.sensor.clamp_min, 0.2);
+  EXPECT_DOUBLE_EQ(c.sensor.clamp_max, 0.8);
+  // Part of the canonical config: it round-trips and changes the signature.
+  const auto back = parse_config(excov::gen::config_to_yaml(c), "canonical.yaml");
+  EXPECT_EQ(excov::gen::config_to_yaml(back), excov::gen::config_to_yaml(c));
+  EXPECT_NE(excov::gen::config_to_yaml(c), excov::gen::config_to_yaml(d));
+}
+
+TEST(Config, SensorModelOutOfRange) {
+  const std::string base = excov::test::kTinyYaml;
+  expect_error(base + "sensor_model:\n  sigma: 0\n", {"sensor_model.sigma", "(0, far", "'0'"});
+  expect_error(base + "sensor_model:\n  sigma: 2\n", {"sensor_model.sigma", "(0, far", "'2'"});
+  expect_error(base + "sensor_model:\n  p_occupied: 0.5\n", {"sensor_model.p_occupied", "(0.5, 1)", "'0.5'"});
+  expect_error(base + "sensor_model:\n  p_free: 0.5\n", {"sensor_model.p_free", "(0, 0.5)", "'0.5'"});
+  expect_error(base + "sensor_model:\n  clamp: [0.6, 0.9]\n", {"sensor_model.clamp", "0 < min < 0.5 < max < 1"});
+  expect_error(base + "sensor_model:\n  clamp: [0.1]\n", {"sensor_model.clamp", "a list of 2 numbers"});
+  expect_error(base + "sensor_model:\n  sigmaa: 0.1\n", {"sensor_model.sigmaa", "unknown field"});
+}

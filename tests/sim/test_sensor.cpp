@@ -203,3 +203,35 @@ TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
   EXPECT_EQ(fast.block_count(), ref.block_count());
   EXPECT_GT(known, 100000u);
 }
+
+TEST(BeamIntegrator, ModelComesFromTheConfig) {
+  // By hand: 256 ln(0.7/0.3) = 216.9, 256 ln(0.4/0.6) = -103.8,
+  // 256 ln(0.1192/0.8808) = -512.0, 256 ln(0.971/0.029) = 898.8.
+  auto c = reference();
+  const auto m = excov::sim::BeamModel::from_config(c);
+  EXPECT_DOUBLE_EQ(m.sigma, 0.05);
+  EXPECT_EQ(m.l_occ, 217);
+  EXPECT_EQ(m.l_free, -104);
+  EXPECT_DOUBLE_EQ(m.max_range, 4.0);
+  const auto l = excov::sim::map_limits(c);
+  EXPECT_EQ(l.min, -512);
+  EXPECT_EQ(l.max, 899);
+  c.sensor.p_occupied = 0.9;  // 256 ln 9 = 562.5 -> 562 (ln 9 = 2.19722, x 256 = 562.49)
+  c.sensor.sigma = 0.2;
+  EXPECT_EQ(excov::sim::BeamModel::from_config(c).l_occ, 562);
+  // A wider sigma makes more of the beam occupied. On the wall at depth 1.85
+  // (see FreeInFrontOccupiedAtTheWallUntouchedBehind), voxel k spans depths
+  // [0.1 k - 1.15, 0.1 k - 1.05]. With sigma 0.2: voxel 26 [1.45, 1.55] is left
+  // before 1.65 -> free; 28 [1.65, 1.75] -> occupied (free with sigma 0.05);
+  // 31 [1.95, 2.05] starts before 2.05 -> occupied (untouched with 0.05);
+  // 33 [2.15, 2.25] -> untouched. (27 and 32 sit on the boundaries.)
+  const excov::sim::DepthCamera cam(c);
+  const auto w = wall_world();
+  const auto pose = excov::sim::lattice_camera_pose(c, {10, 10, 10}, 0);
+  excov::VoxelMap map(100000);
+  excov::sim::BeamIntegrator(cam.model(), excov::sim::BeamModel::from_config(c)).integrate(map, cam.render(w, pose), pose);
+  EXPECT_EQ(map.label({26, 10, 10}), excov::Label::kFree);
+  EXPECT_EQ(map.label({28, 10, 10}), excov::Label::kOccupied);
+  EXPECT_EQ(map.label({31, 10, 10}), excov::Label::kOccupied);
+  EXPECT_EQ(map.label({33, 10, 10}), excov::Label::kUnknown);
+}

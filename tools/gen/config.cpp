@@ -158,7 +158,7 @@ Config parse_config(const std::string& text, const std::string& origin) {
   const Reader r(origin);
   if (!root.IsMap()) r.fail(root, "(top level)", "a map of fields", show(root));
   r.check_map(root, "", {"name", "camera", "camera_to_body", "voxel_size", "lattice_spacing", "yaws", "body",
-                         "motion", "coverage"});
+                         "motion", "coverage", "sensor_model"});
   Config c;
   if (const auto n = r.get(root, "", "name", false); n.IsDefined()) {
     if (!n.IsScalar()) r.fail(n, "name", "a string", show(n));
@@ -314,6 +314,32 @@ Config parse_config(const std::string& text, const std::string& origin) {
     const YAML::Node p = r.get(cv, "coverage", "min_pixels");
     c.min_face_pixels = r.integer(p, "coverage.min_pixels");
     if (c.min_face_pixels < 1) r.fail(p, "coverage.min_pixels", "a pixel count >= 1", show(p));
+  }
+
+  // sensor model (optional; the simulator's mapping)
+  if (const auto sm = r.get(root, "", "sensor_model", false); sm.IsDefined()) {
+    r.check_map(sm, "sensor_model", {"sigma", "p_occupied", "p_free", "clamp"});
+    if (const auto n = r.get(sm, "sensor_model", "sigma", false); n.IsDefined()) {
+      c.sensor.sigma = r.number(n, "sensor_model.sigma");
+      if (!(c.sensor.sigma > 0 && c.sensor.sigma < c.camera.depth_far))
+        r.fail(n, "sensor_model.sigma", "a distance in (0, far of camera.depth_range) metres", show(n));
+    }
+    if (const auto n = r.get(sm, "sensor_model", "p_occupied", false); n.IsDefined()) {
+      c.sensor.p_occupied = r.number(n, "sensor_model.p_occupied");
+      if (!(c.sensor.p_occupied > 0.5 && c.sensor.p_occupied < 1))
+        r.fail(n, "sensor_model.p_occupied", "a probability in (0.5, 1)", show(n));
+    }
+    if (const auto n = r.get(sm, "sensor_model", "p_free", false); n.IsDefined()) {
+      c.sensor.p_free = r.number(n, "sensor_model.p_free");
+      if (!(c.sensor.p_free > 0 && c.sensor.p_free < 0.5)) r.fail(n, "sensor_model.p_free", "a probability in (0, 0.5)", show(n));
+    }
+    if (const auto n = r.get(sm, "sensor_model", "clamp", false); n.IsDefined()) {
+      const auto v = r.numbers(n, "sensor_model.clamp", 2, 2);
+      if (!(v[0] > 0 && v[0] < 0.5 && v[1] > 0.5 && v[1] < 1))
+        r.fail(n, "sensor_model.clamp", "[min, max] probabilities with 0 < min < 0.5 < max < 1", show(n));
+      c.sensor.clamp_min = v[0];
+      c.sensor.clamp_max = v[1];
+    }
   }
   return c;
 }

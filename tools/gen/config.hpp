@@ -44,6 +44,15 @@ struct YawConfig {
   std::vector<double> angles_deg;    // or an explicit list (then count == 0)
 };
 
+// The beam-based inverse sensor model of the simulator's mapping (the
+// paper's section III): not used by the tables, only by excov-sim.
+struct SensorModelConfig {
+  double sigma = 0.05;       // m: within sigma of a return -> occupied; at least sigma in front -> free
+  double p_occupied = 0.7;   // update probability of an occupied voxel, in (0.5, 1)
+  double p_free = 0.4;       // and of a free one, in (0, 0.5)
+  double clamp_min = 0.1192, clamp_max = 0.971;  // probability clamping, as OctoMap's defaults
+};
+
 struct Config {
   std::string name;
   CameraConfig camera;
@@ -55,6 +64,7 @@ struct Config {
   MotionConfig motion;
   double theta_max_deg = 0;    // viewing-angle limit of a good face
   int min_face_pixels = 0;     // p: pixel-area limit of a good face
+  SensorModelConfig sensor;    // optional section `sensor_model`
 
   [[nodiscard]] int lattice_voxels() const;  // lattice spacing in voxels
 };

@@ -6,6 +6,7 @@
 #include <boost/serialization/nvp.hpp>
 #include <boost/serialization/string.hpp>
 #include <boost/serialization/vector.hpp>
+#include <boost/serialization/version.hpp>
 
 #include <charconv>
 #include <sstream>
@@ -42,17 +43,25 @@ void serialize(A& a, excov::gen::YawConfig& y, unsigned) {
   a& make_nvp("count", y.count) & make_nvp("angles_deg", y.angles_deg);
 }
 template <class A>
-void serialize(A& a, excov::gen::Config& c, unsigned) {
+void serialize(A& a, excov::gen::SensorModelConfig& m, unsigned) {
+  a& make_nvp("sigma", m.sigma) & make_nvp("p_occupied", m.p_occupied) & make_nvp("p_free", m.p_free) &
+      make_nvp("clamp_min", m.clamp_min) & make_nvp("clamp_max", m.clamp_max);
+}
+template <class A>
+void serialize(A& a, excov::gen::Config& c, unsigned version) {
   a& make_nvp("name", c.name) & make_nvp("camera", c.camera) & make_nvp("camera_to_body", c.camera_to_body) &
       make_nvp("voxel_size", c.voxel_size) & make_nvp("lattice_spacing", c.lattice_spacing) &
       make_nvp("yaws", c.yaws) & make_nvp("body", c.body) & make_nvp("motion", c.motion) &
       make_nvp("theta_max_deg", c.theta_max_deg) & make_nvp("min_face_pixels", c.min_face_pixels);
+  if (version >= 1) a& make_nvp("sensor_model", c.sensor);  // files written before it keep reading
 }
 template <class A>
 void serialize(A& a, excov::gen::Provenance& p, unsigned) {
   a& make_nvp("generator_version", p.generator_version) & make_nvp("config", p.config);
 }
 }  // namespace boost::serialization
+// Version 1 adds the sensor model.
+BOOST_CLASS_VERSION(excov::gen::Config, 1)
 
 namespace excov::gen {
 
@@ -119,6 +128,8 @@ std::string config_to_yaml(const Config& c) {
   y << "motion:\n  speed: " << num(c.motion.speed) << "\n  yaw_rate_deg: " << num(c.motion.yaw_rate_deg)
     << "\n  vertical_moves: " << (c.motion.vertical_moves ? "true" : "false") << "\n  max_step: " << c.motion.max_step << "\n";
   y << "coverage:\n  theta_max_deg: " << num(c.theta_max_deg) << "\n  min_pixels: " << c.min_face_pixels << "\n";
+  y << "sensor_model:\n  sigma: " << num(c.sensor.sigma) << "\n  p_occupied: " << num(c.sensor.p_occupied)
+    << "\n  p_free: " << num(c.sensor.p_free) << "\n  clamp: [" << num(c.sensor.clamp_min) << ", " << num(c.sensor.clamp_max) << "]\n";
   return y.str();
 }
 

@@ -7,6 +7,21 @@
 
 namespace excov::sim {
 
+std::int16_t log_odds_256(double p) { return static_cast<std::int16_t>(std::lround(256.0 * std::log(p / (1 - p)))); }
+
+BeamModel BeamModel::from_config(const gen::Config& c) {
+  BeamModel m;
+  m.sigma = c.sensor.sigma;
+  m.l_occ = log_odds_256(c.sensor.p_occupied);
+  m.l_free = log_odds_256(c.sensor.p_free);
+  m.max_range = c.camera.depth_far;
+  return m;
+}
+
+VoxelMap::LogOddsLimits map_limits(const gen::Config& c) {
+  return {log_odds_256(c.sensor.clamp_min), log_odds_256(c.sensor.clamp_max)};
+}
+
 std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage& img, const CameraPose& pose) {
   const double s = map.voxel_size_um() / 1e6;
   const Eigen::Vector3d o = pose.centre / s;

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "config.hpp"
 #include "depth_camera.hpp"
 #include "excov/runtime/voxel_map.hpp"
 
@@ -19,10 +20,18 @@ namespace excov::sim {
 
 struct BeamModel {
   double sigma = 0.05;           // metres
-  std::int16_t l_occ = 216;      // log-odds * 256 of p_occupied = 0.7
-  std::int16_t l_free = -102;    // log-odds * 256 of p_free = 0.4
+  std::int16_t l_occ = 217;      // log-odds * 256 of p_occupied = 0.7
+  std::int16_t l_free = -104;    // log-odds * 256 of p_free = 0.4
   double max_range = 4.0;        // beams without a return clear up to here
+
+  // From the config's sensor_model section and depth range.
+  static BeamModel from_config(const gen::Config& c);
 };
+
+// log-odds * 256 of probability p, rounded (the VoxelMap's unit).
+std::int16_t log_odds_256(double p);
+// The map's clamping from the config's sensor_model.clamp.
+VoxelMap::LogOddsLimits map_limits(const gen::Config& c);
 
 class BeamIntegrator {
  public:

@@ -98,10 +98,8 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
   noise.seed = o.seed;
   const DepthCamera camera(config, noise);
   const TruthLattice lattice(config, camera.model());
-  BeamModel bm;
-  bm.max_range = config.camera.depth_far;
-  BeamIntegrator integ(camera.model(), bm);
-  VoxelMap map(truth.voxel_size_um());
+  BeamIntegrator integ(camera.model(), BeamModel::from_config(config));
+  VoxelMap map(truth.voxel_size_um(), map_limits(config));
   CoverageMetric metric(truth, config);
   ObservableBound bound;
   if (o.bound) bound = observable_bound(truth, config, metric, lattice, o.threads, o.bound_cache, o.bound_progress);
