@@ -111,6 +111,8 @@ excov_test(test_metric sim/test_metric.cpp)
 target_link_libraries(test_metric PRIVATE excov_sim_lib)
 excov_test(test_bound sim/test_bound.cpp)
 target_link_libraries(test_bound PRIVATE excov_sim_lib)
+excov_test(test_agreement sim/test_agreement.cpp)
+target_link_libraries(test_agreement PRIVATE excov_sim_lib)
 
 # The simulator's tests under ASan + UBSan (the simulator and the generator
 # instrumented; excov_sim_lib_asan in tools/).
