@@ -311,3 +311,19 @@ TEST(WorldLoader, FuzzRegressionPointsWithoutACount) {
   const auto e = error_of(tmp_file("fz.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS \nDATA ascii\n"));
   EXPECT_NE(e.find("fz.pcd:line 4: header field POINTS: expected one count"), std::string::npos) << e;
 }
+
+TEST(WorldLoader, FuzzRegressionCoordinatesBeyondTheKeyRange) {
+  // Found by fuzz_world (UBSan): an OBJ vertex at y = 1e19 in a degenerate
+  // triangle passed the box-size check and overflowed the int conversion of
+  // the voxeliser. Every coordinate is now checked against the key range
+  // before it becomes a key: meshes, points and octree leaves alike.
+  const auto obj = error_of(tmp_file("far.obj", "v 1 1e19 1\nv 1 1e19 1\nv 1 1e19 1\nf 1 2 3\n"));
+  EXPECT_NE(obj.find("far.obj: a point at (1, 1e+19, 1) m lies outside excov's key range"), std::string::npos) << obj;
+  const auto pcd = error_of(tmp_file("far2.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n3e30 0 0\n"));
+  EXPECT_NE(pcd.find("far2.pcd: a point at (3e+30, 0, 0) m lies outside excov's key range"), std::string::npos) << pcd;
+  // The edge: 2^20 voxels of 0.1 m is 104857.6 m. Just inside, the world loads
+  // (a 1,048,573 x 3 x 3 box); just outside, it is the key-range error.
+  EXPECT_EQ(error_of(tmp_file("edge.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n104857 0 0\n")), "");
+  const auto out = error_of(tmp_file("edge2.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n104858 0 0\n"));
+  EXPECT_NE(out.find("outside excov's key range"), std::string::npos) << out;
+}

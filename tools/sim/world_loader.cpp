@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -214,13 +215,24 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   auto transform = [&](const P3& p) {
     return P3{c * p[0] - sn * p[1] + o.translate[0], sn * p[0] + c * p[1] + o.translate[1], p[2] + o.translate[2]};
   };
+  // Checked: a coordinate beyond the key range (or not finite) is an error
+  // here, before any conversion to int could overflow.
+  const VoxelGrid grid(o.voxel_size_um);
+  auto key_of = [&](const P3& p) {
+    const auto k = grid.key(p[0], p[1], p[2]);
+    if (!k) {
+      char b[160];
+      std::snprintf(b, sizeof b, "a point at (%g, %g, %g) m lies outside excov's key range (|coordinate| < 2^20 voxels)", p[0], p[1], p[2]);
+      fail(path, "", b);
+    }
+    return *k;
+  };
   // Keys of the voxels each point (or cube) occupies.
   std::vector<VoxelKey> keys;
   for (const auto& [p0, edge] : cubes) {
     const P3 p = transform(p0);
     if (edge <= s) {
-      keys.push_back({static_cast<std::int32_t>(std::floor(p[0] / s)), static_cast<std::int32_t>(std::floor(p[1] / s)),
-                      static_cast<std::int32_t>(std::floor(p[2] / s))});
+      keys.push_back(key_of(p));
       continue;
     }
     // A large leaf: every voxel whose centre lies inside it (rotation ignored
@@ -228,13 +240,14 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
     const double h = edge / 2;
     for (double z = p[2] - h + s / 2; z < p[2] + h; z += s)
       for (double y = p[1] - h + s / 2; y < p[1] + h; y += s)
-        for (double x = p[0] - h + s / 2; x < p[0] + h; x += s)
-          keys.push_back({static_cast<std::int32_t>(std::floor(x / s)), static_cast<std::int32_t>(std::floor(y / s)),
-                          static_cast<std::int32_t>(std::floor(z / s))});
+        for (double x = p[0] - h + s / 2; x < p[0] + h; x += s) keys.push_back(key_of({x, y, z}));
   }
   // Triangles: every voxel whose closed cube meets one (exact predicates).
   for (auto& t : mesh.triangles)
-    for (auto& v : t) v = transform(v);
+    for (auto& v : t) {
+      v = transform(v);
+      (void)key_of(v);  // the voxeliser converts vertex coordinates to keys
+    }
   {
     // Size the box before voxelising: a huge triangle must fail fast, not loop.
     double lo3[3] = {INFINITY, INFINITY, INFINITY}, hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
