@@ -327,3 +327,22 @@ TEST(WorldLoader, FuzzRegressionCoordinatesBeyondTheKeyRange) {
   const auto out = error_of(tmp_file("edge2.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n104858 0 0\n"));
   EXPECT_NE(out.find("outside excov's key range"), std::string::npos) << out;
 }
+
+TEST(WorldLoader, CountsAndIndicesAreCheckedBeforeConversion) {
+  // The same class as the fuzz finding above, found by reading the loaders
+  // for every float-to-integer conversion: a PLY list length or face index
+  // read as a number, and PCD SIZE / COUNT values, are range-checked first.
+  const std::string ply = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  auto e = error_of(tmp_file("len.ply", ply + "1e20 0 1 2\n"));
+  EXPECT_NE(e.find("len.ply:line 13: list length"), std::string::npos) << e;
+  e = error_of(tmp_file("neg.ply", ply + "3 0 -1 2\n"));
+  EXPECT_NE(e.find("neg.ply:line 13: face vertex index -1"), std::string::npos) << e;
+  e = error_of(tmp_file("frac.ply", ply + "3 0 1.5 2\n"));
+  EXPECT_NE(e.find("face vertex index 1.5"), std::string::npos) << e;
+  EXPECT_EQ(error_of(tmp_file("ok.ply", ply + "3 0 1 2\n")), "");
+  e = error_of(tmp_file("cnt.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 99999999999 1\nPOINTS 1\nDATA ascii\n0 0 0\n"));
+  EXPECT_NE(e.find("cnt.pcd:line 4: header field COUNT: expected a count in [1, 65536], got '99999999999'"), std::string::npos) << e;
+  e = error_of(tmp_file("size0.pcd", "FIELDS x y z\nSIZE 4 0 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n0 0 0\n"));
+  EXPECT_NE(e.find("header field SIZE: expected a count in [1, 65536], got '0'"), std::string::npos) << e;
+}

@@ -217,8 +217,18 @@ MeshData read_ply(const std::string& path) {
       for (std::size_t i = 0; i < e.props.size(); ++i) {
         const auto& pr = e.props[i];
         if (!pr.count_type.empty()) {
+          // Checked before any conversion: a count or an index read as a
+          // double may be anything (negative, fractional, 1e20, NaN).
           const double cnt = next(pr.count_type);
-          for (int k = 0; k < static_cast<int>(cnt); ++k) face.push_back(static_cast<std::size_t>(next(pr.type)));
+          const std::string at = binary ? "byte " + std::to_string(row_at) : "line " + std::to_string(ln);
+          if (!(cnt >= 0 && cnt <= 1 << 16 && cnt == std::floor(cnt)))
+            fail(path, at, "list length " + std::to_string(cnt) + ": expected a whole number in [0, 65536]");
+          for (int k = 0; k < static_cast<int>(cnt); ++k) {
+            const double ix_d = next(pr.type);
+            if (!(ix_d >= 0 && ix_d < 9e15 && ix_d == std::floor(ix_d)))
+              fail(path, at, "face vertex index " + std::to_string(ix_d) + ": expected a whole number >= 0");
+            face.push_back(static_cast<std::size_t>(ix_d));
+          }
           continue;
         }
         const double val = next(pr.type);

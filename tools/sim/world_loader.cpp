@@ -64,6 +64,11 @@ std::vector<P3> read_pcd(const std::string& path) {
         fail(path, "line " + std::to_string(line_no), "header field " + key + ": expected a count, got '" + t + "'");
       }
     };
+    auto small = [&](long long v, const std::string& t) {  // SIZE and COUNT: bytes and columns per field
+      if (v < 1 || v > 1 << 16)
+        fail(path, "line " + std::to_string(line_no), "header field " + key + ": expected a count in [1, 65536], got '" + t + "'");
+      return static_cast<int>(v);
+    };
     auto one = [&]() {  // the single value of WIDTH / HEIGHT / POINTS
       const auto v = rest();
       if (v.size() != 1) fail(path, "line " + std::to_string(line_no), "header field " + key + ": expected one count");
@@ -71,9 +76,9 @@ std::vector<P3> read_pcd(const std::string& path) {
     };
     if (key == "VERSION") continue;
     if (key == "FIELDS") fields = rest();
-    else if (key == "SIZE") for (const auto& t : rest()) sizes.push_back(static_cast<int>(num(t)));
+    else if (key == "SIZE") for (const auto& t : rest()) sizes.push_back(small(num(t), t));
     else if (key == "TYPE") for (const auto& t : rest()) types.push_back(t.empty() ? '?' : t[0]);
-    else if (key == "COUNT") for (const auto& t : rest()) counts.push_back(static_cast<int>(num(t)));
+    else if (key == "COUNT") for (const auto& t : rest()) counts.push_back(small(num(t), t));
     else if (key == "WIDTH") width = static_cast<std::size_t>(one());
     else if (key == "HEIGHT") height = static_cast<std::size_t>(one());
     else if (key == "VIEWPOINT") continue;
@@ -287,10 +292,9 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   // Start: as asked, or the free voxel nearest to the box centre at 1 m above its floor.
   VoxelKey want;
   if (o.start) {
-    const P3& p = *o.start;
-    want = {static_cast<std::int32_t>(std::floor(p[0] / s)), static_cast<std::int32_t>(std::floor(p[1] / s)),
-            static_cast<std::int32_t>(std::floor(p[2] / s))};
-    if (!w.inside(want) || w.occupied(want)) fail(path, "", "the requested start is outside the world or occupied");
+    const auto k = grid.key((*o.start)[0], (*o.start)[1], (*o.start)[2]);
+    if (!k || !w.inside(*k) || w.occupied(*k)) fail(path, "", "the requested start is outside the world or occupied");
+    want = *k;
     w.start = want;
     return w;
   }
