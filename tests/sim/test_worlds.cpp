@@ -14,6 +14,8 @@
 #include "office_world.hpp"
 #include "world_loader.hpp"
 
+#include <octomap/OcTree.h>
+
 using excov::VoxelKey;
 using excov::sim::WorldGrid;
 
@@ -345,4 +347,16 @@ TEST(WorldLoader, CountsAndIndicesAreCheckedBeforeConversion) {
   EXPECT_NE(e.find("cnt.pcd:line 4: header field COUNT: expected a count in [1, 65536], got '99999999999'"), std::string::npos) << e;
   e = error_of(tmp_file("size0.pcd", "FIELDS x y z\nSIZE 4 0 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n0 0 0\n"));
   EXPECT_NE(e.find("header field SIZE: expected a count in [1, 65536], got '0'"), std::string::npos) << e;
+}
+
+TEST(WorldLoader, HugeOctreeLeavesAreAClearErrorNotAnOutOfMemory) {
+  // A tree at 1 km resolution: one leaf is 10^12 voxels of 0.1 m.
+  octomap::OcTree tree(1000.0);
+  tree.updateNode(octomap::point3d(0, 0, 0), true);
+  const auto path = (scratch_dir() / "km.bt").string();
+  ASSERT_TRUE(tree.writeBinary(path));
+  const auto e = error_of(path);
+  EXPECT_NE(e.find("km.bt: its octree leaves expand to 1000000000000 voxels at this resolution (at most 2000000000)"),
+            std::string::npos)
+      << e;
 }

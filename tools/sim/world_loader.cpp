@@ -232,6 +232,17 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
     }
     return *k;
   };
+  // Large octree leaves expand to (edge / s)^3 voxels each: bound the total
+  // first (a corrupt resolution in a .bt header would otherwise ask for
+  // terabytes).
+  {
+    double expanded = 0;
+    for (const auto& cube : cubes)
+      if (cube.second > s) expanded += std::pow(std::ceil(cube.second / s), 3);
+    if (!(expanded <= o.max_voxels))
+      fail(path, "", "its octree leaves expand to " + std::to_string(static_cast<long long>(std::min(expanded, 9e18))) +
+                         " voxels at this resolution (at most " + std::to_string(static_cast<long long>(o.max_voxels)) + ")");
+  }
   // Keys of the voxels each point (or cube) occupies.
   std::vector<VoxelKey> keys;
   for (const auto& [p0, edge] : cubes) {
