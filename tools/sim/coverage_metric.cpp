@@ -14,10 +14,8 @@ CoverageMetric::CoverageMetric(const WorldGrid& truth, const gen::Config& config
     : truth_(truth), config_(config), model_(config.camera) {
   // Free space connected to the start.
   const VoxelKey lo = truth.min();
-  auto id = [&](VoxelKey k) {
-    return (static_cast<std::size_t>(k.z - lo.z) * truth.size_y() + (k.y - lo.y)) * truth.size_x() + (k.x - lo.x);
-  };
-  reachable_.assign(static_cast<std::size_t>(truth.size_x()) * truth.size_y() * truth.size_z(), 0);
+  auto id = [&](VoxelKey k) { return truth.cell_index(k); };
+  reachable_.assign(truth.cell_count(), 0);
   std::queue<VoxelKey> q;
   if (truth.inside(truth.start) && !truth.occupied(truth.start)) {
     q.push(truth.start);
@@ -34,16 +32,9 @@ CoverageMetric::CoverageMetric(const WorldGrid& truth, const gen::Config& config
       q.push(m);
     }
   }
-  // Exposed faces: occupied voxel, reachable free neighbour across the face.
-  for (std::int32_t z = lo.z; z <= truth.max().z; ++z)
-    for (std::int32_t y = lo.y; y <= truth.max().y; ++y)
-      for (std::int32_t x = lo.x; x <= truth.max().x; ++x) {
-        if (!truth.occupied({x, y, z})) continue;
-        for (int d = 0; d < 6; ++d) {
-          const VoxelKey m{x + kStep[d][0], y + kStep[d][1], z + kStep[d][2]};
-          if (truth.inside(m) && reachable_[id(m)]) exposed_.insert(key({{x, y, z}, d}));
-        }
-      }
+  // One pass over the occupied voxels: exposed faces (reachable free
+  // neighbour across the face), and the surface voxels (any free neighbour)
+  // bucketed per chunk for faces_seen.
   chunks_x_ = (truth.size_x() + kChunk - 1) / kChunk;
   chunks_y_ = (truth.size_y() + kChunk - 1) / kChunk;
   chunks_z_ = (truth.size_z() + kChunk - 1) / kChunk;
@@ -53,7 +44,11 @@ CoverageMetric::CoverageMetric(const WorldGrid& truth, const gen::Config& config
       for (std::int32_t x = lo.x; x <= truth.max().x; ++x) {
         if (!truth.occupied({x, y, z})) continue;
         bool surface = false;
-        for (const auto& st : kStep) surface = surface || !truth.occupied({x + st[0], y + st[1], z + st[2]});
+        for (int d = 0; d < 6; ++d) {
+          const VoxelKey m{x + kStep[d][0], y + kStep[d][1], z + kStep[d][2]};
+          surface = surface || !truth.occupied(m);
+          if (truth.inside(m) && reachable_[id(m)]) exposed_.insert(key({{x, y, z}, d}));
+        }
         if (!surface) continue;
         const std::size_t c = (static_cast<std::size_t>((z - lo.z) / kChunk) * chunks_y_ + (y - lo.y) / kChunk) * chunks_x_ +
                               (x - lo.x) / kChunk;

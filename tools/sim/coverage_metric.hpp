@@ -49,11 +49,7 @@ class CoverageMetric {
   // Free voxels reachable from the start.
   [[nodiscard]] std::size_t reachable_free_count() const { return reachable_count_; }
   // Whether `k` is one of them.
-  [[nodiscard]] bool reachable_free(VoxelKey k) const {
-    if (!truth_.inside(k)) return false;
-    const VoxelKey lo = truth_.min();
-    return reachable_[(static_cast<std::size_t>(k.z - lo.z) * truth_.size_y() + (k.y - lo.y)) * truth_.size_x() + (k.x - lo.x)] != 0;
-  }
+  [[nodiscard]] bool reachable_free(VoxelKey k) const { return truth_.inside(k) && reachable_[truth_.cell_index(k)] != 0; }
 
   // Renders the truth from `pose` and marks the exposed faces it observes.
   // Returns how many were new.
@@ -67,6 +63,13 @@ class CoverageMetric {
     constexpr std::uint64_t m = (1u << 20) - 1, off = 1u << 19;
     return (((std::uint64_t(f.voxel.x) + off) & m) << 43) | (((std::uint64_t(f.voxel.y) + off) & m) << 23) |
            (((std::uint64_t(f.voxel.z) + off) & m) << 3) | static_cast<std::uint64_t>(f.dir);
+  }
+  // Its inverse.
+  static Face face_of(std::uint64_t k) {
+    constexpr std::uint64_t m = (1u << 20) - 1;
+    constexpr int off = 1 << 19;
+    return {{static_cast<int>((k >> 43) & m) - off, static_cast<int>((k >> 23) & m) - off, static_cast<int>((k >> 3) & m) - off},
+            static_cast<int>(k & 7)};
   }
 
  private:

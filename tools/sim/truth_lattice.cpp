@@ -32,15 +32,8 @@ bool TruthLattice::swath_free(const WorldGrid& truth, VoxelKey from, const gen::
 std::vector<LatticeState> TruthLattice::reachable(const WorldGrid& truth, LatticeState start) const {
   std::vector<LatticeState> out;
   if (!truth.inside(start.position) || start.yaw.value() >= yaw_count_) return out;
-  const VoxelKey lo = truth.min();
-  auto id = [&](const LatticeState& s) {
-    const auto& k = s.position;
-    return ((static_cast<std::size_t>(k.z - lo.z) * truth.size_y() + (k.y - lo.y)) * truth.size_x() + (k.x - lo.x)) *
-               static_cast<std::size_t>(yaw_count_) +
-           s.yaw.value();
-  };
-  std::vector<bool> seen(static_cast<std::size_t>(truth.size_x()) * truth.size_y() * truth.size_z() *
-                         static_cast<std::size_t>(yaw_count_));
+  auto id = [&](const LatticeState& s) { return truth.cell_index(s.position) * static_cast<std::size_t>(yaw_count_) + s.yaw.value(); };
+  std::vector<bool> seen(truth.cell_count() * static_cast<std::size_t>(yaw_count_));
   seen[id(start)] = true;
   out.push_back(start);
   for (std::size_t head = 0; head < out.size(); ++head) {

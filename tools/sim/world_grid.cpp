@@ -12,7 +12,7 @@ void WorldGrid::fill(VoxelKey a, VoxelKey b, bool occ) {
   const VoxelKey hi = max();
   for (std::int32_t z = std::max(a.z, min_.z); z <= std::min(b.z, hi.z); ++z)
     for (std::int32_t y = std::max(a.y, min_.y); y <= std::min(b.y, hi.y); ++y)
-      for (std::int32_t x = std::max(a.x, min_.x); x <= std::min(b.x, hi.x); ++x) cells_[index({x, y, z})] = occ ? 1 : 0;
+      for (std::int32_t x = std::max(a.x, min_.x); x <= std::min(b.x, hi.x); ++x) cells_[cell_index({x, y, z})] = occ ? 1 : 0;
 }
 
 std::size_t WorldGrid::occupied_count() const {

@@ -27,9 +27,9 @@ class WorldGrid {
   [[nodiscard]] bool inside(VoxelKey k) const {
     return k.x >= min_.x && k.y >= min_.y && k.z >= min_.z && k.x < min_.x + nx_ && k.y < min_.y + ny_ && k.z < min_.z + nz_;
   }
-  [[nodiscard]] bool occupied(VoxelKey k) const { return inside(k) && cells_[index(k)] != 0; }
+  [[nodiscard]] bool occupied(VoxelKey k) const { return inside(k) && cells_[cell_index(k)] != 0; }
   void set_occupied(VoxelKey k, bool occ = true) {
-    if (inside(k)) cells_[index(k)] = occ ? 1 : 0;
+    if (inside(k)) cells_[cell_index(k)] = occ ? 1 : 0;
   }
   // Fills the inclusive key box (clipped to the grid).
   void fill(VoxelKey a, VoxelKey b, bool occ = true);
@@ -38,13 +38,17 @@ class WorldGrid {
   VoxelKey start{};  // a free voxel the MAV starts in
   std::string name;
 
+  // Dense index of a cell (x fastest), for per-cell arrays beside the grid.
+  // Precondition: inside(k).
+  [[nodiscard]] std::size_t cell_index(VoxelKey k) const {
+    return (static_cast<std::size_t>(k.z - min_.z) * ny_ + (k.y - min_.y)) * nx_ + (k.x - min_.x);
+  }
+  [[nodiscard]] std::size_t cell_count() const { return static_cast<std::size_t>(nx_) * ny_ * nz_; }
+
   // FNV-1a of the dimensions and cells: equal for equal worlds.
   [[nodiscard]] std::uint64_t fingerprint() const;
 
  private:
-  [[nodiscard]] std::size_t index(VoxelKey k) const {
-    return (static_cast<std::size_t>(k.z - min_.z) * ny_ + (k.y - min_.y)) * nx_ + (k.x - min_.x);
-  }
   std::uint32_t voxel_um_ = 0;
   VoxelKey min_{};
   std::int32_t nx_ = 0, ny_ = 0, nz_ = 0;
