@@ -54,14 +54,25 @@ void add_load_options(CLI::App* cmd, excov::sim::LoadOptions& lo, std::vector<do
                   "centre 1 m above its floor")
       ->expected(3);
 }
-// --start for the procedural office (a loaded world takes it in LoadOptions).
-void set_office_start(excov::sim::WorldGrid& w, const std::vector<double>& start) {
-  if (start.empty()) return;
-  const double s = w.voxel_size();
-  const excov::VoxelKey k{static_cast<int>(std::floor(start[0] / s)), static_cast<int>(std::floor(start[1] / s)),
-                          static_cast<int>(std::floor(start[2] / s))};
-  if (!w.inside(k) || w.occupied(k)) throw excov::sim::StartError("the requested start is outside the office or in an occupied voxel");
-  w.start = k;
+// The world both subcommands fly or draw: the procedural office, or a file
+// made by others, at `voxel_um`, with the optional --start (metres).
+excov::sim::WorldGrid make_world(const std::string& load, excov::sim::OfficeParams office, excov::sim::LoadOptions lo,
+                                 const std::vector<double>& start, std::uint32_t voxel_um) {
+  if (!load.empty()) {
+    lo.voxel_size_um = voxel_um;
+    if (!start.empty()) lo.start = std::array<double, 3>{start[0], start[1], start[2]};
+    return excov::sim::load_world(load, lo);
+  }
+  office.voxel_size_um = voxel_um;
+  excov::sim::WorldGrid w = excov::sim::make_office(office);
+  if (!start.empty()) {
+    // Checked: a huge or non-finite --start must not reach an int conversion.
+    const auto k = excov::VoxelGrid(voxel_um).key(start[0], start[1], start[2]);
+    if (!k || !w.inside(*k) || w.occupied(*k))
+      throw excov::sim::StartError("the requested start is outside the office or in an occupied voxel");
+    w.start = *k;
+  }
+  return w;
 }
 }  // namespace
 
@@ -120,18 +131,9 @@ int main(int argc, char** argv) {
     return guarded([&] {
       const auto cfg = excov::gen::load_config(config_path);
       const auto um = static_cast<std::uint32_t>(std::llround(cfg.voxel_size * 1e6));
-      excov::sim::WorldGrid w;
-      if (run_load.empty()) {
-        excov::sim::OfficeParams op;
-        op.voxel_size_um = um;
-        op.seed = run_office_seed;
-        w = excov::sim::make_office(op);
-        set_office_start(w, run_start);
-      } else {
-        run_lo.voxel_size_um = um;
-        if (!run_start.empty()) run_lo.start = std::array<double, 3>{run_start[0], run_start[1], run_start[2]};
-        w = excov::sim::load_world(run_load, run_lo);
-      }
+      excov::sim::OfficeParams op;
+      op.seed = run_office_seed;
+      excov::sim::WorldGrid w = make_world(run_load, op, run_lo, run_start, um);
       // The body must fit at the start and be able to move; a default start
       // that does not is moved to the nearest place that does, a requested one
       // is an error.
@@ -180,16 +182,7 @@ int main(int argc, char** argv) {
   }
   return guarded([&] {
     const auto um = static_cast<std::uint32_t>(std::llround(voxel * 1e6));
-    excov::sim::WorldGrid w;
-    if (load.empty()) {
-      office.voxel_size_um = um;
-      w = excov::sim::make_office(office);
-      set_office_start(w, world_start);
-    } else {
-      lo.voxel_size_um = um;
-      if (!world_start.empty()) lo.start = std::array<double, 3>{world_start[0], world_start[1], world_start[2]};
-      w = excov::sim::load_world(load, lo);
-    }
+    const excov::sim::WorldGrid w = make_world(load, office, lo, world_start, um);
     excov::sim::write_top_view_png(w, png);
     if (!ply.empty()) excov::sim::write_ply(w, ply);
     if (world_json) {
