@@ -22,16 +22,40 @@ VoxelMap::LogOddsLimits map_limits(const gen::Config& c) {
   return {log_odds_256(c.sensor.clamp_min), log_odds_256(c.sensor.clamp_max)};
 }
 
+namespace {
+// What both paths share: the camera and the model in voxel units, and the
+// dense cube of marks the beams can reach, (2R+1)^3 cells centred on the
+// camera's voxel, x fastest.
+struct MarkCube {
+  MarkCube(const VoxelMap& map, const CameraPose& pose, const BeamModel& m)
+      : s(map.voxel_size_um() / 1e6), o(pose.centre / s), sig(m.sigma / s), range(m.max_range / s),
+        R(static_cast<int>(std::ceil(range + sig)) + 2), n(2 * R + 1),
+        c{static_cast<int>(std::floor(o.x())), static_cast<int>(std::floor(o.y())), static_cast<int>(std::floor(o.z()))},
+        cxyz{c.x, c.y, c.z}, stride{1, n, std::int64_t{n} * n},
+        camera_cell((static_cast<std::int64_t>(R) * n + R) * n + R) {}
+  [[nodiscard]] std::size_t cells() const { return static_cast<std::size_t>(n) * n * n; }
+  [[nodiscard]] VoxelKey key(std::size_t i) const {
+    const int x = static_cast<int>(i % n), y = static_cast<int>(i / n % n), z = static_cast<int>(i / n / n);
+    return {c.x + x - R, c.y + y - R, c.z + z - R};
+  }
+  double s;                  // voxel size, metres
+  Eigen::Vector3d o;         // camera centre, voxel units
+  double sig, range;         // voxel units
+  int R, n;
+  VoxelKey c;                // the camera's voxel: the cube's centre cell
+  int cxyz[3];               // the same, by axis
+  std::int64_t stride[3];    // cell index steps per axis
+  std::int64_t camera_cell;  // index of c in the cube
+};
+}  // namespace
+
 std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage& img, const CameraPose& pose) {
-  const double s = map.voxel_size_um() / 1e6;
-  const Eigen::Vector3d o = pose.centre / s;
-  const double sig = model_.sigma / s, range = model_.max_range / s;
+  const MarkCube cube(map, pose, model_);
+  const Eigen::Vector3d& o = cube.o;
+  const double sig = cube.sig, range = cube.range, s = cube.s;
   // Dense marks over the cube the beams can reach: 1 free, 2 occupied.
-  const int R = static_cast<int>(std::ceil(range + sig)) + 2;
-  const VoxelKey c{static_cast<int>(std::floor(o.x())), static_cast<int>(std::floor(o.y())), static_cast<int>(std::floor(o.z()))};
-  const int n = 2 * R + 1;
   // Marks stay zero between images: only the touched cells are reset at the end.
-  if (marks_.size() != static_cast<std::size_t>(n) * n * n) marks_.assign(static_cast<std::size_t>(n) * n * n, 0);
+  if (marks_.size() != cube.cells()) marks_.assign(cube.cells(), 0);
   touched_.clear();
   const auto& rays = camera_.pixel_rays();
   for (int v = 0; v < img.height; ++v)
@@ -45,19 +69,12 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
       // Traversal with an incremental cell index into the marks cube and
       // accumulated crossings (fast); crossings within 1e-9 of each other
       // count as one edge or corner crossing.
-      std::int64_t step_idx[3], cell;
+      std::int64_t step_idx[3], cell = cube.camera_cell;
       double t_next[3], t_delta[3];
-      const std::int64_t stride[3] = {1, n, std::int64_t{n} * n};
-      {
-        const int px = static_cast<int>(std::floor(o[0])), py = static_cast<int>(std::floor(o[1])),
-                  pz = static_cast<int>(std::floor(o[2]));
-        cell = (static_cast<std::int64_t>(pz - c.z + R) * n + (py - c.y + R)) * n + (px - c.x + R);
-        const int pp[3] = {px, py, pz};
-        for (int a = 0; a < 3; ++a) {
-          step_idx[a] = d[a] > 0 ? stride[a] : -stride[a];
-          t_delta[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
-          t_next[a] = d[a] != 0 ? (pp[a] + (d[a] > 0 ? 1 : 0) - o[a]) / d[a] : INFINITY;
-        }
+      for (int a = 0; a < 3; ++a) {
+        step_idx[a] = d[a] > 0 ? cube.stride[a] : -cube.stride[a];
+        t_delta[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
+        t_next[a] = d[a] != 0 ? (cube.cxyz[a] + (d[a] > 0 ? 1 : 0) - o[a]) / d[a] : INFINITY;
       }
       double t_in = 0;
       for (;;) {
@@ -80,8 +97,7 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
       }
     }
   for (const std::uint32_t i : touched_) {
-    const int x = static_cast<int>(i % n), y = static_cast<int>(i / n % n), z = static_cast<int>(i / n / n);
-    map.integrate({c.x + x - R, c.y + y - R, c.z + z - R}, marks_[i] == 2 ? model_.l_occ : model_.l_free);
+    map.integrate(cube.key(i), marks_[i] == 2 ? model_.l_occ : model_.l_free);
     marks_[i] = 0;
   }
   return touched_.size();
@@ -101,23 +117,16 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
 // interleaved (1.6x slower); the branchy step is well predicted because
 // neighbouring beams step alike.
 std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, const CameraPose& pose, unsigned threads) {
-  const double s = map.voxel_size_um() / 1e6;
-  const Eigen::Vector3d o = pose.centre / s;
-  const double sig = model_.sigma / s, range = model_.max_range / s;
-  const int R = static_cast<int>(std::ceil(range + sig)) + 2;
-  const VoxelKey c{static_cast<int>(std::floor(o.x())), static_cast<int>(std::floor(o.y())), static_cast<int>(std::floor(o.z()))};
-  const int n = 2 * R + 1;
-  const std::size_t cube = static_cast<std::size_t>(n) * n * n;
+  const MarkCube cube(map, pose, model_);
+  const Eigen::Vector3d& o = cube.o;
+  const double s = cube.s, sig = cube.sig, range = cube.range;
   // Padded to whole 8-byte words for the scan; zero between images. With two
   // threads, each marks its half of the beams in its own cube (no sharing),
   // and the scan ORs the two.
-  const std::size_t padded = (cube + 7) / 8 * 8;
+  const std::size_t padded = (cube.cells() + 7) / 8 * 8;
   const bool two = threads > 1;
   if (marks_.size() != padded) marks_.assign(padded, 0);
   if (two && marks2_.size() != padded) marks2_.assign(padded, 0);
-  const std::int64_t stride[3] = {1, n, std::int64_t{n} * n};
-  const int pp[3] = {static_cast<int>(std::floor(o[0])), static_cast<int>(std::floor(o[1])), static_cast<int>(std::floor(o[2]))};
-  const std::int64_t cell0 = (static_cast<std::int64_t>(pp[2] - c.z + R) * n + (pp[1] - c.y + R)) * n + (pp[0] - c.x + R);
   const auto& rays = camera_.pixel_rays();
   const std::size_t npx = static_cast<std::size_t>(img.width) * img.height;
   auto trace = [&](std::size_t first, std::size_t last, std::uint8_t* const marks) {
@@ -128,11 +137,11 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
       std::int64_t step[3];
       double tn[3], td[3];
       for (int a = 0; a < 3; ++a) {
-        step[a] = d[a] > 0 ? stride[a] : -stride[a];
+        step[a] = d[a] > 0 ? cube.stride[a] : -cube.stride[a];
         td[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
-        tn[a] = d[a] != 0 ? (pp[a] + (d[a] > 0 ? 1 : 0) - o[a]) / d[a] : INFINITY;
+        tn[a] = d[a] != 0 ? (cube.cxyz[a] + (d[a] > 0 ? 1 : 0) - o[a]) / d[a] : INFINITY;
       }
-      std::int64_t cell = cell0;
+      std::int64_t cell = cube.camera_cell;
       double t_out = std::min({tn[0], tn[1], tn[2]});
       auto advance = [&] {
         const double tie = t_out + 1e-9 * (1 + t_out);
@@ -175,8 +184,7 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
     for (std::size_t i = w; i < w + 8; ++i) {
       const std::uint8_t m = m1[i] | (two ? m2[i] : 0);
       if (!m) continue;
-      const int x = static_cast<int>(i % n), y = static_cast<int>(i / n % n), zc = static_cast<int>(i / n / n);
-      map.integrate({c.x + x - R, c.y + y - R, c.z + zc - R}, m & 2 ? model_.l_occ : model_.l_free);
+      map.integrate(cube.key(i), m & 2 ? model_.l_occ : model_.l_free);
       m1[i] = 0;
       if (two) m2[i] = 0;
       ++updated;
