@@ -16,6 +16,7 @@
 #include <set>
 
 #include "config.hpp"
+#include "support/reference_config.hpp"
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
 #include "excov/runtime/queries.hpp"
@@ -29,7 +30,7 @@ using excov::VoxelKey;
 using excov::YawBin;
 
 TEST(Agreement, RuntimeCoverageAndTheMetricSeeTheSameFaces) {
-  const auto c = excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml");
+  const auto c = excov::test::reference_config();
   const auto built = excov::gen::build_table(c, {});
   auto tables = excov::Tables::from_memory(
       {reinterpret_cast<const std::byte*>(built.image.data()), built.image.size() * 8}, "reference");
@@ -80,8 +81,7 @@ TEST(Agreement, RuntimeCoverageAndTheMetricSeeTheSameFaces) {
         if (it == table_faces.end()) {
           ++mo_absent;
           const auto pose = excov::sim::lattice_camera_pose(c, s.position, s.yaw.value());
-          const VoxelKey v{static_cast<int>((k >> 43) & 0xFFFFF) - (1 << 19), static_cast<int>((k >> 23) & 0xFFFFF) - (1 << 19),
-                           static_cast<int>((k >> 3) & 0xFFFFF) - (1 << 19)};
+          const VoxelKey v = excov::sim::CoverageMetric::face_of(k).voxel;
           const Eigen::Vector3d pc = pose.R_wc.transpose() * (Eigen::Vector3d(v.x + 0.5, v.y + 0.5, v.z + 0.5) * 0.1 - pose.centre);
           const double u = c.camera.fx * pc.x() / pc.z() + c.camera.cx, vv = c.camera.fy * pc.y() / pc.z() + c.camera.cy;
           mo_outside_image += pc.z() <= 0 || u < -0.5 || u > c.camera.width - 0.5 || vv < -0.5 || vv > c.camera.height - 0.5;
@@ -97,9 +97,7 @@ TEST(Agreement, RuntimeCoverageAndTheMetricSeeTheSameFaces) {
     for (auto k : rt)
       if (!mt.count(k)) {
         ++ro;
-        const VoxelKey v{static_cast<int>((k >> 43) & 0xFFFFF) - (1 << 19), static_cast<int>((k >> 23) & 0xFFFFF) - (1 << 19),
-                         static_cast<int>((k >> 3) & 0xFFFFF) - (1 << 19)};
-        const int d = static_cast<int>(k & 7);
+        const auto [v, d] = excov::sim::CoverageMetric::face_of(k);
         Eigen::Vector3d fc(v.x + 0.5, v.y + 0.5, v.z + 0.5);
         fc[d / 2] += d % 2 ? 0.5 : -0.5;  // the face centre, voxel units
         const Eigen::Vector3d C = pose.centre / 0.1;

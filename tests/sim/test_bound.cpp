@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "config.hpp"
+#include "support/reference_config.hpp"
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
 #include "observable_bound.hpp"
@@ -25,11 +26,9 @@ using excov::sim::CoverageMetric;
 using excov::sim::Face;
 using excov::sim::TruthLattice;
 using excov::sim::WorldGrid;
+using excov::test::reference_config;
 
 namespace {
-excov::gen::Config reference() {
-  return excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml");
-}
 // A closed room (0.1 m voxels) x 1..40, y 1..30, z 1..29 under a ceiling
 // at z = 30 (its face at 3.0 m), with a slot 0.2 m wide (y 15..16) and
 // 1.5 m deep (x 41..55) in its 1.6 m thick east wall: free, so its walls are
@@ -53,7 +52,7 @@ std::uint64_t key(const LatticeState& s) {
 }  // namespace
 
 TEST(TruthLattice, ReachableStatesAreTheFixedPointOfTheMoves) {
-  const auto c = reference();
+  const auto c = reference_config();
   const auto w = room_with_slot();
   const excov::gen::CameraModel cam(c.camera);
   const TruthLattice lat(c, cam);
@@ -91,7 +90,7 @@ TEST(TruthLattice, ReachableStatesAreTheFixedPointOfTheMoves) {
 }
 
 TEST(TruthLattice, NearestStartIsTheClosestPlaceTheBodyCanUse) {
-  const auto c = reference();
+  const auto c = reference_config();
   const auto w = room_with_slot();
   const excov::gen::CameraModel cam(c.camera);
   const TruthLattice lat(c, cam);
@@ -107,7 +106,9 @@ TEST(TruthLattice, NearestStartIsTheClosestPlaceTheBodyCanUse) {
   const long d = long(k->x - 1) * (k->x - 1) + long(k->y - 15) * (k->y - 15);
   for (int y = 0; y < w.size_y(); ++y)
     for (int x = 0; x < w.size_x(); ++x)
-      if (long(x - 1) * (x - 1) + long(y - 15) * (y - 15) < d) EXPECT_FALSE(lat.can_start_at(w, {x, y, 10})) << x << "," << y;
+      if (long(x - 1) * (x - 1) + long(y - 15) * (y - 15) < d) {
+        EXPECT_FALSE(lat.can_start_at(w, {x, y, 10})) << x << "," << y;
+      }
   // A world where the body fits nowhere at that height.
   WorldGrid tight(100000, {0, 0, 0}, 6, 6, 6);
   tight.fill({0, 0, 0}, {5, 5, 5});
@@ -118,7 +119,7 @@ TEST(TruthLattice, NearestStartIsTheClosestPlaceTheBodyCanUse) {
 class ObservableBoundTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    config_ = new excov::gen::Config(reference());
+    config_ = new excov::gen::Config(reference_config());
     world_ = new WorldGrid(room_with_slot());
     metric_ = new CoverageMetric(*world_, *config_);
     const excov::gen::CameraModel cam(config_->camera);

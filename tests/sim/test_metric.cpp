@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "config.hpp"
+#include "support/reference_config.hpp"
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
 
@@ -12,11 +13,9 @@ using excov::VoxelKey;
 using excov::sim::CoverageMetric;
 using excov::sim::Face;
 using excov::sim::WorldGrid;
+using excov::test::reference_config;
 
 namespace {
-excov::gen::Config reference() {
-  return excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml");
-}
 // A closed corridor: walls y = 0 and y = 10, floor z = 0, ceiling z = 19,
 // end walls x = 0 and x = 79 (0.1 m voxels: 8 x 1.1 x 2 m).
 WorldGrid corridor() {
@@ -33,7 +32,7 @@ WorldGrid corridor() {
 }  // namespace
 
 TEST(CoverageMetric, ExposedFacesOfAClosedCorridor) {
-  const auto c = reference();
+  const auto c = reference_config();
   const auto w = corridor();
   const CoverageMetric m(w, c);
   // Inner surfaces, counted by hand: side walls 78 x 18 faces each, floor and
@@ -42,10 +41,16 @@ TEST(CoverageMetric, ExposedFacesOfAClosedCorridor) {
   EXPECT_EQ(m.reachable_free_count(), 78u * 9 * 18);
   EXPECT_TRUE(m.exposed({{40, 0, 10}, 3}));    // +y face of the south wall
   EXPECT_FALSE(m.exposed({{40, 0, 10}, 2}));   // its -y face looks outside
+  // Face keys invert, negative coordinates and the range's ends included.
+  for (const Face f : {Face{{40, 0, 10}, 3}, Face{{-7, 123, -(1 << 19)}, 5}, Face{{(1 << 19) - 1, -1, 0}, 0}}) {
+    const Face g = CoverageMetric::face_of(CoverageMetric::key(f));
+    EXPECT_EQ(g.voxel, f.voxel);
+    EXPECT_EQ(g.dir, f.dir);
+  }
 }
 
 TEST(CoverageMetric, FlyingAlongOneWallScoresOnlyTheOther) {
-  const auto c = reference();
+  const auto c = reference_config();
   const auto w = corridor();
   CoverageMetric m(w, c);
   // Along the corridor at y = 2 (0.25 m from the south wall), looking north.
@@ -68,7 +73,7 @@ TEST(CoverageMetric, FlyingAlongOneWallScoresOnlyTheOther) {
 }
 
 TEST(CoverageMetric, EdgeOnFacesAreNotCounted) {
-  const auto c = reference();
+  const auto c = reference_config();
   const auto w = corridor();
   const CoverageMetric m(w, c);
   // Looking down the corridor: the side walls are seen at grazing angles.
@@ -89,7 +94,7 @@ TEST(CoverageMetric, EdgeOnFacesAreNotCounted) {
 }
 
 TEST(CoverageMetric, FaceBehindAPillarIsNotCounted) {
-  const auto c = reference();
+  const auto c = reference_config();
   auto w = corridor();
   const auto pose = excov::sim::lattice_camera_pose(c, {40, 2, 10}, 4);  // looking north from y = 2
   const CoverageMetric open(w, c);

@@ -10,17 +10,16 @@
 
 #include "beam_integrator.hpp"
 #include "config.hpp"
+#include "support/reference_config.hpp"
 #include "depth_camera.hpp"
 #include "office_world.hpp"
 #include "support/tiny_table.hpp"
 
 using excov::VoxelKey;
 using excov::sim::WorldGrid;
+using excov::test::reference_config;
 
 namespace {
-excov::gen::Config reference() {
-  return excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml");
-}
 WorldGrid wall_world() {
   // Wall: voxels x = 30 (the face at x = 3.0 m), spanning y, z widely.
   WorldGrid w(100000, {0, -60, -40}, 40, 140, 100);
@@ -31,7 +30,7 @@ WorldGrid wall_world() {
 }  // namespace
 
 TEST(DepthCamera, WallAtAKnownDistance) {
-  const auto c = reference();
+  const auto c = reference_config();
   const excov::sim::DepthCamera cam(c);
   const auto w = wall_world();
   // MAV at voxel (10,10,10): centre x = 1.05 m, camera 0.1 m ahead: 1.15 m;
@@ -103,7 +102,7 @@ TEST(DepthCamera, MatchesBruteForceRayBoxIntersection) {
 }
 
 TEST(DepthCamera, NoiseIsSeededAndGrowsWithDepth) {
-  const auto c = reference();
+  const auto c = reference_config();
   excov::sim::DepthNoise n;
   n.enabled = true;
   const excov::sim::DepthCamera cam(c, n);
@@ -120,7 +119,7 @@ TEST(DepthCamera, NoiseIsSeededAndGrowsWithDepth) {
 }
 
 TEST(BeamIntegrator, FreeInFrontOccupiedAtTheWallUntouchedBehind) {
-  const auto c = reference();
+  const auto c = reference_config();
   const excov::sim::DepthCamera cam(c);
   const auto w = wall_world();
   const auto pose = excov::sim::lattice_camera_pose(c, {10, 10, 10}, 0);
@@ -154,7 +153,7 @@ TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
   // states (with and without noise) and from tilted, off-lattice poses whose
   // beams cross edges and corners in every direction: the fast path's map
   // must equal the per-beam reference's, voxel for voxel.
-  const auto c = reference();
+  const auto c = reference_config();
   excov::sim::DepthNoise noisy;
   noisy.enabled = true;
   const excov::sim::DepthCamera cam(c), ncam(c, noisy);
@@ -207,7 +206,7 @@ TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
 TEST(BeamIntegrator, ModelComesFromTheConfig) {
   // By hand: 256 ln(0.7/0.3) = 216.9, 256 ln(0.4/0.6) = -103.8,
   // 256 ln(0.1192/0.8808) = -512.0, 256 ln(0.971/0.029) = 898.8.
-  auto c = reference();
+  auto c = reference_config();
   const auto m = excov::sim::BeamModel::from_config(c);
   EXPECT_DOUBLE_EQ(m.sigma, 0.05);
   EXPECT_EQ(m.l_occ, 217);
