@@ -9,6 +9,8 @@
 #include <boost/serialization/version.hpp>
 
 #include <charconv>
+
+#include "excov/format/writer.hpp"
 #include <sstream>
 #include <stdexcept>
 
@@ -107,6 +109,8 @@ Provenance read_provenance(const std::string& xml) {
   }
   return p;
 }
+
+std::uint64_t config_signature(const Config& c) { return format::fnv1a64(config_to_yaml(c)); }
 
 std::string config_to_yaml(const Config& c) {
   std::ostringstream y;

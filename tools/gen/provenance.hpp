@@ -3,6 +3,7 @@
 // Boost-encoded part of a table; the runtime never needs to read it.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "config.hpp"
@@ -24,5 +25,7 @@ Provenance read_provenance(const std::string& xml);
 // The config as canonical YAML that excov-gen accepts again; its FNV-1a 64
 // is the table's config signature (independent of the Boost version).
 std::string config_to_yaml(const Config& c);
+// That signature: fnv1a64(config_to_yaml(c)), as in the table header.
+std::uint64_t config_signature(const Config& c);
 
 }  // namespace excov::gen

@@ -76,8 +76,7 @@ BuildResult build_table(const Config& c, const BuildOptions& opt) {
   const CameraModel cam(c.camera);
   const YawSet ys = make_yaw_set(c.yaws);
   const double s = c.voxel_size;
-  const std::string yaml = config_to_yaml(c);
-  fmt::TableWriter writer(fmt::fnv1a64(yaml));
+  fmt::TableWriter writer(config_signature(c));
   BuildResult result;
 
   fmt::TableMetadata meta{};

@@ -22,7 +22,7 @@ ObservableBound compute_observable_bound(const WorldGrid& truth, const gen::Conf
                                          const BoundProgress& progress) {
   ObservableBound b;
   b.world_fingerprint = truth.fingerprint();
-  b.config_signature = format::fnv1a64(gen::config_to_yaml(config));
+  b.config_signature = gen::config_signature(config);
   b.start_key = ObservableBound::start_key_of(states.empty() ? truth.start : states.front().position);
   b.states = states.size();
   b.exposed_faces = metric.exposed_count();
@@ -54,7 +54,7 @@ ObservableBound observable_bound(const WorldGrid& truth, const gen::Config& conf
   if (reused) *reused = false;
   if (!cache_path.empty() && std::filesystem::exists(cache_path)) {
     ObservableBound b = load_bound(cache_path);  // a damaged cache is an error, not silently redone
-    if (b.world_fingerprint == truth.fingerprint() && b.config_signature == format::fnv1a64(gen::config_to_yaml(config)) &&
+    if (b.world_fingerprint == truth.fingerprint() && b.config_signature == gen::config_signature(config) &&
         b.start_key == ObservableBound::start_key_of(truth.start) &&
         b.exposed_faces == metric.exposed_count()) {
       if (reused) *reused = true;

@@ -14,7 +14,6 @@
 #include "camera_model.hpp"
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
-#include "excov/format/writer.hpp"
 #include "json_string.hpp"
 #include "png_file.hpp"
 #include "provenance.hpp"
@@ -110,7 +109,7 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
   rep.world_fingerprint = truth.fingerprint();
   rep.pilot = "random-walk";
   rep.seed = o.seed;
-  rep.config_signature = format::fnv1a64(gen::config_to_yaml(config));
+  rep.config_signature = gen::config_signature(config);
   VoxelKey pos = truth.start;
   int yaw = 0;
   double path = 0;
