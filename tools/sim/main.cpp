@@ -137,9 +137,9 @@ int main(int argc, char** argv) {
       // The body must fit at the start and be able to move; a default start
       // that does not is moved to the nearest place that does, a requested one
       // is an error.
+      const excov::gen::CameraModel cam(cfg.camera);
+      const excov::sim::TruthLattice lattice(cfg, cam);  // reused by the run
       {
-        const excov::gen::CameraModel cam(cfg.camera);
-        const excov::sim::TruthLattice lattice(cfg, cam);
         if (!lattice.can_start_at(w, w.start)) {
           const double s = w.voxel_size();
           auto where = [&](excov::VoxelKey k) {
@@ -164,6 +164,7 @@ int main(int argc, char** argv) {
       ro.snapshot_dir = out_dir;
       ro.bound = !no_bound;
       ro.bound_cache = bound_cache;
+      ro.lattice = &lattice;
       if (!run_quiet && ::isatty(2))
         ro.bound_progress = [](std::size_t done, std::size_t total) {
           std::fprintf(stderr, "\rexcov-sim: upper bound: %zu / %zu lattice states rendered%s", done, total, done == total ? "\n" : "");

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -96,7 +97,8 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
   noise.enabled = o.noise;
   noise.seed = o.seed;
   const DepthCamera camera(config, noise);
-  const TruthLattice lattice(config, camera.model());
+  std::optional<TruthLattice> own_lattice;
+  const TruthLattice& lattice = o.lattice ? *o.lattice : own_lattice.emplace(config, camera.model());
   BeamIntegrator integ(camera.model(), BeamModel::from_config(config));
   VoxelMap map(truth.voxel_size_um(), map_limits(config));
   CoverageMetric metric(truth, config);

@@ -11,6 +11,7 @@
 
 #include "config.hpp"
 #include "observable_bound.hpp"
+#include "truth_lattice.hpp"
 #include "world_grid.hpp"
 
 namespace excov::sim {
@@ -30,6 +31,9 @@ struct RunOptions {
   bool bound = true;
   std::string bound_cache;
   BoundProgress bound_progress;
+  // The lattice of `config`, when the caller already built one (its swaths
+  // take about half a second); else the run builds its own.
+  const TruthLattice* lattice = nullptr;
 };
 
 struct RunStep {
