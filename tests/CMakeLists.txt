@@ -113,6 +113,8 @@ excov_test(test_bound sim/test_bound.cpp)
 target_link_libraries(test_bound PRIVATE excov_sim_lib)
 excov_test(test_agreement sim/test_agreement.cpp)
 target_link_libraries(test_agreement PRIVATE excov_sim_lib)
+excov_test(test_visibility sim/test_visibility.cpp)
+target_link_libraries(test_visibility PRIVATE excov_sim_lib)
 
 # The simulator's tests under ASan + UBSan (the simulator and the generator
 # instrumented; excov_sim_lib_asan in tools/).

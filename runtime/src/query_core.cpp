@@ -28,11 +28,12 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
   const std::uint32_t* idx = yaw.dense_index.data();
   const format::VoxelRecord* vox = f.voxels.records.data();
   const std::uint32_t* occ = f.occlusion.records.data();
-  // state[v]: bit 0 occluded, bits 1-2 label. One pass over the gathered
-  // cells in frustum order: record each label and, for an occupied voxel,
-  // mark O(v) (only occupied voxels occlude; the map is mostly free and
-  // unknown). The 20-byte voxel records are read for occupied voxels only.
-  std::memset(state, 0, n);
+  // state[v]: bit 0 occluded, bits 1-2 label, bit 3 an occluder (never
+  // counted). One pass over the gathered cells in frustum order: record each
+  // label and, for an occupied voxel, mark O(v) (only occupied voxels
+  // occlude; the map is mostly free and unknown). The 20-byte voxel records
+  // are read for occupied voxels only.
+  std::memcpy(state, yaw.initial_state.data(), n);
   for (std::uint32_t v = 0; v < n; ++v) {
     const std::uint8_t c = cells[idx[v]] & kLabelMask;
     state[v] = static_cast<std::uint8_t>(state[v] | (c << 1));
@@ -40,7 +41,7 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
     const std::uint32_t begin = v == 0 ? 0 : vox[v - 1].occluded_end, end = vox[v].occluded_end;
     for (std::uint32_t k = begin; k < end; ++k) state[occ[k]] |= 1u;
   }
-  // Unknown (label 0) and not occluded: state exactly 0. Counted eight bytes
+  // Unknown (label 0), not occluded, not an occluder: state exactly 0. Counted eight bytes
   // at a time (SWAR: no SIMD registers in this file): a byte of t has its
   // high bit clear exactly when the byte of x is zero.
   std::uint32_t gain = 0, v = 0;

@@ -24,6 +24,11 @@ Result<Tables> Tables::from_memory(std::span<const std::byte> bytes, const std::
 Result<Tables> Tables::finish(Tables t, std::span<const std::byte> bytes, const OpenOptions& o) {
   if (auto err = format::TableView::open(bytes, t.view_, {o.verify_checksums}))
     return Error{ErrorCode::kInvalidTable, t.name_ + ": invalid table file: " + err->to_string()};
+  for (const auto& f : t.view_.frustums()) {
+    auto& init = t.initial_state_.emplace_back(f.voxels.records.size(), std::uint8_t{0});
+    for (std::size_t v = 0; v < init.size(); ++v)
+      if (f.is_occluder(v)) init[v] = YawFrame::kUncounted;
+  }
   for (const auto& y : t.view_.yaws()) {
     YawFrame fr{};
     fr.frustum = &t.view_.frustums()[y.frustum];
@@ -52,13 +57,17 @@ Result<Tables> Tables::finish(Tables t, std::span<const std::byte> bytes, const 
   }
   // The inner vectors' buffers do not move when the outer one grows or when
   // Tables is moved, so the spans stay valid.
-  for (std::size_t i = 0; i < t.frames_.size(); ++i) t.frames_[i].dense_index = t.dense_index_[i];
+  for (std::size_t i = 0; i < t.frames_.size(); ++i) {
+    t.frames_[i].dense_index = t.dense_index_[i];
+    t.frames_[i].initial_state = t.initial_state_[t.view_.yaws()[i].frustum];
+  }
   return t;
 }
 
 std::size_t Tables::derived_bytes() const {
   std::size_t n = frames_.capacity() * sizeof(YawFrame);
   for (const auto& v : dense_index_) n += v.capacity() * sizeof(std::uint32_t);
+  for (const auto& v : initial_state_) n += v.capacity();
   return n;
 }
 

@@ -102,13 +102,20 @@ TEST(Corruption, WrongMagic) {
 
 TEST(Corruption, FutureMajorRejectedNewerMinorAccepted) {
   auto c = good_image();
-  reinterpret_cast<fmt::FileHeader*>(bytes(c))->major = 2;
+  reinterpret_cast<fmt::FileHeader*>(bytes(c))->major = 3;
   reseal_header(c);
   auto e = check(c, c.size() * 8);
   ASSERT_TRUE(e);
-  EXPECT_NE(e->message.find("format major version: expected 1, got 2"), std::string::npos) << e->to_string();
+  EXPECT_NE(e->message.find("format major version: expected 2, got 3"), std::string::npos) << e->to_string();
+  // A 1.x file (no occluders, unchecked reserved fields) is refused too.
+  c = good_image();
+  reinterpret_cast<fmt::FileHeader*>(bytes(c))->major = 1;
+  reseal_header(c);
+  e = check(c, c.size() * 8);
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->message.find("format major version: expected 2, got 1"), std::string::npos) << e->to_string();
 
-  // A 1.7 file with a section type 1.0 does not know: accepted, skipped.
+  // A 2.7 file with a section type 2.0 does not know: accepted, skipped.
   const auto base = good_image();
   fmt::TableView v;
   ASSERT_FALSE(fmt::TableView::open({reinterpret_cast<const std::byte*>(base.data()), base.size() * 8}, v));
@@ -159,6 +166,117 @@ TEST(Corruption, SectionPastTheEnd) {
 
 // Semantic checks must hold even with checksums recomputed (a buggy writer,
 // or a verifier run with checksums off).
+
+namespace {
+// Applies `edit` to the records of section (type, index), then recomputes
+// that section's CRC and reseals the section table and header.
+template <class T, class Edit>
+void edit_section(std::vector<std::uint64_t>& c, fmt::SectionType type, std::uint32_t index, Edit&& edit) {
+  bool found = false;
+  for (std::uint32_t i = 0; i < count(c); ++i) {
+    auto& e = entries(c)[i];
+    if (e.type != static_cast<std::uint32_t>(type) || e.index != index) continue;
+    edit(reinterpret_cast<T*>(bytes(c) + e.offset), static_cast<std::size_t>(e.count));
+    e.crc = fmt::crc32c(bytes(c) + e.offset, e.size);
+    found = true;
+  }
+  ASSERT_TRUE(found);
+  reseal_table(c);
+}
+const fmt::TableView& good_view() {
+  static fmt::TableView v;
+  static const bool ok = !fmt::TableView::open({reinterpret_cast<const std::byte*>(good_image().data()), good_image().size() * 8}, v);
+  EXPECT_TRUE(ok);
+  return v;
+}
+}  // namespace
+
+TEST(Corruption, VoxelFlagsAndOccluderCount) {
+  // An unknown flag bit.
+  auto c = good_image();
+  edit_section<fmt::VoxelRecord>(c, fmt::SectionType::kFrustumVoxels, 1, [](fmt::VoxelRecord* r, std::size_t) { r[5].flags |= 2; });
+  auto err = check(c, c.size() * 8);
+  ASSERT_TRUE(err);
+  EXPECT_EQ(err->section, "frustum_voxels[1]");
+  EXPECT_NE(err->message.find("voxel 5 flags: expected only bit 0 (occluder), got"), std::string::npos) << err->to_string();
+  // A V_psi voxel turned into an occluder: the frustum's count no longer matches.
+  c = good_image();
+  const auto& f = good_view().frustums()[0];
+  std::size_t psi = 0;
+  while (f.is_occluder(psi)) ++psi;
+  edit_section<fmt::VoxelRecord>(c, fmt::SectionType::kFrustumVoxels, 0, [&](fmt::VoxelRecord* r, std::size_t) { r[psi].flags = 1; });
+  err = check(c, c.size() * 8);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->message.find("voxels flagged occluder (frustum occluder_count): expected " + std::to_string(f.record->occluder_count)),
+            std::string::npos) << err->to_string();
+}
+
+TEST(Corruption, OcclusionListNamingAnOccluder) {
+  // Flag a voxel that some O(v) lists as an occluder, and keep the counts
+  // consistent: the list check must catch it (occluders are never hidden).
+  auto c = good_image();
+  const auto& f = good_view().frustums()[2];
+  const std::uint32_t u = f.occlusion.records[f.occlusion.records.size() / 2];
+  ASSERT_FALSE(f.is_occluder(u));
+  edit_section<fmt::VoxelRecord>(c, fmt::SectionType::kFrustumVoxels, 2, [&](fmt::VoxelRecord* r, std::size_t) { r[u].flags = 1; });
+  edit_section<fmt::FrustumRecord>(c, fmt::SectionType::kFrustums, 0, [](fmt::FrustumRecord* r, std::size_t) { r[2].occluder_count += 1; });
+  const auto err = check(c, c.size() * 8);
+  ASSERT_TRUE(err);
+  EXPECT_EQ(err->section, "frustum_occlusion[2]");
+  EXPECT_NE(err->message.find("expected a V_psi voxel, not an occluder, got " + std::to_string(u)), std::string::npos) << err->to_string();
+}
+
+TEST(Corruption, GoodFaceNearerThanTheNearPlane) {
+  // Occluders between the camera and the near plane show faces that are
+  // never good; one flagged good is rejected.
+  const auto& v = good_view();
+  const auto& f = v.frustums()[0];
+  std::int64_t target = -1;
+  for (std::size_t i = 0; i < f.voxels.records.size() && target < 0; ++i)
+    if (f.voxels.records[i].distance_um < v.metadata().depth_near_um)
+      for (std::uint32_t k = f.face_begin(i); k < f.voxels.records[i].face_end; ++k)
+        if (f.faces.records[k].pixel_count >= v.metadata().min_face_pixels) target = k;
+  ASSERT_GE(target, 0) << "the tiny table has near-plane occluders with faces";
+  auto c = good_image();
+  edit_section<fmt::FaceRecord>(c, fmt::SectionType::kFrustumFaces, 0, [&](fmt::FaceRecord* r, std::size_t) { r[target].flags = fmt::kFaceGood; });
+  const auto err = check(c, c.size() * 8);
+  ASSERT_TRUE(err);
+  EXPECT_EQ(err->section, "frustum_faces[0]");
+  EXPECT_NE(err->message.find("good face " + std::to_string(target)), std::string::npos) << err->to_string();
+  EXPECT_NE(err->message.find("nearer than depth_near_um"), std::string::npos) << err->to_string();
+}
+
+TEST(Corruption, ReservedFieldsMustBeZero) {
+  auto c = good_image();
+  edit_section<fmt::FaceRecord>(c, fmt::SectionType::kFrustumFaces, 3, [](fmt::FaceRecord* r, std::size_t) { r[7].reserved = 1; });
+  auto err = check(c, c.size() * 8);
+  ASSERT_TRUE(err);
+  EXPECT_EQ(err->section, "frustum_faces[3]");
+  EXPECT_NE(err->message.find("face 7 reserved: expected 0, got 1"), std::string::npos) << err->to_string();
+  c = good_image();
+  edit_section<fmt::TableMetadata>(c, fmt::SectionType::kMetadata, 0, [](fmt::TableMetadata* m, std::size_t) { m->reserved[15] = 9; });
+  err = check(c, c.size() * 8);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->message.find("metadata reserved[15]: expected 0, got 9"), std::string::npos) << err->to_string();
+  c = good_image();
+  edit_section<fmt::VoxelOffset>(c, fmt::SectionType::kSwathVoxels, 0, [](fmt::VoxelOffset* o, std::size_t n) { o[n - 1].reserved = -1; });
+  err = check(c, c.size() * 8);
+  ASSERT_TRUE(err);
+  EXPECT_EQ(err->section, "swath_voxels");
+}
+
+TEST(Corruption, MaxVoxelCountsMustMatchTheFrustums) {
+  auto c = good_image();
+  edit_section<fmt::TableMetadata>(c, fmt::SectionType::kMetadata, 0, [](fmt::TableMetadata* m, std::size_t) { m->max_voxel_records -= 1; });
+  auto err = check(c, c.size() * 8);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->message.find("max_voxel_records (largest voxel_count)"), std::string::npos) << err->to_string();
+  c = good_image();
+  edit_section<fmt::TableMetadata>(c, fmt::SectionType::kMetadata, 0, [](fmt::TableMetadata* m, std::size_t) { m->max_frustum_voxels += 1; });
+  err = check(c, c.size() * 8);
+  ASSERT_TRUE(err);
+  EXPECT_NE(err->message.find("max_frustum_voxels (largest |V_psi|)"), std::string::npos) << err->to_string();
+}
 TEST(Corruption, UnsortedDistancesWithValidChecksum) {
   auto c = good_image();
   fmt::TableView v;

@@ -79,6 +79,14 @@ Key rotated(const fmt::VoxelRecord& r, unsigned q) {
   return {dx, dy, r.dz};
 }
 
+// The closed cube of k holds the camera centre (the MAV stands there): such
+// a voxel is neither in V_psi nor an occluder.
+bool holds_camera(const Cam& cam, const Key& k) {
+  for (int a = 0; a < 3; ++a)
+    if (cam.c[a] < k[a] || cam.c[a] > k[a] + 1) return false;
+  return true;
+}
+
 }  // namespace
 
 TEST(BruteForce, FrustumMembershipAndOrderForEveryYaw) {
@@ -93,20 +101,33 @@ TEST(BruteForce, FrustumMembershipAndOrderForEveryYaw) {
         for (int i = -14; i <= 14; ++i)
           if (in_frustum(cam, centre({i, j, z}))) expect.insert({i, j, z});
     const auto& f = tv.frustums()[y.frustum];
-    std::set<Key> got;
+    std::set<Key> got, all;
     double last = -1;
-    for (const auto& r : f.voxels.records) {
+    for (std::size_t v = 0; v < f.voxels.records.size(); ++v) {
+      const auto& r = f.voxels.records[v];
       const Key key = rotated(r, y.quarter_turns);
-      got.insert(key);
+      all.insert(key);
+      EXPECT_FALSE(holds_camera(cam, key)) << "yaw " << k;
+      // Occluders: outside V_psi, and each one matters (it hides a voxel or
+      // shows a pixel; whether every voxel that matters is here is checked
+      // by the occlusion and footprint tests below).
+      if (f.is_occluder(v)) {
+        EXPECT_FALSE(in_frustum(cam, centre(key))) << "yaw " << k;
+        EXPECT_TRUE(!f.occluded_by(v).empty() || !f.faces_of(v).empty()) << "yaw " << k << " occluder " << v << " matters for nothing";
+      } else {
+        got.insert(key);
+      }
       const double d = std::sqrt(dot(sub(centre(key), cam.c), sub(centre(key), cam.c)));
       // Stored distances are the true ones (rounded to um) and sorted.
       EXPECT_NEAR(r.distance_um, d * 1e5, 1.0) << "yaw " << k;
       EXPECT_GE(d, last - 1e-9) << "yaw " << k << ": voxels not in distance order";
       last = d;
     }
-    EXPECT_EQ(got.size(), f.voxels.records.size()) << "duplicate offsets";
+    EXPECT_EQ(all.size(), f.voxels.records.size()) << "duplicate offsets";
     EXPECT_EQ(got, expect) << "yaw " << k;
+    EXPECT_EQ(got.size(), f.counted_voxel_count());
     EXPECT_GT(expect.size(), 300u);  // the test is not vacuous
+    EXPECT_GT(f.record->occluder_count, 100u);
   }
 }
 
@@ -125,15 +146,21 @@ TEST(BruteForce, OcclusionListsMatchSampledSegments) {
       for (std::uint32_t u : f.occluded_by(v)) table_pairs.insert({v, u});
     std::size_t touches = 0, pairs = 0;
     for (std::uint32_t u = 0; u < n; ++u) {
+      if (f.is_occluder(u)) continue;  // only V_psi voxels are ever hidden (the verifier checks it)
       const V3 e = centre(keys[u]);
-      // Dense sampling: every voxel containing a sample point is hit.
+      // Dense sampling: every voxel containing a sample point is hit, and
+      // must be in the table (in V_psi or an occluder) unless it holds the camera.
       std::set<std::uint32_t> sampled;
       const int samples = 4000;
       for (int s = 0; s <= samples; ++s) {
         const double t = static_cast<double>(s) / samples;
         const V3 p{cam.c[0] + t * (e[0] - cam.c[0]), cam.c[1] + t * (e[1] - cam.c[1]), cam.c[2] + t * (e[2] - cam.c[2])};
         const Key cell{static_cast<int>(std::floor(p[0])), static_cast<int>(std::floor(p[1])), static_cast<int>(std::floor(p[2]))};
-        if (auto it = index.find(cell); it != index.end() && it->second != u) sampled.insert(it->second);
+        const auto it = index.find(cell);
+        if (it != index.end() && it->second != u) sampled.insert(it->second);
+        if (it == index.end() && !holds_camera(cam, cell))
+          ADD_FAILURE() << "yaw " << k << ": voxel (" << cell[0] << "," << cell[1] << "," << cell[2] << ") on the segment to " << u
+                        << " is neither in V_psi nor an occluder";
       }
       for (std::uint32_t v : sampled) EXPECT_TRUE(table_pairs.count({v, u})) << "yaw " << k << ": sampled hit " << v << " -> " << u << " missing";
       // Every other voxel: in the table exactly when the segment touches its cube.
@@ -163,72 +190,95 @@ TEST(BruteForce, OcclusionListsMatchSampledSegments) {
 }
 
 TEST(BruteForce, FaceFootprintsAndFlags) {
+  // Every voxel of a box around the frustum, listed in the table or not:
+  // the table must hold exactly the candidate faces with pixels of the
+  // voxels within the coverage range (V_psi and occluders alike).
   const auto& tv = table().t.view;
   const double cos70 = std::cos(70.0 * M_PI / 180.0);
   for (unsigned k = 0; k < 16; k += 5) {
     const auto& y = tv.yaws()[k];
     const Cam cam = camera_for(y);
     const auto& f = tv.frustums()[y.frustum];
-    std::size_t faces_checked = 0, edge_pixels = 0, good = 0;
-    for (std::uint32_t vi = 0; vi < f.voxels.records.size(); ++vi) {
-      const Key key = rotated(f.voxels.records[vi], y.quarter_turns);
-      const V3 c = centre(key);
-      const bool in_cov = std::sqrt(dot(sub(c, cam.c), sub(c, cam.c))) < kCoverage;
-      EXPECT_EQ(in_cov, vi < f.record->coverage_voxel_count) << "yaw " << k << " voxel " << vi;
-      // Table faces of this voxel, by world direction.
-      std::map<int, const fmt::FaceRecord*> tfaces;
-      std::map<int, std::uint32_t> tface_index;
-      for (std::uint32_t fi = f.face_begin(vi); fi < f.voxels.records[vi].face_end; ++fi) {
-        const int dir = static_cast<int>(fmt::rotate_quarter(static_cast<fmt::FaceDir>(f.faces.records[fi].dir), y.quarter_turns));
-        tfaces[dir] = &f.faces.records[fi];
-        tface_index[dir] = fi;
-      }
-      for (int dir = 0; dir < 6; ++dir) {
-        const int a = dir / 2;
-        const bool pos = dir % 2;
-        const double plane = pos ? key[a] + 1 : key[a];
-        std::set<std::pair<int, int>> expect, on_edge;
-        if (in_cov && (pos ? cam.c[a] > plane : cam.c[a] < plane)) {
-          // Project the face corners and test every pixel centre (corners are
-          // in front: near >= 1 voxel).
-          const auto q = excov::test::project_face(cam, key, dir, kF, kCx, kCy);
-          for (int py = 0; py < kH; ++py)
-            for (int px = 0; px < kW; ++px) {
-              bool edge = false;
-              if (excov::test::in_quad(q, px, py, &edge)) expect.insert({py, px});
-              if (edge) on_edge.insert({py, px});
+    std::map<Key, std::uint32_t> index;
+    for (std::uint32_t vi = 0; vi < f.voxels.records.size(); ++vi) index[rotated(f.voxels.records[vi], y.quarter_turns)] = vi;
+    std::size_t faces_checked = 0, edge_pixels = 0, good = 0, occluder_faces = 0, near_faces = 0;
+    for (int z = -10; z <= 10; ++z)
+      for (int j = -10; j <= 10; ++j)
+        for (int i = -10; i <= 10; ++i) {
+          const Key key{i, j, z};
+          const V3 c = centre(key);
+          const bool in_cov = std::sqrt(dot(sub(c, cam.c), sub(c, cam.c))) < kCoverage;
+          const auto it = index.find(key);
+          if (it != index.end()) {
+            EXPECT_EQ(in_cov, it->second < f.record->coverage_voxel_count) << "yaw " << k << " voxel " << it->second;
+          }
+          if (!in_cov || holds_camera(cam, key)) continue;
+          // Table faces of this voxel, by world direction.
+          std::map<int, std::uint32_t> tface;
+          if (it != index.end())
+            for (std::uint32_t fi = f.face_begin(it->second); fi < f.voxels.records[it->second].face_end; ++fi)
+              tface[static_cast<int>(fmt::rotate_quarter(static_cast<fmt::FaceDir>(f.faces.records[fi].dir), y.quarter_turns))] = fi;
+          for (int dir = 0; dir < 6; ++dir) {
+            const int a = dir / 2;
+            const bool pos = dir % 2;
+            const double plane = pos ? key[a] + 1 : key[a];
+            std::set<std::pair<int, int>> expect, on_edge;
+            if (pos ? cam.c[a] > plane : cam.c[a] < plane) {
+              // Every pixel centre's ray against the face: by projection when
+              // the face is in front of the camera, else by a 3D hit.
+              const bool front = excov::test::face_in_front(cam, key, dir);
+              const auto q = front ? excov::test::project_face(cam, key, dir, kF, kCx, kCy) : excov::test::Quad{};
+              for (int py = 0; py < kH; ++py)
+                for (int px = 0; px < kW; ++px) {
+                  bool edge = false;
+                  double t = 0;
+                  const bool in = front ? excov::test::in_quad(q, px, py, &edge)
+                                        : excov::test::ray_hits_face(cam, key, dir, px, py, kF, kCx, kCy, t, &edge);
+                  if (in) expect.insert({py, px});
+                  if (edge) on_edge.insert({py, px});
+                }
             }
+            std::set<std::pair<int, int>> got;
+            if (tface.count(dir)) {
+              for (const auto& s : f.spans_of_face(tface[dir]))
+                for (int x = s.x_begin; x < s.x_end; ++x) got.insert({s.row, x});
+              EXPECT_EQ(f.faces.records[tface[dir]].pixel_count, got.size());
+            }
+            // Pixels exactly on a projected edge are decided by the exact 3D
+            // predicate; the float test may say either. All others must agree.
+            std::set<std::pair<int, int>> diff;
+            std::set_symmetric_difference(expect.begin(), expect.end(), got.begin(), got.end(), std::inserter(diff, diff.end()));
+            for (const auto& p : diff)
+              EXPECT_TRUE(on_edge.count(p)) << "yaw " << k << " voxel (" << i << "," << j << "," << z << ") dir " << dir << " pixel ("
+                                            << p.second << "," << p.first << ")" << (it == index.end() ? " (voxel not in the table)" : "");
+            edge_pixels += diff.size();
+            if (got.empty()) {
+              EXPECT_FALSE(tface.count(dir)) << "face with no pixels stored";
+              continue;
+            }
+            ++faces_checked;
+            const bool occluder = f.is_occluder(it->second);
+            occluder_faces += occluder;
+            // good: angle to the ray from the voxel centre < 70 deg, >= 4
+            // pixels, and the voxel's centre beyond the near plane.
+            V3 nrm{0, 0, 0};
+            nrm[a] = pos ? 1 : -1;
+            const V3 to_cam = sub(cam.c, c);
+            const bool angle_ok = std::acos(dot(nrm, to_cam) / std::sqrt(dot(to_cam, to_cam))) < 70.0 * M_PI / 180.0;
+            ASSERT_NE(std::fabs(dot(nrm, to_cam) / std::sqrt(dot(to_cam, to_cam)) - cos70), 0.0);
+            const double depth = dot(sub(c, cam.c), cam.z);
+            ASSERT_NE(depth, kNear) << "a centre exactly on the near plane: decide it by hand";
+            near_faces += depth < kNear;
+            const bool want_good = angle_ok && got.size() >= 4 && depth > kNear;
+            EXPECT_EQ((f.faces.records[tface[dir]].flags & fmt::kFaceGood) != 0, want_good)
+                << "yaw " << k << " voxel (" << i << "," << j << "," << z << ") dir " << dir;
+            good += want_good;
+          }
         }
-        std::set<std::pair<int, int>> got;
-        if (tfaces.count(dir)) {
-          for (const auto& s : f.spans_of_face(tface_index[dir]))
-            for (int x = s.x_begin; x < s.x_end; ++x) got.insert({s.row, x});
-          EXPECT_EQ(tfaces[dir]->pixel_count, got.size());
-        }
-        // Pixels exactly on a projected edge are decided by the exact 3D
-        // predicate; the 2D float test may say either. All others must agree.
-        std::set<std::pair<int, int>> diff;
-        std::set_symmetric_difference(expect.begin(), expect.end(), got.begin(), got.end(), std::inserter(diff, diff.end()));
-        for (const auto& p : diff) EXPECT_TRUE(on_edge.count(p)) << "yaw " << k << " voxel " << vi << " dir " << dir << " pixel (" << p.second << "," << p.first << ")";
-        edge_pixels += diff.size();
-        if (got.empty()) {
-          EXPECT_FALSE(tfaces.count(dir)) << "face with no pixels stored";
-          continue;
-        }
-        ++faces_checked;
-        // good: angle to the ray from the voxel centre < 70 deg, >= 4 pixels.
-        V3 nrm{0, 0, 0};
-        nrm[a] = pos ? 1 : -1;
-        const V3 to_cam = sub(cam.c, c);
-        const bool angle_ok = std::acos(dot(nrm, to_cam) / std::sqrt(dot(to_cam, to_cam))) < 70.0 * M_PI / 180.0;
-        ASSERT_NE(std::fabs(dot(nrm, to_cam) / std::sqrt(dot(to_cam, to_cam)) - cos70), 0.0);
-        const bool want_good = angle_ok && got.size() >= 4;
-        EXPECT_EQ((tfaces[dir]->flags & fmt::kFaceGood) != 0, want_good) << "yaw " << k << " voxel " << vi << " dir " << dir;
-        good += want_good;
-      }
-    }
     EXPECT_GT(faces_checked, 400u);
     EXPECT_GT(good, 100u);
+    EXPECT_GT(occluder_faces, 50u);  // shell and near-plane voxels show faces too
+    EXPECT_GT(near_faces, 3u);
     RecordProperty("edge_pixels_yaw_" + std::to_string(k), static_cast<int>(edge_pixels));
   }
 }

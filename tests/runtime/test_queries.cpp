@@ -33,7 +33,7 @@ namespace {
 
 // Tiny config, by hand (voxel units): camera 1 voxel ahead of the MAV voxel
 // centre, f = 40 px, cx = 31.5, cy = 23.5, 64x48, coverage 8, theta 70, p 4.
-constexpr double kF = 40, kCx = 31.5, kCy = 23.5, kCoverage = 8;
+constexpr double kF = 40, kCx = 31.5, kCy = 23.5, kCoverage = 8, kNear = 1.5;
 constexpr int kW = 64, kH = 48, kP = 4;
 
 struct Fixture {
@@ -51,13 +51,35 @@ Cam camera_at(const excov::Tables& t, LatticeState s) {
 }
 V3 centre(const VoxelKey& k) { return {k.x + 0.5, k.y + 0.5, k.z + 0.5}; }
 
-// The frustum's voxels in world keys (from the table: membership is tested
-// against brute force in test_bruteforce), with their set.
+// V_psi in world keys (from the table: membership is tested against brute
+// force in test_bruteforce): the voxels I(s) may count.
 std::vector<VoxelKey> frustum_keys(const excov::Tables& t, LatticeState s) {
   const auto& y = t.yaw(s.yaw);
   std::vector<VoxelKey> out;
-  for (const auto& r : y.frustum->voxels.records) out.push_back(s.position + excov::rotated_offset(r, y.quarter_turns));
+  for (std::size_t v = 0; v < y.frustum->voxels.records.size(); ++v)
+    if (!y.frustum->is_occluder(v)) out.push_back(s.position + excov::rotated_offset(y.frustum->voxels.records[v], y.quarter_turns));
   return out;
+}
+
+// Every occupied voxel of the map in the state's gathered box (which holds
+// every cube that meets the view volume), whether the table lists it or not.
+std::vector<VoxelKey> occupied_in_box(const VoxelMap& map, const excov::Tables& t, LatticeState s) {
+  const auto& box = t.yaw(s.yaw).box;
+  std::vector<VoxelKey> out;
+  for (int z = box.min.z; z <= box.max.z; ++z)
+    for (int y = box.min.y; y <= box.max.y; ++y)
+      for (int x = box.min.x; x <= box.max.x; ++x)
+        if (const VoxelKey k = s.position + VoxelKey{x, y, z}; map.label(k) == Label::kOccupied) out.push_back(k);
+  return out;
+}
+
+// The closed cube of k holds the camera centre: the MAV stands there, and
+// by definition (docs/runtime.md) such a voxel hides nothing.
+bool holds_camera(const Cam& cam, const VoxelKey& k) {
+  const double kk[3] = {double(k.x), double(k.y), double(k.z)};
+  for (int a = 0; a < 3; ++a)
+    if (cam.c[a] < kk[a] || cam.c[a] > kk[a] + 1) return false;
+  return true;
 }
 
 double dist_point_cube(const V3& p, const VoxelKey& k) {
@@ -71,6 +93,9 @@ double dist_point_cube(const V3& p, const VoxelKey& k) {
 }
 
 // --- I(s) by ray marching ---------------------------------------------------
+// A ray from the camera centre to every unknown V_psi centre, stopped by the
+// first occupied voxel whose closed cube it meets, whether that voxel is in
+// V_psi, one of the table's occluders, or neither.
 struct GainRef {
   std::uint32_t gain = 0;
   std::uint32_t touch_only = 0;  // unknown voxels hidden only by an edge/corner touch
@@ -78,10 +103,9 @@ struct GainRef {
 GainRef information_gain_by_ray_marching(const VoxelMap& map, const excov::Tables& t, LatticeState s) {
   const Cam cam = camera_at(t, s);
   const auto keys = frustum_keys(t, s);
-  const std::set<VoxelKey> in_frustum(keys.begin(), keys.end());
   std::vector<VoxelKey> occupied;
-  for (const auto& k : keys)
-    if (map.label(k) == Label::kOccupied) occupied.push_back(k);
+  for (const auto& k : occupied_in_box(map, t, s))
+    if (!holds_camera(cam, k)) occupied.push_back(k);
   GainRef r;
   for (const auto& u : keys) {
     if (map.label(u) != Label::kUnknown) continue;
@@ -94,7 +118,7 @@ GainRef information_gain_by_ray_marching(const VoxelMap& map, const excov::Table
       const double f = static_cast<double>(i) / steps;
       const VoxelKey k{static_cast<int>(std::floor(cam.c[0] + f * d[0])), static_cast<int>(std::floor(cam.c[1] + f * d[1])),
                        static_cast<int>(std::floor(cam.c[2] + f * d[2]))};
-      hit = k != u && in_frustum.count(k) && map.label(k) == Label::kOccupied;
+      hit = k != u && !holds_camera(cam, k) && map.label(k) == Label::kOccupied;
     }
     if (hit) continue;
     // Marching misses segments that only graze a cube's edge or corner; the
@@ -103,6 +127,10 @@ GainRef information_gain_by_ray_marching(const VoxelMap& map, const excov::Table
     bool touch = false;
     for (const auto& v : occupied) {
       if (v == u) continue;
+      // Cubes whose centre is farther than sqrt(3)/2 from the segment cannot touch it.
+      const V3 vc = centre(v), w = sub(vc, cam.c);
+      const double tc = std::clamp(dot(w, d) / dot(d, d), 0.0, 1.0);
+      if (excov::test::norm(sub(w, {tc * d[0], tc * d[1], tc * d[2]})) > 0.8661) continue;
       double a = 0, b = 1;
       auto g = [&](double tt) { return dist_point_cube({cam.c[0] + tt * d[0], cam.c[1] + tt * d[1], cam.c[2] + tt * d[2]}, v); };
       for (int it = 0; it < 200; ++it) {
@@ -123,18 +151,21 @@ struct FaceId {
   int dir;
   auto operator<=>(const FaceId&) const = default;
 };
+// Every face of every occupied voxel of the map within the coverage range
+// is drawn (those nearer than the near plane too: they hide); a face counts
+// when it is good, its voxel's centre is beyond the near plane, and it owns
+// a pixel.
 std::uint32_t coverage_by_z_buffer(const VoxelMap& map, const excov::Tables& t, LatticeState s, std::set<FaceId>* counted = nullptr) {
   const Cam cam = camera_at(t, s);
-  const auto keys = frustum_keys(t, s);
   std::vector<double> depth(kW * kH, 1e300);
   std::vector<int> owner(kW * kH, -1);
   std::vector<FaceId> faces;
   std::vector<int> pixels;  // full (unoccluded) footprint size
   std::vector<bool> good;
-  for (const auto& k : keys) {
-    if (map.label(k) != Label::kOccupied) continue;
+  for (const auto& k : occupied_in_box(map, t, s)) {
     const V3 c = centre(k);
-    if (std::sqrt(dot(sub(c, cam.c), sub(c, cam.c))) >= kCoverage) continue;
+    if (std::sqrt(dot(sub(c, cam.c), sub(c, cam.c))) >= kCoverage || holds_camera(cam, k)) continue;
+    const bool beyond_near = dot(sub(c, cam.c), cam.z) > kNear;
     for (int dir = 0; dir < 6; ++dir) {
       const int a = dir / 2;
       const bool pos = dir % 2;
@@ -144,12 +175,18 @@ std::uint32_t coverage_by_z_buffer(const VoxelMap& map, const excov::Tables& t, 
       VoxelKey nb = k;
       (a == 0 ? nb.x : a == 1 ? nb.y : nb.z) += pos ? 1 : -1;
       if (map.label(nb) == Label::kOccupied) continue;  // interior face
-      const auto q = excov::test::project_face(cam, {k.x, k.y, k.z}, dir, kF, kCx, kCy);
+      // A face reaching behind the camera plane (next to the camera on a
+      // diagonal yaw) cannot be projected: hit-test every pixel ray in 3D.
+      const bool in_front = excov::test::face_in_front(cam, {k.x, k.y, k.z}, dir);
+      const auto q = in_front ? excov::test::project_face(cam, {k.x, k.y, k.z}, dir, kF, kCx, kCy) : excov::test::Quad{};
       const int id = static_cast<int>(faces.size());
       int count = 0;
       for (int py = 0; py < kH; ++py)
         for (int px = 0; px < kW; ++px) {
-          if (!excov::test::in_quad(q, px, py)) continue;
+          double t3 = 0;
+          if (in_front ? !excov::test::in_quad(q, px, py)
+                       : !excov::test::ray_hits_face(cam, {k.x, k.y, k.z}, dir, px, py, kF, kCx, kCy, t3))
+            continue;
           ++count;
           // Depth along the pixel ray to the face plane.
           const double x = (px - kCx) / kF, y = (py - kCy) / kF;
@@ -166,7 +203,7 @@ std::uint32_t coverage_by_z_buffer(const VoxelMap& map, const excov::Tables& t, 
       V3 n{0, 0, 0};
       n[a] = pos ? 1 : -1;
       const V3 to_cam = sub(cam.c, c);
-      good.push_back(std::acos(dot(n, to_cam) / std::sqrt(dot(to_cam, to_cam))) < 70.0 * M_PI / 180.0 && count >= kP);
+      good.push_back(beyond_near && std::acos(dot(n, to_cam) / std::sqrt(dot(to_cam, to_cam))) < 70.0 * M_PI / 180.0 && count >= kP);
     }
   }
   std::set<int> visible(owner.begin(), owner.end());
@@ -283,7 +320,7 @@ TEST(Queries, EmptyMapSeesEverythingUnknownAndNoFaces) {
   VoxelMap map(t.voxel_size_um());
   for (std::uint16_t y = 0; y < 16; ++y) {
     const LatticeState s{{5, -3, 2}, YawBin(y)};
-    EXPECT_EQ(excov::information_gain(map, t, s, scratch).value(), t.yaw(s.yaw).frustum->voxels.records.size());
+    EXPECT_EQ(excov::information_gain(map, t, s, scratch).value(), t.yaw(s.yaw).frustum->counted_voxel_count());
     EXPECT_EQ(excov::coverage_gain(map, t, s, scratch).value(), 0u);
   }
 }
@@ -369,16 +406,15 @@ TEST(QueriesScenes, OneWall) {
     EXPECT_EQ(f.dir, 0);
   }
   EXPECT_GT(ref, 20u);
-  // Behind the wall is hidden, except along the frustum's edges: occluders
-  // are frustum voxels (the paper's V_psi), and a ray to a voxel near the
-  // edge can cross the wall in a voxel whose centre lies outside the frustum.
+  // Behind the wall everything is hidden, along the frustum's edges too:
+  // a ray there crosses the wall in an occluder voxel (centre outside V_psi).
   const auto gain = excov::information_gain(m, t, s, scratch).value();
   const auto& y = t.yaw(s.yaw);
   std::uint32_t in_front = 0;
-  for (const auto& r : y.frustum->voxels.records) in_front += r.dx < 6;
+  for (std::size_t v = 0; v < y.frustum->voxels.records.size(); ++v)
+    in_front += !y.frustum->is_occluder(v) && y.frustum->voxels.records[v].dx < 6;
   EXPECT_EQ(gain, information_gain_by_ray_marching(m, t, s).gain);
-  EXPECT_GE(gain, in_front);
-  EXPECT_LT(gain - in_front, in_front / 2);
+  EXPECT_EQ(gain, in_front);
 }
 
 TEST(QueriesScenes, WallBehindAWallAddsNothing) {

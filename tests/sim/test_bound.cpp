@@ -276,5 +276,18 @@ TEST_F(ObservableBoundTest, FileRoundTripAndDamage) {
   (void)excov::sim::observable_bound(other, *config_, om2, lat, 2, path, {}, &reused);
   EXPECT_FALSE(reused);
   EXPECT_EQ(excov::sim::load_bound(path).start_key, excov::sim::ObservableBound::start_key_of({8, 9, 10}));
+  // Nor one written by an older excov-sim (version 2: its metric counted
+  // faces behind walls nearer than the near plane): a cache miss, not an error.
+  {
+    std::ifstream cur(path, std::ios::binary);
+    std::string b((std::istreambuf_iterator<char>(cur)), std::istreambuf_iterator<char>());
+    cur.close();
+    b[8] = 2;
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << b;
+    EXPECT_THROW((void)excov::sim::load_bound(path), excov::sim::StaleBoundFile);
+    (void)excov::sim::observable_bound(other, *config_, om2, lat, 2, path, {}, &reused);
+    EXPECT_FALSE(reused);
+    EXPECT_NO_THROW((void)excov::sim::load_bound(path));  // replaced by the current version
+  }
   std::filesystem::remove_all(dir);
 }

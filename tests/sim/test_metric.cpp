@@ -105,8 +105,16 @@ TEST(CoverageMetric, FaceBehindAPillarIsNotCounted) {
   };
   const Face target{{40, 10, 10}, 2};  // the north wall straight ahead
   EXPECT_TRUE(seen(open, target));
-  w.fill({39, 6, 0}, {41, 6, 19});  // a pillar (3 voxels wide) between camera and wall
+  auto near_pillar = w;
+  w.fill({39, 7, 0}, {41, 7, 19});  // a pillar (3 voxels wide) between camera and wall
   const CoverageMetric blocked(w, c);
   EXPECT_FALSE(seen(blocked, target));
-  EXPECT_TRUE(seen(blocked, {{40, 6, 10}, 2}));  // its own front face instead
+  EXPECT_TRUE(seen(blocked, {{40, 7, 10}, 2}));  // its own front face instead (centre depth 4 voxels)
+  // One voxel nearer, the pillar's centre (y = 6.5) is exactly on the near
+  // plane (camera at y = 3.5, near 3 voxels): the camera cannot measure it.
+  // It still hides the wall, and its own face does not count either.
+  near_pillar.fill({39, 6, 0}, {41, 6, 19});
+  const CoverageMetric too_close(near_pillar, c);
+  EXPECT_FALSE(seen(too_close, target));
+  EXPECT_FALSE(seen(too_close, {{40, 6, 10}, 2}));
 }

@@ -48,6 +48,46 @@ inline Quad project_face(const Cam& cam, const std::array<int, 3>& key, int dir,
   return q;
 }
 
+// All four corners of face `dir` of voxel `key` are in front of the camera.
+inline bool face_in_front(const Cam& cam, const std::array<int, 3>& key, int dir) {
+  const int a = dir / 2, b = (a + 1) % 3, c = (a + 2) % 3;
+  const int bs[4] = {0, 1, 1, 0}, cs[4] = {0, 0, 1, 1};
+  for (int i = 0; i < 4; ++i) {
+    V3 p;
+    p[a] = dir % 2 ? key[a] + 1 : key[a];
+    p[b] = key[b] + bs[i];
+    p[c] = key[c] + cs[i];
+    if (!(dot(sub(p, cam.c), cam.z) > 1e-9)) return false;
+  }
+  return true;
+}
+
+// Whether the ray through pixel centre (px, py) (pinhole f, cx, cy) meets
+// the closed face `dir` of voxel `key` in front of the camera, by a 3D
+// ray-plane hit: works for a face reaching behind the camera plane, where
+// projecting its corners does not. `t` gets the depth of the hit; `on_edge`
+// is set when the hit is within `tol` of the square's border.
+inline bool ray_hits_face(const Cam& cam, const std::array<int, 3>& key, int dir, double px, double py, double f, double cx,
+                          double cy, double& t, bool* on_edge = nullptr, double tol = 1e-9) {
+  const int a = dir / 2;
+  const double x = (px - cx) / f, y = (py - cy) / f;
+  const V3 d{x * cam.x[0] + y * cam.y[0] + cam.z[0], x * cam.x[1] + y * cam.y[1] + cam.z[1], x * cam.x[2] + y * cam.y[2] + cam.z[2]};
+  if (on_edge) *on_edge = false;
+  if (d[a] == 0) return false;
+  const double plane = dir % 2 ? key[a] + 1 : key[a];
+  t = (plane - cam.c[a]) / d[a];
+  if (!(t > 0)) return false;
+  bool edge = false;
+  for (int b = 0; b < 3; ++b) {
+    if (b == a) continue;
+    const double q = cam.c[b] + t * d[b];
+    if (q < key[b] - tol || q > key[b] + 1 + tol) return false;
+    if (std::fabs(q - key[b]) <= tol || std::fabs(q - key[b] - 1) <= tol) edge = true;
+  }
+  if (on_edge) *on_edge = edge;
+  return true;
+}
+
 // Closed point-in-convex-quad test; `on_edge` (optional) is set when the
 // point is within `tol` pixels of an edge line.
 inline bool in_quad(const Quad& q, double px, double py, bool* on_edge = nullptr, double tol = 1e-9) {

@@ -34,13 +34,13 @@ contains "progress on request" "$T/err" "occlusion 100%"
 "$GEN" -q --json --config "$T/tiny.yaml" --out "$T/j.excov" > "$T/out"; check "generate with --json" 0 $?
 contains "json figures" "$T/out" '"frustums":\[{"voxels":'
 "$GEN" --version > "$T/out"; check "excov-gen --version" 0 $?
-contains "version names the format" "$T/out" "table format 1.0"
+contains "version names the format" "$T/out" "table format 2.0"
 "$GEN" -q -j 1 --config "$T/tiny.yaml" --out "$T/b.excov"; check "generate again, one thread" 0 $?
 cmp -s "$T/a.excov" "$T/b.excov"; check "byte-identical output" 0 $?
 ls "$T" | grep -q partial && { echo "FAIL: temporary file left"; fails=$((fails + 1)); }
 
 "$DUMP" --verify "$T/a.excov" > "$T/out"; check "verify good file" 0 $?
-contains "verify says OK" "$T/out" "OK (format 1.0"
+contains "verify says OK" "$T/out" "OK (format 2.0"
 "$DUMP" "$T/a.excov" > "$T/out"; check "summary" 0 $?
 contains "summary has yaws" "$T/out" "yaws (16; 4 stored frustums"
 contains "summary has provenance" "$T/out" "name: tiny"

@@ -17,8 +17,9 @@ sed -n '/^inline const char\* kTinyYaml = R"(/,/^)";/p' "$SRC/tests/support/tiny
 "$GEN" -q --config "$T/tiny.yaml" --out "$T/tiny.excov"
 out=$("$T/embed" "$T/tiny.excov")
 echo "$out"
-# In an empty map I(s) is the frustum's voxel count, as excov-dump reports it.
-voxels=$("$DUMP" "$T/tiny.excov" | awk '/^yaws/ {f=1; next} f && $1 == "0" {print $6; exit}')
+# In an empty map I(s) is |V_psi|, as excov-dump reports it: yaw 0's voxels
+# less its occluders (columns 6 and 7 of the yaw table).
+voxels=$("$DUMP" "$T/tiny.excov" | awk '/^yaws/ {f=1; next} f && $1 == "0" {print $6 - $7; exit}')
 get() { sed "s/.*$1=\([0-9]*\).*/\1/" <<< "$out"; }
 [ "$(get I_empty)" = "$voxels" ] || { echo "FAIL: empty-map gain $(get I_empty), frustum has $voxels voxels"; exit 1; }
 [ "$(get I_wall)" -lt "$voxels" ] || { echo "FAIL: a wall hid nothing"; exit 1; }

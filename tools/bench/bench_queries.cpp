@@ -72,19 +72,21 @@ std::array<double, 3> camera_centre(const Tables& t, LatticeState s) {
 // I(s) by float ray marching (3D DDA from the camera to each voxel centre)
 // through the gathered box: the ray casting the paper avoids.
 std::uint32_t information_gain_ray_marching(const VoxelMap& map, const Tables& t, LatticeState s, std::vector<std::uint8_t>& box,
-                                            std::vector<std::uint8_t>& in_frustum) {
+                                            std::vector<std::uint8_t>& /*unused*/) {
   const auto& y = t.yaw(s.yaw);
   const KeyBox b{s.position + y.box.min, s.position + y.box.max};
   box.resize(y.box_volume());
   map.gather(b, box.data());
-  in_frustum.assign(y.box_volume(), 0);
-  for (auto i : y.dense_index) in_frustum[i] = 1;
   const auto c = camera_centre(t, s);
   auto cell = [&](int x, int yy, int z) -> std::size_t {
     return (std::size_t(z - b.min.z) * y.size_y + (yy - b.min.y)) * y.size_x + (x - b.min.x);
   };
   std::uint32_t gain = 0;
+  const std::size_t own = b.contains({int(std::floor(c[0])), int(std::floor(c[1])), int(std::floor(c[2]))})
+                              ? cell(int(std::floor(c[0])), int(std::floor(c[1])), int(std::floor(c[2])))
+                              : SIZE_MAX;  // the camera's voxel never blocks
   for (std::size_t v = 0; v < y.dense_index.size(); ++v) {
+    if (y.frustum->is_occluder(v)) continue;  // counted: V_psi only
     const std::size_t target = y.dense_index[v];
     if ((box[target] & 3) != 0) continue;
     const VoxelKey k = s.position + rotated_offset(y.frustum->voxels.records[v], y.quarter_turns);
@@ -107,7 +109,7 @@ std::uint32_t information_gain_ray_marching(const VoxelMap& map, const Tables& t
       if (!b.contains({p[0], p[1], p[2]})) continue;  // near the camera, outside every frustum voxel
       const std::size_t i = cell(p[0], p[1], p[2]);
       if (i == target) break;
-      if (in_frustum[i] && (box[i] & 3) == 2) {
+      if (i != own && (box[i] & 3) == 2) {  // any occupied voxel: V_psi, occluder or neither
         blocked = true;
         break;
       }
@@ -131,7 +133,7 @@ std::uint32_t information_gain_paper(const VoxelMap& map, const Tables& t, Latti
       for (auto u : f.occluded_by(v)) occluded[u] = 1;
   }
   std::uint32_t gain = 0;
-  for (std::size_t v = 0; v < n; ++v) gain += labels[v] == Label::kUnknown && !occluded[v];
+  for (std::size_t v = 0; v < n; ++v) gain += labels[v] == Label::kUnknown && !occluded[v] && !f.is_occluder(v);
   return gain;
 }
 
@@ -195,6 +197,9 @@ std::uint32_t coverage_z_buffer(const VoxelMap& map, const Tables& t, LatticeSta
     const double kc[3] = {k.x + 0.5, k.y + 0.5, k.z + 0.5};
     const double dc = std::sqrt((kc[0] - c[0]) * (kc[0] - c[0]) + (kc[1] - c[1]) * (kc[1] - c[1]) + (kc[2] - c[2]) * (kc[2] - c[2]));
     if (dc >= cov) continue;
+    // Depth of the centre: nearer than the near plane, its faces hide but never count.
+    const double near = m.depth_near_um / double(m.voxel_size_um);
+    const double zc = (kc[0] - c[0]) * ax[2][0] + (kc[1] - c[1]) * ax[2][1] + (kc[2] - c[2]) * ax[2][2];
     const int kk[3] = {k.x, k.y, k.z};
     for (int dir = 0; dir < 6; ++dir) {
       const int a = dir / 2;
@@ -207,6 +212,7 @@ std::uint32_t coverage_z_buffer(const VoxelMap& map, const Tables& t, LatticeSta
       double q[4][2];
       const int b = (a + 1) % 3, cc = (a + 2) % 3, bs[4] = {0, 1, 1, 0}, cs[4] = {0, 0, 1, 1};
       double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+      bool behind = false;  // a corner behind the camera: a voxel beside it, in the body (free on this map)
       for (int i = 0; i < 4; ++i) {
         double p[3];
         p[a] = plane;
@@ -216,10 +222,12 @@ std::uint32_t coverage_z_buffer(const VoxelMap& map, const Tables& t, LatticeSta
         const double X = rr[0] * ax[0][0] + rr[1] * ax[0][1] + rr[2] * ax[0][2];
         const double Y = rr[0] * ax[1][0] + rr[1] * ax[1][1] + rr[2] * ax[1][2];
         const double Zc = rr[0] * ax[2][0] + rr[1] * ax[2][1] + rr[2] * ax[2][2];
+        behind = behind || Zc <= 1e-9;
         q[i][0] = fpx * X / Zc + cx;
         q[i][1] = fpx * Y / Zc + cy;
         u0 = std::min(u0, q[i][0]); u1 = std::max(u1, q[i][0]); v0 = std::min(v0, q[i][1]); v1 = std::max(v1, q[i][1]);
       }
+      if (behind) continue;
       const double area2 = (q[2][0] - q[0][0]) * (q[3][1] - q[1][1]) - (q[3][0] - q[1][0]) * (q[2][1] - q[0][1]);
       const double sg = area2 > 0 ? 1 : -1;
       const int id = static_cast<int>(faces.size());
@@ -242,7 +250,7 @@ std::uint32_t coverage_z_buffer(const VoxelMap& map, const Tables& t, LatticeSta
         }
       faces.push_back({k, dir});
       const double n_dot = (pos ? 1 : -1) * (c[a] - kc[a]);
-      good.push_back(std::acos(n_dot / dc) < theta && count >= int(m.min_face_pixels));
+      good.push_back(zc > near && std::acos(n_dot / dc) < theta && count >= int(m.min_face_pixels));
     }
   }
   std::vector<char> vis(faces.size(), 0);

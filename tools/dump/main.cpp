@@ -41,10 +41,10 @@ using excov::tools::json_str;
 const char* kDirName[6] = {"-x", "+x", "-y", "+y", "-z", "+z"};
 
 struct YawCounts {
-  std::uint64_t voxels, coverage_voxels, occlusion, faces, good_faces, spans, pixels;
+  std::uint64_t voxels, occluders, coverage_voxels, occlusion, faces, good_faces, spans, pixels;
 };
 YawCounts counts(const fmt::TableView::Frustum& f) {
-  YawCounts c{f.record->voxel_count, f.record->coverage_voxel_count, f.record->occlusion_count,
+  YawCounts c{f.record->voxel_count, f.record->occluder_count, f.record->coverage_voxel_count, f.record->occlusion_count,
               f.record->face_count, 0, f.record->span_count, 0};
   for (const auto& fc : f.faces.records) {
     c.good_faces += (fc.flags & fmt::kFaceGood) != 0;
@@ -84,7 +84,7 @@ void print_summary(const fmt::TableView& t, const std::string& path, std::size_t
       const auto& c = fc[y.frustum];
       o << (k ? "," : "") << "{\"angle_deg\":" << y.angle_udeg / 1e6 << ",\"heading\":[" << y.heading_x << ","
         << y.heading_y << "],\"frustum\":" << y.frustum << ",\"quarter_turns\":" << int(y.quarter_turns)
-        << ",\"voxels\":" << c.voxels << ",\"coverage_voxels\":" << c.coverage_voxels << ",\"occlusion\":"
+        << ",\"voxels\":" << c.voxels << ",\"occluders\":" << c.occluders << ",\"coverage_voxels\":" << c.coverage_voxels << ",\"occlusion\":"
         << c.occlusion << ",\"faces\":" << c.faces << ",\"good_faces\":" << c.good_faces << ",\"spans\":"
         << c.spans << ",\"pixels\":" << c.pixels << ",\"primitives\":" << t.primitives_of_yaw(k).size() << "}";
     }
@@ -116,16 +116,17 @@ void print_summary(const fmt::TableView& t, const std::string& path, std::size_t
     std::printf("  %-20s %5u %12llu %12llu %10llu\n", fmt::section_name(e.type), e.index,
                 static_cast<unsigned long long>(e.offset), static_cast<unsigned long long>(e.size),
                 static_cast<unsigned long long>(e.count));
-  std::printf("\nyaws (%zu; %u stored frustums, the rest quarter turns of them):\n", t.yaws().size(), m.frustum_count);
-  std::printf("  %3s %9s %8s %4s %3s %7s %7s %8s %7s %6s %8s %10s %5s\n", "yaw", "angle", "heading", "frus", "rot",
-              "voxels", "cov", "occlusion", "faces", "good", "spans", "pixels", "prims");
+  std::printf("\nyaws (%zu; %u stored frustums, the rest quarter turns of them; voxels = V_psi + occluders):\n",
+              t.yaws().size(), m.frustum_count);
+  std::printf("  %3s %9s %8s %4s %3s %7s %7s %7s %8s %7s %6s %8s %10s %5s\n", "yaw", "angle", "heading", "frus", "rot",
+              "voxels", "occlud", "cov", "occlusion", "faces", "good", "spans", "pixels", "prims");
   for (std::size_t k = 0; k < t.yaws().size(); ++k) {
     const auto& y = t.yaws()[k];
     const auto& c = fc[y.frustum];
     char hd[16];
     std::snprintf(hd, sizeof hd, "(%d,%d)", y.heading_x, y.heading_y);
-    std::printf("  %3zu %9.4f %8s %4u %3u %7llu %7llu %8llu %7llu %6llu %8llu %10llu %5zu\n", k, y.angle_udeg / 1e6, hd,
-                y.frustum, y.quarter_turns, static_cast<unsigned long long>(c.voxels),
+    std::printf("  %3zu %9.4f %8s %4u %3u %7llu %7llu %7llu %8llu %7llu %6llu %8llu %10llu %5zu\n", k, y.angle_udeg / 1e6, hd,
+                y.frustum, y.quarter_turns, static_cast<unsigned long long>(c.voxels), static_cast<unsigned long long>(c.occluders),
                 static_cast<unsigned long long>(c.coverage_voxels), static_cast<unsigned long long>(c.occlusion),
                 static_cast<unsigned long long>(c.faces), static_cast<unsigned long long>(c.good_faces),
                 static_cast<unsigned long long>(c.spans), static_cast<unsigned long long>(c.pixels),
@@ -158,7 +159,8 @@ void print_voxel(const fmt::TableView& t, unsigned yaw, std::uint32_t v, bool js
   if (json) {
     std::ostringstream s;
     s << "{\"yaw\":" << yaw << ",\"voxel\":" << v << ",\"offset\":[" << o[0] << "," << o[1] << "," << o[2]
-      << "],\"distance_um\":" << f.voxels.records[v].distance_um << ",\"occludes\":[";
+      << "],\"distance_um\":" << f.voxels.records[v].distance_um << ",\"occluder\":" << (f.is_occluder(v) ? "true" : "false")
+      << ",\"occludes\":[";
     for (std::size_t i = 0; i < occ.size(); ++i) {
       const auto oo = offset(occ[i]);
       s << (i ? "," : "") << "{\"voxel\":" << occ[i] << ",\"offset\":[" << oo[0] << "," << oo[1] << "," << oo[2] << "]}";
@@ -177,8 +179,9 @@ void print_voxel(const fmt::TableView& t, unsigned yaw, std::uint32_t v, bool js
     std::cout << s.str();
     return;
   }
-  std::printf("yaw %u voxel %u: offset (%d, %d, %d), distance %.6f m\n", yaw, v, o[0], o[1], o[2],
-              f.voxels.records[v].distance_um / 1e6);
+  std::printf("yaw %u voxel %u: offset (%d, %d, %d), distance %.6f m, %s\n", yaw, v, o[0], o[1], o[2],
+              f.voxels.records[v].distance_um / 1e6,
+              f.is_occluder(v) ? "occluder (outside V_psi: hides what is behind it, never counted by I(s))" : "in V_psi");
   std::printf("occludes %zu voxels when occupied, O(v):", occ.size());
   for (std::size_t i = 0; i < occ.size(); ++i) {
     const auto oo = offset(occ[i]);
@@ -207,7 +210,7 @@ int main(int argc, char** argv) {
   app.add_option("file", path, "table file")->required();
   app.add_flag("--verify", verify_only, "verify everything (structure and checksums); exit 0 only if sound");
   app.add_option("--yaw", yaw, "yaw bin for --voxel and --png");
-  app.add_option("--voxel", voxel, "print this frustum voxel's offset, distance, occlusion list and face spans");
+  app.add_option("--voxel", voxel, "print this frustum voxel's offset, distance, whether it is an occluder, occlusion list and face spans");
   app.add_option("--png", png, "write the face footprints (first visible layer) of --yaw over a floor + wall scene as a PNG");
   excov::dump::Scene scene;
   app.add_option("--floor", scene.floor_drop_m, "--png scene: floor this far below the MAV, metres")->capture_default_str();
@@ -215,7 +218,8 @@ int main(int argc, char** argv) {
   app.add_flag("--all-occupied", scene.all_occupied, "--png: every frustum voxel occupied instead of floor + wall");
   app.add_flag("--json", json, "machine-readable output");
   app.add_flag("-q,--quiet", quiet, "with --verify: print nothing, just the exit code");
-  app.set_version_flag("--version", "excov-dump 0.1.0 (table format 1.0)");
+  app.set_version_flag("--version", "excov-dump 0.2.0 (table format " + std::to_string(fmt::kFormatMajor) + "." +
+                                        std::to_string(fmt::kFormatMinor) + ")");
   app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error, 4 invalid table file.");
   try {
     app.parse(argc, argv);

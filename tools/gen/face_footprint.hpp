@@ -7,7 +7,8 @@
 // a pixel exactly on the shared edge belongs to both (closed faces), never
 // to neither. A face is good when the angle
 // between its outward normal and the ray from its voxel's centre to the
-// camera is under theta_max and it has at least p pixels.
+// camera is under theta_max, it has at least p pixels, and its voxel's centre
+// lies beyond the near plane (the camera measures it; DepthRange).
 #pragma once
 
 #include <cstdint>

@@ -24,7 +24,8 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "print nothing but errors");
   app.add_flag("--progress", progress, "progress lines on stderr even when it is not a terminal");
   app.add_flag("--json", json, "print the table's figures as JSON on stdout");
-  app.set_version_flag("--version", "excov-gen 0.1.0 (table format 1.0)");
+  app.set_version_flag("--version", "excov-gen 0.2.0 (table format " + std::to_string(excov::format::kFormatMajor) + "." +
+                                        std::to_string(excov::format::kFormatMinor) + ")");
   app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error, 4 invalid config.");
   try {
     app.parse(argc, argv);
@@ -55,26 +56,28 @@ int main(int argc, char** argv) {
                   out_path.c_str(), bytes.size(), secs, built.primitives, built.swath_voxels);
       for (std::size_t i = 0; i < built.frustums.size(); ++i) {
         const auto& f = built.frustums[i];
-        std::printf("%s{\"voxels\":%u,\"coverage_voxels\":%u,\"occlusion_pairs\":%llu,\"faces\":%llu,\"good_faces\":%llu,"
-                    "\"spans\":%llu,\"pixels\":%llu}",
-                    i ? "," : "", f.voxels, f.coverage_voxels, static_cast<unsigned long long>(f.occlusion_pairs),
+        std::printf("%s{\"voxels\":%u,\"occluders\":%u,\"coverage_voxels\":%u,\"occlusion_pairs\":%llu,\"faces\":%llu,"
+                    "\"good_faces\":%llu,\"spans\":%llu,\"pixels\":%llu}",
+                    i ? "," : "", f.voxels, f.occluders, f.coverage_voxels, static_cast<unsigned long long>(f.occlusion_pairs),
                     static_cast<unsigned long long>(f.faces), static_cast<unsigned long long>(f.good_faces),
                     static_cast<unsigned long long>(f.spans), static_cast<unsigned long long>(f.pixels));
       }
       std::printf("]}\n");
     }
     if (!quiet) {
-      std::uint64_t vox = 0, pairs = 0, spans = 0;
+      std::uint64_t vox = 0, occluders = 0, pairs = 0, spans = 0;
       for (const auto& f : built.frustums) {
         vox += f.voxels;
+        occluders += f.occluders;
         pairs += f.occlusion_pairs;
         spans += f.spans;
       }
       std::fprintf(stderr,
-                   "excov-gen: wrote %s: %.1f MiB, %zu stored frustums, %llu voxels, %llu occlusion pairs, "
-                   "%llu spans, %zu primitives, in %.1f s\n",
+                   "excov-gen: wrote %s: %.1f MiB, %zu stored frustums, %llu voxels (%llu of them occluders), "
+                   "%llu occlusion pairs, %llu spans, %zu primitives, in %.1f s\n",
                    out_path.c_str(), static_cast<double>(bytes.size()) / (1 << 20), built.frustums.size(),
-                   static_cast<unsigned long long>(vox), static_cast<unsigned long long>(pairs),
+                   static_cast<unsigned long long>(vox), static_cast<unsigned long long>(occluders),
+                   static_cast<unsigned long long>(pairs),
 static_cast<unsigned long long>(spans), built.primitives, secs);
     }
   } catch (const excov::gen::ConfigError& e) {

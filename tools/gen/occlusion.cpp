@@ -56,6 +56,7 @@ std::vector<std::vector<std::uint32_t>> occluder_sets(const std::vector<FrustumV
   const K::Point_3 c(cam.x(), cam.y(), cam.z());
   std::vector<std::vector<std::uint32_t>> out(end_index - begin);
   for (std::size_t u = begin; u < end_index; ++u) {
+    if (voxels[u].occluder) continue;  // only V_psi voxels are counted, so only they need O(v) entries
     const auto& o = voxels[u].offset;
     const Eigen::Vector3d end(o[0] + 0.5, o[1] + 0.5, o[2] + 0.5);
     const K::Segment_3 seg(c, K::Point_3(end.x(), end.y(), end.z()));

@@ -13,7 +13,8 @@
 namespace excov::gen {
 
 // Element u - begin of the result: the sorted indices of every frustum voxel
-// v != u that occludes voxel u, for u in [begin, end). Thread-safe: ranges can
+// v != u (in V_psi or an occluder) that occludes voxel u, for u in [begin,
+// end); empty for occluders u (nothing counts them). Thread-safe: ranges can
 // be computed in parallel.
 std::vector<std::vector<std::uint32_t>> occluder_sets(const std::vector<FrustumVoxel>& voxels,
                                                       const Eigen::Vector3d& camera, std::size_t begin,

@@ -10,7 +10,7 @@
 
 namespace excov::gen {
 
-inline constexpr const char* kGeneratorVersion = "excov-gen 0.1.0";
+inline constexpr const char* kGeneratorVersion = "excov-gen 0.2.0";
 
 struct Provenance {
   std::string generator_version;

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "camera_model.hpp"
+#include "depth_range.hpp"
 #include "excov/format/writer.hpp"
 #include "face_footprint.hpp"
 #include "motion_primitives.hpp"
@@ -108,35 +109,56 @@ BuildResult build_table(const Config& c, const BuildOptions& opt) {
                             std::to_string(yaw.angle_rad * 180 / M_PI).substr(0, 6) + " deg):";
     const CameraPose pose = camera_pose(c, yaw);
     const ViewFrustum frustum(c, cam, pose);
-    const std::vector<FrustumVoxel> vox = frustum_voxels(frustum);
-    const std::size_t n = vox.size();
-    if (n >= (1u << 31)) throw std::runtime_error("frustum has too many voxels for the format (voxel_size too small?)");
-    const double cov2 = std::pow(decimal_ratio(c.camera.coverage_far, s), 2);
-    std::size_t ncov = 0;
-    while (ncov < n && vox[ncov].distance2 < cov2) ++ncov;
+    const std::vector<FrustumVoxel> all = frustum_voxels(frustum);
+    if (all.size() >= (1u << 31)) throw std::runtime_error("frustum has too many voxels for the format (voxel_size too small?)");
+    const DepthRange range = depth_range_voxels(c);
+    std::size_t all_cov = 0;
+    while (all_cov < all.size() && range.in_coverage(all[all_cov].distance2)) ++all_cov;
 
-    std::vector<std::vector<std::uint32_t>> occ(n);
+    std::vector<std::vector<std::uint32_t>> occ(all.size());
     {
-      Progress p(opt, tag + " occlusion", n);
-      parallel_chunks(n, 512, threads, [&](std::size_t b, std::size_t e) {
-        auto part = occluder_sets(vox, pose.centre, b, e);
+      Progress p(opt, tag + " occlusion", all.size());
+      parallel_chunks(all.size(), 512, threads, [&](std::size_t b, std::size_t e) {
+        auto part = occluder_sets(all, pose.centre, b, e);
         for (std::size_t i = b; i < e; ++i) occ[i] = std::move(part[i - b]);
       }, p);
     }
-    // The file stores the paper's forward lists O(v) = {u : v occludes u}.
-    std::vector<std::vector<std::uint32_t>> hides(n);
-    for (std::size_t u = 0; u < n; ++u)
-      for (std::uint32_t v : occ[u]) hides[v].push_back(static_cast<std::uint32_t>(u));
-    std::vector<std::vector<FaceFootprint>> faces(ncov);
+    std::vector<std::vector<FaceFootprint>> all_faces(all_cov);
     {
-      Progress p(opt, tag + " faces", ncov);
-      parallel_chunks(ncov, 256, threads, [&](std::size_t b, std::size_t e) {
-        auto part = face_footprints(vox, b, e, pose, cam, c);
-        for (std::size_t i = b; i < e; ++i) faces[i] = std::move(part[i - b]);
+      Progress p(opt, tag + " faces", all_cov);
+      parallel_chunks(all_cov, 256, threads, [&](std::size_t b, std::size_t e) {
+        auto part = face_footprints(all, b, e, pose, cam, c);
+        for (std::size_t i = b; i < e; ++i) all_faces[i] = std::move(part[i - b]);
       }, p);
     }
+    // An occluder candidate is kept when it matters: it hides a V_psi voxel
+    // or shows a face pixel. The others only touch the view volume's
+    // boundary (or miss it: the candidate test is conservative).
+    std::vector<char> hides_something(all.size(), 0);
+    for (std::size_t u = 0; u < all.size(); ++u)
+      for (std::uint32_t v : occ[u]) hides_something[v] = 1;
+    std::vector<std::uint32_t> new_index(all.size(), UINT32_MAX);
+    std::vector<FrustumVoxel> vox;
+    std::vector<std::vector<FaceFootprint>> faces;
+    std::size_t ncov = 0;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const bool has_faces = i < all_cov && !all_faces[i].empty();
+      if (all[i].occluder && !hides_something[i] && !has_faces) continue;
+      new_index[i] = static_cast<std::uint32_t>(vox.size());
+      vox.push_back(all[i]);
+      if (i < all_cov) {
+        faces.push_back(std::move(all_faces[i]));
+        ++ncov;
+      }
+    }
+    const std::size_t n = vox.size();
+    // The file stores the paper's forward lists O(v) = {u : v occludes u}.
+    std::vector<std::vector<std::uint32_t>> hides(n);
+    for (std::size_t u = 0; u < all.size(); ++u)
+      for (std::uint32_t v : occ[u]) hides[new_index[v]].push_back(new_index[u]);
 
     FrustumStats st;
+    st.dropped_candidates = static_cast<std::uint32_t>(all.size() - n);
     std::vector<fmt::VoxelRecord> vrec(n);
     std::vector<fmt::OccludedIndex> orec;
     std::vector<fmt::FaceRecord> facerec;
@@ -146,10 +168,12 @@ BuildResult build_table(const Config& c, const BuildOptions& opt) {
       v.dx = static_cast<std::int16_t>(vox[u].offset[0]);
       v.dy = static_cast<std::int16_t>(vox[u].offset[1]);
       v.dz = static_cast<std::int16_t>(vox[u].offset[2]);
+      v.flags = vox[u].occluder ? fmt::kVoxelOccluder : 0;
+      st.occluders += vox[u].occluder;
       v.distance_um = um(std::sqrt(vox[u].distance2) * s);
       orec.insert(orec.end(), hides[u].begin(), hides[u].end());
       v.occluded_end = static_cast<std::uint32_t>(orec.size());
-      st.occlusion_pairs += occ[u].size();
+      st.occlusion_pairs += hides[u].size();
       if (u < ncov)
         for (const auto& f : faces[u]) {
           fmt::FaceRecord r{};
@@ -183,10 +207,12 @@ BuildResult build_table(const Config& c, const BuildOptions& opt) {
     fr.occlusion_count = static_cast<std::uint32_t>(orec.size());
     fr.face_count = static_cast<std::uint32_t>(facerec.size());
     fr.span_count = static_cast<std::uint32_t>(srec.size());
+    fr.occluder_count = st.occluders;
     const Eigen::Vector3d cam_off = (pose.centre - Eigen::Vector3d(0.5, 0.5, 0.5)) * s;
     for (int a = 0; a < 3; ++a) fr.camera_um[a] = static_cast<std::int32_t>(std::llround(cam_off[a] * 1e6));
     frecs.push_back(fr);
-    meta.max_frustum_voxels = std::max(meta.max_frustum_voxels, st.voxels);
+    meta.max_frustum_voxels = std::max(meta.max_frustum_voxels, st.voxels - st.occluders);
+    meta.max_voxel_records = std::max(meta.max_voxel_records, st.voxels);
     per_frustum.push_back({std::move(vrec), std::move(orec), std::move(facerec), std::move(srec)});
   }
   if (box_lo[0] > box_hi[0]) box_lo = box_hi = {0, 0, 0};  // no frustum voxels at all

@@ -21,7 +21,9 @@ struct BuildOptions {
 };
 
 struct FrustumStats {
-  std::uint32_t voxels = 0, coverage_voxels = 0;
+  std::uint32_t voxels = 0, coverage_voxels = 0;  // V_psi and occluders together
+  std::uint32_t occluders = 0;                     // of those, not in V_psi
+  std::uint32_t dropped_candidates = 0;            // occluder candidates that hide nothing and show no pixel
   std::uint64_t occlusion_pairs = 0;  // (v hides u) pairs: entries of the O(v) lists
   std::uint64_t faces = 0, good_faces = 0, spans = 0, pixels = 0;
 };

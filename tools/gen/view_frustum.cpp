@@ -28,8 +28,7 @@ CameraPose camera_pose(const Config& c, const Yaw& yaw) {
 
 ViewFrustum::ViewFrustum(const Config& c, const CameraModel& cam, const CameraPose& pose)
     : pose_(pose),
-      near_(decimal_ratio(c.camera.depth_near, c.voxel_size)),
-      far_(decimal_ratio(c.camera.depth_far, c.voxel_size)),
+      range_(depth_range_voxels(c)),
       pinhole_(c.camera.distortion.empty()),
       fx_(c.camera.fx), fy_(c.camera.fy), left_(c.camera.cx + 0.5), right_(c.camera.width - 0.5 - c.camera.cx),
       top_(c.camera.cy + 0.5), bottom_(c.camera.height - 0.5 - c.camera.cy) {
@@ -43,22 +42,41 @@ ViewFrustum::ViewFrustum(const Config& c, const CameraModel& cam, const CameraPo
   }
   Eigen::Vector3d lo = pose.centre, hi = pose.centre;
   for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector3d corner = pose.centre + d[i] * far_;  // d has unit z: depth far_
+    const Eigen::Vector3d corner = pose.centre + d[i] * range_.far;  // d has unit z: depth far
     lo = lo.cwiseMin(corner);
     hi = hi.cwiseMax(corner);
   }
   for (int a = 0; a < 3; ++a) {
     // Voxel centres at i + 0.5 inside [lo, hi].
-    box_min_[a] = static_cast<int>(std::floor(lo[a] - 0.5)) - 1;
-    box_max_[a] = static_cast<int>(std::ceil(hi[a] - 0.5)) + 1;
+    // Voxel centres at i + 0.5 inside [lo, hi], and one more on each side:
+    // a cube meeting the volume has its centre within sqrt(3)/2 of it.
+    box_min_[a] = static_cast<int>(std::floor(lo[a] - 0.5)) - 2;
+    box_max_[a] = static_cast<int>(std::ceil(hi[a] - 0.5)) + 2;
   }
 }
 
 bool ViewFrustum::contains(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d r = p - pose_.centre;
   const double z = r.dot(pose_.R_wc.col(2));
-  if (!(z > near_ && z < far_)) return false;
+  if (!(z > range_.near && z < range_.far)) return false;
   return sees_direction(r);
+}
+
+bool ViewFrustum::may_meet_cube(int i, int j, int k) const {
+  // The cube lies inside the ball of radius sqrt(3)/2 about its centre: the
+  // cube can meet the volume only if that ball reaches inside every one of
+  // its five bounding half-spaces (a superset test; 1e-9 covers rounding).
+  const double r = std::sqrt(3.0) / 2 + 1e-9;
+  const Eigen::Vector3d q = Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5) - pose_.centre;
+  if (q.dot(pose_.R_wc.col(2)) > range_.far + r) return false;
+  for (const auto& n : side_normals_)
+    if (n.dot(q) < -r * n.norm()) return false;
+  return true;
+}
+
+bool ViewFrustum::holds_camera(int i, int j, int k) const {
+  const Eigen::Vector3d& c = pose_.centre;
+  return c.x() >= i && c.x() <= i + 1 && c.y() >= j && c.y() <= j + 1 && c.z() >= k && c.z() <= k + 1;
 }
 
 bool ViewFrustum::sees_direction(const Eigen::Vector3d& r) const {
@@ -82,7 +100,10 @@ std::vector<FrustumVoxel> frustum_voxels(const ViewFrustum& f) {
     for (int j = lo[1]; j <= hi[1]; ++j)
       for (int i = lo[0]; i <= hi[0]; ++i) {
         const Eigen::Vector3d p(i + 0.5, j + 0.5, k + 0.5);
-        if (f.contains(p)) out.push_back({{i, j, k}, (p - f.pose().centre).squaredNorm()});
+        const double d2 = (p - f.pose().centre).squaredNorm();
+        if (f.contains(p)) out.push_back({{i, j, k}, d2, false, true});
+        else if (f.may_meet_cube(i, j, k) && !f.holds_camera(i, j, k))
+          out.push_back({{i, j, k}, d2, true, f.range().beyond_near(f.depth(p))});
       }
   std::sort(out.begin(), out.end(), [](const FrustumVoxel& a, const FrustumVoxel& b) {
     if (a.distance2 != b.distance2) return a.distance2 < b.distance2;

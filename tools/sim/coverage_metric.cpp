@@ -60,9 +60,10 @@ std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
   const auto& cam = config_.camera;
   const int W = cam.width, H = cam.height;
   const double s = truth_.voxel_size();
-  const Eigen::Vector3d C = pose.centre / s;  // voxel units
+  const Eigen::Vector3d C = camera_centre_voxels(pose, s);  // voxel units
   const Eigen::Matrix3d Rcw = pose.R_wc.transpose();
-  const double near = cam.depth_near / s, cov = cam.coverage_far / s;
+  const gen::DepthRange range = gen::depth_range_voxels(config_);  // the one near-plane rule
+  const double cov = range.coverage;
   const double cos_max = std::cos(config_.theta_max_deg * M_PI / 180.0);
   const gen::CameraModel& model = model_;
   const bool pinhole = cam.distortion.empty();
@@ -81,6 +82,7 @@ std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
     double plane;
     int pixels = 0;
     bool good_angle;
+    bool beyond_near;  // nearer voxels are drawn (they hide) but never count
   };
   std::vector<Cand> cands;
   const int r = static_cast<int>(std::ceil(cov)) + 1;
@@ -99,15 +101,16 @@ std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
         const int x = k.x, y = k.y, z = k.z;
         const Eigen::Vector3d centre(x + 0.5, y + 0.5, z + 0.5);
         const Eigen::Vector3d to_cam = C - centre;
+        if (!range.in_coverage((centre - C).squaredNorm())) continue;
         const double dist = to_cam.norm();
-        if (dist >= cov || (Rcw * (centre - C)).z() <= near) continue;
+        const bool beyond_near = range.beyond_near((centre - C).dot(pose.R_wc.col(2)));
         for (int d = 0; d < 6; ++d) {
           const int a = d / 2;
           const bool pos = d & 1;
           const double plane = pos ? (a == 0 ? x : a == 1 ? y : z) + 1 : (a == 0 ? x : a == 1 ? y : z);
           if (!(pos ? C[a] > plane : C[a] < plane)) continue;
           if (truth_.occupied({x + kStep[d][0], y + kStep[d][1], z + kStep[d][2]})) continue;  // interior
-          Cand cd{{k, d}, {}, plane, 0, (pos ? 1 : -1) * to_cam[a] > cos_max * dist};
+          Cand cd{{k, d}, {}, plane, 0, (pos ? 1 : -1) * to_cam[a] > cos_max * dist, beyond_near};
           const int b = (a + 1) % 3, c = (a + 2) % 3, bs[4] = {0, 1, 1, 0}, cs[4] = {0, 0, 1, 1};
           bool ok = true;
           for (int i = 0; i < 4 && ok; ++i) {
@@ -184,7 +187,8 @@ std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
     if (o >= 0) visible[static_cast<std::size_t>(o)] = 1;
   std::vector<Face> out;
   for (std::size_t id = 0; id < cands.size(); ++id)
-    if (visible[id] && cands[id].good_angle && cands[id].pixels >= config_.min_face_pixels) out.push_back(cands[id].f);
+    if (visible[id] && cands[id].good_angle && cands[id].beyond_near && cands[id].pixels >= config_.min_face_pixels)
+      out.push_back(cands[id].f);
   return out;
 }
 

@@ -8,8 +8,11 @@
 // normal and the ray from its voxel centre to the camera is under theta_max,
 // (2) its projected area, as pixel centres inside the projected quad and the
 // image, is at least p pixels, (3) at least one of those pixels is not hidden
-// by nearer truth geometry (a per-pixel depth test), and (4) its voxel centre
-// is within the coverage range and in front of the near plane.
+// by nearer truth geometry (a per-pixel depth test over the faces of every
+// surface voxel within the coverage range, those nearer than the near plane
+// included: they hide what is behind them), and (4) its voxel centre is
+// within the coverage range and beyond the near plane (gen::DepthRange, the
+// rule the tables and the depth camera share).
 #pragma once
 
 #include <cstdint>

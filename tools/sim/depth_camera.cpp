@@ -17,14 +17,18 @@ CameraPose lattice_camera_pose(const gen::Config& c, VoxelKey position, std::siz
   return {(p.centre + Eigen::Vector3d(position.x, position.y, position.z)) * s, p.R_wc};
 }
 
-DepthCamera::DepthCamera(const gen::Config& c, DepthNoise noise)
-    : model_(c.camera), near_(c.camera.depth_near), far_(c.camera.depth_far), noise_(noise) {}
+Eigen::Vector3d camera_centre_voxels(const CameraPose& pose, double voxel_size) {
+  constexpr double q = 1048576.0;  // 2^20
+  Eigen::Vector3d c = pose.centre / voxel_size;
+  for (int a = 0; a < 3; ++a) c[a] = std::round(c[a] * q) / q;
+  return c;
+}
 
-double trace_depth(const WorldGrid& w, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_depth) {
-  // In voxel units: the grid is the unit lattice, t stays the depth parameter.
-  const double s = w.voxel_size();
-  const Eigen::Vector3d o = origin / s;
-  const double t_max_all = max_depth / s;
+DepthCamera::DepthCamera(const gen::Config& c, DepthNoise noise)
+    : model_(c.camera), range_(gen::depth_range_voxels(c)), far_m_(c.camera.depth_far), noise_(noise) {}
+
+double trace_depth_voxels(const WorldGrid& w, const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double t_max_all) {
+  // The grid is the unit lattice, t stays the depth parameter.
   int p[3], step[3];
   double t_next[3];
   for (int a = 0; a < 3; ++a) {
@@ -57,7 +61,7 @@ double trace_depth(const WorldGrid& w, const Eigen::Vector3d& origin, const Eige
       if (gone) return 0;
       continue;
     }
-    if (w.occupied(k)) return t * s;
+    if (w.occupied(k)) return t;
   }
 }
 
@@ -67,6 +71,8 @@ DepthImage DepthCamera::render(const WorldGrid& w, const CameraPose& pose, unsig
   img.height = model_.height();
   img.depth.assign(static_cast<std::size_t>(img.width) * img.height, 0.f);
   const auto& rays = model_.pixel_rays();
+  const double s = w.voxel_size();
+  const Eigen::Vector3d origin = camera_centre_voxels(pose, s);
   auto rows = [&](int v0, int v1) {
     std::mt19937 rng(noise_.seed * 2654435761u + frame * 40503u + static_cast<std::uint32_t>(v0));
     std::normal_distribution<double> gauss(0, 1);
@@ -74,17 +80,18 @@ DepthImage DepthCamera::render(const WorldGrid& w, const CameraPose& pose, unsig
       for (int u = 0; u < img.width; ++u) {
         const std::size_t i = static_cast<std::size_t>(v) * img.width + u;
         const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
-        double z = trace_depth(w, pose.centre, d, far_);
-        if (z == 0) {
+        const double t = trace_depth_voxels(w, origin, d, range_.far);
+        if (t == 0) {
           img.depth[i] = kNoReturn;
           continue;
         }
-        if (z < near_) {
+        if (!range_.measures(t)) {  // nearer than the near plane
           img.depth[i] = kTooClose;
           continue;
         }
+        double z = t * s;
         if (noise_.enabled) z += gauss(rng) * (noise_.a + noise_.b * (z - noise_.c) * (z - noise_.c));
-        img.depth[i] = z <= far_ ? static_cast<float>(z) : kNoReturn;
+        img.depth[i] = z <= far_m_ ? static_cast<float>(z) : kNoReturn;
       }
   };
   threads = std::max(1u, threads);

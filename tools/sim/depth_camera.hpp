@@ -13,6 +13,7 @@
 
 #include "camera_model.hpp"
 #include "config.hpp"
+#include "depth_range.hpp"
 #include "world_grid.hpp"
 
 namespace excov::sim {
@@ -24,6 +25,13 @@ struct CameraPose {
 
 // Camera pose of the MAV at lattice voxel `position` with the yaw set's yaw k.
 CameraPose lattice_camera_pose(const gen::Config& c, VoxelKey position, std::size_t yaw_index);
+
+// The camera centre in voxel units, rounded to a multiple of 2^-20 voxel.
+// A lattice pose went through a multiplication by the voxel size; the
+// rounding gives its exact voxel-unit centre back (1.5 + 100, not
+// 101.49999999999999), so the depth camera and the metric decide a voxel on
+// the near plane as the tables do. Any other pose moves by < 1e-6 voxel.
+Eigen::Vector3d camera_centre_voxels(const CameraPose& pose, double voxel_size);
 
 struct DepthNoise {
   bool enabled = false;
@@ -47,18 +55,19 @@ class DepthCamera {
   [[nodiscard]] DepthImage render(const WorldGrid& w, const CameraPose& pose, unsigned threads = 2,
                                   std::uint32_t frame = 0) const;
   [[nodiscard]] const gen::CameraModel& model() const { return model_; }
-  [[nodiscard]] double near() const { return near_; }
-  [[nodiscard]] double far() const { return far_; }
+  // The depth range in voxel units (the one near-plane rule, gen::DepthRange).
+  [[nodiscard]] const gen::DepthRange& range() const { return range_; }
 
  private:
   gen::CameraModel model_;
-  double near_, far_;
+  gen::DepthRange range_;
+  double far_m_;  // metres, for the noisy depth
   DepthNoise noise_;
 };
 
 // Depth of the first occupied voxel along a ray, or 0 when there is none
-// within max_depth: origin in metres, the
-// direction's camera-frame z component 1 so the ray parameter is depth.
-double trace_depth(const WorldGrid& w, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_depth);
+// within max_depth, all in voxel units: the direction's camera-frame z
+// component is 1 so the ray parameter is depth.
+double trace_depth_voxels(const WorldGrid& w, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_depth);
 
 }  // namespace excov::sim

@@ -79,7 +79,7 @@ excov::sim::WorldGrid make_world(const std::string& load, excov::sim::OfficePara
 int main(int argc, char** argv) {
   CLI::App app{"excov-sim: simulated exploration and coverage (worlds, depth camera, mapping, metric)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "excov-sim 0.1.0");
+  app.set_version_flag("--version", "excov-sim 0.2.0");
   app.footer("Exit codes: 0 ok, 1 a run broke an invariant (a collision, or a face observed outside the upper bound), 2 usage, 3 I/O error, 4 invalid input (config, world, bound file, start).");
 
   auto* world = app.add_subcommand("world", "build or load a world and draw it (top view PNG, PLY)");

@@ -53,7 +53,12 @@ ObservableBound observable_bound(const WorldGrid& truth, const gen::Config& conf
                                  const BoundProgress& progress, bool* reused) {
   if (reused) *reused = false;
   if (!cache_path.empty() && std::filesystem::exists(cache_path)) {
-    ObservableBound b = load_bound(cache_path);  // a damaged cache is an error, not silently redone
+    ObservableBound b;
+    try {
+      b = load_bound(cache_path);  // a damaged cache is an error, not silently redone
+    } catch (const StaleBoundFile&) {
+      b.world_fingerprint = ~truth.fingerprint();  // another version's: recompute and replace it
+    }
     if (b.world_fingerprint == truth.fingerprint() && b.config_signature == gen::config_signature(config) &&
         b.start_key == ObservableBound::start_key_of(truth.start) &&
         b.exposed_faces == metric.exposed_count()) {
@@ -69,7 +74,7 @@ ObservableBound observable_bound(const WorldGrid& truth, const gen::Config& conf
 
 namespace {
 constexpr char kMagic[8] = {'\x89', 'E', 'X', 'B', 'N', 'D', '\r', '\n'};
-constexpr std::uint32_t kVersion = 2;  // 2: the start joined the key
+constexpr std::uint32_t kVersion = 3;  // 2: the start joined the key; 3: the metric draws faces nearer than the near plane
 // magic, version, reserved, fingerprint, signature, start, states, exposed, count; keys; crc
 constexpr std::size_t kHead = 8 + 4 + 4 + 8 * 6;
 
@@ -109,7 +114,8 @@ ObservableBound load_bound(const std::string& path) {
   if (v.size() < kHead + 4) throw bad("size " + std::to_string(v.size()) + " is below the " + std::to_string(kHead + 4) + "-byte minimum");
   if (std::memcmp(v.data(), kMagic, 8) != 0) throw bad("bad magic");
   const std::uint32_t version = v[8] | v[9] << 8 | v[10] << 16 | static_cast<std::uint32_t>(v[11]) << 24;
-  if (version != kVersion) throw bad("version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
+  if (version != kVersion)
+    throw StaleBoundFile(path + ": bound file of version " + std::to_string(version) + ", expected " + std::to_string(kVersion));
   const std::uint64_t count = get64(&v[kHead - 8]);
   if (count > (v.size() - kHead - 4) / 8 || v.size() != kHead + 8 * count + 4)
     throw bad("size " + std::to_string(v.size()) + " does not match its face count " + std::to_string(count));

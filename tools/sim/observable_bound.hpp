@@ -60,6 +60,11 @@ void save_bound(const ObservableBound& b, const std::string& path);
 struct BoundFileError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// A sound bound file of another version (made by an older excov-sim, whose
+// metric differed): a cache miss, not damage.
+struct StaleBoundFile : BoundFileError {
+  using BoundFileError::BoundFileError;
+};
 ObservableBound load_bound(const std::string& path);
 
 }  // namespace excov::sim

@@ -1,4 +1,4 @@
-// On-disk records of an excov table file (format 1.x). docs/format.md is the
+// On-disk records of an excov table file (format 2.x). docs/format.md is the
 // byte-by-byte specification; this header is its executable twin, and every
 // record's size and field offsets are pinned with static_asserts so that a
 // compiler or ABI change can never silently move a byte.
@@ -19,7 +19,8 @@ static_assert(std::endian::native == std::endian::little,
 // PNG-style magic: a non-ASCII first byte catches 7-bit transfers, CR LF and
 // the lone LF catch newline translation, 0x1A stops `type` on DOS.
 inline constexpr unsigned char kMagic[8] = {0x89, 'E', 'X', 'C', '\r', '\n', 0x1A, '\n'};
-inline constexpr std::uint16_t kFormatMajor = 1;  // incompatible layout changes
+// 2.0: occluder voxels (VoxelRecord::flags) and reserved fields that must be 0.
+inline constexpr std::uint16_t kFormatMajor = 2;  // incompatible layout changes
 inline constexpr std::uint16_t kFormatMinor = 0;  // additive changes (new sections)
 inline constexpr std::uint64_t kSectionAlignment = 64;
 
@@ -41,14 +42,14 @@ struct FileHeader {
   unsigned char magic[8];
   std::uint16_t major;
   std::uint16_t minor;
-  std::uint32_t header_size;           // sizeof(FileHeader) for 1.x
+  std::uint32_t header_size;           // sizeof(FileHeader) for 2.x
   std::uint64_t file_size;             // whole file, bytes
   std::uint64_t section_table_offset;  // 64-aligned
   std::uint32_t section_count;
-  std::uint32_t section_entry_size;    // sizeof(SectionEntry) for 1.x
+  std::uint32_t section_entry_size;    // sizeof(SectionEntry) for 2.x
   std::uint64_t config_signature;      // FNV-1a 64 of the canonical config YAML (config_to_yaml)
   std::uint32_t section_table_crc;     // CRC-32C of the section table bytes
-  std::uint32_t flags;                 // 0 in 1.0
+  std::uint32_t flags;                 // 0 in 2.0
   std::uint32_t reserved;              // 0
   std::uint32_t header_crc;            // CRC-32C of bytes [0, 60)
 };
@@ -85,15 +86,17 @@ struct TableMetadata {
   std::uint32_t theta_max_udeg;
   std::uint32_t min_face_pixels;         // p
   std::uint32_t primitive_count;
-  std::uint32_t max_frustum_voxels;      // max over frustums: the bound max(I) of goal selection
+  std::uint32_t max_frustum_voxels;      // max over frustums of |V_psi| (occluders not counted): max(I)
   std::int16_t offset_min[3];            // bounding box of all frustum offsets, all yaws (x,y,z)
   std::int16_t offset_max[3];
   std::uint32_t swath_voxel_count;
-  std::uint32_t reserved[17];
+  std::uint32_t max_voxel_records;       // max over frustums of voxel_count (V_psi and occluders): scratch sizing
+  std::uint32_t reserved[16];
 };
 static_assert(sizeof(TableMetadata) == 128);
 static_assert(offsetof(TableMetadata, offset_min) == 44);
 static_assert(offsetof(TableMetadata, swath_voxel_count) == 56);
+static_assert(offsetof(TableMetadata, max_voxel_records) == 60);
 
 struct YawRecord {
   std::int32_t angle_udeg;       // [0, 360e6), counter-clockwise from world +x
@@ -129,33 +132,44 @@ struct VoxelOffset {
 static_assert(sizeof(VoxelOffset) == 8);
 
 struct FrustumRecord {
-  std::uint32_t voxel_count;
+  std::uint32_t voxel_count;           // V_psi and occluder voxels together
   std::uint32_t coverage_voxel_count;  // prefix of the voxels nearer than coverage_far
   std::uint32_t occlusion_count;       // sum over voxels of |O(v)|
   std::uint32_t face_count;
   std::uint32_t span_count;
   std::int32_t camera_um[3];           // camera centre relative to the MAV voxel's centre
-  std::uint32_t reserved[8];
+  std::uint32_t occluder_count;        // voxels flagged kVoxelOccluder; |V_psi| = voxel_count - occluder_count
+  std::uint32_t reserved[7];
 };
 static_assert(sizeof(FrustumRecord) == 64);
+static_assert(offsetof(FrustumRecord, occluder_count) == 32);
+
+// VoxelRecord::flags. An occluder is a voxel outside V_psi whose closed cube
+// meets the camera's view volume and matters: it hides a V_psi voxel or shows
+// a face pixel. It never counts toward I(s); it hides what lies behind it.
+inline constexpr std::uint16_t kVoxelOccluder = 1u;
 
 struct VoxelRecord {
   std::int16_t dx, dy, dz;       // offset from the voxel holding the MAV position
-  std::uint16_t reserved;
+  std::uint16_t flags;           // kVoxelOccluder; other bits 0
   std::uint32_t distance_um;     // camera centre to voxel centre, non-decreasing
   std::uint32_t occluded_end;    // CSR into kFrustumOcclusion: O(v), the voxels v hides
   std::uint32_t face_end;        // CSR into kFrustumFaces
 };
 static_assert(sizeof(VoxelRecord) == 20);
+static_assert(offsetof(VoxelRecord, flags) == 6);
 
-// The occlusion list O(v) of Alg. 1: every frustum voxel u != v whose
-// segment from the camera centre to u's centre meets v's closed cube, i.e.
-// what v would hide if it were occupied. Strictly increasing indices.
+// The occlusion list O(v) of Alg. 1: every V_psi voxel u != v whose segment
+// from the camera centre to u's centre meets v's closed cube, i.e. what v
+// would hide if it were occupied. Strictly increasing indices, never of an
+// occluder (occluders are not counted, so nothing needs to know they are hidden).
 using OccludedIndex = std::uint32_t;
 
 // Face directions in the frustum's own frame; a quarter turn maps them.
 enum class FaceDir : std::uint8_t { kNegX = 0, kPosX = 1, kNegY = 2, kPosY = 3, kNegZ = 4, kPosZ = 5 };
-inline constexpr std::uint8_t kFaceGood = 1u;  // FaceRecord::flags: angle < theta_max and pixels >= p
+// FaceRecord::flags: angle < theta_max, pixels >= p, and the voxel's centre
+// beyond the near plane (faces nearer than the camera measures never count).
+inline constexpr std::uint8_t kFaceGood = 1u;
 
 // A candidate face (camera on its outer side) with at least one pixel.
 struct FaceRecord {

@@ -78,7 +78,10 @@ struct SectionView {
   std::uint64_t file_offset = 0;  // where records[0] starts in the file
 };
 
+class TableView;
+
 namespace detail {
+class Verifier;
 
 template <class T>
 inline T load(const std::byte* p) {
@@ -86,9 +89,6 @@ inline T load(const std::byte* p) {
   std::memcpy(&v, p, sizeof(T));
   return v;
 }
-
-inline std::string str(std::uint64_t v) { return std::to_string(v); }
-inline std::string str(std::int64_t v) { return std::to_string(v); }
 
 // a * b without overflow, or nullopt.
 inline std::optional<std::uint64_t> mul(std::uint64_t a, std::uint64_t b) {
@@ -111,7 +111,10 @@ class TableView {
     [[nodiscard]] std::uint32_t occluded_begin(std::size_t v) const {
       return v == 0 ? 0 : voxels.records[v - 1].occluded_end;
     }
-    // O(v): the voxels v hides when occupied.
+    [[nodiscard]] bool is_occluder(std::size_t v) const { return (voxels.records[v].flags & kVoxelOccluder) != 0; }
+    // |V_psi|: the voxels I(s) can count.
+    [[nodiscard]] std::uint32_t counted_voxel_count() const { return record->voxel_count - record->occluder_count; }
+    // O(v): the V_psi voxels v hides when occupied.
     [[nodiscard]] std::span<const OccludedIndex> occluded_by(std::size_t v) const {
       const std::uint32_t b = occluded_begin(v);
       return occlusion.records.subspan(b, voxels.records[v].occluded_end - b);
@@ -157,6 +160,7 @@ class TableView {
   }
 
  private:
+  friend class detail::Verifier;
   const FileHeader* header_ = nullptr;
   const TableMetadata* metadata_ = nullptr;
   std::span<const SectionEntry> sections_;
@@ -175,278 +179,349 @@ inline std::optional<VerifyError> verify(std::span<const std::byte> bytes,
 }
 
 // ---------------------------------------------------------------------------
-// Implementation. Long but flat: each check in file order, each with its error.
+// Implementation: one small named check per structure, run in file order
+// (docs/format.md section 11 lists them). Each returns the first error found;
+// a step only runs once every step it relies on has passed, so no check ever
+// reads a byte an earlier check has not bounded.
 
-inline std::optional<VerifyError> TableView::open(std::span<const std::byte> bytes, TableView& out,
-                                                  const VerifyOptions& options) {
-  using detail::str;
-  const std::byte* base = bytes.data();
-  const std::uint64_t n = bytes.size();
-  auto fail = [](std::string section, std::uint64_t off, std::string msg) {
-    return std::optional<VerifyError>(VerifyError{std::move(section), off, std::move(msg)});
-  };
-  auto expect = [](const std::string& what, const std::string& exp, const std::string& got) {
-    return what + ": expected " + exp + ", got " + got;
-  };
+namespace detail {
 
-  // --- header --------------------------------------------------------------
-  if (n < sizeof(FileHeader))
-    return fail("header", 0, expect("file size", ">= " + str(std::uint64_t{sizeof(FileHeader)}), str(n)));
-  if (reinterpret_cast<std::uintptr_t>(base) % 8 != 0)
-    return fail("header", 0, "buffer is not 8-byte aligned (map the file or use aligned storage)");
-  const auto hdr = detail::load<FileHeader>(base);
-  if (std::memcmp(hdr.magic, kMagic, sizeof kMagic) != 0)
-    return fail("header", 0, "bad magic: not an excov table file (or mangled by a text-mode transfer)");
-  if (hdr.major != kFormatMajor)
-    return fail("header", offsetof(FileHeader, major),
-                expect("format major version", str(std::uint64_t{kFormatMajor}), str(std::uint64_t{hdr.major})));
-  if (hdr.header_size != sizeof(FileHeader))
-    return fail("header", offsetof(FileHeader, header_size),
-                expect("header_size", str(std::uint64_t{sizeof(FileHeader)}), str(std::uint64_t{hdr.header_size})));
-  if (const auto crc = crc32c(base, offsetof(FileHeader, header_crc)); crc != hdr.header_crc)
-    return fail("header", offsetof(FileHeader, header_crc),
-                expect("header CRC-32C", str(std::uint64_t{crc}), str(std::uint64_t{hdr.header_crc})));
-  if (hdr.file_size != n)
-    return fail("header", offsetof(FileHeader, file_size),
-                expect("file_size (truncated or extended file?)", str(n), str(hdr.file_size)));
-  if (hdr.flags != 0)
-    return fail("header", offsetof(FileHeader, flags), expect("flags", "0", str(std::uint64_t{hdr.flags})));
-  if (hdr.section_entry_size != sizeof(SectionEntry))
-    return fail("header", offsetof(FileHeader, section_entry_size),
-                expect("section_entry_size", str(std::uint64_t{sizeof(SectionEntry)}), str(std::uint64_t{hdr.section_entry_size})));
-  if (hdr.section_table_offset % kSectionAlignment != 0 || hdr.section_table_offset < sizeof(FileHeader))
-    return fail("header", offsetof(FileHeader, section_table_offset),
-                expect("section_table_offset", "a multiple of 64 >= 64", str(hdr.section_table_offset)));
-  const auto table_bytes = detail::mul(hdr.section_count, sizeof(SectionEntry));
-  if (!table_bytes || hdr.section_table_offset > n || *table_bytes > n - hdr.section_table_offset)
-    return fail("header", offsetof(FileHeader, section_count),
-                expect("section table inside the file", "<= " + str(n) + " bytes",
-                       str(std::uint64_t{hdr.section_count}) + " entries at " + str(hdr.section_table_offset)));
-  const std::uint64_t table_end = hdr.section_table_offset + *table_bytes;
-  if (const auto crc = crc32c(base + hdr.section_table_offset, *table_bytes); crc != hdr.section_table_crc)
-    return fail("header", offsetof(FileHeader, section_table_crc),
-                expect("section table CRC-32C", str(std::uint64_t{crc}), str(std::uint64_t{hdr.section_table_crc})));
+using Check = std::optional<VerifyError>;
 
-  out = TableView{};
-  out.header_ = reinterpret_cast<const FileHeader*>(base);
-  out.sections_ = {reinterpret_cast<const SectionEntry*>(base + hdr.section_table_offset), hdr.section_count};
+inline std::string expect(const std::string& what, const std::string& exp, const std::string& got) {
+  return what + ": expected " + exp + ", got " + got;
+}
+inline std::string u(std::uint64_t v) { return std::to_string(v); }
 
-  // --- section table: bounds, sizes, alignment, overlap, checksums ---------
-  auto entry_name = [](const SectionEntry& e) {
+class Verifier {
+ public:
+  Verifier(std::span<const std::byte> bytes, const VerifyOptions& o, TableView& out)
+      : base_(bytes.data()), n_(bytes.size()), options_(o), out_(out) {}
+
+  Check run() {
+    if (auto e = verify_header()) return e;
+    if (auto e = verify_section_table()) return e;
+    if (auto e = verify_metadata()) return e;
+    if (auto e = verify_provenance()) return e;
+    if (auto e = verify_yaws()) return e;
+    if (auto e = verify_primitives()) return e;
+    if (auto e = verify_frustums()) return e;
+    return std::nullopt;
+  }
+
+ private:
+  static Check fail(std::string section, std::uint64_t offset, std::string msg) {
+    return VerifyError{std::move(section), offset, std::move(msg)};
+  }
+
+  // --- header and section table --------------------------------------------
+
+  Check verify_header() {
+    if (n_ < sizeof(FileHeader)) return fail("header", 0, expect("file size", ">= " + u(sizeof(FileHeader)), u(n_)));
+    if (reinterpret_cast<std::uintptr_t>(base_) % 8 != 0)
+      return fail("header", 0, "buffer is not 8-byte aligned (map the file or use aligned storage)");
+    hdr_ = load<FileHeader>(base_);
+    if (std::memcmp(hdr_.magic, kMagic, sizeof kMagic) != 0)
+      return fail("header", 0, "bad magic: not an excov table file (or mangled by a text-mode transfer)");
+    if (hdr_.major != kFormatMajor)
+      return fail("header", offsetof(FileHeader, major), expect("format major version", u(kFormatMajor), u(hdr_.major)));
+    if (hdr_.header_size != sizeof(FileHeader))
+      return fail("header", offsetof(FileHeader, header_size), expect("header_size", u(sizeof(FileHeader)), u(hdr_.header_size)));
+    if (const auto crc = crc32c(base_, offsetof(FileHeader, header_crc)); crc != hdr_.header_crc)
+      return fail("header", offsetof(FileHeader, header_crc), expect("header CRC-32C", u(crc), u(hdr_.header_crc)));
+    if (hdr_.file_size != n_)
+      return fail("header", offsetof(FileHeader, file_size), expect("file_size (truncated or extended file?)", u(n_), u(hdr_.file_size)));
+    if (hdr_.flags != 0) return fail("header", offsetof(FileHeader, flags), expect("flags", "0", u(hdr_.flags)));
+    if (hdr_.reserved != 0) return fail("header", offsetof(FileHeader, reserved), expect("reserved", "0", u(hdr_.reserved)));
+    if (hdr_.section_entry_size != sizeof(SectionEntry))
+      return fail("header", offsetof(FileHeader, section_entry_size),
+                  expect("section_entry_size", u(sizeof(SectionEntry)), u(hdr_.section_entry_size)));
+    if (hdr_.section_table_offset % kSectionAlignment != 0 || hdr_.section_table_offset < sizeof(FileHeader))
+      return fail("header", offsetof(FileHeader, section_table_offset),
+                  expect("section_table_offset", "a multiple of 64 >= 64", u(hdr_.section_table_offset)));
+    const auto table_bytes = mul(hdr_.section_count, sizeof(SectionEntry));
+    if (!table_bytes || hdr_.section_table_offset > n_ || *table_bytes > n_ - hdr_.section_table_offset)
+      return fail("header", offsetof(FileHeader, section_count),
+                  expect("section table inside the file", "<= " + u(n_) + " bytes",
+                         u(hdr_.section_count) + " entries at " + u(hdr_.section_table_offset)));
+    table_end_ = hdr_.section_table_offset + *table_bytes;
+    if (const auto crc = crc32c(base_ + hdr_.section_table_offset, *table_bytes); crc != hdr_.section_table_crc)
+      return fail("header", offsetof(FileHeader, section_table_crc),
+                  expect("section table CRC-32C", u(crc), u(hdr_.section_table_crc)));
+    out_ = TableView{};
+    out_.header_ = reinterpret_cast<const FileHeader*>(base_);
+    out_.sections_ = {reinterpret_cast<const SectionEntry*>(base_ + hdr_.section_table_offset), hdr_.section_count};
+    return std::nullopt;
+  }
+
+  static std::string entry_name(const SectionEntry& e) {
     std::string s = section_name(e.type);
     if (is_per_frustum(e.type)) s += "[" + std::to_string(e.index) + "]";
     if (s == "unknown") s += "(type " + std::to_string(e.type) + ")";
     return s;
-  };
-  std::vector<std::pair<std::uint64_t, std::uint64_t>> extents;  // offset, end
-  for (std::uint32_t i = 0; i < hdr.section_count; ++i) {
-    const SectionEntry& e = out.sections_[i];
-    const std::uint64_t eoff = hdr.section_table_offset + std::uint64_t{i} * sizeof(SectionEntry);
+  }
+  [[nodiscard]] std::uint64_t entry_offset(const SectionEntry& e) const {
+    return hdr_.section_table_offset + std::uint64_t(&e - out_.sections_.data()) * sizeof(SectionEntry);
+  }
+
+  // One section entry: size, alignment, bounds, record size, index,
+  // uniqueness, reserved, checksum.
+  Check verify_section(std::uint32_t i) {
+    const SectionEntry& e = out_.sections_[i];
+    const std::uint64_t eoff = entry_offset(e);
     const std::string name = entry_name(e);
-    const auto sz = detail::mul(e.count, e.element_size);
+    const auto sz = mul(e.count, e.element_size);
     if (!sz || *sz != e.size)
       return fail(name, eoff + offsetof(SectionEntry, size),
-                  expect("size == count * element_size", sz ? str(*sz) : std::string("overflow"), str(e.size)));
+                  expect("size == count * element_size", sz ? u(*sz) : std::string("overflow"), u(e.size)));
     if (e.offset % kSectionAlignment != 0)
-      return fail(name, eoff + offsetof(SectionEntry, offset), expect("offset", "a multiple of 64", str(e.offset)));
-    if (e.offset < table_end || e.offset > n || e.size > n - e.offset)
+      return fail(name, eoff + offsetof(SectionEntry, offset), expect("offset", "a multiple of 64", u(e.offset)));
+    if (e.offset < table_end_ || e.offset > n_ || e.size > n_ - e.offset)
       return fail(name, eoff + offsetof(SectionEntry, offset),
-                  expect("section inside the file after the section table",
-                         "[" + str(table_end) + ", " + str(n) + "]",
-                         "[" + str(e.offset) + ", " + str(e.offset) + " + " + str(e.size) + "]"));
+                  expect("section inside the file after the section table", "[" + u(table_end_) + ", " + u(n_) + "]",
+                         "[" + u(e.offset) + ", " + u(e.offset) + " + " + u(e.size) + "]"));
     const std::uint32_t known = known_element_size(e.type);
     if (known != 0 && e.element_size != known)
-      return fail(name, eoff + offsetof(SectionEntry, element_size),
-                  expect("element_size", str(std::uint64_t{known}), str(std::uint64_t{e.element_size})));
+      return fail(name, eoff + offsetof(SectionEntry, element_size), expect("element_size", u(known), u(e.element_size)));
     if (known != 0 && !is_per_frustum(e.type) && e.index != 0)
-      return fail(name, eoff + offsetof(SectionEntry, index), expect("index", "0", str(std::uint64_t{e.index})));
+      return fail(name, eoff + offsetof(SectionEntry, index), expect("index", "0", u(e.index)));
+    if (e.reserved != 0) return fail(name, eoff + offsetof(SectionEntry, reserved), expect("reserved", "0", u(e.reserved)));
     for (std::uint32_t j = 0; j < i; ++j)
-      if (out.sections_[j].type == e.type && out.sections_[j].index == e.index)
-        return fail(name, eoff, "duplicate section");
-    if (options.checksums)
-      if (const auto crc = crc32c(base + e.offset, e.size); crc != e.crc)
-        return fail(name, eoff + offsetof(SectionEntry, crc),
-                    expect("section CRC-32C", str(std::uint64_t{crc}), str(std::uint64_t{e.crc})));
-    extents.emplace_back(e.offset, e.offset + e.size);
+      if (out_.sections_[j].type == e.type && out_.sections_[j].index == e.index) return fail(name, eoff, "duplicate section");
+    if (options_.checksums)
+      if (const auto crc = crc32c(base_ + e.offset, e.size); crc != e.crc)
+        return fail(name, eoff + offsetof(SectionEntry, crc), expect("section CRC-32C", u(crc), u(e.crc)));
+    return std::nullopt;
   }
-  std::sort(extents.begin(), extents.end());
-  for (std::size_t i = 1; i < extents.size(); ++i)
-    if (extents[i].first < extents[i - 1].second)
-      return fail("section table", hdr.section_table_offset,
-                  "sections overlap at byte " + str(extents[i].first));
 
-  auto find = [&](SectionType t, std::uint32_t index) -> const SectionEntry* {
-    for (const auto& e : out.sections_)
+  Check verify_section_table() {
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> extents;  // offset, end
+    for (std::uint32_t i = 0; i < hdr_.section_count; ++i) {
+      if (auto e = verify_section(i)) return e;
+      extents.emplace_back(out_.sections_[i].offset, out_.sections_[i].offset + out_.sections_[i].size);
+    }
+    std::sort(extents.begin(), extents.end());
+    for (std::size_t i = 1; i < extents.size(); ++i)
+      if (extents[i].first < extents[i - 1].second)
+        return fail("section table", hdr_.section_table_offset, "sections overlap at byte " + u(extents[i].first));
+    return std::nullopt;
+  }
+
+  // --- shared steps -----------------------------------------------------------
+
+  [[nodiscard]] const SectionEntry* find(SectionType t, std::uint32_t index) const {
+    for (const auto& e : out_.sections_)
       if (e.type == static_cast<std::uint32_t>(t) && e.index == index) return &e;
     return nullptr;
-  };
-  auto need = [&](SectionType t, std::uint32_t index, const SectionEntry*& e) -> std::optional<VerifyError> {
-    e = find(t, index);
+  }
+  // A required section, with the record count another field promises.
+  template <class T>
+  Check need(SectionType t, std::uint32_t index, std::uint64_t count, const std::string& what, SectionView<T>& v) {
+    const SectionEntry* e = find(t, index);
     if (!e) {
       std::string s = section_name(static_cast<std::uint32_t>(t));
       if (is_per_frustum(static_cast<std::uint32_t>(t))) s += "[" + std::to_string(index) + "]";
-      return fail(s, hdr.section_table_offset, "required section missing");
+      return fail(s, hdr_.section_table_offset, "required section missing");
     }
+    if (e->count != count)
+      return fail(entry_name(*e), entry_offset(*e) + offsetof(SectionEntry, count), expect("record count (" + what + ")", u(count), u(e->count)));
+    v.records = {reinterpret_cast<const T*>(base_ + e->offset), static_cast<std::size_t>(e->count)};
+    v.file_offset = e->offset;
     return std::nullopt;
-  };
-  auto need_count = [&](const SectionEntry& e, std::uint64_t count, const std::string& what) -> std::optional<VerifyError> {
-    if (e.count != count) {
-      const auto eoff = hdr.section_table_offset +
-                        std::uint64_t(&e - out.sections_.data()) * sizeof(SectionEntry) + offsetof(SectionEntry, count);
-      return fail(entry_name(e), eoff, expect("record count (" + what + ")", str(count), str(e.count)));
-    }
-    return std::nullopt;
-  };
-  auto records = [&]<class T>(const SectionEntry& e, SectionView<T>& v) {
-    v.records = {reinterpret_cast<const T*>(base + e.offset), static_cast<std::size_t>(e.count)};
-    v.file_offset = e.offset;
-  };
-  // CSR check: `end(i)` non-decreasing, last == total.
-  auto csr = [&](const std::string& sec, std::uint64_t sec_off, std::size_t rec_size, std::size_t field_off,
-                 std::size_t count, auto&& end, std::uint64_t total, const char* what) -> std::optional<VerifyError> {
+  }
+
+  // A CSR list: end(i) of record i (at byte `field` of a `rec_size` record)
+  // is non-decreasing, and the last one equals `total`.
+  template <class End>
+  static Check verify_csr(const std::string& sec, std::uint64_t sec_off, std::size_t rec_size, std::size_t field,
+                          std::size_t count, End&& end, std::uint64_t total, const char* what) {
     std::uint64_t prev = 0;
     for (std::size_t i = 0; i < count; ++i) {
       const std::uint64_t e = end(i);
       if (e < prev || e > total)
-        return fail(sec, sec_off + i * rec_size + field_off,
-                    expect(std::string("record ") + str(std::uint64_t{i}) + " " + what, "in [" + str(prev) + ", " + str(total) + "]", str(e)));
+        return fail(sec, sec_off + i * rec_size + field,
+                    expect(std::string("record ") + u(i) + " " + what, "in [" + u(prev) + ", " + u(total) + "]", u(e)));
       prev = e;
     }
     if (prev != total)
-      return fail(sec, sec_off + (count ? (count - 1) * rec_size + field_off : 0),
-                  expect(std::string("last ") + what, str(total), str(prev)));
+      return fail(sec, sec_off + (count ? (count - 1) * rec_size + field : 0), expect(std::string("last ") + what, u(total), u(prev)));
     return std::nullopt;
-  };
+  }
 
-  // --- metadata ------------------------------------------------------------
-  const SectionEntry* e = nullptr;
-  if (auto err = need(SectionType::kMetadata, 0, e)) return err;
-  if (auto err = need_count(*e, 1, "one metadata record")) return err;
-  out.metadata_ = reinterpret_cast<const TableMetadata*>(base + e->offset);
-  const TableMetadata& m = *out.metadata_;
-  {
-    const std::uint64_t mo = e->offset;
-    auto mfail = [&](std::size_t field, const std::string& msg) { return fail("metadata", mo + field, msg); };
+  // An ordered index list [begin, end) of `list`: strictly increasing, each
+  // < `limit`, none equal to `self`, each accepted by `allowed`.
+  template <class Allowed>
+  static Check verify_ordered_list(const std::string& sec, const SectionView<std::uint32_t>& list, std::uint32_t begin,
+                                   std::uint32_t end, std::uint64_t limit, std::uint64_t self, const std::string& what,
+                                   Allowed&& allowed, const char* allowed_what) {
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const std::uint32_t x = list.records[k];
+      const std::uint64_t at = list.file_offset + std::uint64_t{k} * sizeof(std::uint32_t);
+      const std::uint64_t lo = k == begin ? 0 : std::uint64_t{list.records[k - 1]} + 1;
+      if (x >= limit || x == self || x < lo)
+        return fail(sec, at, expect("entry " + u(k) + " of " + what,
+                                    "a voxel index in [" + u(lo) + ", " + u(limit) + "), increasing, not the voxel itself", u(x)));
+      if (!allowed(x)) return fail(sec, at, expect("entry " + u(k) + " of " + what, allowed_what, u(x)));
+    }
+    return std::nullopt;
+  }
+
+  // Reserved words that 2.x writes as 0 and checks.
+  template <class W, std::size_t N>
+  static Check verify_zero(const std::string& sec, std::uint64_t at, const W (&words)[N], const std::string& what) {
+    for (std::size_t i = 0; i < N; ++i)
+      if (words[i] != 0) return fail(sec, at + i * sizeof(W), expect(what + " reserved[" + u(i) + "]", "0", u(words[i])));
+    return std::nullopt;
+  }
+  static Check verify_zero(const std::string& sec, std::uint64_t at, std::uint64_t word, const std::string& what) {
+    if (word != 0) return fail(sec, at, expect(what + " reserved", "0", u(word)));
+    return std::nullopt;
+  }
+
+  // --- global sections ----------------------------------------------------------
+
+  Check verify_metadata() {
+    SectionView<TableMetadata> mv;
+    if (auto e = need(SectionType::kMetadata, 0, 1, "one metadata record", mv)) return e;
+    out_.metadata_ = &mv.records[0];
+    meta_offset_ = mv.file_offset;
+    const TableMetadata& m = *out_.metadata_;
+    auto mfail = [&](std::size_t field, const std::string& msg) { return fail("metadata", meta_offset_ + field, msg); };
     if (m.voxel_size_um == 0) return mfail(offsetof(TableMetadata, voxel_size_um), expect("voxel_size_um", "> 0", "0"));
     if (m.lattice_spacing_voxels == 0)
       return mfail(offsetof(TableMetadata, lattice_spacing_voxels), expect("lattice_spacing_voxels", ">= 1", "0"));
     if (m.image_width == 0 || m.image_height == 0)
-      return mfail(offsetof(TableMetadata, image_width),
-                   expect("image size", "> 0", str(std::uint64_t{m.image_width}) + "x" + str(std::uint64_t{m.image_height})));
+      return mfail(offsetof(TableMetadata, image_width), expect("image size", "> 0", u(m.image_width) + "x" + u(m.image_height)));
     if (m.yaw_count == 0) return mfail(offsetof(TableMetadata, yaw_count), expect("yaw_count", ">= 1", "0"));
     if (m.frustum_count == 0 || m.frustum_count > m.yaw_count)
-      return mfail(offsetof(TableMetadata, frustum_count),
-                   expect("frustum_count", "in [1, " + str(std::uint64_t{m.yaw_count}) + "]", str(std::uint64_t{m.frustum_count})));
+      return mfail(offsetof(TableMetadata, frustum_count), expect("frustum_count", "in [1, " + u(m.yaw_count) + "]", u(m.frustum_count)));
     if (m.depth_near_um >= m.depth_far_um)
-      return mfail(offsetof(TableMetadata, depth_near_um),
-                   expect("depth_near_um", "< depth_far_um " + str(std::uint64_t{m.depth_far_um}), str(std::uint64_t{m.depth_near_um})));
+      return mfail(offsetof(TableMetadata, depth_near_um), expect("depth_near_um", "< depth_far_um " + u(m.depth_far_um), u(m.depth_near_um)));
     if (m.coverage_far_um > m.depth_far_um || m.coverage_far_um <= m.depth_near_um)
-      return mfail(offsetof(TableMetadata, coverage_far_um),
-                   expect("coverage_far_um", "in (depth_near_um, depth_far_um]", str(std::uint64_t{m.coverage_far_um})));
+      return mfail(offsetof(TableMetadata, coverage_far_um), expect("coverage_far_um", "in (depth_near_um, depth_far_um]", u(m.coverage_far_um)));
     if (m.theta_max_udeg == 0 || m.theta_max_udeg >= 90'000'000u)
-      return mfail(offsetof(TableMetadata, theta_max_udeg),
-                   expect("theta_max_udeg", "in (0, 90000000)", str(std::uint64_t{m.theta_max_udeg})));
+      return mfail(offsetof(TableMetadata, theta_max_udeg), expect("theta_max_udeg", "in (0, 90000000)", u(m.theta_max_udeg)));
     for (int a = 0; a < 3; ++a)
-      if (m.offset_min[a] > m.offset_max[a])
-        return mfail(offsetof(TableMetadata, offset_min) + 2 * a, "offset bounding box is empty");
+      if (m.offset_min[a] > m.offset_max[a]) return mfail(offsetof(TableMetadata, offset_min) + 2 * a, "offset bounding box is empty");
+    return verify_zero("metadata", meta_offset_ + offsetof(TableMetadata, reserved), m.reserved, "metadata");
   }
 
-  // --- provenance ------------------------------------------------------------
-  if (auto err = need(SectionType::kProvenance, 0, e)) return err;
-  out.provenance_ = {reinterpret_cast<const char*>(base + e->offset), static_cast<std::size_t>(e->size)};
-
-  // --- yaws ------------------------------------------------------------------
-  if (auto err = need(SectionType::kYaws, 0, e)) return err;
-  if (auto err = need_count(*e, m.yaw_count, "metadata.yaw_count")) return err;
-  SectionView<YawRecord> yv;
-  records(*e, yv);
-  out.yaws_ = yv.records;
-  for (std::size_t i = 0; i < yv.records.size(); ++i) {
-    const YawRecord& y = yv.records[i];
-    const std::uint64_t ro = yv.file_offset + i * sizeof(YawRecord);
-    const std::string rec = "yaw " + str(std::uint64_t{i});
-    if (y.angle_udeg < 0 || y.angle_udeg >= 360'000'000)
-      return fail("yaws", ro, expect(rec + " angle_udeg", "in [0, 360000000)", str(std::int64_t{y.angle_udeg})));
-    if (i > 0 && y.angle_udeg <= yv.records[i - 1].angle_udeg)
-      return fail("yaws", ro, expect(rec + " angle_udeg", "> " + str(std::int64_t{yv.records[i - 1].angle_udeg}) + " (sorted)",
-                                     str(std::int64_t{y.angle_udeg})));
-    if (y.frustum >= m.frustum_count)
-      return fail("yaws", ro + offsetof(YawRecord, frustum),
-                  expect(rec + " frustum", "< " + str(std::uint64_t{m.frustum_count}), str(std::uint64_t{y.frustum})));
-    if (y.quarter_turns > 3)
-      return fail("yaws", ro + offsetof(YawRecord, quarter_turns),
-                  expect(rec + " quarter_turns", "in [0, 3]", str(std::uint64_t{y.quarter_turns})));
+  Check verify_provenance() {
+    const SectionEntry* e = find(SectionType::kProvenance, 0);
+    if (!e) return fail("provenance", hdr_.section_table_offset, "required section missing");
+    out_.provenance_ = {reinterpret_cast<const char*>(base_ + e->offset), static_cast<std::size_t>(e->size)};
+    return std::nullopt;
   }
-  if (auto err = csr("yaws", yv.file_offset, sizeof(YawRecord), offsetof(YawRecord, primitive_end), yv.records.size(),
-                     [&](std::size_t i) { return yv.records[i].primitive_end; }, m.primitive_count, "primitive_end"))
-    return err;
 
-  // --- primitives and swaths -------------------------------------------------
-  if (auto err = need(SectionType::kPrimitives, 0, e)) return err;
-  if (auto err = need_count(*e, m.primitive_count, "metadata.primitive_count")) return err;
-  SectionView<PrimitiveRecord> pv;
-  records(*e, pv);
-  out.primitives_ = pv.records;
-  const SectionEntry* se = nullptr;
-  if (auto err = need(SectionType::kSwathVoxels, 0, se)) return err;
-  if (auto err = need_count(*se, m.swath_voxel_count, "metadata.swath_voxel_count")) return err;
-  SectionView<VoxelOffset> sv;
-  records(*se, sv);
-  out.swath_ = sv.records;
-  for (std::size_t yaw = 0; yaw < out.yaws_.size(); ++yaw) {
-    for (std::uint32_t i = out.primitive_begin(yaw); i < out.yaws_[yaw].primitive_end; ++i) {
-      const PrimitiveRecord& p = pv.records[i];
-      const std::uint64_t ro = pv.file_offset + std::uint64_t{i} * sizeof(PrimitiveRecord);
-      const std::string rec = "primitive " + str(std::uint64_t{i});
-      if (p.start_yaw != yaw)
-        return fail("primitives", ro, expect(rec + " start_yaw", str(std::uint64_t{yaw}), str(std::uint64_t{p.start_yaw})));
-      if (p.end_yaw >= m.yaw_count)
-        return fail("primitives", ro + offsetof(PrimitiveRecord, end_yaw),
-                    expect(rec + " end_yaw", "< " + str(std::uint64_t{m.yaw_count}), str(std::uint64_t{p.end_yaw})));
-      if (p.kind > static_cast<std::uint8_t>(PrimitiveKind::kStraight))
-        return fail("primitives", ro + offsetof(PrimitiveRecord, kind), expect(rec + " kind", "0 or 1", str(std::uint64_t{p.kind})));
-      if (p.cost_ms == 0)
-        return fail("primitives", ro + offsetof(PrimitiveRecord, cost_ms), expect(rec + " cost_ms", "> 0", "0"));
+  Check verify_yaws() {
+    const TableMetadata& m = *out_.metadata_;
+    SectionView<YawRecord> yv;
+    if (auto e = need(SectionType::kYaws, 0, m.yaw_count, "metadata.yaw_count", yv)) return e;
+    out_.yaws_ = yv.records;
+    for (std::size_t i = 0; i < yv.records.size(); ++i) {
+      const YawRecord& y = yv.records[i];
+      const std::uint64_t ro = yv.file_offset + i * sizeof(YawRecord);
+      const std::string rec = "yaw " + u(i);
+      if (y.angle_udeg < 0 || y.angle_udeg >= 360'000'000)
+        return fail("yaws", ro, expect(rec + " angle_udeg", "in [0, 360000000)", std::to_string(y.angle_udeg)));
+      if (i > 0 && y.angle_udeg <= yv.records[i - 1].angle_udeg)
+        return fail("yaws", ro, expect(rec + " angle_udeg", "> " + std::to_string(yv.records[i - 1].angle_udeg) + " (sorted)",
+                                       std::to_string(y.angle_udeg)));
+      if (y.frustum >= m.frustum_count)
+        return fail("yaws", ro + offsetof(YawRecord, frustum), expect(rec + " frustum", "< " + u(m.frustum_count), u(y.frustum)));
+      if (y.quarter_turns > 3)
+        return fail("yaws", ro + offsetof(YawRecord, quarter_turns), expect(rec + " quarter_turns", "in [0, 3]", u(y.quarter_turns)));
+      if (auto e = verify_zero("yaws", ro + offsetof(YawRecord, reserved), y.reserved, rec)) return e;
     }
+    return verify_csr("yaws", yv.file_offset, sizeof(YawRecord), offsetof(YawRecord, primitive_end), yv.records.size(),
+                      [&](std::size_t i) { return yv.records[i].primitive_end; }, m.primitive_count, "primitive_end");
   }
-  if (auto err = csr("primitives", pv.file_offset, sizeof(PrimitiveRecord), offsetof(PrimitiveRecord, swath_end),
-                     pv.records.size(), [&](std::size_t i) { return pv.records[i].swath_end; }, sv.records.size(),
-                     "swath_end"))
-    return err;
 
-  // --- frustums ----------------------------------------------------------------
-  if (auto err = need(SectionType::kFrustums, 0, e)) return err;
-  if (auto err = need_count(*e, m.frustum_count, "metadata.frustum_count")) return err;
-  SectionView<FrustumRecord> fv;
-  records(*e, fv);
-  std::uint32_t max_voxels = 0;
-  for (std::uint32_t f = 0; f < m.frustum_count; ++f) {
-    Frustum fr;
+  Check verify_primitives() {
+    const TableMetadata& m = *out_.metadata_;
+    SectionView<PrimitiveRecord> pv;
+    if (auto e = need(SectionType::kPrimitives, 0, m.primitive_count, "metadata.primitive_count", pv)) return e;
+    out_.primitives_ = pv.records;
+    SectionView<VoxelOffset> sv;
+    if (auto e = need(SectionType::kSwathVoxels, 0, m.swath_voxel_count, "metadata.swath_voxel_count", sv)) return e;
+    out_.swath_ = sv.records;
+    for (std::size_t yaw = 0; yaw < out_.yaws_.size(); ++yaw) {
+      for (std::uint32_t i = out_.primitive_begin(yaw); i < out_.yaws_[yaw].primitive_end; ++i) {
+        const PrimitiveRecord& p = pv.records[i];
+        const std::uint64_t ro = pv.file_offset + std::uint64_t{i} * sizeof(PrimitiveRecord);
+        const std::string rec = "primitive " + u(i);
+        if (p.start_yaw != yaw) return fail("primitives", ro, expect(rec + " start_yaw", u(yaw), u(p.start_yaw)));
+        if (p.end_yaw >= m.yaw_count)
+          return fail("primitives", ro + offsetof(PrimitiveRecord, end_yaw), expect(rec + " end_yaw", "< " + u(m.yaw_count), u(p.end_yaw)));
+        if (p.kind > static_cast<std::uint8_t>(PrimitiveKind::kStraight))
+          return fail("primitives", ro + offsetof(PrimitiveRecord, kind), expect(rec + " kind", "0 or 1", u(p.kind)));
+        if (p.cost_ms == 0) return fail("primitives", ro + offsetof(PrimitiveRecord, cost_ms), expect(rec + " cost_ms", "> 0", "0"));
+        if (auto e = verify_zero("primitives", ro + offsetof(PrimitiveRecord, reserved0), p.reserved0, rec)) return e;
+        if (auto e = verify_zero("primitives", ro + offsetof(PrimitiveRecord, reserved1), p.reserved1, rec)) return e;
+      }
+    }
+    for (std::size_t i = 0; i < sv.records.size(); ++i)
+      if (auto e = verify_zero("swath_voxels", sv.file_offset + i * sizeof(VoxelOffset) + offsetof(VoxelOffset, reserved),
+                               static_cast<std::uint16_t>(sv.records[i].reserved), "swath voxel " + u(i)))
+        return e;
+    return verify_csr("primitives", pv.file_offset, sizeof(PrimitiveRecord), offsetof(PrimitiveRecord, swath_end),
+                      pv.records.size(), [&](std::size_t i) { return pv.records[i].swath_end; }, sv.records.size(), "swath_end");
+  }
+
+  // --- frustums -----------------------------------------------------------------
+
+  Check verify_frustums() {
+    const TableMetadata& m = *out_.metadata_;
+    SectionView<FrustumRecord> fv;
+    if (auto e = need(SectionType::kFrustums, 0, m.frustum_count, "metadata.frustum_count", fv)) return e;
+    std::uint32_t max_counted = 0, max_records = 0;
+    for (std::uint32_t f = 0; f < m.frustum_count; ++f) {
+      TableView::Frustum fr;
+      if (auto e = verify_frustum(fv, f, fr)) return e;
+      max_counted = std::max(max_counted, fr.counted_voxel_count());
+      max_records = std::max(max_records, fr.record->voxel_count);
+      out_.frustums_.push_back(fr);
+    }
+    for (const auto& s : out_.sections_)
+      if (is_per_frustum(s.type) && s.index >= m.frustum_count)
+        return fail(std::string(section_name(s.type)) + "[" + u(s.index) + "]", hdr_.section_table_offset,
+                    expect("frustum index", "< frustum_count " + u(m.frustum_count), u(s.index)));
+    if (max_counted != m.max_frustum_voxels)
+      return fail("metadata", meta_offset_ + offsetof(TableMetadata, max_frustum_voxels),
+                  expect("max_frustum_voxels (largest |V_psi|)", u(max_counted), u(m.max_frustum_voxels)));
+    if (max_records != m.max_voxel_records)
+      return fail("metadata", meta_offset_ + offsetof(TableMetadata, max_voxel_records),
+                  expect("max_voxel_records (largest voxel_count)", u(max_records), u(m.max_voxel_records)));
+    return std::nullopt;
+  }
+
+  // One stored frustum: its record, its four sections, and every list in them.
+  Check verify_frustum(const SectionView<FrustumRecord>& fv, std::uint32_t f, TableView::Frustum& fr) {
     fr.record = &fv.records[f];
     const FrustumRecord& r = *fr.record;
     const std::uint64_t ro = fv.file_offset + std::uint64_t{f} * sizeof(FrustumRecord);
-    const std::string fs = "[" + str(std::uint64_t{f}) + "]";
-    const SectionEntry *ve, *oe, *fe, *pe;
-    if (auto err = need(SectionType::kFrustumVoxels, f, ve)) return err;
-    if (auto err = need(SectionType::kFrustumOcclusion, f, oe)) return err;
-    if (auto err = need(SectionType::kFrustumFaces, f, fe)) return err;
-    if (auto err = need(SectionType::kFrustumSpans, f, pe)) return err;
-    if (auto err = need_count(*ve, r.voxel_count, "frustums" + fs + ".voxel_count")) return err;
-    if (auto err = need_count(*oe, r.occlusion_count, "frustums" + fs + ".occlusion_count")) return err;
-    if (auto err = need_count(*fe, r.face_count, "frustums" + fs + ".face_count")) return err;
-    if (auto err = need_count(*pe, r.span_count, "frustums" + fs + ".span_count")) return err;
+    const std::string fs = "[" + u(f) + "]", rec = "frustum " + u(f);
+    if (auto e = need(SectionType::kFrustumVoxels, f, r.voxel_count, "frustums" + fs + ".voxel_count", fr.voxels)) return e;
+    if (auto e = need(SectionType::kFrustumOcclusion, f, r.occlusion_count, "frustums" + fs + ".occlusion_count", fr.occlusion)) return e;
+    if (auto e = need(SectionType::kFrustumFaces, f, r.face_count, "frustums" + fs + ".face_count", fr.faces)) return e;
+    if (auto e = need(SectionType::kFrustumSpans, f, r.span_count, "frustums" + fs + ".span_count", fr.spans)) return e;
     if (r.coverage_voxel_count > r.voxel_count)
       return fail("frustums", ro + offsetof(FrustumRecord, coverage_voxel_count),
-                  expect("frustum " + str(std::uint64_t{f}) + " coverage_voxel_count", "<= " + str(std::uint64_t{r.voxel_count}),
-                         str(std::uint64_t{r.coverage_voxel_count})));
-    if (r.voxel_count >= (1u << 31))
-      return fail("frustums", ro, expect("voxel_count", "< 2^31", str(std::uint64_t{r.voxel_count})));
-    max_voxels = std::max(max_voxels, r.voxel_count);
-    records(*ve, fr.voxels);
-    records(*oe, fr.occlusion);
-    records(*fe, fr.faces);
-    records(*pe, fr.spans);
+                  expect(rec + " coverage_voxel_count", "<= " + u(r.voxel_count), u(r.coverage_voxel_count)));
+    if (r.voxel_count >= (1u << 31)) return fail("frustums", ro, expect("voxel_count", "< 2^31", u(r.voxel_count)));
+    if (r.occluder_count > r.voxel_count)
+      return fail("frustums", ro + offsetof(FrustumRecord, occluder_count), expect(rec + " occluder_count", "<= " + u(r.voxel_count), u(r.occluder_count)));
+    if (auto e = verify_zero("frustums", ro + offsetof(FrustumRecord, reserved), r.reserved, rec)) return e;
+    if (auto e = verify_frustum_voxels(fr, fs)) return e;
+    if (auto e = verify_occlusion(fr, fs)) return e;
+    if (auto e = verify_faces(fr, fs)) return e;
+    return verify_spans(fr, fs);
+  }
 
+  // Offsets unique and inside the metadata box, distances sorted, flags,
+  // occluder count, the coverage prefix, both CSRs.
+  Check verify_frustum_voxels(const TableView::Frustum& fr, const std::string& fs) {
+    const TableMetadata& m = *out_.metadata_;
     const std::string vs = "frustum_voxels" + fs;
     const auto& vox = fr.voxels.records;
     {
@@ -456,114 +531,132 @@ inline std::optional<VerifyError> TableView::open(std::span<const std::byte> byt
         keys[i] = (std::uint64_t(std::uint16_t(vox[i].dx)) << 32) | (std::uint64_t(std::uint16_t(vox[i].dy)) << 16) |
                   std::uint16_t(vox[i].dz);
       std::sort(keys.begin(), keys.end());
-      if (std::adjacent_find(keys.begin(), keys.end()) != keys.end())
-        return fail(vs, fr.voxels.file_offset, "duplicate voxel offsets");
+      if (std::adjacent_find(keys.begin(), keys.end()) != keys.end()) return fail(vs, fr.voxels.file_offset, "duplicate voxel offsets");
     }
+    std::uint64_t occluders = 0;
     for (std::size_t i = 0; i < vox.size(); ++i) {
       const VoxelRecord& v = vox[i];
       const std::uint64_t vo = fr.voxels.file_offset + i * sizeof(VoxelRecord);
+      const std::string rec = "voxel " + u(i);
       const std::int16_t c[3] = {v.dx, v.dy, v.dz};
       for (int a = 0; a < 3; ++a)
         if (c[a] < m.offset_min[a] || c[a] > m.offset_max[a])
-          return fail(vs, vo + 2 * a, expect("voxel " + str(std::uint64_t{i}) + " offset", "inside metadata offset box",
-                                             str(std::int64_t{c[a]})));
-      if (i > 0 && v.distance_um < vox[i - 1].distance_um)
+          return fail(vs, vo + 2 * a, expect(rec + " offset", "inside metadata offset box", std::to_string(c[a])));
+      if ((v.flags & ~kVoxelOccluder) != 0)
+        return fail(vs, vo + offsetof(VoxelRecord, flags), expect(rec + " flags", "only bit 0 (occluder)", u(v.flags)));
+      occluders += v.flags & kVoxelOccluder;
+      // A V_psi centre lies beyond the near plane, so its distance does too.
+      if (!(v.flags & kVoxelOccluder) && v.distance_um < m.depth_near_um)
         return fail(vs, vo + offsetof(VoxelRecord, distance_um),
-                    expect("voxel " + str(std::uint64_t{i}) + " distance_um", ">= " + str(std::uint64_t{vox[i - 1].distance_um}),
-                           str(std::uint64_t{v.distance_um})));
-      if (i >= r.coverage_voxel_count && v.face_end != (i == 0 ? 0u : vox[i - 1].face_end))
-        return fail(vs, vo + offsetof(VoxelRecord, face_end),
-                    "voxel " + str(std::uint64_t{i}) + " beyond the coverage range has faces");
+                    expect(rec + " distance_um (a V_psi voxel)", ">= depth_near_um " + u(m.depth_near_um), u(v.distance_um)));
+      if (i > 0 && v.distance_um < vox[i - 1].distance_um)
+        return fail(vs, vo + offsetof(VoxelRecord, distance_um), expect(rec + " distance_um", ">= " + u(vox[i - 1].distance_um), u(v.distance_um)));
+      if (i >= fr.record->coverage_voxel_count && v.face_end != (i == 0 ? 0u : vox[i - 1].face_end))
+        return fail(vs, vo + offsetof(VoxelRecord, face_end), rec + " beyond the coverage range has faces");
     }
-    if (auto err = csr(vs, fr.voxels.file_offset, sizeof(VoxelRecord), offsetof(VoxelRecord, occluded_end), vox.size(),
-                       [&](std::size_t i) { return vox[i].occluded_end; }, fr.occlusion.records.size(), "occluded_end"))
-      return err;
-    if (auto err = csr(vs, fr.voxels.file_offset, sizeof(VoxelRecord), offsetof(VoxelRecord, face_end), vox.size(),
-                       [&](std::size_t i) { return vox[i].face_end; }, fr.faces.records.size(), "face_end"))
-      return err;
+    if (occluders != fr.record->occluder_count)
+      return fail(vs, fr.voxels.file_offset, expect("voxels flagged occluder (frustum occluder_count)", u(fr.record->occluder_count), u(occluders)));
+    if (auto e = verify_csr(vs, fr.voxels.file_offset, sizeof(VoxelRecord), offsetof(VoxelRecord, occluded_end), vox.size(),
+                            [&](std::size_t i) { return vox[i].occluded_end; }, fr.occlusion.records.size(), "occluded_end"))
+      return e;
+    return verify_csr(vs, fr.voxels.file_offset, sizeof(VoxelRecord), offsetof(VoxelRecord, face_end), vox.size(),
+                      [&](std::size_t i) { return vox[i].face_end; }, fr.faces.records.size(), "face_end");
+  }
 
+  // Every O(v): ordered V_psi indices, never v, never an occluder.
+  Check verify_occlusion(const TableView::Frustum& fr, const std::string& fs) {
     const std::string os = "frustum_occlusion" + fs;
-    for (std::size_t v = 0; v < vox.size(); ++v) {
-      const std::uint32_t b = fr.occluded_begin(v);
-      for (std::uint32_t k = b; k < vox[v].occluded_end; ++k) {
-        const std::uint32_t u = fr.occlusion.records[k];
-        const std::uint64_t oo = fr.occlusion.file_offset + std::uint64_t{k} * sizeof(OccludedIndex);
-        const std::uint64_t lo = k == b ? 0 : std::uint64_t{fr.occlusion.records[k - 1]} + 1;
-        if (u >= vox.size() || u == v || u < lo)
-          return fail(os, oo, expect("entry " + str(std::uint64_t{k}) + " of O(" + str(std::uint64_t{v}) + ")",
-                                     "a voxel index in [" + str(lo) + ", " + str(std::uint64_t{vox.size()}) +
-                                         "), increasing, not the voxel itself",
-                                     str(std::uint64_t{u})));
-      }
-    }
+    const auto n = fr.voxels.records.size();
+    for (std::size_t v = 0; v < n; ++v)
+      if (auto e = verify_ordered_list(os, fr.occlusion, fr.occluded_begin(v), fr.voxels.records[v].occluded_end, n, v,
+                                       "O(" + u(v) + ")", [&](std::uint32_t x) { return !fr.is_occluder(x); },
+                                       "a V_psi voxel, not an occluder"))
+        return e;
+    return std::nullopt;
+  }
 
+  // Face records: direction, flags, the good-face rule's checkable parts,
+  // the span CSR, and per voxel strictly increasing directions.
+  Check verify_faces(const TableView::Frustum& fr, const std::string& fs) {
+    const TableMetadata& m = *out_.metadata_;
     const std::string fcs = "frustum_faces" + fs;
     const auto& faces = fr.faces.records;
     for (std::size_t i = 0; i < faces.size(); ++i) {
       const FaceRecord& fc = faces[i];
       const std::uint64_t fo = fr.faces.file_offset + i * sizeof(FaceRecord);
-      if (fc.dir > 5) return fail(fcs, fo, expect("face " + str(std::uint64_t{i}) + " dir", "in [0, 5]", str(std::uint64_t{fc.dir})));
-      if ((fc.flags & ~kFaceGood) != 0)
-        return fail(fcs, fo + 1, expect("face " + str(std::uint64_t{i}) + " flags", "only bit 0", str(std::uint64_t{fc.flags})));
+      const std::string rec = "face " + u(i);
+      if (fc.dir > 5) return fail(fcs, fo, expect(rec + " dir", "in [0, 5]", u(fc.dir)));
+      if ((fc.flags & ~kFaceGood) != 0) return fail(fcs, fo + 1, expect(rec + " flags", "only bit 0", u(fc.flags)));
       if ((fc.flags & kFaceGood) && fc.pixel_count < m.min_face_pixels)
-        return fail(fcs, fo + offsetof(FaceRecord, pixel_count),
-                    expect("good face " + str(std::uint64_t{i}) + " pixel_count", ">= " + str(std::uint64_t{m.min_face_pixels}),
-                           str(std::uint64_t{fc.pixel_count})));
+        return fail(fcs, fo + offsetof(FaceRecord, pixel_count), expect("good " + rec + " pixel_count", ">= " + u(m.min_face_pixels), u(fc.pixel_count)));
+      if (auto e = verify_zero(fcs, fo + offsetof(FaceRecord, reserved), fc.reserved, rec)) return e;
       const std::uint32_t prev = i == 0 ? 0 : faces[i - 1].span_end;
       if (fc.span_end <= prev || fc.span_end > fr.spans.records.size())
         return fail(fcs, fo + offsetof(FaceRecord, span_end),
-                    expect("face " + str(std::uint64_t{i}) + " span_end", "in (" + str(std::uint64_t{prev}) + ", " +
-                                                                           str(std::uint64_t{fr.spans.records.size()}) + "]",
-                           str(std::uint64_t{fc.span_end})));
+                    expect(rec + " span_end", "in (" + u(prev) + ", " + u(fr.spans.records.size()) + "]", u(fc.span_end)));
     }
     if (!faces.empty() && faces.back().span_end != fr.spans.records.size())
       return fail(fcs, fr.faces.file_offset + (faces.size() - 1) * sizeof(FaceRecord) + offsetof(FaceRecord, span_end),
-                  expect("last span_end", str(std::uint64_t{fr.spans.records.size()}), str(std::uint64_t{faces.back().span_end})));
-    if (faces.empty() && !fr.spans.records.empty())
-      return fail(fcs, fr.faces.file_offset, "spans without faces");
-    for (std::size_t u = 0; u < vox.size(); ++u) {
+                  expect("last span_end", u(fr.spans.records.size()), u(faces.back().span_end)));
+    if (faces.empty() && !fr.spans.records.empty()) return fail(fcs, fr.faces.file_offset, "spans without faces");
+    for (std::size_t v = 0; v < fr.voxels.records.size(); ++v) {
       int last_dir = -1;
-      for (std::uint32_t k = fr.face_begin(u); k < vox[u].face_end; ++k) {
-        if (faces[k].dir <= last_dir)
-          return fail(fcs, fr.faces.file_offset + std::uint64_t{k} * sizeof(FaceRecord),
-                      "faces of voxel " + str(std::uint64_t{u}) + " not in strictly increasing dir order");
+      for (std::uint32_t k = fr.face_begin(v); k < fr.voxels.records[v].face_end; ++k) {
+        const std::uint64_t fo = fr.faces.file_offset + std::uint64_t{k} * sizeof(FaceRecord);
+        if (faces[k].dir <= last_dir) return fail(fcs, fo, "faces of voxel " + u(v) + " not in strictly increasing dir order");
         last_dir = faces[k].dir;
+        // A face nearer than the camera measures never counts: its voxel's
+        // centre depth, so its distance, must pass the near plane.
+        if ((faces[k].flags & kFaceGood) && fr.voxels.records[v].distance_um < m.depth_near_um)
+          return fail(fcs, fo + 1, "good face " + u(k) + " of voxel " + u(v) + " nearer than depth_near_um " + u(m.depth_near_um));
       }
     }
+    return std::nullopt;
+  }
 
-    const std::string ss = "frustum_spans" + fs;
+  // Spans inside the image, sorted and disjoint within a face, summing to
+  // the face's pixel_count.
+  Check verify_spans(const TableView::Frustum& fr, const std::string& fs) {
+    const TableMetadata& m = *out_.metadata_;
+    const std::string ss = "frustum_spans" + fs, fcs = "frustum_faces" + fs;
+    const auto& faces = fr.faces.records;
     for (std::size_t i = 0; i < faces.size(); ++i) {
       std::uint64_t pixels = 0;
       const SpanRecord* last = nullptr;
-      const std::uint32_t b = i == 0 ? 0 : faces[i - 1].span_end;
-      for (std::uint32_t k = b; k < faces[i].span_end; ++k) {
+      for (std::uint32_t k = i == 0 ? 0 : faces[i - 1].span_end; k < faces[i].span_end; ++k) {
         const SpanRecord& s = fr.spans.records[k];
         const std::uint64_t so = fr.spans.file_offset + std::uint64_t{k} * sizeof(SpanRecord);
         if (s.row >= m.image_height || s.x_begin >= s.x_end || s.x_end > m.image_width)
-          return fail(ss, so, expect("span " + str(std::uint64_t{k}), "row < " + str(std::uint64_t{m.image_height}) +
-                                                                     ", x_begin < x_end <= " + str(std::uint64_t{m.image_width}),
-                                     "row " + str(std::uint64_t{s.row}) + " [" + str(std::uint64_t{s.x_begin}) + ", " +
-                                         str(std::uint64_t{s.x_end}) + ")"));
+          return fail(ss, so, expect("span " + u(k), "row < " + u(m.image_height) + ", x_begin < x_end <= " + u(m.image_width),
+                                     "row " + u(s.row) + " [" + u(s.x_begin) + ", " + u(s.x_end) + ")"));
         if (last && (s.row < last->row || (s.row == last->row && s.x_begin <= last->x_end)))
-          return fail(ss, so, "span " + str(std::uint64_t{k}) + " not after the previous span of its face (sorted, disjoint)");
+          return fail(ss, so, "span " + u(k) + " not after the previous span of its face (sorted, disjoint)");
         pixels += s.x_end - s.x_begin;
         last = &s;
       }
       if (pixels != faces[i].pixel_count)
         return fail(fcs, fr.faces.file_offset + i * sizeof(FaceRecord) + offsetof(FaceRecord, pixel_count),
-                    expect("face " + str(std::uint64_t{i}) + " pixel_count (sum of its spans)", str(pixels),
-                           str(std::uint64_t{faces[i].pixel_count})));
+                    expect("face " + u(i) + " pixel_count (sum of its spans)", u(pixels), u(faces[i].pixel_count)));
     }
-    out.frustums_.push_back(fr);
+    return std::nullopt;
   }
-  for (const auto& s : out.sections_)
-    if (is_per_frustum(s.type) && s.index >= m.frustum_count)
-      return fail(std::string(section_name(s.type)) + "[" + str(std::uint64_t{s.index}) + "]", hdr.section_table_offset,
-                  expect("frustum index", "< frustum_count " + str(std::uint64_t{m.frustum_count}), str(std::uint64_t{s.index})));
-  if (max_voxels != m.max_frustum_voxels)
-    return fail("metadata", out.sections_.empty() ? 0 : find(SectionType::kMetadata, 0)->offset + offsetof(TableMetadata, max_frustum_voxels),
-                expect("max_frustum_voxels", str(std::uint64_t{max_voxels}), str(std::uint64_t{m.max_frustum_voxels})));
-  return std::nullopt;
+
+  const std::byte* base_;
+  std::uint64_t n_;
+  VerifyOptions options_;
+  TableView& out_;
+  FileHeader hdr_{};
+  std::uint64_t table_end_ = 0, meta_offset_ = 0;
+};
+
+}  // namespace detail
+
+inline std::optional<VerifyError> TableView::open(std::span<const std::byte> bytes, TableView& out,
+                                                  const VerifyOptions& options) {
+  detail::Verifier v(bytes, options, out);
+  auto err = v.run();
+  if (err) out = TableView{};  // never hand out a half-verified view
+  return err;
 }
 
 }  // namespace excov::format

@@ -4,10 +4,13 @@
 //   mark_observed             C(s|S), and records those faces as observed
 // Thread-safe over one shared `Tables`: each thread brings its own scratch.
 //
-// Semantics (docs/runtime.md): unknown voxels do not occlude for I(s);
-// every visible face of an occupied voxel occludes (good, bad or already
-// observed), only good unobserved ones count; a face between two occupied
-// voxels is interior and neither occludes nor counts; counts are in faces.
+// Semantics (docs/runtime.md): I(s) counts V_psi voxels only, and every
+// occupied voxel whose cube meets the view volume hides (V_psi and the
+// table's occluder voxels alike, a wall nearer than the near plane too);
+// unknown voxels do not occlude for I(s); every visible face of an occupied
+// voxel occludes (good, bad or already observed), only good unobserved ones
+// count, and never one nearer than the near plane; a face between two
+// occupied voxels is interior and neither occludes nor counts; counts are in faces.
 #pragma once
 
 #include <cstdint>
@@ -31,7 +34,7 @@ class QueryScratch {
   void reserve(const Tables& t) {
     const auto& m = t.metadata();
     if (cells_.size() < t.max_box_volume()) cells_.resize(t.max_box_volume());
-    if (occluded_.size() < m.max_frustum_voxels) occluded_.resize(m.max_frustum_voxels);
+    if (occluded_.size() < m.max_voxel_records) occluded_.resize(m.max_voxel_records);
     const std::size_t words = std::size_t{(m.image_width + 63u) / 64u} * m.image_height;
     if (rows_.size() < words) rows_.resize(words);
     if (row_filled_.size() < m.image_height) row_filled_.resize(m.image_height);

@@ -33,6 +33,10 @@ struct YawFrame {
   std::int32_t size_x, size_y, size_z;
   // Per frustum voxel: its index in the dense box, x fastest.
   std::span<const std::uint32_t> dense_index;
+  // Per frustum voxel: the state Alg. 1 starts from, kUncounted for
+  // occluders (they hide, but I(s) never counts them), else 0.
+  std::span<const std::uint8_t> initial_state;
+  static constexpr std::uint8_t kUncounted = 8;
   [[nodiscard]] std::size_t box_volume() const { return std::size_t(size_x) * size_y * size_z; }
 };
 
@@ -54,12 +58,15 @@ class Tables {
   [[nodiscard]] bool valid(YawBin y) const { return y.value() < frames_.size(); }
   // Precondition: valid(y).
   [[nodiscard]] const YawFrame& yaw(YawBin y) const { return frames_[y.value()]; }
-  // The largest frustum: max(I) of goal selection's lazy evaluation.
+  // The largest |V_psi|: max(I) of goal selection's lazy evaluation.
   [[nodiscard]] std::uint32_t max_frustum_voxels() const { return metadata().max_frustum_voxels; }
+  // The largest voxel_count (V_psi and occluders): per-voxel scratch sizing.
+  [[nodiscard]] std::uint32_t max_voxel_records() const { return metadata().max_voxel_records; }
   [[nodiscard]] const std::string& name() const { return name_; }
   // Largest gathered box over all yaws, in voxels (scratch sizing).
   [[nodiscard]] std::size_t max_box_volume() const { return max_box_; }
-  // Heap bytes the runtime derived from the file at open (the dense indices).
+  // Heap bytes the runtime derived from the file at open (the dense
+  // indices, the initial Alg. 1 states).
   [[nodiscard]] std::size_t derived_bytes() const;
 
  private:
@@ -70,6 +77,7 @@ class Tables {
   format::TableView view_;
   std::vector<YawFrame> frames_;
   std::vector<std::vector<std::uint32_t>> dense_index_;
+  std::vector<std::vector<std::uint8_t>> initial_state_;  // per stored frustum
   std::string name_;
   std::size_t max_box_ = 0;
 };
