@@ -11,6 +11,7 @@ set_target_properties(excov_query_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(excov_runtime STATIC
   src/mapped_file.cpp
   src/tables.cpp
+  src/lattice.cpp
   src/voxel_map.cpp
   $<TARGET_OBJECTS:excov_query_core>)
 add_library(excov::runtime ALIAS excov_runtime)

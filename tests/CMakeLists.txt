@@ -23,10 +23,14 @@ target_link_libraries(test_queries PRIVATE excov::runtime)
 excov_test(test_concurrency runtime/test_concurrency.cpp)
 target_link_libraries(test_concurrency PRIVATE excov::runtime)
 
+excov_test(test_lattice runtime/test_lattice.cpp)
+target_link_libraries(test_lattice PRIVATE excov::runtime)
+
 # The runtime under sanitizers: its sources are compiled into the test
 # binaries with the sanitizer flags (the generator that builds the test
 # tables is not instrumented; it runs before any thread starts).
 set(EXCOV_RUNTIME_SOURCES ${PROJECT_SOURCE_DIR}/runtime/src/mapped_file.cpp ${PROJECT_SOURCE_DIR}/runtime/src/tables.cpp
+    ${PROJECT_SOURCE_DIR}/runtime/src/lattice.cpp
     ${PROJECT_SOURCE_DIR}/runtime/src/voxel_map.cpp ${PROJECT_SOURCE_DIR}/runtime/src/query_core.cpp)
 function(excov_sanitized_test name flags)
   add_executable(${name} ${ARGN} ${EXCOV_RUNTIME_SOURCES})
@@ -47,7 +51,7 @@ if(EXCOV_SANITIZE)
   set_tests_properties(test_generator_asan PROPERTIES TIMEOUT 900)
 
   excov_sanitized_test(test_runtime_asan "-fsanitize=address,undefined;-fno-sanitize-recover=all"
-                       runtime/test_queries.cpp runtime/test_concurrency.cpp)
+                       runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp)
   excov_sanitized_test(test_concurrency_tsan "-fsanitize=thread" runtime/test_concurrency.cpp)
 endif()
 
@@ -115,6 +119,8 @@ excov_test(test_agreement sim/test_agreement.cpp)
 target_link_libraries(test_agreement PRIVATE excov_sim_lib)
 excov_test(test_visibility sim/test_visibility.cpp)
 target_link_libraries(test_visibility PRIVATE excov_sim_lib)
+excov_test(test_explore sim/test_explore.cpp)
+target_link_libraries(test_explore PRIVATE excov_sim_lib)
 
 # The simulator's tests under ASan + UBSan (the simulator and the generator
 # instrumented; excov_sim_lib_asan in tools/).

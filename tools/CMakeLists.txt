@@ -73,7 +73,7 @@ endif()
 # upper bound, the run loop.
 set(EXCOV_SIM_SOURCES sim/world_grid.cpp sim/office_world.cpp sim/world_loader.cpp sim/world_view.cpp
   sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp
-  sim/mesh_files.cpp sim/mesh_voxelizer.cpp sim/truth_lattice.cpp sim/observable_bound.cpp)
+  sim/mesh_files.cpp sim/mesh_voxelizer.cpp sim/truth_lattice.cpp sim/observable_bound.cpp sim/pilot.cpp)
 if(NOT TARGET excov::octomap)
   message(FATAL_ERROR "excov-sim needs liboctomap-dev (scripts/deps.sh installs it)")
 endif()

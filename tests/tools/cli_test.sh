@@ -88,6 +88,11 @@ if [ -n "$SIM" ]; then
   printf 'not a bound file' > "$T/bad.bound"
   "$SIM" run --steps 1 --bound-cache "$T/bad.bound" --out "$T/run2" 2> "$T/err"; check "damaged bound cache rejected" 4 $?
   contains "bound error names the file" "$T/err" "bad.bound: not a valid bound file"
+  "$SIM" explore --help > "$T/out" 2>&1; check "excov-sim explore --help" 0 $?
+  contains "explore names its pilots" "$T/out" "random (the scripted test pilot), frontier or gain"
+  "$SIM" explore --table "$T/a.excov" --steps 1 --no-bound --out "$T/ex" 2> "$T/err"; check "a table of another config rejected" 4 $?
+  contains "table error names the file" "$T/err" "a.excov: the table was made from another config"
+  "$SIM" explore --pilot nope --out "$T/ex" 2> "$T/err"; check "unknown pilot is a usage error" 2 $?
   printf 'FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1 2 3\n' > "$T/bad.pcd"
   "$SIM" world --load "$T/bad.pcd" --out "$T/bad.png" 2> "$T/err"; check "truncated PCD rejected" 4 $?
   contains "PCD error names file and line" "$T/err" "bad.pcd:line 6: truncated"

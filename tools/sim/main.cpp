@@ -1,6 +1,7 @@
 // excov-sim: the simulator. `world` builds or loads a world and draws it;
-// `run` flies a scripted pilot with the depth camera, the beam-model map and
-// the independent coverage metric. The planner comes in a later issue.
+// `run` flies a pilot (the scripted random walk by default) and `explore` a
+// planner until it stops by itself, with the depth camera, the beam-model
+// map and the independent coverage metric.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -10,11 +11,17 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <optional>
 
 #include "config.hpp"
+#include "excov/runtime/tables.hpp"
 #include "json_string.hpp"
 #include "office_world.hpp"
+#include "pilot.hpp"
 #include "pilot_run.hpp"
+#include "provenance.hpp"
+#include "table_builder.hpp"
 #include "truth_lattice.hpp"
 #include "world_loader.hpp"
 #include "world_view.hpp"
@@ -74,6 +81,136 @@ excov::sim::WorldGrid make_world(const std::string& load, excov::sim::OfficePara
   }
   return w;
 }
+
+// The options of `run` and `explore` (the same run loop, different pilots).
+struct RunArgs {
+  CLI::App* cmd = nullptr;
+  std::string config_path = std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml", load, out_dir, pilot, table;
+  excov::sim::RunOptions ro;
+  excov::sim::LoadOptions lo;
+  std::vector<double> start;
+  std::uint32_t office_seed = 1;
+  bool no_bound = false, quiet = false;
+  std::string bound_cache;
+  excov::PlannerOptions planner;
+};
+
+void add_run_command(CLI::App& app, const std::string& name, const std::string& what, const std::string& pilot,
+                     std::size_t steps, RunArgs& a) {
+  auto* run = a.cmd = app.add_subcommand(name, what);
+  a.pilot = pilot;
+  a.ro.steps = steps;
+  a.out_dir = "out/" + name;
+  run->add_option("--config", a.config_path, "camera + MAV config")->capture_default_str()->check(CLI::ExistingFile);
+  run->add_option("--load", a.load, "world file (.bt, .ot, .pcd, .ply, .stl, .obj); default: the procedural office");
+  add_load_options(run, a.lo, a.start);
+  run->add_option("--pilot", a.pilot, "random (the scripted test pilot), frontier or gain")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"random", "frontier", "gain"}));
+  run->add_option("--table", a.table, "the config's table file for the planners (default: generated in memory, a few seconds)");
+  run->add_option("--lambda", a.planner.goal.lambda_per_s, "goal selection's lambda, per second of flight (U1 = I exp(-lambda l))")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--replan-fraction", a.planner.replan_gain_fraction,
+                  "replan when the goal's I(s) drops below this fraction of its value at selection")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  run->add_option("--seed", a.ro.seed, "pilot (and depth noise) seed")->capture_default_str();
+  run->add_option("--office-seed", a.office_seed, "procedural office seed (without --load)")->capture_default_str();
+  run->add_option("--steps", a.ro.steps, "most moves to fly")->capture_default_str();
+  run->add_flag("--noise", a.ro.noise, "Kinect-like depth noise");
+  run->add_option("--threads", a.ro.threads, "threads for rendering and the upper bound")->capture_default_str()->check(CLI::Range(1u, 256u));
+  run->add_option("--out", a.out_dir, "output folder: report.json, steps.csv, coverage.png")->capture_default_str();
+  run->add_option("--snapshots", a.ro.snapshot_every, "every N states, write depth-NNNNN.png and map-NNNNN.png (0: none)")
+      ->capture_default_str();
+  run->add_flag("--no-bound", a.no_bound, "skip the observable-faces upper bound (it renders every reachable lattice state once)");
+  run->add_option("--bound-cache", a.bound_cache,
+                  "reuse the upper bound from this file when it is of the same world and config, else compute and save it there");
+  run->add_flag("--quiet", a.quiet, "no progress on stderr");
+}
+
+int do_run(RunArgs& a) {
+  const auto cfg = excov::gen::load_config(a.config_path);
+  const auto um = static_cast<std::uint32_t>(std::llround(cfg.voxel_size * 1e6));
+  excov::sim::OfficeParams op;
+  op.seed = a.office_seed;
+  excov::sim::WorldGrid w = make_world(a.load, op, a.lo, a.start, um);
+  // The body must fit at the start and be able to move; a default start
+  // that does not is moved to the nearest place that does, a requested one
+  // is an error.
+  const excov::gen::CameraModel cam(cfg.camera);
+  const excov::sim::TruthLattice lattice(cfg, cam);  // reused by the run
+  if (!lattice.can_start_at(w, w.start)) {
+    const double s = w.voxel_size();
+    auto where = [&](excov::VoxelKey k) {
+      char b[96];
+      std::snprintf(b, sizeof b, "(%.2f, %.2f, %.2f) m", (k.x + 0.5) * s, (k.y + 0.5) * s, (k.z + 0.5) * s);
+      return std::string(b);
+    };
+    char body[96];
+    if (cfg.body.shape == excov::gen::BodyShape::kCylinder)
+      std::snprintf(body, sizeof body, "cylinder r = %.2f m, h = %.2f m", cfg.body.radius, cfg.body.height);
+    else
+      std::snprintf(body, sizeof body, "box %.2f x %.2f x %.2f m", cfg.body.box_size[0], cfg.body.box_size[1], cfg.body.box_size[2]);
+    const std::string why = std::string("the body (") + body + ") does not fit at every heading, or has no collision-free move, at " +
+                            where(w.start);
+    const auto moved = a.start.empty() ? lattice.nearest_start(w, w.start) : std::nullopt;
+    if (!moved) throw excov::sim::StartError(why + (a.start.empty() ? " nor anywhere at that height" : "") + "; choose another with --start x y z");
+    if (!a.quiet) std::cerr << "excov-sim: " << why << "; starting at " << where(*moved) << " instead\n";
+    w.start = *moved;
+  }
+  std::filesystem::create_directories(a.out_dir);
+  auto& ro = a.ro;
+  ro.snapshot_dir = a.out_dir;
+  ro.bound = !a.no_bound;
+  ro.bound_cache = a.bound_cache;
+  ro.lattice = &lattice;
+  if (!a.quiet && ::isatty(2))
+    ro.bound_progress = [](std::size_t done, std::size_t total) {
+      std::fprintf(stderr, "\rexcov-sim: upper bound: %zu / %zu lattice states rendered%s", done, total, done == total ? "\n" : "");
+    };
+  // The planners read the config's table: a file, or one built here.
+  std::vector<std::uint64_t> image;
+  std::optional<excov::Tables> tables;
+  if (a.pilot != "random") {
+    if (!a.table.empty()) {
+      auto t = excov::Tables::open(a.table);
+      if (!t) throw std::runtime_error(t.error().message);
+      if (t->view().header().config_signature != excov::gen::config_signature(cfg))
+        throw excov::gen::ConfigError(a.table + ": the table was made from another config than " + a.config_path +
+                                      " (config signatures differ)");
+      tables.emplace(std::move(t.value()));
+    } else {
+      if (!a.quiet) std::cerr << "excov-sim: building the table for " << a.config_path << " (use --table to reuse a file)\n";
+      image = excov::gen::build_table(cfg, {}).image;
+      auto t = excov::Tables::from_memory({reinterpret_cast<const std::byte*>(image.data()), image.size() * 8}, cfg.name);
+      if (!t) throw std::runtime_error(t.error().message);
+      tables.emplace(std::move(t.value()));
+    }
+  }
+  std::optional<excov::Lattice> table_lattice;
+  std::unique_ptr<excov::sim::Pilot> pilot;
+  if (a.pilot == "random") {
+    pilot = std::make_unique<excov::sim::RandomWalkPilot>(w, lattice, excov::sim::world_volume(w), ro.seed);
+  } else {
+    table_lattice.emplace(*tables);
+    auto po = a.planner;
+    po.volume = excov::sim::world_volume(w);
+    po.goal.rule = a.pilot == "frontier" ? excov::GoalRule::kNearest : excov::GoalRule::kUtility;
+    pilot = std::make_unique<excov::sim::PlannerPilot>(a.pilot, *table_lattice, lattice, po);
+  }
+  const auto rep = excov::sim::run_pilot(w, cfg, ro, *pilot, a.out_dir + "/coverage.png");
+  std::ofstream(a.out_dir + "/report.json") << excov::sim::to_json(rep);
+  std::ofstream(a.out_dir + "/steps.csv") << excov::sim::to_csv(rep);
+  std::cout << excov::sim::to_json(rep);
+  std::cerr << "excov-sim: " << rep.pilot << " stopped after " << rep.steps.size() << " states (" << rep.stop_reason << "); wrote "
+            << a.out_dir << "/report.json, steps.csv, coverage.png\n";
+  // Invariants of any run: a failed one is a bug, reported as such.
+  if (rep.collisions) std::cerr << "excov-sim: " << rep.collisions << " executed moves collided with the truth\n";
+  if (rep.observed_outside_bound)
+    std::cerr << "excov-sim: " << rep.observed_outside_bound << " observed faces are outside the upper bound\n";
+  return rep.collisions == 0 && rep.observed_outside_bound == 0 ? 0 : 1;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,89 +235,20 @@ int main(int argc, char** argv) {
   world->add_flag("--json", world_json, "print the world's summary as JSON");
   world->add_flag("--quiet", world_quiet, "print nothing");
 
-  auto* run = app.add_subcommand("run", "fly a scripted random-walk pilot through a world: metrics, CSV, picture");
-  std::string config_path = std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml", run_load, out_dir = "out/run";
-  excov::sim::RunOptions ro;
-  run->add_option("--config", config_path, "camera + MAV config")->capture_default_str()->check(CLI::ExistingFile);
-  run->add_option("--load", run_load, "world file (.bt, .ot, .pcd, .ply, .stl, .obj); default: the procedural office");
-  excov::sim::LoadOptions run_lo;
-  std::vector<double> run_start;
-  add_load_options(run, run_lo, run_start);
-  run->add_option("--seed", ro.seed, "pilot (and depth noise) seed")->capture_default_str();
-  std::uint32_t run_office_seed = 1;
-  run->add_option("--office-seed", run_office_seed, "procedural office seed (without --load)")->capture_default_str();
-  run->add_option("--steps", ro.steps, "moves to fly")->capture_default_str();
-  run->add_flag("--noise", ro.noise, "Kinect-like depth noise");
-  run->add_option("--threads", ro.threads, "threads for rendering and the upper bound")->capture_default_str()->check(CLI::Range(1u, 256u));
-  run->add_option("--out", out_dir, "output folder: report.json, steps.csv, coverage.png")->capture_default_str();
-  run->add_option("--snapshots", ro.snapshot_every, "every N states, write depth-NNNNN.png and map-NNNNN.png (0: none)")
-      ->capture_default_str();
-  bool no_bound = false, run_quiet = false;
-  std::string bound_cache;
-  run->add_flag("--no-bound", no_bound, "skip the observable-faces upper bound (it renders every reachable lattice state once)");
-  run->add_option("--bound-cache", bound_cache,
-                  "reuse the upper bound from this file when it is of the same world and config, else compute and save it there");
-  run->add_flag("--quiet", run_quiet, "no progress on stderr");
+  RunArgs run_args, explore_args;
+  add_run_command(app, "run", "fly a pilot through a world (default: the scripted random walk): metrics, CSV, picture", "random",
+                  200, run_args);
+  add_run_command(app, "explore",
+                  "explore a world with a planner until it stops by itself (frontier: nearest goal; gain: the paper's U1)",
+                  "gain", 5000, explore_args);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (run->parsed()) {
-    return guarded([&] {
-      const auto cfg = excov::gen::load_config(config_path);
-      const auto um = static_cast<std::uint32_t>(std::llround(cfg.voxel_size * 1e6));
-      excov::sim::OfficeParams op;
-      op.seed = run_office_seed;
-      excov::sim::WorldGrid w = make_world(run_load, op, run_lo, run_start, um);
-      // The body must fit at the start and be able to move; a default start
-      // that does not is moved to the nearest place that does, a requested one
-      // is an error.
-      const excov::gen::CameraModel cam(cfg.camera);
-      const excov::sim::TruthLattice lattice(cfg, cam);  // reused by the run
-      {
-        if (!lattice.can_start_at(w, w.start)) {
-          const double s = w.voxel_size();
-          auto where = [&](excov::VoxelKey k) {
-            char b[96];
-            std::snprintf(b, sizeof b, "(%.2f, %.2f, %.2f) m", (k.x + 0.5) * s, (k.y + 0.5) * s, (k.z + 0.5) * s);
-            return std::string(b);
-          };
-          char body[96];
-          if (cfg.body.shape == excov::gen::BodyShape::kCylinder)
-            std::snprintf(body, sizeof body, "cylinder r = %.2f m, h = %.2f m", cfg.body.radius, cfg.body.height);
-          else
-            std::snprintf(body, sizeof body, "box %.2f x %.2f x %.2f m", cfg.body.box_size[0], cfg.body.box_size[1], cfg.body.box_size[2]);
-          const std::string why = std::string("the body (") + body + ") does not fit at every heading, or has no collision-free move, at " +
-                                  where(w.start);
-          const auto moved = run_start.empty() ? lattice.nearest_start(w, w.start) : std::nullopt;
-          if (!moved) throw excov::sim::StartError(why + (run_start.empty() ? " nor anywhere at that height" : "") + "; choose another with --start x y z");
-          if (!run_quiet) std::cerr << "excov-sim: " << why << "; starting at " << where(*moved) << " instead\n";
-          w.start = *moved;
-        }
-      }
-      std::filesystem::create_directories(out_dir);
-      ro.snapshot_dir = out_dir;
-      ro.bound = !no_bound;
-      ro.bound_cache = bound_cache;
-      ro.lattice = &lattice;
-      if (!run_quiet && ::isatty(2))
-        ro.bound_progress = [](std::size_t done, std::size_t total) {
-          std::fprintf(stderr, "\rexcov-sim: upper bound: %zu / %zu lattice states rendered%s", done, total, done == total ? "\n" : "");
-        };
-      const auto rep = excov::sim::run_random_walk(w, cfg, ro, out_dir + "/coverage.png");
-      std::ofstream(out_dir + "/report.json") << excov::sim::to_json(rep);
-      std::ofstream(out_dir + "/steps.csv") << excov::sim::to_csv(rep);
-      std::cout << excov::sim::to_json(rep);
-      std::cerr << "excov-sim: wrote " << out_dir << "/report.json, steps.csv, coverage.png\n";
-      // Invariants of any run: a failed one is a bug, reported as such.
-      if (rep.collisions) std::cerr << "excov-sim: " << rep.collisions << " executed moves collided with the truth\n";
-      if (rep.observed_outside_bound)
-        std::cerr << "excov-sim: " << rep.observed_outside_bound << " observed faces are outside the upper bound\n";
-      return rep.collisions == 0 && rep.observed_outside_bound == 0 ? 0 : 1;
-    });
-  }
+  for (RunArgs* a : {&run_args, &explore_args})
+    if (a->cmd->parsed()) return guarded([&] { return do_run(*a); });
   return guarded([&] {
     const auto um = static_cast<std::uint32_t>(std::llround(voxel * 1e6));
     const excov::sim::WorldGrid w = make_world(load, office, lo, world_start, um);

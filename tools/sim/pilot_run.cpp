@@ -1,11 +1,13 @@
 #include "pilot_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -93,6 +95,16 @@ void draw_picture(const WorldGrid& w, const CoverageMetric& m, const ObservableB
 
 RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, const RunOptions& o,
                           const std::string& picture_path) {
+  std::optional<TruthLattice> own;
+  const TruthLattice& lattice = o.lattice ? *o.lattice : own.emplace(config, gen::CameraModel(config.camera));
+  RunOptions with = o;
+  with.lattice = &lattice;
+  RandomWalkPilot pilot(truth, lattice, world_volume(truth), o.seed);
+  return run_pilot(truth, config, with, pilot, picture_path);
+}
+
+RunReport run_pilot(const WorldGrid& truth, const gen::Config& config, const RunOptions& o, Pilot& pilot,
+                    const std::string& picture_path) {
   DepthNoise noise;
   noise.enabled = o.noise;
   noise.seed = o.seed;
@@ -104,18 +116,17 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
   CoverageMetric metric(truth, config);
   ObservableBound bound;
   if (o.bound) bound = observable_bound(truth, config, metric, lattice, o.threads, o.bound_cache, o.bound_progress);
-  std::mt19937 rng(o.seed);
 
   RunReport rep;
   rep.world = truth.name;
   rep.world_fingerprint = truth.fingerprint();
-  rep.pilot = "random-walk";
+  rep.pilot = pilot.name();
   rep.seed = o.seed;
   rep.config_signature = gen::config_signature(config);
+  rep.stop_reason = "step limit";
   VoxelKey pos = truth.start;
   int yaw = 0;
   double path = 0;
-  auto free_swath = [&](const gen::MotionPrimitive& p) { return TruthLattice::swath_free(truth, pos, p); };
   for (std::size_t step = 0; step <= o.steps; ++step) {
     const CameraPose pose = lattice_camera_pose(config, pos, static_cast<std::size_t>(yaw));
     auto t0 = std::chrono::steady_clock::now();
@@ -135,22 +146,21 @@ RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, con
       write_map_slice_png(map, truth, pos, o.snapshot_dir + "/map-" + name + ".png");
     }
     if (step == o.steps) break;
-    // Next move: straight moves twice as likely as turns, only collision-free ones.
-    std::vector<const gen::MotionPrimitive*> ok;
-    const auto [first, last] = lattice.moves_of_yaw(YawBin(static_cast<std::uint16_t>(yaw)));
-    for (std::size_t i = first; i < last; ++i)
-      if (const auto& p = lattice.primitives()[i]; free_swath(p)) {
-        ok.push_back(&p);
-        if (p.kind == format::PrimitiveKind::kStraight) ok.push_back(&p);
-      }
-    if (ok.empty()) break;  // boxed in
-    const auto& p = *ok[rng() % ok.size()];
-    // Executing it: the truth check again, counted (the pilot never errs, a planner might).
-    if (!free_swath(p)) ++rep.collisions;
+    const auto next = pilot.next(map, {pos, YawBin(static_cast<std::uint16_t>(yaw))});
+    if (!next) {
+      rep.stop_reason = pilot.stop_reason();
+      break;
+    }
+    const auto& p = lattice.primitives().at(*next);
+    if (p.start_yaw != yaw) throw std::logic_error("pilot " + pilot.name() + " chose a move that starts at another yaw");
+    // Executing it: the truth check (a planner trusts its map; the truth decides).
+    if (!TruthLattice::swath_free(truth, pos, p)) ++rep.collisions;
     pos = {pos.x + p.offset[0], pos.y + p.offset[1], pos.z + p.offset[2]};
     yaw = p.end_yaw;
     path += p.length_um / 1e6;
   }
+  rep.replans = pilot.replans();
+  rep.plan_ms = pilot.plan_ms();
   rep.exposed_faces = metric.exposed_count();
   rep.observed_faces = metric.observed_count();
   rep.observed_percent = metric.observed_percent();
@@ -199,8 +209,19 @@ std::string to_json(const RunReport& r) {
                                           static_cast<double>(r.observable_faces))
                                     : "null")
     << ",\"observed_outside_bound\":" << or_null(r.observed_outside_bound) << ",\"path_m\":" << r.path_m
-    << ",\"collisions\":" << r.collisions << ",\"ms_per_state\":{\"render\":" << render / n << ",\"integrate\":" << integ / n
-    << ",\"metric\":" << met / n << "}}\n";
+    << ",\"collisions\":" << r.collisions << ",\"stop_reason\":" << tools::json_str(r.stop_reason)
+    << ",\"replans\":" << r.replans << ",\"plan_ms\":";
+  if (r.plan_ms.empty()) {
+    o << "null";
+  } else {
+    auto sorted = r.plan_ms;
+    std::sort(sorted.begin(), sorted.end());
+    auto at = [&](double q) { return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size())))]; };
+    double total = 0;
+    for (double v : sorted) total += v;
+    o << "{\"median\":" << at(0.5) << ",\"p95\":" << at(0.95) << ",\"total\":" << total << "}";
+  }
+  o << ",\"ms_per_state\":{\"render\":" << render / n << ",\"integrate\":" << integ / n << ",\"metric\":" << met / n << "}}\n";
   return o.str();
 }
 

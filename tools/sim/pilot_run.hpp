@@ -1,8 +1,9 @@
-// A scripted run through a world: a pilot picks lattice moves (the config's
-// motion primitives), every executed state is collision-checked against the
-// ground truth with the primitive's swath, rendered, integrated into the
-// runtime's VoxelMap and scored by the independent coverage metric. The
-// planner issue replaces the pilot; everything else stays.
+// A run through a world: a pilot (pilot.hpp: the scripted random walk or a
+// planner) picks lattice moves (the config's motion primitives), every
+// executed state is collision-checked against the ground truth with the
+// primitive's swath, rendered, integrated into the runtime's VoxelMap and
+// scored by the independent coverage metric. The run ends when the pilot
+// stops or after `steps` moves.
 #pragma once
 
 #include <cstdint>
@@ -11,13 +12,14 @@
 
 #include "config.hpp"
 #include "observable_bound.hpp"
+#include "pilot.hpp"
 #include "truth_lattice.hpp"
 #include "world_grid.hpp"
 
 namespace excov::sim {
 
 struct RunOptions {
-  std::size_t steps = 200;
+  std::size_t steps = 200;  // most moves flown (a planner usually stops by itself before)
   std::uint32_t seed = 1;
   bool noise = false;
   unsigned threads = 2;
@@ -46,6 +48,9 @@ struct RunStep {
 
 struct RunReport {
   std::string world, pilot;
+  std::string stop_reason;        // why the pilot stopped, or "step limit"
+  std::size_t replans = 0;
+  std::vector<double> plan_ms;    // planning time of each replan
   std::uint64_t world_fingerprint = 0;  // WorldGrid::fingerprint()
   std::uint64_t config_signature = 0;
   std::uint32_t seed = 0;
@@ -62,8 +67,16 @@ struct RunReport {
   std::vector<RunStep> steps;
 };
 
+// Flies `pilot` from the truth's start (yaw 0).
+RunReport run_pilot(const WorldGrid& truth, const gen::Config& config, const RunOptions& options, Pilot& pilot,
+                    const std::string& picture_path = "");
+
+// The flight volume of a world by default: its box.
+inline KeyBox world_volume(const WorldGrid& w) { return {w.min(), w.max()}; }
+
 // Random-walk pilot: at each state, a uniformly chosen collision-free move
-// (by the truth: it is a test pilot), preferring straight moves.
+// (by the truth: it is a test pilot) that stays in the world's box,
+// preferring straight moves.
 RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, const RunOptions& options,
                           const std::string& picture_path = "");
 

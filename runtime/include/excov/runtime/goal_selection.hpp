@@ -1,0 +1,167 @@
+// Goal selection, the paper's U1: the next exploration goal is the candidate
+// state s maximising U1(s) = I(s) * exp(-lambda * l_min(a, s)), l in seconds
+// from the current state a along the lattice (known free space only).
+//
+// Candidates: reachable states within one lattice step of a frontier voxel
+// (a known-free voxel with an unknown face neighbour inside the flight
+// volume), every yaw. The MAV can stand only where its whole body is known
+// free, so a frontier voxel is never closer to a reachable position than
+// the body's half extent: "within one lattice step" is measured from the
+// body, i.e. no coordinate of the frontier voxel differs from the
+// position's by more than (body half extent + lattice spacing) voxels
+// (`candidate_reach`). The current state a itself is no candidate: the MAV
+// has just looked from there; nor, optionally, is any state it has looked
+// from before (GoalOptions::looked_from).
+//
+// The lazy evaluation visits states in Dijkstra order from a and stops as
+// soon as max|V_psi| * exp(-lambda * l) falls below the best U1 found: no
+// later state can beat it, since I(s) <= max|V_psi|. Ties go to the state
+// settled first (lower cost, then key order), so the lazy and the exhaustive
+// evaluation choose the same goal.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <optional>
+#include <unordered_set>
+#include <vector>
+
+#include "excov/runtime/lattice_search.hpp"
+#include "excov/runtime/queries.hpp"
+
+namespace excov {
+
+// kUtility: the paper's U1 (its "gain" planner and the goal of the
+// coverage planner). kNearest: classic frontier exploration, the nearest
+// candidate (lowest l_min, then key order) with I(s) > min_gain.
+enum class GoalRule { kUtility, kNearest };
+
+struct GoalOptions {
+  GoalRule rule = GoalRule::kUtility;
+  double lambda_per_s = 0.25;     // the paper's lambda, per second of flight
+  std::uint32_t min_gain = 0;     // a goal needs I(s) > min_gain (the paper: 0)
+  std::uint64_t max_cost_ms = kUnreachable - 1;  // search horizon
+  // States the MAV has already looked from: no candidates (a voxel a scan
+  // could not resolve must not draw the MAV back forever). Optional.
+  const std::unordered_set<LatticeState>* looked_from = nullptr;
+};
+
+struct GoalChoice {
+  std::optional<LatticeState> goal;  // none: no candidate with I(s) > min_gain
+  double utility = 0;
+  std::uint32_t gain = 0;            // I(goal)
+  std::uint64_t cost_ms = 0;         // l_min(a, goal)
+  std::size_t gain_queries = 0;      // I(s) evaluations made
+  std::size_t candidates_seen = 0;   // candidate states the search reached
+  std::size_t states_settled = 0;
+};
+
+// Known free with an unknown face neighbour inside `volume`.
+template <OccupancyMap M>
+bool is_frontier(const M& map, VoxelKey k, const KeyBox& volume) {
+  if (!volume.contains(k) || map.label(k) != Label::kFree) return false;
+  constexpr VoxelKey step[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+  for (const auto& d : step) {
+    const VoxelKey n = k + d;
+    if (volume.contains(n) && map.label(n) == Label::kUnknown) return true;
+  }
+  return false;
+}
+
+// How far (Chebyshev, voxels) a frontier voxel may be from a candidate's
+// position: the body's half extent plus one lattice step.
+inline std::int32_t candidate_reach(const Lattice& lat) {
+  std::int32_t extent = 0;
+  for (const auto& b : lat.body()) extent = std::max({extent, std::abs(int{b.dx}), std::abs(int{b.dy}), std::abs(int{b.dz})});
+  return extent + static_cast<std::int32_t>(lat.tables().metadata().lattice_spacing_voxels);
+}
+
+// Some frontier voxel within `reach` (Chebyshev) of p. `cells` is scratch.
+template <OccupancyMap M>
+bool near_frontier(const M& map, VoxelKey p, std::int32_t reach, const KeyBox& volume, std::vector<std::uint8_t>& cells) {
+  // The box of candidate voxels grown by one for their neighbours, read once.
+  const std::int32_t r = reach + 1, n = 2 * r + 1;
+  const KeyBox box{p + VoxelKey{-r, -r, -r}, p + VoxelKey{r, r, r}};
+  cells.resize(static_cast<std::size_t>(n) * n * n);
+  if constexpr (GatheringMap<M>) {
+    map.gather(box, cells.data());
+  } else {
+    std::size_t i = 0;
+    for (std::int32_t z = box.min.z; z <= box.max.z; ++z)
+      for (std::int32_t y = box.min.y; y <= box.max.y; ++y)
+        for (std::int32_t x = box.min.x; x <= box.max.x; ++x, ++i) cells[i] = pack_cell(map.label({x, y, z}), 0);
+  }
+  auto label = [&](std::int32_t x, std::int32_t y, std::int32_t z) {
+    return static_cast<Label>(cells[(static_cast<std::size_t>(z + r) * n + (y + r)) * n + (x + r)] & 3u);
+  };
+  constexpr std::int32_t step[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+  for (std::int32_t z = -reach; z <= reach; ++z)
+    for (std::int32_t y = -reach; y <= reach; ++y)
+      for (std::int32_t x = -reach; x <= reach; ++x) {
+        if (label(x, y, z) != Label::kFree || !volume.contains(p + VoxelKey{x, y, z})) continue;
+        for (const auto& d : step)
+          if (label(x + d[0], y + d[1], z + d[2]) == Label::kUnknown && volume.contains(p + VoxelKey{x + d[0], y + d[1], z + d[2]}))
+            return true;
+      }
+  return false;
+}
+
+namespace detail {
+// One pass of goal selection; `lazy` stops at the bound.
+template <OccupancyMap M>
+GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
+                       QueryScratch& query_scratch, bool lazy) {
+  GoalChoice best;
+  const Tables& t = space.lattice.tables();
+  const double max_gain = t.max_frustum_voxels();
+  const std::int32_t reach = candidate_reach(space.lattice);
+  std::vector<std::uint8_t> cells;
+  // The last position tested for frontier voxels (the yaws of one position
+  // are usually settled close together, so this saves most re-tests).
+  std::optional<VoxelKey> last_pos;
+  bool last_near = false;
+  dijkstra(space, a, o.max_cost_ms, search_scratch, [&](const SearchNode& n) {
+    ++best.states_settled;
+    const double discount = std::exp(-o.lambda_per_s * static_cast<double>(n.cost) / 1000.0);
+    if (lazy && best.goal && max_gain * discount < best.utility) return false;
+    if (n.parent == SearchNode::kNoParent) return true;  // a: the MAV has just looked from there
+    if (o.looked_from && o.looked_from->count(n.state)) return true;
+    if (!last_pos || *last_pos != n.state.position) {
+      last_pos = n.state.position;
+      last_near = near_frontier(space.map, n.state.position, reach, space.volume, cells);
+    }
+    if (!last_near) return true;
+    ++best.candidates_seen;
+    const auto gain = information_gain(space.map, t, n.state, query_scratch);
+    ++best.gain_queries;
+    if (!gain || gain.value() <= o.min_gain) return true;
+    const double u = gain.value() * discount;
+    if (!best.goal || u > best.utility) {
+      best.goal = n.state;
+      best.utility = u;
+      best.gain = gain.value();
+      best.cost_ms = n.cost;
+    }
+    return o.rule != GoalRule::kNearest;  // the nearest: the first one found
+  });
+  return best;
+}
+}  // namespace detail
+
+// U1 by lazy evaluation (the planner's).
+template <OccupancyMap M>
+GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
+                       QueryScratch& query_scratch) {
+  return detail::select_goal(space, a, o, search_scratch, query_scratch, true);
+}
+
+// U1 over every candidate: the reference the lazy evaluation must equal.
+template <OccupancyMap M>
+GoalChoice select_goal_exhaustive(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
+                                  QueryScratch& query_scratch) {
+  return detail::select_goal(space, a, o, search_scratch, query_scratch, false);
+}
+
+}  // namespace excov

@@ -1,0 +1,206 @@
+// Searches of the implicit lattice (lattice.hpp) with integer edge costs
+// (milliseconds, from the table):
+//   dijkstra        from a state to every state within a cost bound, settled
+//                   in order of cost; a visitor sees each settled state and
+//                   may stop the search (goal selection's lazy evaluation)
+//   backward        the same on reversed edges: l(s, goal) for every s
+//   astar           from a state to one goal, with the admissible heuristic
+//                   distance / the fastest move's speed
+// Ties are broken by the state's key order, so every search is
+// deterministic. The caller owns the SearchScratch (like QueryScratch): after
+// it has grown to the size of a search, a search allocates nothing.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "excov/runtime/lattice.hpp"
+
+namespace excov {
+
+inline constexpr std::uint64_t kUnreachable = std::numeric_limits<std::uint64_t>::max();
+
+// A settled state of the last search: its cost from the search's source (or
+// to its goal, for a backward search), and the edge it was reached by.
+struct SearchNode {
+  LatticeState state;
+  std::uint64_t cost = kUnreachable;
+  std::uint32_t parent = kNoParent;  // node index
+  PrimitiveId via{};                 // the primitive from parent to this state (to child, backward)
+  bool settled = false;
+  static constexpr std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
+};
+
+class SearchScratch {
+ public:
+  // The node of `s` in the last search, or nullptr when it was never reached.
+  [[nodiscard]] const SearchNode* find(LatticeState s) const {
+    if (slots_.empty()) return nullptr;
+    for (std::size_t i = slot_of(s);; i = (i + 1) & (slots_.size() - 1)) {
+      const Slot& sl = slots_[i];
+      if (sl.stamp != stamp_) return nullptr;
+      if (nodes_[sl.node].state == s) return &nodes_[sl.node];
+    }
+  }
+  [[nodiscard]] std::uint64_t cost(LatticeState s) const {
+    const SearchNode* n = find(s);
+    return n && n->settled ? n->cost : kUnreachable;
+  }
+  // The primitives from the source to `s` (forward search) or from `s` to
+  // the goal (backward search), in the order they are flown.
+  [[nodiscard]] std::vector<PrimitiveId> path(LatticeState s) const {
+    std::vector<PrimitiveId> out;
+    const SearchNode* n = find(s);
+    if (!n || !n->settled) return out;
+    for (; n->parent != SearchNode::kNoParent; n = &nodes_[n->parent]) out.push_back(n->via);
+    if (!backward_) std::reverse(out.begin(), out.end());
+    return out;
+  }
+  // Settled nodes of the last search, in the order they were settled.
+  [[nodiscard]] const std::vector<std::uint32_t>& settled_order() const { return order_; }
+  [[nodiscard]] const SearchNode& node(std::uint32_t i) const { return nodes_[i]; }
+  [[nodiscard]] std::size_t expanded() const { return order_.size(); }
+
+ private:
+  template <OccupancyMap M, class Visit>
+  friend void search(const FreeSpace<M>&, LatticeState, bool, std::uint64_t, SearchScratch&, Visit&&,
+                     std::optional<LatticeState>);
+
+  struct Slot {
+    std::uint32_t node = 0, stamp = 0;
+  };
+  struct HeapItem {
+    std::uint64_t key;  // cost + heuristic
+    LatticeState state;
+    std::uint32_t node;
+    // std::push_heap keeps the largest on top: invert, with the state as tie-break.
+    bool operator<(const HeapItem& o) const { return key != o.key ? key > o.key : state > o.state; }
+  };
+
+  [[nodiscard]] std::size_t slot_of(LatticeState s) const { return std::hash<LatticeState>{}(s) & (slots_.size() - 1); }
+  void reset(bool backward) {
+    backward_ = backward;
+    nodes_.clear();
+    heap_.clear();
+    order_.clear();
+    if (slots_.empty()) slots_.resize(1u << 12);
+    if (++stamp_ == 0) {  // wrapped: clear the stamps once
+      for (auto& s : slots_) s.stamp = 0;
+      stamp_ = 1;
+    }
+  }
+  // The node of s, created unreached if new.
+  std::uint32_t node_of(LatticeState s) {
+    if (2 * (nodes_.size() + 1) > slots_.size()) grow();
+    std::size_t i = slot_of(s);
+    for (;; i = (i + 1) & (slots_.size() - 1)) {
+      Slot& sl = slots_[i];
+      if (sl.stamp != stamp_) break;
+      if (nodes_[sl.node].state == s) return sl.node;
+    }
+    slots_[i] = {static_cast<std::uint32_t>(nodes_.size()), stamp_};
+    nodes_.push_back({s});
+    return slots_[i].node;
+  }
+  void grow() {
+    slots_.assign(slots_.size() * 2, Slot{});
+    for (std::uint32_t n = 0; n < nodes_.size(); ++n) {
+      std::size_t i = slot_of(nodes_[n].state);
+      while (slots_[i].stamp == stamp_) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = {n, stamp_};
+    }
+  }
+
+  std::vector<Slot> slots_;
+  std::vector<SearchNode> nodes_;
+  std::vector<HeapItem> heap_;
+  std::vector<std::uint32_t> order_;
+  std::uint32_t stamp_ = 0;
+  bool backward_ = false;
+};
+
+// The one search loop behind dijkstra, backward and astar. `visit(node)`
+// is called for each settled state in order; returning false stops.
+template <OccupancyMap M, class Visit>
+void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::uint64_t max_cost, SearchScratch& sc,
+            Visit&& visit, std::optional<LatticeState> goal) {
+  sc.reset(backward);
+  const Lattice& lat = space.lattice;
+  if (!space.volume.contains(source.position) || source.yaw.value() >= lat.yaw_count()) return;
+  const double vmax = lat.max_speed_um_per_ms(), s_um = lat.voxel_size_um();
+  auto h = [&](LatticeState s) -> std::uint64_t {
+    if (!goal) return 0;
+    const double dx = s.position.x - goal->position.x, dy = s.position.y - goal->position.y, dz = s.position.z - goal->position.z;
+    return static_cast<std::uint64_t>(std::floor(std::sqrt(dx * dx + dy * dy + dz * dz) * s_um / vmax * (1 - 1e-12)));
+  };
+  const std::uint32_t n0 = sc.node_of(source);
+  sc.nodes_[n0].cost = 0;
+  sc.heap_.push_back({h(source), source, n0});
+  while (!sc.heap_.empty()) {
+    std::pop_heap(sc.heap_.begin(), sc.heap_.end());
+    const SearchScratch::HeapItem top = sc.heap_.back();
+    sc.heap_.pop_back();
+    SearchNode& n = sc.nodes_[top.node];
+    if (n.settled || top.key != n.cost + h(n.state)) continue;  // a stale entry
+    n.settled = true;
+    sc.order_.push_back(top.node);
+    const LatticeState s = n.state;
+    const std::uint64_t cost = n.cost;
+    if (!visit(static_cast<const SearchNode&>(n))) return;
+    if (goal && s == *goal) return;
+    auto relax = [&](LatticeState t, PrimitiveId p, std::uint64_t c) {
+      if (c > max_cost) return;
+      const std::uint32_t m = sc.node_of(t);  // may grow nodes_: no references held across it
+      SearchNode& tn = sc.nodes_[m];
+      if (tn.settled || c >= tn.cost) return;
+      tn.cost = c;
+      tn.parent = top.node;
+      tn.via = p;
+      sc.heap_.push_back({c + h(t), t, m});
+      std::push_heap(sc.heap_.begin(), sc.heap_.end());
+    };
+    if (!backward) {
+      const auto [first, last] = lat.moves_from(s.yaw);
+      for (std::uint32_t i = first.value(); i < last.value(); ++i) {
+        const PrimitiveId p(i);
+        if (space.usable(s, p)) relax(lat.apply(s, p), p, cost + lat.primitive(p).cost_ms);
+      }
+    } else {
+      for (const PrimitiveId p : lat.moves_into(s.yaw)) {
+        const LatticeState from = lat.unapply(s, p);
+        if (space.volume.contains(from.position) && space.usable(from, p)) relax(from, p, cost + lat.primitive(p).cost_ms);
+      }
+    }
+  }
+}
+
+// Every state reachable from `source` within `max_cost`; `visit` as above.
+template <OccupancyMap M, class Visit>
+void dijkstra(const FreeSpace<M>& space, LatticeState source, std::uint64_t max_cost, SearchScratch& scratch, Visit&& visit) {
+  search(space, source, false, max_cost, scratch, visit, std::nullopt);
+}
+template <OccupancyMap M>
+void dijkstra(const FreeSpace<M>& space, LatticeState source, std::uint64_t max_cost, SearchScratch& scratch) {
+  search(space, source, false, max_cost, scratch, [](const SearchNode&) { return true; }, std::nullopt);
+}
+
+// l(s, goal) for every s within `max_cost` of the goal (reversed edges).
+template <OccupancyMap M>
+void backward(const FreeSpace<M>& space, LatticeState goal, std::uint64_t max_cost, SearchScratch& scratch) {
+  search(space, goal, true, max_cost, scratch, [](const SearchNode&) { return true; }, std::nullopt);
+}
+
+// The cost of a cheapest path from `source` to `goal`, or kUnreachable;
+// scratch.path(goal) gives its primitives.
+template <OccupancyMap M>
+std::uint64_t astar(const FreeSpace<M>& space, LatticeState source, LatticeState goal, SearchScratch& scratch,
+                    std::uint64_t max_cost = kUnreachable - 1) {
+  search(space, source, false, max_cost, scratch, [](const SearchNode&) { return true; }, goal);
+  return scratch.cost(goal);
+}
+
+}  // namespace excov

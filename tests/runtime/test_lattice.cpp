@@ -1,0 +1,276 @@
+// The lattice and its searches against a naive fixed point written here
+// (every state of a box, every primitive, relaxed until nothing changes),
+// and goal selection's lazy U1 against the exhaustive evaluation, on random
+// maps of the tiny table.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <set>
+
+#include "excov/runtime/goal_selection.hpp"
+#include "excov/runtime/lattice.hpp"
+#include "excov/runtime/lattice_search.hpp"
+#include "excov/runtime/voxel_map.hpp"
+#include "support/tiny_table.hpp"
+
+using excov::FreeSpace;
+using excov::KeyBox;
+using excov::Label;
+using excov::LatticeState;
+using excov::PrimitiveId;
+using excov::VoxelKey;
+using excov::VoxelMap;
+using excov::YawBin;
+
+namespace {
+
+struct Fixture {
+  excov::test::BuiltTable built = excov::test::build(excov::test::tiny_config());
+  excov::Tables tables = std::move(excov::Tables::from_memory(built.bytes(), "tiny").value());
+  excov::Lattice lattice{tables};
+};
+Fixture& fx() {
+  static Fixture f;
+  return f;
+}
+
+// A random map over `box`: free with probability p_free, else occupied or unknown.
+VoxelMap random_map(std::uint32_t seed, const KeyBox& box, double p_free, double p_occupied) {
+  VoxelMap m(fx().tables.voxel_size_um());
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int z = box.min.z; z <= box.max.z; ++z)
+    for (int y = box.min.y; y <= box.max.y; ++y)
+      for (int x = box.min.x; x <= box.max.x; ++x) {
+        const double r = u(rng);
+        if (r < p_free) m.set_label({x, y, z}, Label::kFree);
+        else if (r < p_free + p_occupied) m.set_label({x, y, z}, Label::kOccupied);
+      }
+  return m;
+}
+
+// The naive reference: costs of every state of `volume` from `source`, by
+// relaxing every edge of every state until nothing changes. An edge is
+// usable when its end is in the volume and every swath voxel is free.
+std::map<LatticeState, std::uint64_t> fixed_point(const VoxelMap& m, const KeyBox& volume, LatticeState source) {
+  const auto& tv = fx().tables.view();
+  std::map<LatticeState, std::uint64_t> cost{{source, 0}};
+  for (bool changed = true; changed;) {
+    changed = false;
+    const auto snapshot = cost;
+    for (const auto& [s, c] : snapshot) {
+      for (std::uint32_t p = tv.primitive_begin(s.yaw.value()); p < tv.yaws()[s.yaw.value()].primitive_end; ++p) {
+        const auto& r = tv.primitives()[p];
+        const LatticeState t{{s.position.x + r.dx, s.position.y + r.dy, s.position.z + r.dz}, YawBin(r.end_yaw)};
+        if (!volume.contains(t.position)) continue;
+        bool ok = true;
+        for (const auto& v : tv.swath_of(p)) ok = ok && m.label({s.position.x + v.dx, s.position.y + v.dy, s.position.z + v.dz}) == Label::kFree;
+        if (!ok) continue;
+        const auto it = cost.find(t);
+        if (it == cost.end() || c + r.cost_ms < it->second) {
+          cost[t] = c + r.cost_ms;
+          changed = true;
+        }
+      }
+    }
+  }
+  return cost;
+}
+
+}  // namespace
+
+TEST(Lattice, SuccessorsArePrimitivesAndPredecessorsInvertThem) {
+  const auto& lat = fx().lattice;
+  std::size_t into = 0;
+  for (std::uint16_t y = 0; y < lat.yaw_count(); ++y) {
+    const auto [first, last] = lat.moves_from(YawBin(y));
+    EXPECT_LT(first, last);
+    for (std::uint32_t p = first.value(); p < last.value(); ++p) {
+      EXPECT_EQ(lat.primitive(PrimitiveId(p)).start_yaw, y);
+      const LatticeState s{{3, -2, 1}, YawBin(y)};
+      EXPECT_EQ(lat.unapply(lat.apply(s, PrimitiveId(p)), PrimitiveId(p)), s);
+    }
+    for (const PrimitiveId p : lat.moves_into(YawBin(y))) EXPECT_EQ(lat.primitive(p).end_yaw, y);
+    into += lat.moves_into(YawBin(y)).size();
+  }
+  EXPECT_EQ(into, fx().tables.view().primitives().size());
+  // Tiny config: 1 m/s, so a 0.1 m move costs 100 ms: 1000 um per ms; the
+  // costs are rounded up, so no move is faster.
+  EXPECT_LE(lat.max_speed_um_per_ms(), 1000.0);
+  EXPECT_GT(lat.max_speed_um_per_ms(), 990.0);
+  EXPECT_FALSE(lat.body().empty());
+}
+
+TEST(Lattice, DijkstraEqualsTheNaiveFixedPointOnRandomMaps) {
+  const auto& lat = fx().lattice;
+  const KeyBox volume{{-6, -6, -1}, {6, 6, 2}};
+  const KeyBox map_box{{-9, -9, -4}, {9, 9, 5}};
+  std::size_t compared = 0;
+  excov::SearchScratch sc;
+  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+    const VoxelMap m = random_map(seed, map_box, 0.80 + 0.015 * seed, 0.05);
+    const LatticeState src{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
+    const auto ref = fixed_point(m, volume, src);
+    const FreeSpace<VoxelMap> space{m, volume, lat};
+    excov::dijkstra(space, src, excov::kUnreachable - 1, sc);
+    std::size_t settled = 0;
+    for (std::uint32_t i : sc.settled_order()) {
+      const auto& n = sc.node(i);
+      ++settled;
+      ASSERT_TRUE(ref.count(n.state)) << "seed " << seed;
+      EXPECT_EQ(n.cost, ref.at(n.state)) << "seed " << seed;
+      EXPECT_TRUE(volume.contains(n.state.position));
+    }
+    EXPECT_EQ(settled, ref.size()) << "seed " << seed;
+    // Settled in nondecreasing cost, ties in key order: deterministic.
+    for (std::size_t k = 1; k < sc.settled_order().size(); ++k) {
+      const auto& a = sc.node(sc.settled_order()[k - 1]);
+      const auto& b = sc.node(sc.settled_order()[k]);
+      EXPECT_TRUE(a.cost < b.cost || (a.cost == b.cost && a.state < b.state));
+    }
+    compared += ref.size();
+  }
+  EXPECT_GT(compared, 2000u);
+}
+
+TEST(Lattice, PathsReplayAndBackwardAndAStarAgreeWithDijkstra) {
+  const auto& lat = fx().lattice;
+  const KeyBox volume{{-6, -6, -1}, {6, 6, 2}};
+  const VoxelMap m = random_map(77, {{-9, -9, -4}, {9, 9, 5}}, 0.93, 0.03);
+  const FreeSpace<VoxelMap> space{m, volume, lat};
+  const LatticeState a{{0, 0, 0}, YawBin(0)};
+  excov::SearchScratch fwd, bwd, star;
+  excov::dijkstra(space, a, excov::kUnreachable - 1, fwd);
+  std::mt19937 rng(3);
+  std::size_t checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const auto& goal = fwd.node(fwd.settled_order()[rng() % fwd.settled_order().size()]).state;
+    const std::uint64_t c = fwd.cost(goal);
+    // The path flies real primitives, each usable, ending at the goal, costing c.
+    LatticeState s = a;
+    std::uint64_t sum = 0;
+    for (const PrimitiveId p : fwd.path(goal)) {
+      ASSERT_EQ(lat.primitive(p).start_yaw, s.yaw.value());
+      EXPECT_TRUE(space.usable(s, p));
+      sum += lat.primitive(p).cost_ms;
+      s = lat.apply(s, p);
+    }
+    EXPECT_EQ(s, goal);
+    EXPECT_EQ(sum, c);
+    EXPECT_EQ(excov::astar(space, a, goal, star), c);
+    // l(a, goal) from the backward search over reversed edges.
+    excov::backward(space, goal, excov::kUnreachable - 1, bwd);
+    EXPECT_EQ(bwd.cost(a), c);
+    s = a;
+    for (const PrimitiveId p : bwd.path(a)) s = lat.apply(s, p);
+    EXPECT_EQ(s, goal);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 40u);
+  // A cost bound stops the search there.
+  excov::dijkstra(space, a, 500, fwd);
+  for (std::uint32_t i : fwd.settled_order()) EXPECT_LE(fwd.node(i).cost, 500u);
+}
+
+TEST(Lattice, UnknownBlocksAndTheStartBodyIsFree) {
+  const auto& lat = fx().lattice;
+  VoxelMap m(fx().tables.voxel_size_um());  // all unknown
+  const LatticeState a{{0, 0, 0}, YawBin(0)};
+  excov::SearchScratch sc;
+  excov::dijkstra(FreeSpace<VoxelMap>{m, excov::kKeyRange, lat}, a, excov::kUnreachable - 1, sc);
+  EXPECT_EQ(sc.expanded(), 1u);  // nowhere to go: every swath is unknown
+  // With the body exempt, turning in place is possible (its swath is the body).
+  const FreeSpace<VoxelMap> exempt{m, excov::kKeyRange, lat, true, a.position};
+  excov::dijkstra(exempt, a, excov::kUnreachable - 1, sc);
+  std::set<VoxelKey> positions;
+  for (std::uint32_t i : sc.settled_order()) positions.insert(sc.node(i).state.position);
+  EXPECT_EQ(positions, (std::set<VoxelKey>{a.position}));
+  EXPECT_EQ(sc.expanded(), lat.yaw_count());
+  // Known free space ahead opens straight moves, inside the volume only.
+  for (int x = -3; x <= 8; ++x)
+    for (int y = -3; y <= 3; ++y)
+      for (int z = -2; z <= 2; ++z) m.set_label({x, y, z}, Label::kFree);
+  const FreeSpace<VoxelMap> boxed{m, {{-1, -1, -1}, {3, 1, 1}}, lat, true, a.position};
+  excov::dijkstra(boxed, a, excov::kUnreachable - 1, sc);
+  bool moved = false;
+  for (std::uint32_t i : sc.settled_order()) {
+    EXPECT_TRUE(boxed.volume.contains(sc.node(i).state.position));
+    moved = moved || sc.node(i).state.position.x > 0;
+  }
+  EXPECT_TRUE(moved);
+}
+
+TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
+  const auto& lat = fx().lattice;
+  const auto& t = fx().tables;
+  const KeyBox volume{{-10, -10, -2}, {10, 10, 3}};
+  excov::SearchScratch sc;
+  excov::QueryScratch qs(t);
+  std::size_t lazy_queries = 0, full_queries = 0, found = 0;
+  for (std::uint32_t seed = 1; seed <= 30; ++seed) {
+    // Explored near the start, unknown further out.
+    VoxelMap m(t.voxel_size_um());
+    std::mt19937 rng(seed);
+    const int r = 3 + static_cast<int>(seed % 5);
+    for (int z = -2; z <= 3; ++z)
+      for (int y = -10; y <= 10; ++y)
+        for (int x = -10; x <= 10; ++x)
+          if (std::max(std::abs(x), std::abs(y)) <= r) m.set_label({x, y, z}, rng() % 20 == 0 && std::abs(x) + std::abs(y) > 3 ? Label::kOccupied : Label::kFree);
+    const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
+    excov::GoalOptions o;
+    o.lambda_per_s = 0.1 + 0.1 * (seed % 7);
+    const FreeSpace<VoxelMap> space{m, volume, lat, true, a.position};
+    const auto lazy = excov::select_goal(space, a, o, sc, qs);
+    const auto full = excov::select_goal_exhaustive(space, a, o, sc, qs);
+    ASSERT_EQ(lazy.goal.has_value(), full.goal.has_value()) << "seed " << seed;
+    if (lazy.goal) {
+      EXPECT_EQ(*lazy.goal, *full.goal) << "seed " << seed;
+      EXPECT_EQ(lazy.utility, full.utility);
+      EXPECT_EQ(lazy.gain, full.gain);
+      EXPECT_EQ(lazy.cost_ms, full.cost_ms);
+      // The chosen goal is a candidate: near a frontier voxel.
+      std::vector<std::uint8_t> cells;
+      EXPECT_TRUE(excov::near_frontier(m, lazy.goal->position, excov::candidate_reach(lat), volume, cells));
+      ++found;
+    }
+    EXPECT_LE(lazy.gain_queries, full.gain_queries);
+    lazy_queries += lazy.gain_queries;
+    full_queries += full.gain_queries;
+  }
+  EXPECT_GE(found, 25u);
+  EXPECT_LT(lazy_queries, full_queries);  // lazy evaluation saves queries
+  RecordProperty("lazy_gain_queries", static_cast<int>(lazy_queries));
+  RecordProperty("exhaustive_gain_queries", static_cast<int>(full_queries));
+  std::printf("I(s) queries: lazy %zu, exhaustive %zu over 30 maps\n", lazy_queries, full_queries);
+}
+
+TEST(GoalSelection, NothingLeftToExploreStops) {
+  // A closed, fully known room: no frontier voxel, so no goal.
+  const auto& lat = fx().lattice;
+  const auto& t = fx().tables;
+  VoxelMap m(t.voxel_size_um());
+  for (int z = -4; z <= 4; ++z)
+    for (int y = -6; y <= 6; ++y)
+      for (int x = -6; x <= 6; ++x)
+        m.set_label({x, y, z}, std::max({std::abs(x), std::abs(y), std::abs(z)}) >= 4 ? Label::kOccupied : Label::kFree);
+  excov::SearchScratch sc;
+  excov::QueryScratch qs(t);
+  const LatticeState a{{0, 0, 0}, YawBin(0)};
+  const auto g = excov::select_goal(FreeSpace<VoxelMap>{m, {{-6, -6, -4}, {6, 6, 4}}, lat, true, a.position}, a, {}, sc, qs);
+  EXPECT_FALSE(g.goal);
+  EXPECT_EQ(g.candidates_seen, 0u);
+  // Unknown space outside the flight volume is no frontier either: a known
+  // free box whose unknown surroundings lie outside the volume has no goal;
+  // widen the volume by one voxel and its -x side becomes a frontier.
+  VoxelMap open(t.voxel_size_um());
+  for (int z = -2; z <= 2; ++z)
+    for (int y = -6; y <= 6; ++y)
+      for (int x = -6; x <= 6; ++x) open.set_label({x, y, z}, Label::kFree);
+  const KeyBox tight{{-6, -6, -2}, {6, 6, 2}};
+  EXPECT_FALSE(excov::select_goal(FreeSpace<VoxelMap>{open, tight, lat, true, a.position}, a, {}, sc, qs).goal);
+  const KeyBox wider{{-7, -6, -2}, {6, 6, 2}};
+  const auto g2 = excov::select_goal(FreeSpace<VoxelMap>{open, wider, lat, true, a.position}, a, {}, sc, qs);
+  ASSERT_TRUE(g2.goal);
+  EXPECT_GT(g2.gain, 0u);
+}
