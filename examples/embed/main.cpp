@@ -1,9 +1,11 @@
 // A minimal on-board consumer: map a table, build a map with one wall, ask
-// the three queries. Builds against the runtime alone (no CGAL, OpenCV,
-// Boost): see tests/tools/embed_test.sh.
+// the three queries, then ask the exploration planner for a first move.
+// Builds against the runtime alone (no CGAL, OpenCV, Boost): see
+// tests/tools/embed_test.sh.
 //   embed TABLE.excov
 #include <cstdio>
 
+#include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/voxel_map.hpp"
 
@@ -34,7 +36,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "query failed\n");
     return 1;
   }
-  std::printf("I_empty=%u I_wall=%u C=%u marked=%u C_after=%u\n", empty.value(), wall_gain.value(), cover.value(),
-              marked.value(), again.value());
+  // The space in front of the wall is known free, the rest unknown: the
+  // planner picks a goal by U1 and returns the first move towards it.
+  for (int z = -4; z <= 4; ++z)
+    for (int y = -8; y <= 8; ++y)
+      for (int x = -4; x <= 4; ++x) map.set_label({x, y, z}, excov::Label::kFree);
+  const excov::Lattice lattice(*tables);
+  excov::ExplorationPlanner planner(lattice, {});
+  const auto move = planner.next(map, s);
+  std::printf("I_empty=%u I_wall=%u C=%u marked=%u C_after=%u planned=%d\n", empty.value(), wall_gain.value(), cover.value(),
+              marked.value(), again.value(), move ? 1 : 0);
   return 0;
 }

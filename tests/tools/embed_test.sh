@@ -26,4 +26,5 @@ get() { sed "s/.*$1=\([0-9]*\).*/\1/" <<< "$out"; }
 [ "$(get C)" -gt 0 ] || { echo "FAIL: a wall in view gave no coverage"; exit 1; }
 [ "$(get marked)" = "$(get C)" ] || { echo "FAIL: mark_observed returned $(get marked), coverage_gain $(get C)"; exit 1; }
 [ "$(get C_after)" = 0 ] || { echo "FAIL: coverage after mark_observed should be 0"; exit 1; }
+[ "$(get planned)" = 1 ] || { echo "FAIL: the planner found no first move"; exit 1; }
 echo "ok: embed example built against the runtime alone and ran"
