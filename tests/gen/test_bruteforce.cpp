@@ -19,6 +19,7 @@
 namespace fmt = excov::format;
 using Key = std::array<int, 3>;
 using excov::test::Cam;
+using excov::test::holds_camera;
 using excov::test::dot;
 using excov::test::sub;
 using excov::test::V3;
@@ -79,13 +80,6 @@ Key rotated(const fmt::VoxelRecord& r, unsigned q) {
   return {dx, dy, r.dz};
 }
 
-// The closed cube of k holds the camera centre (the MAV stands there): such
-// a voxel is neither in V_psi nor an occluder.
-bool holds_camera(const Cam& cam, const Key& k) {
-  for (int a = 0; a < 3; ++a)
-    if (cam.c[a] < k[a] || cam.c[a] > k[a] + 1) return false;
-  return true;
-}
 
 }  // namespace
 

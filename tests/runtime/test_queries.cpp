@@ -73,14 +73,7 @@ std::vector<VoxelKey> occupied_in_box(const VoxelMap& map, const excov::Tables& 
   return out;
 }
 
-// The closed cube of k holds the camera centre: the MAV stands there, and
-// by definition (docs/runtime.md) such a voxel hides nothing.
-bool holds_camera(const Cam& cam, const VoxelKey& k) {
-  const double kk[3] = {double(k.x), double(k.y), double(k.z)};
-  for (int a = 0; a < 3; ++a)
-    if (cam.c[a] < kk[a] || cam.c[a] > kk[a] + 1) return false;
-  return true;
-}
+bool holds_camera(const Cam& cam, const VoxelKey& k) { return excov::test::holds_camera(cam, {k.x, k.y, k.z}); }
 
 double dist_point_cube(const V3& p, const VoxelKey& k) {
   const double kk[3] = {double(k.x), double(k.y), double(k.z)};

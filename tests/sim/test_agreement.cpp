@@ -24,8 +24,8 @@
 #include "excov/runtime/tables.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "office_world.hpp"
+#include "support/built_tables.hpp"
 #include "support/reference_config.hpp"
-#include "table_builder.hpp"
 #include "truth_lattice.hpp"
 #include "world_loader.hpp"
 
@@ -38,14 +38,8 @@ namespace {
 
 const std::string kData = std::string(EXCOV_SOURCE_DIR) + "/../shared/data/environments/";
 
-struct Fixture {
-  excov::gen::Config config = excov::test::reference_config();
-  std::vector<std::uint64_t> image = excov::gen::build_table(config, {}).image;
-  excov::Tables tables = std::move(
-      excov::Tables::from_memory({reinterpret_cast<const std::byte*>(image.data()), image.size() * 8}, "reference").value());
-};
-const Fixture& fx() {
-  static const Fixture f;
+const excov::test::BuiltTables& fx() {
+  static const excov::test::BuiltTables f = excov::test::build_tables(excov::test::reference_config());
   return f;
 }
 
@@ -254,23 +248,22 @@ Tally compare(const WorldGrid& w, std::size_t count, std::uint32_t seed, const c
 // office with 1 disagreement, 268,589 on office_surface.pcd with 9, every
 // one an edge tie. The bound is 99.99 % each way, and no disagreement of
 // another cause.
-void expect_agreement(const Tally& t, std::size_t min_faces) {
+void expect_agreement(const Tally& t, std::size_t states, std::size_t min_faces) {
+  EXPECT_EQ(t.states, states);
   EXPECT_GT(t.both, min_faces);
   const double total_rt = static_cast<double>(t.both + t.only_runtime), total_mt = static_cast<double>(t.both + t.only_metric);
   EXPECT_GE(t.both / total_rt, 0.9999) << t.only_runtime << " faces counted by the runtime alone";
   EXPECT_GE(t.both / total_mt, 0.9999) << t.only_metric << " faces counted by the metric alone";
   EXPECT_EQ(t.unexplained_runtime, 0u);
   EXPECT_EQ(t.unexplained_metric, 0u);
+  ::testing::Test::RecordProperty("faces_both", static_cast<int>(t.both));
+  ::testing::Test::RecordProperty("faces_runtime_only", static_cast<int>(t.only_runtime));
+  ::testing::Test::RecordProperty("faces_metric_only", static_cast<int>(t.only_metric));
 }
 
 TEST(Agreement, RuntimeCoverageAndTheMetricSeeTheSameFacesOnTheOffice) {
   const auto w = excov::sim::make_office({});
-  const Tally t = compare(w, 300, 5, "office");
-  EXPECT_EQ(t.states, 300u);
-  expect_agreement(t, 300u * 300);
-  RecordProperty("faces_both", static_cast<int>(t.both));
-  RecordProperty("faces_runtime_only", static_cast<int>(t.only_runtime));
-  RecordProperty("faces_metric_only", static_cast<int>(t.only_metric));
+  expect_agreement(compare(w, 300, 5, "office"), 300, 300u * 300);
 }
 
 TEST(Agreement, RuntimeCoverageAndTheMetricSeeTheSameFacesOnARealScan) {
@@ -279,10 +272,5 @@ TEST(Agreement, RuntimeCoverageAndTheMetricSeeTheSameFacesOnARealScan) {
   o.add_floor = true;
   o.add_ceiling = true;
   const auto w = excov::sim::load_world(kData + "office_surface.pcd", o);
-  const Tally t = compare(w, 300, 11, "office_surface.pcd");
-  EXPECT_EQ(t.states, 300u);
-  expect_agreement(t, 300u * 300);
-  RecordProperty("faces_both", static_cast<int>(t.both));
-  RecordProperty("faces_runtime_only", static_cast<int>(t.only_runtime));
-  RecordProperty("faces_metric_only", static_cast<int>(t.only_metric));
+  expect_agreement(compare(w, 300, 11, "office_surface.pcd"), 300, 300u * 300);
 }

@@ -15,8 +15,8 @@
 #include "excov/runtime/lattice.hpp"
 #include "pilot.hpp"
 #include "pilot_run.hpp"
+#include "support/built_tables.hpp"
 #include "support/reference_config.hpp"
-#include "table_builder.hpp"
 
 using excov::VoxelKey;
 using excov::sim::WorldGrid;
@@ -24,11 +24,9 @@ using excov::sim::WorldGrid;
 namespace {
 
 struct Fixture {
-  excov::gen::Config config = excov::test::reference_config();
-  std::vector<std::uint64_t> image = excov::gen::build_table(config, {}).image;
-  excov::Tables tables = std::move(
-      excov::Tables::from_memory({reinterpret_cast<const std::byte*>(image.data()), image.size() * 8}, "reference").value());
-  excov::Lattice lattice{tables};
+  excov::test::BuiltTables built = excov::test::build_tables(excov::test::reference_config());
+  const excov::gen::Config& config = built.config;
+  excov::Lattice lattice{built.tables};
   excov::gen::CameraModel camera{config.camera};
   excov::sim::TruthLattice truth_lattice{config, camera};
 };

@@ -17,8 +17,8 @@
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/tables.hpp"
 #include "excov/runtime/voxel_map.hpp"
+#include "support/built_tables.hpp"
 #include "support/reference_config.hpp"
-#include "table_builder.hpp"
 
 using excov::Label;
 using excov::LatticeState;
@@ -29,23 +29,14 @@ using excov::sim::WorldGrid;
 
 namespace {
 
-struct Built {
-  excov::gen::Config config;
-  std::vector<std::uint64_t> image;
-  excov::Tables tables;
-};
-Built build(const excov::gen::Config& c) {
-  auto image = excov::gen::build_table(c, {}).image;
-  auto t = excov::Tables::from_memory({reinterpret_cast<const std::byte*>(image.data()), image.size() * 8}, c.name);
-  if (!t) throw std::runtime_error(t.error().message);
-  return {c, std::move(image), std::move(t.value())};
-}
+using Built = excov::test::BuiltTables;
+using excov::test::build_tables;
 const Built& reference() {
-  static const Built b = build(excov::test::reference_config());
+  static const Built b = build_tables(excov::test::reference_config());
   return b;
 }
 const Built& stereo() {
-  static const Built b = build(excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/stereo-752x480.yaml"));
+  static const Built b = build_tables(excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/stereo-752x480.yaml"));
   return b;
 }
 

@@ -48,6 +48,15 @@ inline Quad project_face(const Cam& cam, const std::array<int, 3>& key, int dir,
   return q;
 }
 
+// The closed cube of voxel `key` holds the camera centre: the MAV stands
+// there, so by definition (docs/format.md 8.1) the voxel neither is in V_psi
+// nor hides anything.
+inline bool holds_camera(const Cam& cam, const std::array<int, 3>& key) {
+  for (int a = 0; a < 3; ++a)
+    if (cam.c[a] < key[a] || cam.c[a] > key[a] + 1) return false;
+  return true;
+}
+
 // All four corners of face `dir` of voxel `key` are in front of the camera.
 inline bool face_in_front(const Cam& cam, const std::array<int, 3>& key, int dir) {
   const int a = dir / 2, b = (a + 1) % 3, c = (a + 2) % 3;

@@ -58,18 +58,6 @@ struct GoalChoice {
   std::size_t states_settled = 0;
 };
 
-// Known free with an unknown face neighbour inside `volume`.
-template <OccupancyMap M>
-bool is_frontier(const M& map, VoxelKey k, const KeyBox& volume) {
-  if (!volume.contains(k) || map.label(k) != Label::kFree) return false;
-  constexpr VoxelKey step[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
-  for (const auto& d : step) {
-    const VoxelKey n = k + d;
-    if (volume.contains(n) && map.label(n) == Label::kUnknown) return true;
-  }
-  return false;
-}
-
 // How far (Chebyshev, voxels) a frontier voxel may be from a candidate's
 // position: the body's half extent plus one lattice step.
 inline std::int32_t candidate_reach(const Lattice& lat) {
