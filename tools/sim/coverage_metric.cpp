@@ -11,7 +11,7 @@ const int kStep[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1
 }
 
 CoverageMetric::CoverageMetric(const WorldGrid& truth, const gen::Config& config)
-    : truth_(truth), config_(config), model_(config.camera) {
+    : truth_(truth), config_(config), model_(config.camera), range_(gen::depth_range_voxels(config)) {
   // Free space connected to the start.
   const VoxelKey lo = truth.min();
   auto id = [&](VoxelKey k) { return truth.cell_index(k); };
@@ -62,7 +62,7 @@ std::vector<Face> CoverageMetric::faces_seen(const CameraPose& pose) const {
   const double s = truth_.voxel_size();
   const Eigen::Vector3d C = camera_centre_voxels(pose, s);  // voxel units
   const Eigen::Matrix3d Rcw = pose.R_wc.transpose();
-  const gen::DepthRange range = gen::depth_range_voxels(config_);  // the one near-plane rule
+  const gen::DepthRange& range = range_;
   const double cov = range.coverage;
   const double cos_max = std::cos(config_.theta_max_deg * M_PI / 180.0);
   const gen::CameraModel& model = model_;

@@ -22,6 +22,7 @@
 #include "camera_model.hpp"
 #include "config.hpp"
 #include "depth_camera.hpp"
+#include "depth_range.hpp"
 #include "world_grid.hpp"
 
 namespace excov::sim {
@@ -79,6 +80,7 @@ class CoverageMetric {
   const WorldGrid& truth_;
   gen::Config config_;
   gen::CameraModel model_;  // pixel rays and distortion: built once, not per pose
+  gen::DepthRange range_;   // the one near-plane rule, in voxel units: also once
   std::vector<char> reachable_;  // per truth cell
   std::size_t reachable_count_ = 0;
   std::unordered_set<std::uint64_t> exposed_, observed_;
