@@ -31,3 +31,12 @@ motion:
 coverage:
   theta_max_deg: 60
   min_pixels: 12
+planner:                      # excov-sim's planner (not table geometry: not in the table or its signature)
+  lambda: 0.25                # U1's lambda, per second of flight
+  kappa: 1.5                  # coverage budget B = kappa * l_min(a, b)
+  samples: 40                 # N sampled states for the coverage path
+  solver: heuristic           # heuristic | cbc
+  time_limit_s: 3             # the solver's time budget, s
+  replan_fraction: 0.5        # replan when I(goal) drops below this fraction of its value at selection
+  min_gain: 0                 # stop when no candidate goal has I(s) > min_gain
+  seed: 1                     # sampling seed

@@ -171,3 +171,110 @@ TEST(Config, SensorModelOutOfRange) {
   expect_error(base + "sensor_model:\n  clamp: [0.1]\n", {"sensor_model.clamp", "a list of 2 numbers"});
   expect_error(base + "sensor_model:\n  sigmaa: 0.1\n", {"sensor_model.sigmaa", "unknown field"});
 }
+
+// The planner section: values from the PlannerConfig spec (docs/config.md).
+TEST(Config, PlannerDefaults) {
+  const auto p = excov::test::tiny_config().planner;  // no planner section
+  EXPECT_DOUBLE_EQ(p.lambda_per_s, 0.25);
+  EXPECT_DOUBLE_EQ(p.kappa, 1.5);
+  EXPECT_EQ(p.samples, 40);
+  EXPECT_EQ(p.solver, "heuristic");
+  EXPECT_DOUBLE_EQ(p.time_limit_s, 3);
+  EXPECT_DOUBLE_EQ(p.replan_fraction, 0.5);
+  EXPECT_EQ(p.min_gain, 0);
+  EXPECT_EQ(p.seed, 1u);
+  for (const char* f : {"reference.yaml", "stereo-752x480.yaml"}) {  // they spell out the defaults
+    const auto s = excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/" + f).planner;
+    EXPECT_DOUBLE_EQ(s.lambda_per_s, p.lambda_per_s) << f;
+    EXPECT_DOUBLE_EQ(s.kappa, p.kappa) << f;
+    EXPECT_EQ(s.samples, p.samples) << f;
+    EXPECT_EQ(s.solver, p.solver) << f;
+    EXPECT_DOUBLE_EQ(s.time_limit_s, p.time_limit_s) << f;
+    EXPECT_DOUBLE_EQ(s.replan_fraction, p.replan_fraction) << f;
+    EXPECT_EQ(s.min_gain, p.min_gain) << f;
+    EXPECT_EQ(s.seed, p.seed) << f;
+  }
+}
+
+TEST(Config, PlannerValues) {
+  const auto p = parse_config(std::string(excov::test::kTinyYaml) +
+                                  "planner:\n  lambda: 0.1\n  kappa: 2\n  samples: 1000\n  solver: cbc\n"
+                                  "  time_limit_s: 0.5\n  replan_fraction: 1\n  min_gain: 7\n  seed: 4294967295\n",
+                              "cam.yaml")
+                     .planner;
+  EXPECT_DOUBLE_EQ(p.lambda_per_s, 0.1);
+  EXPECT_DOUBLE_EQ(p.kappa, 2);
+  EXPECT_EQ(p.samples, 1000);
+  EXPECT_EQ(p.solver, "cbc");
+  EXPECT_DOUBLE_EQ(p.time_limit_s, 0.5);
+  EXPECT_DOUBLE_EQ(p.replan_fraction, 1);
+  EXPECT_EQ(p.min_gain, 7);
+  EXPECT_EQ(p.seed, 4294967295u);
+  // The closed ends of the ranges, and a partial section keeps the other defaults.
+  const auto q = parse_config(std::string(excov::test::kTinyYaml) +
+                                  "planner:\n  lambda: 0\n  kappa: 1\n  samples: 1\n  replan_fraction: 0\n  seed: 0\n",
+                              "cam.yaml")
+                     .planner;
+  EXPECT_DOUBLE_EQ(q.lambda_per_s, 0);
+  EXPECT_DOUBLE_EQ(q.kappa, 1);
+  EXPECT_EQ(q.samples, 1);
+  EXPECT_DOUBLE_EQ(q.replan_fraction, 0);
+  EXPECT_EQ(q.seed, 0u);
+  EXPECT_EQ(q.solver, "heuristic");
+  EXPECT_DOUBLE_EQ(q.time_limit_s, 3);
+  EXPECT_EQ(q.min_gain, 0);
+}
+
+TEST(Config, PlannerOutOfRange) {
+  const std::string base = std::string(excov::test::kTinyYaml) + "planner:\n  ";
+  expect_error(base + "lambda: -0.1\n", {"planner.lambda", ">= 0", "'-0.1'"});
+  expect_error(base + "lambda: fast\n", {"planner.lambda", "a number", "'fast'"});
+  expect_error(base + "kappa: 0.9\n", {"planner.kappa", ">= 1", "'0.9'"});
+  expect_error(base + "samples: 0\n", {"planner.samples", "[1, 1000]", "'0'"});
+  expect_error(base + "samples: 1001\n", {"planner.samples", "[1, 1000]", "'1001'"});
+  expect_error(base + "samples: 2.5\n", {"planner.samples", "whole number", "'2.5'"});
+  expect_error(base + "solver: gurobi\n", {"planner.solver", "'heuristic' or 'cbc'", "'gurobi'"});
+  expect_error(base + "solver: [cbc]\n", {"planner.solver", "'heuristic' or 'cbc'", "a list of 1"});
+  expect_error(base + "time_limit_s: 0\n", {"planner.time_limit_s", "> 0", "'0'"});
+  expect_error(base + "replan_fraction: 1.5\n", {"planner.replan_fraction", "[0, 1]", "'1.5'"});
+  expect_error(base + "replan_fraction: -0.1\n", {"planner.replan_fraction", "[0, 1]", "'-0.1'"});
+  expect_error(base + "min_gain: -1\n", {"planner.min_gain", ">= 0", "'-1'"});
+  expect_error(base + "seed: -1\n", {"planner.seed", "[0, 4294967295]", "'-1'"});
+  expect_error(base + "seed: 4294967296\n", {"planner.seed", "[0, 4294967295]", "'4294967296'"});
+  expect_error(base + "seed: 1.5\n", {"planner.seed", "whole number", "'1.5'"});
+  expect_error(base + "lamda: 0.1\n", {"planner.lamda", "unknown field 'lamda'"});
+  expect_error(std::string(excov::test::kTinyYaml) + "planner: 3\n", {"'planner'", "a map", "'3'"});
+}
+
+// Planner settings are not table geometry: they must not reach the canonical
+// config, its signature (a bound cache's key) or the provenance record.
+TEST(Config, PlannerIsNotInTheSignatureOrProvenance) {
+  const auto a = excov::test::tiny_config();
+  const auto b = parse_config(std::string(excov::test::kTinyYaml) +
+                                  "planner:\n  lambda: 0.1\n  kappa: 3\n  samples: 7\n  solver: cbc\n"
+                                  "  time_limit_s: 9\n  replan_fraction: 0.2\n  min_gain: 5\n  seed: 42\n",
+                              "cam.yaml");
+  ASSERT_EQ(b.planner.samples, 7);  // the section did parse
+  EXPECT_EQ(excov::gen::config_to_yaml(a), excov::gen::config_to_yaml(b));
+  EXPECT_EQ(excov::gen::config_signature(a), excov::gen::config_signature(b));
+  EXPECT_EQ(excov::gen::config_archive(a), excov::gen::config_archive(b));
+  EXPECT_EQ(excov::gen::provenance_archive({excov::gen::kGeneratorVersion, a}),
+            excov::gen::provenance_archive({excov::gen::kGeneratorVersion, b}));
+  EXPECT_EQ(excov::gen::config_to_yaml(b).find("planner"), std::string::npos);
+}
+
+TEST(Config, PlannerDoesNotChangeTheTableBytes) {
+  auto a = excov::test::tiny_config();
+  auto b = a;
+  b.planner.lambda_per_s = 2;
+  b.planner.kappa = 4;
+  b.planner.samples = 3;
+  b.planner.solver = "cbc";
+  b.planner.time_limit_s = 0.1;
+  b.planner.replan_fraction = 1;
+  b.planner.min_gain = 100;
+  b.planner.seed = 99;
+  const auto ta = excov::test::build(a), tb = excov::test::build(b);
+  ASSERT_FALSE(ta.image.empty());
+  EXPECT_TRUE(ta.image == tb.image) << "table bytes differ: " << ta.image.size() << " vs " << tb.image.size() << " words";
+}

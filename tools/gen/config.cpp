@@ -158,7 +158,7 @@ Config parse_config(const std::string& text, const std::string& origin) {
   const Reader r(origin);
   if (!root.IsMap()) r.fail(root, "(top level)", "a map of fields", show(root));
   r.check_map(root, "", {"name", "camera", "camera_to_body", "voxel_size", "lattice_spacing", "yaws", "body",
-                         "motion", "coverage", "sensor_model"});
+                         "motion", "coverage", "sensor_model", "planner"});
   Config c;
   if (const auto n = r.get(root, "", "name", false); n.IsDefined()) {
     if (!n.IsScalar()) r.fail(n, "name", "a string", show(n));
@@ -339,6 +339,49 @@ Config parse_config(const std::string& text, const std::string& origin) {
         r.fail(n, "sensor_model.clamp", "[min, max] probabilities with 0 < min < 0.5 < max < 1", show(n));
       c.sensor.clamp_min = v[0];
       c.sensor.clamp_max = v[1];
+    }
+  }
+
+  // planner (optional; excov-sim's planner, not table geometry)
+  if (const auto pl = r.get(root, "", "planner", false); pl.IsDefined()) {
+    r.check_map(pl, "planner", {"lambda", "kappa", "samples", "solver", "time_limit_s", "replan_fraction", "min_gain", "seed"});
+    auto& p = c.planner;
+    if (const auto n = r.get(pl, "planner", "lambda", false); n.IsDefined()) {
+      p.lambda_per_s = r.number(n, "planner.lambda");
+      if (!(p.lambda_per_s >= 0)) r.fail(n, "planner.lambda", "a rate >= 0 per second", show(n));
+    }
+    if (const auto n = r.get(pl, "planner", "kappa", false); n.IsDefined()) {
+      p.kappa = r.number(n, "planner.kappa");
+      if (!(p.kappa >= 1)) r.fail(n, "planner.kappa", "a budget factor >= 1", show(n));
+    }
+    if (const auto n = r.get(pl, "planner", "samples", false); n.IsDefined()) {
+      p.samples = r.integer(n, "planner.samples");
+      if (p.samples < 1 || p.samples > 1000) r.fail(n, "planner.samples", "a state count in [1, 1000]", show(n));
+    }
+    if (const auto n = r.get(pl, "planner", "solver", false); n.IsDefined()) {
+      if (!n.IsScalar() || (n.Scalar() != "heuristic" && n.Scalar() != "cbc"))
+        r.fail(n, "planner.solver", "'heuristic' or 'cbc'", show(n));
+      p.solver = n.Scalar();
+    }
+    if (const auto n = r.get(pl, "planner", "time_limit_s", false); n.IsDefined()) {
+      p.time_limit_s = r.number(n, "planner.time_limit_s");
+      if (!(p.time_limit_s > 0)) r.fail(n, "planner.time_limit_s", "a time > 0 seconds", show(n));
+    }
+    if (const auto n = r.get(pl, "planner", "replan_fraction", false); n.IsDefined()) {
+      p.replan_fraction = r.number(n, "planner.replan_fraction");
+      if (!(p.replan_fraction >= 0 && p.replan_fraction <= 1))
+        r.fail(n, "planner.replan_fraction", "a fraction in [0, 1]", show(n));
+    }
+    if (const auto n = r.get(pl, "planner", "min_gain", false); n.IsDefined()) {
+      p.min_gain = r.integer(n, "planner.min_gain");
+      if (p.min_gain < 0) r.fail(n, "planner.min_gain", "a voxel count >= 0", show(n));
+    }
+    if (const auto n = r.get(pl, "planner", "seed", false); n.IsDefined()) {
+      // Not r.integer: a 32-bit seed goes past its 1e9 bound.
+      const double v = r.number(n, "planner.seed");
+      if (v != std::floor(v) || v < 0 || v > 4294967295.0)
+        r.fail(n, "planner.seed", "a whole number in [0, 4294967295]", show(n));
+      p.seed = static_cast<std::uint32_t>(v);
     }
   }
   return c;

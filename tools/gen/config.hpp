@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -53,6 +54,21 @@ struct SensorModelConfig {
   double clamp_min = 0.1192, clamp_max = 0.971;  // probability clamping, as OctoMap's defaults
 };
 
+// The exploration and coverage planner's settings (excov-sim; the paper's
+// Section II-B/C). Not table geometry: they are not in the table, its config
+// signature, its provenance, or a bound cache's key, so tuning the planner
+// never changes a table's bytes or invalidates a cache.
+struct PlannerConfig {
+  double lambda_per_s = 0.25;        // U1's lambda, per second of flight, >= 0
+  double kappa = 1.5;                // coverage budget B = kappa * l_min(a, b), >= 1
+  int samples = 40;                  // N sampled states for the coverage path, in [1, 1000]
+  std::string solver = "heuristic";  // "heuristic" | "cbc"
+  double time_limit_s = 3;           // the solver's time budget, > 0
+  double replan_fraction = 0.5;      // replan when I(goal) drops below this fraction of its value at selection, [0, 1]
+  int min_gain = 0;                  // stop when no candidate goal has I(s) > min_gain, >= 0
+  std::uint32_t seed = 1;            // sampling seed
+};
+
 struct Config {
   std::string name;
   CameraConfig camera;
@@ -65,6 +81,7 @@ struct Config {
   double theta_max_deg = 0;    // viewing-angle limit of a good face
   int min_face_pixels = 0;     // p: pixel-area limit of a good face
   SensorModelConfig sensor;    // optional section `sensor_model`
+  PlannerConfig planner;       // optional section `planner` (not table geometry, see above)
 
   [[nodiscard]] int lattice_voxels() const;  // lattice spacing in voxels
 };

@@ -56,6 +56,7 @@ void serialize(A& a, excov::gen::Config& c, unsigned version) {
       make_nvp("yaws", c.yaws) & make_nvp("body", c.body) & make_nvp("motion", c.motion) &
       make_nvp("theta_max_deg", c.theta_max_deg) & make_nvp("min_face_pixels", c.min_face_pixels);
   if (version >= 1) a& make_nvp("sensor_model", c.sensor);  // files written before it keep reading
+  // c.planner is left out on purpose: planner settings are not table geometry.
 }
 template <class A>
 void serialize(A& a, excov::gen::Provenance& p, unsigned) {
@@ -113,6 +114,8 @@ Provenance read_provenance(const std::string& xml) {
 std::uint64_t config_signature(const Config& c) { return format::fnv1a64(config_to_yaml(c)); }
 
 std::string config_to_yaml(const Config& c) {
+  // No planner section: tuning the planner must not change the signature
+  // (the table's bytes, a bound cache's key).
   std::ostringstream y;
   y << "name: " << (c.name.empty() ? "\"\"" : c.name) << "\n";
   y << "camera:\n  width: " << c.camera.width << "\n  height: " << c.camera.height << "\n  fx: " << num(c.camera.fx)

@@ -23,7 +23,8 @@ std::string provenance_archive(const Provenance& p);
 // Throws std::runtime_error when the text is not a provenance archive.
 Provenance read_provenance(const std::string& xml);
 // The config as canonical YAML that excov-gen accepts again; its FNV-1a 64
-// is the table's config signature (independent of the Boost version).
+// is the table's config signature (independent of the Boost version). Both
+// it and the archives leave out Config::planner, which is not table geometry.
 std::string config_to_yaml(const Config& c);
 // That signature: fnv1a64(config_to_yaml(c)), as in the table header.
 std::uint64_t config_signature(const Config& c);
