@@ -11,20 +11,63 @@ function(excov_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-excov_test(test_crc32c format/test_crc32c.cpp)
-excov_test(test_corruption format/test_corruption.cpp)
+# Tests of the runtime and formats alone: also defined in the runtime-only
+# build (-DEXCOV_TOOLS=OFF). One that reads a table builds the tiny table in
+# memory with the generator or, without it, reads the tiny tables that
+# tests/tools/tiny_tables.sh wrote on a machine with excov-gen
+# (EXCOV_PREBUILT_TABLES, tests/support/tiny_table.hpp).
+set(EXCOV_TEST_TABLES "" CACHE PATH "Without excov-gen: the folder of tiny tables the table tests read (tests/tools/tiny_tables.sh)")
+function(excov_runtime_test name)  # needs no table
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE excov::runtime GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES})
+  target_compile_definitions(${name} PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+function(excov_table_test name)  # reads the tiny tables
+  if(EXCOV_TOOLS)
+    excov_test(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE excov::runtime)
+  elseif(EXCOV_TEST_TABLES)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE excov::runtime GTest::gtest_main)
+    target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES})
+    target_compile_definitions(${name} PRIVATE EXCOV_PREBUILT_TABLES EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "EXCOV_TEST_TABLES=${EXCOV_TEST_TABLES}")
+  else()
+    set_property(GLOBAL APPEND PROPERTY EXCOV_TABLE_TESTS_LEFT_OUT ${name})
+  endif()
+endfunction()
+
+excov_runtime_test(test_crc32c format/test_crc32c.cpp)
+excov_table_test(test_corruption format/test_corruption.cpp)
+excov_table_test(test_queries runtime/test_queries.cpp)
+excov_table_test(test_concurrency runtime/test_concurrency.cpp)
+excov_table_test(test_lattice runtime/test_lattice.cpp)
+
+# "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME query_core_is_integer_only
+    COMMAND bash -c "objdump -d \"$1\" > /tmp/excov-core-$$.s && test -s /tmp/excov-core-$$.s && ! grep -Eq '%[xy]mm|%st|\\bf(ld|st|add|mul)' /tmp/excov-core-$$.s; rc=$?; rm -f /tmp/excov-core-$$.s; exit $rc"
+            _ $<TARGET_OBJECTS:excov_query_core>)
+endif()
+
+# Everything below needs the generator (excov_gen_lib, excov-gen): a new
+# runtime or format test goes above this line.
+if(NOT EXCOV_TOOLS)
+  message(STATUS "excov: EXCOV_TOOLS=OFF: only the runtime and format tests are defined (the generator, simulator, "
+                 "sanitizer and end-to-end tests need excov-gen)")
+  get_property(left_out GLOBAL PROPERTY EXCOV_TABLE_TESTS_LEFT_OUT)
+  if(left_out)
+    list(JOIN left_out ", " left_out)
+    message(STATUS "excov: not defined without tables: ${left_out} (-DEXCOV_TEST_TABLES=DIR, DIR from tests/tools/tiny_tables.sh)")
+  endif()
+  return()
+endif()
+
 excov_test(test_config gen/test_config.cpp)
 excov_test(test_bruteforce gen/test_bruteforce.cpp)
 excov_test(test_roundtrip gen/test_roundtrip.cpp)
-
-excov_test(test_queries runtime/test_queries.cpp)
-target_link_libraries(test_queries PRIVATE excov::runtime)
-
-excov_test(test_concurrency runtime/test_concurrency.cpp)
-target_link_libraries(test_concurrency PRIVATE excov::runtime)
-
-excov_test(test_lattice runtime/test_lattice.cpp)
-target_link_libraries(test_lattice PRIVATE excov::runtime)
 
 # The runtime under sanitizers: its sources are compiled into the test
 # binaries with the sanitizer flags (the generator that builds the test
@@ -53,13 +96,6 @@ if(EXCOV_SANITIZE)
   excov_sanitized_test(test_runtime_asan "-fsanitize=address,undefined;-fno-sanitize-recover=all"
                        runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp)
   excov_sanitized_test(test_concurrency_tsan "-fsanitize=thread" runtime/test_concurrency.cpp)
-endif()
-
-# "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  add_test(NAME query_core_is_integer_only
-    COMMAND bash -c "objdump -d \"$1\" > /tmp/excov-core-$$.s && test -s /tmp/excov-core-$$.s && ! grep -Eq '%[xy]mm|%st|\\bf(ld|st|add|mul)' /tmp/excov-core-$$.s; rc=$?; rm -f /tmp/excov-core-$$.s; exit $rc"
-            _ $<TARGET_OBJECTS:excov_query_core>)
 endif()
 
 # The verifier under ASan + UBSan: formats/ is header-only, so sanitising the
@@ -92,6 +128,13 @@ endif()
 add_test(NAME install_and_consume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           $<TARGET_FILE:excov-gen>)
+
+# The runtime-only build of this tree (-DEXCOV_TOOLS=OFF) configures, builds
+# and passes its tests, on tiny tables from this excov-gen.
+add_test(NAME runtime_only_build
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/runtime_only_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen>
+          ${CMAKE_CXX_COMPILER} "${CMAKE_GENERATOR}")
+set_tests_properties(runtime_only_build PROPERTIES TIMEOUT 900)
 
 # libFuzzer (clang, ASan + UBSan): verify() + accessors + queries, and the
 # config parser, for a bounded time (EXCOV_FUZZ_SECONDS, default 60).

@@ -9,11 +9,7 @@ SRC=$1 GEN=$2 HOST=$3 W=$4
 command -v aarch64-linux-gnu-g++ >/dev/null && command -v qemu-aarch64 >/dev/null ||
   { echo "SKIP: g++-aarch64-linux-gnu or qemu-user not installed"; exit 0; }
 mkdir -p "$W"
-sed -n '/^inline const char\* kTinyYaml = R"(/,/^)";/p' "$SRC/tests/support/tiny_table.hpp" | sed '1s/.*R"(//; $d' > "$W/tiny.yaml"
-"$GEN" -q --config "$W/tiny.yaml" --out "$W/tiny.excov"
-sed 's/^  min_pixels: 4$/  min_pixels: 30/' "$W/tiny.yaml" > "$W/tiny-p30.yaml"
-grep -q 'min_pixels: 30' "$W/tiny-p30.yaml" || { echo "FAIL: tiny.yaml has no 'min_pixels: 4' line to vary"; exit 1; }
-"$GEN" -q --config "$W/tiny-p30.yaml" --out "$W/tiny-p30.excov"
+bash "$SRC/tests/tools/tiny_tables.sh" "$SRC" "$GEN" "$W"
 "$HOST" "$W/tiny.excov" "$W/golden.txt" --write
 cmake -S "$SRC" -B "$W/build" -DCMAKE_TOOLCHAIN_FILE="$SRC/cmake/aarch64-linux-gnu.cmake" -DCMAKE_BUILD_TYPE=Release \
   -DEXCOV_TOOLS=OFF -DEXCOV_TESTS=OFF -DEXCOV_CROSS_CHECK=ON > "$W/configure.log"
