@@ -13,12 +13,16 @@ add_library(excov_runtime STATIC
   src/tables.cpp
   src/lattice.cpp
   src/voxel_map.cpp
+  src/orienteering.cpp
   $<TARGET_OBJECTS:excov_query_core>)
 add_library(excov::runtime ALIAS excov_runtime)
 target_include_directories(excov_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(excov_runtime PUBLIC excov::format)
 set_target_properties(excov_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME runtime OUTPUT_NAME excov_runtime)
+# The same orienteering route on every platform: no fused multiply-add
+# (GCC contracts a*b+c in C++ by default, and aarch64 has fmadd).
+set_source_files_properties(src/orienteering.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # Optional: queries on an octomap::OcTree (Debian liboctomap-dev).
 find_package(octomap QUIET)

@@ -44,6 +44,7 @@ excov_table_test(test_corruption format/test_corruption.cpp)
 excov_table_test(test_queries runtime/test_queries.cpp)
 excov_table_test(test_concurrency runtime/test_concurrency.cpp)
 excov_table_test(test_lattice runtime/test_lattice.cpp)
+excov_runtime_test(test_orienteering runtime/test_orienteering.cpp)
 
 # "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -74,6 +75,7 @@ excov_test(test_roundtrip gen/test_roundtrip.cpp)
 # tables is not instrumented; it runs before any thread starts).
 set(EXCOV_RUNTIME_SOURCES ${PROJECT_SOURCE_DIR}/runtime/src/mapped_file.cpp ${PROJECT_SOURCE_DIR}/runtime/src/tables.cpp
     ${PROJECT_SOURCE_DIR}/runtime/src/lattice.cpp
+    ${PROJECT_SOURCE_DIR}/runtime/src/orienteering.cpp
     ${PROJECT_SOURCE_DIR}/runtime/src/voxel_map.cpp ${PROJECT_SOURCE_DIR}/runtime/src/query_core.cpp)
 function(excov_sanitized_test name flags)
   add_executable(${name} ${ARGN} ${EXCOV_RUNTIME_SOURCES})
@@ -94,7 +96,7 @@ if(EXCOV_SANITIZE)
   set_tests_properties(test_generator_asan PROPERTIES TIMEOUT 900)
 
   excov_sanitized_test(test_runtime_asan "-fsanitize=address,undefined;-fno-sanitize-recover=all"
-                       runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp)
+                       runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp runtime/test_orienteering.cpp)
   excov_sanitized_test(test_concurrency_tsan "-fsanitize=thread" runtime/test_concurrency.cpp)
 endif()
 
