@@ -33,3 +33,22 @@ if(octomap_FOUND)
   target_link_libraries(excov_octomap INTERFACE excov::runtime ${OCTOMAP_LIBRARIES})
   message(STATUS "excov: OctoMap adapter enabled")
 endif()
+
+# Optional: the orienteering MIP on COIN-OR CBC (Debian coinor-libcbc-dev),
+# for the ground only: never cross-compiled, not installed with the runtime.
+option(EXCOV_CBC "Build the CBC MIP orienteering solver when pkg-config finds cbc" ON)
+find_package(PkgConfig QUIET)
+if(EXCOV_CBC AND PKG_CONFIG_FOUND AND NOT CMAKE_CROSSCOMPILING)
+  pkg_check_modules(CBC QUIET cbc)
+endif()
+if(EXCOV_CBC AND CBC_FOUND)  # CBC_FOUND is cached: EXCOV_CBC=OFF must win
+  add_library(excov_cbc STATIC cbc/src/cbc_orienteering.cpp)
+  add_library(excov::cbc ALIAS excov_cbc)
+  target_include_directories(excov_cbc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cbc/include)
+  target_include_directories(excov_cbc SYSTEM PRIVATE ${CBC_INCLUDE_DIRS})  # its headers are not -Wextra clean
+  target_compile_options(excov_cbc PRIVATE ${CBC_CFLAGS_OTHER})
+  target_link_libraries(excov_cbc PUBLIC excov::runtime PRIVATE ${CBC_LINK_LIBRARIES})
+  message(STATUS "excov: CBC ${CBC_VERSION} found: the MIP orienteering solver is built (excov::cbc)")
+else()
+  message(STATUS "excov: CBC not found (coinor-libcbc-dev): the MIP orienteering solver is skipped")
+endif()

@@ -6,7 +6,7 @@ EXCOV_APT_PACKAGES=(
   libeigen3-dev libboost-serialization-dev libcgal-dev libgmp-dev libmpfr-dev
   libopencv-core-dev libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev libcli11-dev libgtest-dev googletest libgmock-dev libbenchmark-dev
-  liboctomap-dev clang libclang-rt-14-dev g++-aarch64-linux-gnu qemu-user
+  liboctomap-dev coinor-libcbc-dev clang libclang-rt-14-dev g++-aarch64-linux-gnu qemu-user
 )
 
 excov_ensure_packages() {

@@ -45,6 +45,13 @@ excov_table_test(test_queries runtime/test_queries.cpp)
 excov_table_test(test_concurrency runtime/test_concurrency.cpp)
 excov_table_test(test_lattice runtime/test_lattice.cpp)
 excov_runtime_test(test_orienteering runtime/test_orienteering.cpp)
+if(TARGET excov::cbc)
+  excov_runtime_test(test_cbc_orienteering runtime/test_cbc_orienteering.cpp)
+  target_link_libraries(test_cbc_orienteering PRIVATE excov::cbc)
+else()
+  add_test(NAME test_cbc_orienteering COMMAND ${CMAKE_COMMAND} -E echo
+           "SKIP: CBC not found (coinor-libcbc-dev): the MIP orienteering solver and its test are not built")
+endif()
 
 # "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

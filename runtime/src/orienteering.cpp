@@ -96,6 +96,45 @@ std::string route_error(const OrienteeringProblem& p, const OrienteeringRoute& r
   return {};
 }
 
+namespace {
+
+// Dense Dijkstra (the matrix is dense anyway); ties by node index. Nothing
+// is relaxed out of `barrier` (routes do not pass through it).
+std::vector<double> dijkstra(const OrienteeringProblem& p, std::uint32_t src, std::uint32_t barrier, bool reverse,
+                             std::vector<std::uint32_t>* parent) {
+  const std::uint32_t n = p.size;
+  std::vector<double> d(n, OrienteeringProblem::kNoEdge);
+  std::vector<char> done(n, 0);
+  if (parent) parent->assign(n, OrienteeringReach::kNoParent);
+  d[src] = 0;
+  for (;;) {
+    std::uint32_t u = OrienteeringReach::kNoParent;
+    for (std::uint32_t v = 0; v < n; ++v)
+      if (!done[v] && d[v] != OrienteeringProblem::kNoEdge && (u == OrienteeringReach::kNoParent || d[v] < d[u])) u = v;
+    if (u == OrienteeringReach::kNoParent) break;
+    done[u] = 1;
+    if (u == barrier) continue;
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (done[v] || v == u) continue;
+      const double nd = d[u] + (reverse ? p.at(v, u) : p.at(u, v));
+      if (nd < d[v]) {
+        d[v] = nd;
+        if (parent) (*parent)[v] = u;
+      }
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+OrienteeringReach orienteering_reach(const OrienteeringProblem& p) {
+  OrienteeringReach r;
+  r.from_start = dijkstra(p, p.start, p.end, false, &r.parent);
+  r.to_end = dijkstra(p, p.end, p.start, true, nullptr);
+  return r;
+}
+
 // ---- the heuristic -----------------------------------------------------------
 
 namespace {
@@ -185,16 +224,13 @@ class Heuristic {
   }
   bool fits(double cost) const { return within_budget(cost, p_.budget); }
 
-  // Shortest costs from the start (not through the end) and to the end (not
-  // through the start): a node is worth considering only if it lies on some
-  // start -> end path within the budget.
+  // Only nodes on some start -> end path within the budget are worth considering.
   void bounds() {
-    from_start_ = dijkstra(p_.start, p_.end, false, &parent_);
-    to_end_ = dijkstra(p_.end, p_.start, true, nullptr);
+    reach_ = orienteering_reach(p_);
     usable_.assign(n_, 0);
     scoring_ = 0;
     for (std::uint32_t k = 0; k < n_; ++k)
-      if (k != p_.start && k != p_.end && from_start_[k] + to_end_[k] <= p_.budget * (1 + 2 * kBudgetTolerance)) {
+      if (reach_.usable(p_, k)) {
         usable_[k] = 1;
         scoring_ += p_.score[k] > 0;
       }
@@ -216,31 +252,6 @@ class Heuristic {
     }
   }
 
-  // Dense Dijkstra (the matrix is dense anyway); ties by node index.
-  std::vector<double> dijkstra(std::uint32_t src, std::uint32_t barrier, bool reverse, std::vector<std::uint32_t>* parent) {
-    std::vector<double> d(n_, OrienteeringProblem::kNoEdge);
-    std::vector<char> done(n_, 0);
-    if (parent) parent->assign(n_, kNone);
-    d[src] = 0;
-    for (;;) {
-      std::uint32_t u = kNone;
-      for (std::uint32_t v = 0; v < n_; ++v)
-        if (!done[v] && d[v] != OrienteeringProblem::kNoEdge && (u == kNone || d[v] < d[u])) u = v;
-      if (u == kNone) break;
-      done[u] = 1;
-      if (u == barrier) continue;  // routes do not pass through it
-      for (std::uint32_t v = 0; v < n_; ++v) {
-        if (done[v] || v == u) continue;
-        const double nd = d[u] + (reverse ? at(v, u) : at(u, v));
-        if (nd < d[v]) {
-          d[v] = nd;
-          if (parent) (*parent)[v] = u;
-        }
-      }
-    }
-    return d;
-  }
-
   // {start, end}, or the cheapest start -> end path when the direct edge
   // does not fit; false when nothing fits.
   bool initial(Tour& t) {
@@ -252,8 +263,8 @@ class Heuristic {
     if (fits(at(p_.start, p_.end))) {
       seq = {p_.start, p_.end};
     } else {
-      if (!fits(from_start_[p_.end])) return false;
-      for (std::uint32_t v = p_.end; v != kNone; v = parent_[v]) seq.push_back(v);
+      if (!fits(reach_.from_start[p_.end])) return false;
+      for (std::uint32_t v = p_.end; v != kNone; v = reach_.parent[v]) seq.push_back(v);
       std::reverse(seq.begin(), seq.end());
     }
     return commit(t, std::move(seq));
@@ -528,8 +539,7 @@ class Heuristic {
   const OrienteeringOptions& o_;
   const std::uint32_t n_;
   SplitMix64 rng_;
-  std::vector<double> from_start_, to_end_;
-  std::vector<std::uint32_t> parent_;
+  OrienteeringReach reach_;
   std::vector<std::uint32_t> old_prev_, old_next_;  // commit's scratch
   std::vector<char> usable_;
   std::size_t scoring_ = 0;  // usable nodes with a score

@@ -69,6 +69,26 @@ inline constexpr double kBudgetTolerance = 1e-9;
 // inf, got -1"). Empty when fine.
 [[nodiscard]] std::string problem_error(const OrienteeringProblem& p);
 
+// Cheapest costs from the start to every node (not through the end: routes
+// end there) and from every node to the end (not through the start);
+// kNoEdge where there is none. A node can be on a route within the budget
+// only if from_start + to_end fits it, an edge i -> j only if from_start[i]
+// + cost(i, j) + to_end[j] does: both solvers prune with this. parent[k]:
+// k's predecessor on a cheapest path from the start (kNoParent at the start
+// and where unreachable). p must be valid (problem_error empty).
+struct OrienteeringReach {
+  static constexpr std::uint32_t kNoParent = ~std::uint32_t{0};
+  std::vector<double> from_start, to_end;
+  std::vector<std::uint32_t> parent;
+  // Whether k (not the start or the end) lies on some start -> end path
+  // whose cost fits the budget (with twice the tolerance: the sums here are
+  // in another order than a route's).
+  [[nodiscard]] bool usable(const OrienteeringProblem& p, std::uint32_t k) const {
+    return k != p.start && k != p.end && from_start[k] + to_end[k] <= p.budget * (1 + 2 * kBudgetTolerance);
+  }
+};
+[[nodiscard]] OrienteeringReach orienteering_reach(const OrienteeringProblem& p);
+
 struct OrienteeringOptions {
   std::uint64_t seed = 1;
   std::uint32_t iterations = 200;   // iterated-local-search rounds; deterministic per seed
