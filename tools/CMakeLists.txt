@@ -91,6 +91,16 @@ add_executable(excov-sim sim/main.cpp)
 target_link_libraries(excov-sim PRIVATE excov_sim_lib CLI11::CLI11)
 target_compile_definitions(excov-sim PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# bench_orienteering: the orienteering solvers on instance files (docs/benchmarks.md,
+# "Orienteering"); no Google Benchmark: one solve is the unit measured.
+add_executable(bench_orienteering bench/bench_orienteering.cpp)
+target_link_libraries(bench_orienteering PRIVATE excov::runtime CLI11::CLI11)
+target_include_directories(bench_orienteering PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+if(TARGET excov::cbc)
+  target_link_libraries(bench_orienteering PRIVATE excov::cbc)
+  target_compile_definitions(bench_orienteering PRIVATE EXCOV_HAVE_CBC)
+endif()
+
 if(benchmark_FOUND)
   add_executable(bench_mapping bench/bench_mapping.cpp)
   target_link_libraries(bench_mapping PRIVATE excov_sim_lib benchmark::benchmark)
