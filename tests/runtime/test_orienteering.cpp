@@ -237,6 +237,60 @@ TEST(Orienteering, SameSeedSameRouteAndEverySeedValid) {
   }
 }
 
+// The same routes, bit for bit, on every platform: a fingerprint of the
+// routes on random instances of every kind (and of the distances the
+// Tsiligirides reader computes), recorded on x86-64 and checked again on
+// aarch64 by the cross suite (runtime_on_aarch64_under_qemu). The instances
+// are built contraction-proof (Gen); orienteering.cpp is compiled with
+// -ffp-contract=off: without it, aarch64 gets another fingerprint here, and
+// flies another route on Tsiligirides set 1 at budget 55 (checked under
+// qemu). A deliberate change to the heuristic changes the fingerprint:
+// record the new one.
+TEST(Orienteering, RoutesAreTheSameOnEveryPlatform) {
+  std::vector<OrienteeringProblem> problems;
+  for (const Kind kind : {Kind::kEuclidean, Kind::kAsymmetric, Kind::kIntegerShortestPaths, Kind::kNonMetric, Kind::kMissingEdges}) {
+    Gen g(1000 + static_cast<int>(kind));
+    for (int t = 0; t < 4; ++t) problems.push_back(g.make(kind, 25 + g.below(16)));
+  }
+  // And Tsiligirides-format text with one-decimal coordinates, like the
+  // benchmark files: the reader's distances are where contraction bites.
+  Gen g(77);
+  auto decimal = [&] {
+    const auto k = g.below(300);
+    return std::to_string(k / 10) + "." + std::to_string(k % 10);
+  };
+  for (int t = 0; t < 4; ++t) {
+    std::string text = std::to_string(20 + 10 * t) + " 1\n";
+    for (int i = 0; i < 32; ++i) {  // one draw a statement: the order of operands of + is unspecified
+      const std::string x = decimal(), y = decimal();
+      const auto score = i < 2 ? 0 : 5 * (1 + g.below(4));
+      text += x + " " + y + " " + std::to_string(score) + "\n";
+    }
+    problems.push_back(excov::parse_orienteering(text, "generated").value());
+  }
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bits
+  auto mix = [&](std::uint64_t v) {
+    for (int b = 0; b < 8; ++b) h = (h ^ ((v >> (8 * b)) & 0xff)) * 1099511628211ull;
+  };
+  for (const auto& p : problems) {
+    for (const double c : p.cost) {  // the reader's distances too, bit for bit
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &c, sizeof bits);
+      mix(bits);
+    }
+    const auto r = excov::solve_orienteering(p);
+    ASSERT_TRUE(r.nodes.empty() || excov::route_error(p, r).empty());
+    mix(r.nodes.size());
+    for (const auto n : r.nodes) mix(n);
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &r.cost, sizeof bits);
+    mix(bits);
+    mix(r.score);
+  }
+  std::printf("  fingerprint 0x%016llx\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, 0x4ce311bd9077ae17ull);
+}
+
 // ---- checks ------------------------------------------------------------------------
 
 namespace {
@@ -315,7 +369,7 @@ TEST(Orienteering, RouteErrorSaysWhatIsWrong) {
   contains(route({3, 1}), "first node");
   contains(route({0, 3}), "last node");
   contains(route({0, 3, 3, 1}), "visited twice");
-  contains(route({0, 9, 1}), "expected < size");
+  contains(OrienteeringRoute{{0, 9, 1}, 0, 0}, "expected < size");  // route_score/route_cost need nodes < size
   auto r = route({0, 3, 1});
   r.score += 1;
   contains(r, "score");
