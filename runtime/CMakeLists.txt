@@ -12,8 +12,9 @@ add_library(excov_runtime STATIC
   src/mapped_file.cpp
   src/tables.cpp
   src/lattice.cpp
-  src/voxel_map.cpp
+  src/budget_region.cpp
   src/orienteering.cpp
+  src/voxel_map.cpp
   $<TARGET_OBJECTS:excov_query_core>)
 add_library(excov::runtime ALIAS excov_runtime)
 target_include_directories(excov_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -52,6 +52,7 @@ else()
   add_test(NAME test_cbc_orienteering COMMAND ${CMAKE_COMMAND} -E echo
            "SKIP: CBC not found (coinor-libcbc-dev): the MIP orienteering solver and its test are not built")
 endif()
+excov_table_test(test_coverage_path runtime/test_coverage_path.cpp)
 
 # "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -81,8 +82,7 @@ excov_test(test_roundtrip gen/test_roundtrip.cpp)
 # binaries with the sanitizer flags (the generator that builds the test
 # tables is not instrumented; it runs before any thread starts).
 set(EXCOV_RUNTIME_SOURCES ${PROJECT_SOURCE_DIR}/runtime/src/mapped_file.cpp ${PROJECT_SOURCE_DIR}/runtime/src/tables.cpp
-    ${PROJECT_SOURCE_DIR}/runtime/src/lattice.cpp
-    ${PROJECT_SOURCE_DIR}/runtime/src/orienteering.cpp
+    ${PROJECT_SOURCE_DIR}/runtime/src/lattice.cpp ${PROJECT_SOURCE_DIR}/runtime/src/budget_region.cpp ${PROJECT_SOURCE_DIR}/runtime/src/orienteering.cpp
     ${PROJECT_SOURCE_DIR}/runtime/src/voxel_map.cpp ${PROJECT_SOURCE_DIR}/runtime/src/query_core.cpp)
 function(excov_sanitized_test name flags)
   add_executable(${name} ${ARGN} ${EXCOV_RUNTIME_SOURCES})
@@ -103,7 +103,7 @@ if(EXCOV_SANITIZE)
   set_tests_properties(test_generator_asan PROPERTIES TIMEOUT 900)
 
   excov_sanitized_test(test_runtime_asan "-fsanitize=address,undefined;-fno-sanitize-recover=all"
-                       runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp runtime/test_orienteering.cpp)
+                       runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp runtime/test_orienteering.cpp runtime/test_coverage_path.cpp)
   excov_sanitized_test(test_concurrency_tsan "-fsanitize=thread" runtime/test_concurrency.cpp)
 endif()
 
@@ -190,14 +190,25 @@ excov_test(test_sensor sim/test_sensor.cpp)
 target_link_libraries(test_sensor PRIVATE excov_sim_lib)
 excov_test(test_metric sim/test_metric.cpp)
 target_link_libraries(test_metric PRIVATE excov_sim_lib)
-excov_test(test_bound sim/test_bound.cpp)
-target_link_libraries(test_bound PRIVATE excov_sim_lib)
-excov_test(test_agreement sim/test_agreement.cpp)
-target_link_libraries(test_agreement PRIVATE excov_sim_lib)
-excov_test(test_visibility sim/test_visibility.cpp)
-target_link_libraries(test_visibility PRIVATE excov_sim_lib)
-excov_test(test_explore sim/test_explore.cpp)
-target_link_libraries(test_explore PRIVATE excov_sim_lib)
+# The simulator tests that fly the reference config map one table file,
+# written once by excov-gen (support/built_tables.hpp, reference_tables()),
+# instead of each test process spending ~10 s building it.
+set(EXCOV_REFERENCE_TABLE ${CMAKE_CURRENT_BINARY_DIR}/reference.excov)
+add_test(NAME reference_table
+  COMMAND excov-gen --config ${PROJECT_SOURCE_DIR}/data/configs/reference.yaml --out ${EXCOV_REFERENCE_TABLE} --quiet)
+set_tests_properties(reference_table PROPERTIES FIXTURES_SETUP reference_table)
+function(excov_sim_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE excov_sim_lib GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES})
+  target_compile_definitions(${name} PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES FIXTURES_REQUIRED reference_table ENVIRONMENT "EXCOV_REFERENCE_TABLE=${EXCOV_REFERENCE_TABLE}")
+endfunction()
+excov_sim_test(test_bound sim/test_bound.cpp)
+excov_sim_test(test_agreement sim/test_agreement.cpp)
+excov_sim_test(test_visibility sim/test_visibility.cpp)
+excov_sim_test(test_explore sim/test_explore.cpp)
 
 # The simulator's tests under ASan + UBSan (the simulator and the generator
 # instrumented; excov_sim_lib_asan in tools/).
@@ -210,5 +221,6 @@ if(EXCOV_SANITIZE)
   # Less the one-thread recomputation of the whole bound (1.7 min under ASan;
   # the same code runs instrumented in the suite's two-thread set-up).
   add_test(NAME test_sim_asan COMMAND test_sim_asan --gtest_filter=-ObservableBoundTest.IsTheUnionOfWhatReachableStatesSee)
-  set_tests_properties(test_sim_asan PROPERTIES TIMEOUT 900)
+  set_tests_properties(test_sim_asan PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED reference_table
+                       ENVIRONMENT "EXCOV_REFERENCE_TABLE=${EXCOV_REFERENCE_TABLE}")
 endif()

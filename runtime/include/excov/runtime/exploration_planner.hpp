@@ -1,6 +1,7 @@
-// The exploration loop's planner (the paper's Section II-B): pick a goal by
-// U1 (or the nearest candidate, for classic frontier exploration), fly the
-// cheapest lattice path to it through known free space, and replan
+// The exploration loop's planner (the paper's Section II-B/C): pick a goal
+// by U1 (or the nearest candidate, for classic frontier exploration), fly
+// the cheapest lattice path to it through known free space or the coverage
+// path (coverage_path.hpp), and replan
 //  - when the goal is reached,
 //  - when a remaining step's swath is no longer known free,
 //  - when the goal's I(s) has dropped below a fraction of its value at
@@ -18,20 +19,62 @@
 #include <unordered_set>
 #include <vector>
 
+#include "excov/runtime/coverage_path.hpp"
 #include "excov/runtime/goal_selection.hpp"
 
 namespace excov {
 
+// How to fly to the goal: the shortest path (the paper's "gain" variant and
+// classic frontier exploration) or the coverage path (the paper's algorithm).
+enum class PathRule { kShortest, kCoverage };
+
 struct PlannerOptions {
   GoalOptions goal;
+  PathRule path = PathRule::kShortest;
+  CoverageOptions coverage;           // for PathRule::kCoverage
   double replan_gain_fraction = 0.5;  // replan when I(goal) < this * I(goal) at selection
   KeyBox volume = kKeyRange;          // the flight volume: states outside are unreachable
+  bool trace = false;                 // record each replan in detail in trace() (for pictures)
+  // Finishing (PathRule::kCoverage only; our extension of the paper, which
+  // stops when exploration is done): once no candidate has I(s) > min_gain,
+  // fly coverage paths to coverage goals (select_coverage_goal) until no
+  // sampled reachable state sees at least `finish_min_faces` unobserved
+  // good faces. finish_samples = 0 turns it off (the paper's rule).
+  std::uint32_t finish_samples = 200;
+  std::uint32_t finish_min_faces = 50;
+};
+
+// One replan in detail, for pictures (paper Figs. 2 and 4).
+struct ReplanTrace {
+  std::size_t replan = 0;                  // 0: nothing recorded
+  LatticeState from;
+  std::vector<CandidateScore> candidates;  // every candidate goal evaluated
+  std::optional<LatticeState> goal;
+  std::uint64_t goal_cost_ms = 0;          // l_min(from, goal)
+  std::vector<PrimitiveId> shortest;       // the shortest path to the goal
+  std::vector<PrimitiveId> flown;          // the path chosen (shortest or coverage)
+  CoveragePlan coverage;                   // PathRule::kCoverage only
+};
+
+// Where one replan's time went, milliseconds (coverage parts 0 for the
+// shortest path).
+struct ReplanTiming {
+  double goal_ms = 0, sampling_ms = 0, weights_ms = 0, costs_ms = 0, solve_ms = 0, total_ms = 0;
+  std::string solver;  // "shortest", "heuristic" or the second solver's name
 };
 
 class ExplorationPlanner {
  public:
   ExplorationPlanner(const Lattice& lattice, PlannerOptions options)
       : lattice_(lattice), options_(options), queries_(lattice.tables()) {}
+
+  // Records in the map the faces the scan from `state` has observed (the
+  // history S of C(s|S)); call it after integrating each scan. Only the
+  // coverage path uses S, but the bookkeeping is the same for every rule.
+  template <OccupancyMap M>
+  void observe(M& map, LatticeState state) {
+    (void)mark_observed(map, lattice_.tables(), state, queries_);
+  }
 
   // The next move from `state` with the map as it is now, or nothing: the
   // exploration is over (stop_reason() says why).
@@ -43,20 +86,63 @@ class ExplorationPlanner {
     const auto t0 = std::chrono::steady_clock::now();
     GoalOptions go = options_.goal;
     go.looked_from = &looked_;
-    const GoalChoice g = select_goal(space, state, go, search_, queries_);
-    plan_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    const bool tracing = options_.trace;
+    if (tracing) {
+      trace_ = {};
+      trace_.replan = replans_ + 1;
+      trace_.from = state;
+      go.trace = &trace_.candidates;
+    }
+    GoalChoice g = select_goal(space, state, go, search_, queries_);
+    finishing_ = false;
+    if (!g.goal && options_.path == PathRule::kCoverage && options_.finish_samples) {
+      g = select_coverage_goal(space, state, go, options_.finish_samples, options_.finish_min_faces,
+                               options_.coverage.seed + 0x5EED + replans_, search_, queries_);
+      finishing_ = g.goal.has_value();
+      if (finishing_) ++finishing_replans_;
+    }
+    ReplanTiming timing;
+    timing.goal_ms = detail::ms_since(t0);
+    timing.solver = "shortest";
     ++replans_;
     last_ = g;
     path_.clear();
     step_ = 0;
     if (!g.goal) {
       goal_.reset();
+      timing.total_ms = detail::ms_since(t0);
+      timings_.push_back(timing);
       stop_reason_ = "no reachable candidate goal has I(s) > " + std::to_string(options_.goal.min_gain);
+      if (options_.path == PathRule::kCoverage && options_.finish_samples)
+        stop_reason_ += ", and no sampled reachable state sees " + std::to_string(options_.finish_min_faces) +
+                        " unobserved good faces";
       return std::nullopt;
     }
     goal_ = g.goal;
     goal_gain_ = g.gain;
-    path_ = search_.path(*g.goal);
+    if (options_.path == PathRule::kCoverage) {
+      CoverageOptions co = options_.coverage;
+      co.seed += replans_;  // a fresh sample each replan, the same on every replay
+      coverage_ = plan_coverage_path(space, state, *g.goal, g.cost_ms, co, coverage_scratch_);
+      path_ = coverage_.path;
+      timing.sampling_ms = coverage_.sampling_ms;
+      timing.weights_ms = coverage_.weights_ms;
+      timing.costs_ms = coverage_.costs_ms;
+      timing.solve_ms = coverage_.solve_ms;
+      timing.solver = coverage_.solver;
+    } else {
+      path_ = search_.path(*g.goal);
+    }
+    timing.total_ms = detail::ms_since(t0);
+    timings_.push_back(timing);
+    if (finishing_) timing.solver += " (finishing)";
+    if (tracing) {
+      trace_.goal = g.goal;
+      trace_.goal_cost_ms = g.cost_ms;
+      trace_.shortest = search_.path(*g.goal);
+      trace_.flown = path_;
+      if (options_.path == PathRule::kCoverage) trace_.coverage = coverage_;
+    }
     if (path_.empty()) {  // cannot happen: the current state is never a candidate
       stop_reason_ = "internal: empty path to the goal";
       return std::nullopt;
@@ -65,8 +151,28 @@ class ExplorationPlanner {
   }
 
   [[nodiscard]] const std::string& stop_reason() const { return stop_reason_; }
+  // Replans that chose a finishing (coverage) goal.
+  [[nodiscard]] std::size_t finishing_replans() const { return finishing_replans_; }
   [[nodiscard]] std::size_t replans() const { return replans_; }
-  [[nodiscard]] const std::vector<double>& plan_ms() const { return plan_ms_; }
+  // Per replan: total time, and where it went.
+  [[nodiscard]] std::vector<double> plan_ms() const {
+    std::vector<double> out;
+    for (const auto& t : timings_) out.push_back(t.total_ms);
+    return out;
+  }
+  [[nodiscard]] const std::vector<ReplanTiming>& timings() const { return timings_; }
+  // The last coverage plan (PathRule::kCoverage), for pictures and reports.
+  [[nodiscard]] const CoveragePlan& last_coverage_plan() const { return coverage_; }
+  // Memory of the planner's working state (searches, queries, coverage
+  // scratch), bytes: what a flight computer must set aside.
+  [[nodiscard]] std::size_t scratch_bytes() const {
+    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
+           looked_.size() * (sizeof(LatticeState) + 2 * sizeof(void*)) + looked_.bucket_count() * sizeof(void*);
+  }
+  // The last replan in detail, when options.trace is set (replan 0: none yet).
+  [[nodiscard]] const ReplanTrace& trace() const { return trace_; }
+  // The path of the last replan, from the state it was made at.
+  [[nodiscard]] const std::vector<PrimitiveId>& path() const { return path_; }
   [[nodiscard]] const std::optional<LatticeState>& goal() const { return goal_; }
   [[nodiscard]] const GoalChoice& last_choice() const { return last_; }
 
@@ -79,7 +185,9 @@ class ExplorationPlanner {
       if (lattice_.primitive(path_[i]).start_yaw != s.yaw.value() || !space.usable(s, path_[i])) return true;
       s = lattice_.apply(s, path_[i]);
     }
-    const auto gain = information_gain(space.map, lattice_.tables(), *goal_, queries_);
+    // The goal's value now: I(s), or C(s|S) for a finishing goal.
+    const auto gain = finishing_ ? coverage_gain(space.map, lattice_.tables(), *goal_, queries_)
+                                 : information_gain(space.map, lattice_.tables(), *goal_, queries_);
     return !gain || gain.value() <= options_.goal.min_gain ||
            static_cast<double>(gain.value()) < options_.replan_gain_fraction * static_cast<double>(goal_gain_);
   }
@@ -93,8 +201,12 @@ class ExplorationPlanner {
   std::optional<LatticeState> goal_;
   std::uint32_t goal_gain_ = 0;
   GoalChoice last_;
-  std::size_t replans_ = 0;
-  std::vector<double> plan_ms_;
+  std::size_t replans_ = 0, finishing_replans_ = 0;
+  bool finishing_ = false;  // the current goal is a coverage goal (its value is C, not I)
+  std::vector<ReplanTiming> timings_;
+  CoverageScratch coverage_scratch_;
+  CoveragePlan coverage_;
+  ReplanTrace trace_;
   std::string stop_reason_;
   std::unordered_set<LatticeState> looked_;  // every state next() was called at
 };

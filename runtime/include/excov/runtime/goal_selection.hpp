@@ -28,6 +28,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "excov/runtime/detail/split_mix.hpp"
 #include "excov/runtime/lattice_search.hpp"
 #include "excov/runtime/queries.hpp"
 
@@ -38,6 +39,14 @@ namespace excov {
 // candidate (lowest l_min, then key order) with I(s) > min_gain.
 enum class GoalRule { kUtility, kNearest };
 
+// A candidate goal the selection evaluated (for pictures, paper Fig. 2).
+struct CandidateScore {
+  LatticeState state;
+  std::uint32_t gain = 0;    // I(s)
+  std::uint64_t cost_ms = 0; // l_min(a, s)
+  double utility = 0;        // U1(s)
+};
+
 struct GoalOptions {
   GoalRule rule = GoalRule::kUtility;
   double lambda_per_s = 0.25;     // the paper's lambda, per second of flight
@@ -46,6 +55,8 @@ struct GoalOptions {
   // States the MAV has already looked from: no candidates (a voxel a scan
   // could not resolve must not draw the MAV back forever). Optional.
   const std::unordered_set<LatticeState>* looked_from = nullptr;
+  // When set, every candidate evaluated is appended here. Optional.
+  std::vector<CandidateScore>* trace = nullptr;
 };
 
 struct GoalChoice {
@@ -124,6 +135,7 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     ++best.candidates_seen;
     const auto gain = information_gain(space.map, t, n.state, query_scratch);
     ++best.gain_queries;
+    if (o.trace && gain) o.trace->push_back({n.state, gain.value(), n.cost, gain.value() * discount});
     if (!gain || gain.value() <= o.min_gain) return true;
     const double u = gain.value() * discount;
     if (!best.goal || u > best.utility) {
@@ -150,6 +162,45 @@ template <OccupancyMap M>
 GoalChoice select_goal_exhaustive(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
                                   QueryScratch& query_scratch) {
   return detail::select_goal(space, a, o, search_scratch, query_scratch, false);
+}
+
+// Coverage goals, for finishing what exploration leaves unseen (our
+// extension of the paper, which stops when no candidate has I(s) > 0): among
+// `samples` states drawn (seeded, uniformly without replacement) from those
+// reachable within o.max_cost_ms, the one maximising
+// C(s|S) exp(-lambda l_min(a, s)) with C(s|S) >= min_faces. `gain` of the
+// choice holds C(goal|S). States looked from are no candidates.
+template <OccupancyMap M>
+GoalChoice select_coverage_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, std::uint32_t samples,
+                                std::uint32_t min_faces, std::uint64_t seed, SearchScratch& search_scratch,
+                                QueryScratch& query_scratch) {
+  GoalChoice best;
+  dijkstra(space, a, o.max_cost_ms, search_scratch);
+  std::vector<std::uint32_t> pool;
+  for (const std::uint32_t n : search_scratch.settled_order()) {
+    const SearchNode& node = search_scratch.node(n);
+    if (node.parent == SearchNode::kNoParent || (o.looked_from && o.looked_from->count(node.state))) continue;
+    pool.push_back(n);
+  }
+  best.states_settled = search_scratch.settled_order().size();
+  detail::sample_without_replacement(pool, samples, seed);
+  std::sort(pool.begin(), pool.end());  // settle order: ties go to the cheaper state
+  for (const std::uint32_t n : pool) {
+    const SearchNode& node = search_scratch.node(n);
+    ++best.candidates_seen;
+    const auto c = coverage_gain(space.map, space.lattice.tables(), node.state, query_scratch);
+    ++best.gain_queries;
+    if (!c || c.value() < min_faces || c.value() == 0) continue;
+    const double u = c.value() * std::exp(-o.lambda_per_s * static_cast<double>(node.cost) / 1000.0);
+    if (o.trace) o.trace->push_back({node.state, c.value(), node.cost, u});
+    if (!best.goal || u > best.utility) {
+      best.goal = node.state;
+      best.utility = u;
+      best.gain = c.value();
+      best.cost_ms = node.cost;
+    }
+  }
+  return best;
 }
 
 }  // namespace excov

@@ -64,6 +64,11 @@ class SearchScratch {
   [[nodiscard]] const std::vector<std::uint32_t>& settled_order() const { return order_; }
   [[nodiscard]] const SearchNode& node(std::uint32_t i) const { return nodes_[i]; }
   [[nodiscard]] std::size_t expanded() const { return order_.size(); }
+  // Memory held (capacity), bytes.
+  [[nodiscard]] std::size_t bytes() const {
+    return slots_.capacity() * sizeof(Slot) + nodes_.capacity() * sizeof(SearchNode) + heap_.capacity() * sizeof(HeapItem) +
+           order_.capacity() * sizeof(std::uint32_t);
+  }
 
  private:
   template <OccupancyMap M, class Visit>
