@@ -73,13 +73,18 @@ endif()
 # upper bound, the run loop.
 set(EXCOV_SIM_SOURCES sim/world_grid.cpp sim/office_world.cpp sim/world_loader.cpp sim/world_view.cpp
   sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp
-  sim/mesh_files.cpp sim/mesh_voxelizer.cpp sim/truth_lattice.cpp sim/observable_bound.cpp sim/pilot.cpp)
+  sim/mesh_files.cpp sim/mesh_voxelizer.cpp sim/truth_lattice.cpp sim/observable_bound.cpp sim/pilot.cpp sim/solvers.cpp sim/plan_pictures.cpp)
 if(NOT TARGET excov::octomap)
   message(FATAL_ERROR "excov-sim needs liboctomap-dev (scripts/deps.sh installs it)")
 endif()
 add_library(excov_sim_lib STATIC ${EXCOV_SIM_SOURCES})
 target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(excov_sim_lib PUBLIC excov::runtime excov_gen_lib ${OpenCV_LIBS} excov::octomap PRIVATE CGAL::CGAL)
+# The coverage planner's MIP solver (--solver cbc), when CBC was found (runtime/).
+if(TARGET excov::cbc)
+  target_link_libraries(excov_sim_lib PRIVATE excov::cbc)
+  target_compile_definitions(excov_sim_lib PRIVATE EXCOV_HAVE_CBC)
+endif()
 # The same simulator under ASan + UBSan, on the sanitized generator (test_sim_asan).
 if(EXCOV_TESTS AND EXCOV_SANITIZE)
   add_library(excov_sim_lib_asan STATIC ${EXCOV_SIM_SOURCES})

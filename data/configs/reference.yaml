@@ -44,3 +44,5 @@ planner:                      # excov-sim's planner (not table geometry: not in 
   replan_fraction: 0.5        # replan when I(goal) drops below this fraction of its value at selection
   min_gain: 0                 # stop when no candidate goal has I(s) > min_gain
   seed: 1                     # sampling seed
+  finish_samples: 200         # after exploration, coverage goals from this many sampled states a replan (0: stop, as the paper)
+  finish_min_faces: 50        # ... until no sampled state sees this many unobserved good faces

@@ -39,7 +39,7 @@ namespace {
 const std::string kData = std::string(EXCOV_SOURCE_DIR) + "/../shared/data/environments/";
 
 const excov::test::BuiltTables& fx() {
-  static const excov::test::BuiltTables f = excov::test::build_tables(excov::test::reference_config());
+  static const excov::test::BuiltTables& f = excov::test::reference_tables();
   return f;
 }
 
@@ -156,9 +156,9 @@ Tally compare(const WorldGrid& w, std::size_t count, std::uint32_t seed, const c
   const auto& c = fx().config;
   const auto& tables = fx().tables;
   const CoverageMetric metric(w, c);
-  const excov::gen::CameraModel cam(c.camera);
-  const excov::sim::TruthLattice lat(c, cam);
-  auto states = lat.reachable(w, {w.start, YawBin(0)});
+  const excov::Lattice lattice(tables);
+  const excov::sim::TruthLattice lat(w, lattice);
+  auto states = lat.reachable({w.start, YawBin(0)});
   std::mt19937 rng(seed);
   std::shuffle(states.begin(), states.end(), rng);
   states.resize(std::min(states.size(), count));

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "config.hpp"
+#include "support/built_tables.hpp"
 #include "support/reference_config.hpp"
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
@@ -51,12 +52,16 @@ std::uint64_t key(const LatticeState& s) {
 }
 }  // namespace
 
+const excov::Lattice& reference_lattice() {
+  static const excov::Lattice l(excov::test::reference_tables().tables);
+  return l;
+}
+
 TEST(TruthLattice, ReachableStatesAreTheFixedPointOfTheMoves) {
-  const auto c = reference_config();
   const auto w = room_with_slot();
-  const excov::gen::CameraModel cam(c.camera);
-  const TruthLattice lat(c, cam);
-  const auto bfs = lat.reachable(w, {w.start, YawBin(0)});
+  const excov::Lattice& table = reference_lattice();
+  const TruthLattice lat(w, table);
+  const auto bfs = lat.reachable({w.start, YawBin(0)});
   // Naive: sweep every state on the start's lattice (same parity, same
   // height: the config has no vertical moves) until nothing changes.
   std::set<std::uint64_t> in{key({w.start, YawBin(0)})};
@@ -64,13 +69,15 @@ TEST(TruthLattice, ReachableStatesAreTheFixedPointOfTheMoves) {
     changed = false;
     for (int x = w.start.x % 2; x < w.size_x(); x += 2)
       for (int y = w.start.y % 2; y < w.size_y(); y += 2)
-        for (int yaw = 0; yaw < lat.yaw_count(); ++yaw) {
+        for (int yaw = 0; yaw < static_cast<int>(table.yaw_count()); ++yaw) {
           const LatticeState s{{x, y, w.start.z}, YawBin(static_cast<std::uint16_t>(yaw))};
           if (!in.count(key(s))) continue;
-          for (const auto& p : lat.primitives()) {
-            if (p.start_yaw != yaw || !TruthLattice::swath_free(w, s.position, p)) continue;
-            const LatticeState t{{x + p.offset[0], y + p.offset[1], w.start.z + p.offset[2]},
-                                 YawBin(static_cast<std::uint16_t>(p.end_yaw))};
+          for (std::uint32_t i = 0; i < table.tables().view().primitives().size(); ++i) {
+            const auto& p = table.primitive(excov::PrimitiveId(i));
+            bool free = true;  // the swath by hand, from the table
+            for (const auto& v : table.swath(excov::PrimitiveId(i))) free = free && !w.occupied(s.position + VoxelKey{v.dx, v.dy, v.dz});
+            if (p.start_yaw != yaw || !free) continue;
+            const LatticeState t{{x + p.dx, y + p.dy, w.start.z + p.dz}, YawBin(p.end_yaw)};
             if (w.inside(t.position) && in.insert(key(t)).second) changed = true;
           }
         }
@@ -90,30 +97,28 @@ TEST(TruthLattice, ReachableStatesAreTheFixedPointOfTheMoves) {
 }
 
 TEST(TruthLattice, NearestStartIsTheClosestPlaceTheBodyCanUse) {
-  const auto c = reference_config();
   const auto w = room_with_slot();
-  const excov::gen::CameraModel cam(c.camera);
-  const TruthLattice lat(c, cam);
-  EXPECT_TRUE(lat.can_start_at(w, w.start));
-  EXPECT_FALSE(lat.can_start_at(w, {1, 15, 10}));   // 0.15 m from the west wall: the 0.3 m body does not fit
-  EXPECT_FALSE(lat.can_start_at(w, {48, 15, 10}));  // in the slot
-  EXPECT_FALSE(lat.can_start_at(w, {0, 15, 10}));   // in the wall
-  const auto k = lat.nearest_start(w, {1, 15, 10});
+  const TruthLattice lat(w, reference_lattice());
+  EXPECT_TRUE(lat.can_start_at(w.start));
+  EXPECT_FALSE(lat.can_start_at({1, 15, 10}));   // 0.15 m from the west wall: the 0.3 m body does not fit
+  EXPECT_FALSE(lat.can_start_at({48, 15, 10}));  // in the slot
+  EXPECT_FALSE(lat.can_start_at({0, 15, 10}));   // in the wall
+  const auto k = lat.nearest_start({1, 15, 10});
   ASSERT_TRUE(k.has_value());
   EXPECT_EQ(k->z, 10);
-  EXPECT_TRUE(lat.can_start_at(w, *k));
+  EXPECT_TRUE(lat.can_start_at(*k));
   // Brute force: nothing strictly nearer will do.
   const long d = long(k->x - 1) * (k->x - 1) + long(k->y - 15) * (k->y - 15);
   for (int y = 0; y < w.size_y(); ++y)
     for (int x = 0; x < w.size_x(); ++x)
       if (long(x - 1) * (x - 1) + long(y - 15) * (y - 15) < d) {
-        EXPECT_FALSE(lat.can_start_at(w, {x, y, 10})) << x << "," << y;
+        EXPECT_FALSE(lat.can_start_at({x, y, 10})) << x << "," << y;
       }
   // A world where the body fits nowhere at that height.
   WorldGrid tight(100000, {0, 0, 0}, 6, 6, 6);
   tight.fill({0, 0, 0}, {5, 5, 5});
   tight.fill({1, 1, 1}, {4, 4, 4}, false);
-  EXPECT_FALSE(lat.nearest_start(tight, {2, 2, 2}).has_value());
+  EXPECT_FALSE(TruthLattice(tight, reference_lattice()).nearest_start({2, 2, 2}).has_value());
 }
 
 class ObservableBoundTest : public ::testing::Test {
@@ -122,10 +127,10 @@ class ObservableBoundTest : public ::testing::Test {
     config_ = new excov::gen::Config(reference_config());
     world_ = new WorldGrid(room_with_slot());
     metric_ = new CoverageMetric(*world_, *config_);
-    const excov::gen::CameraModel cam(config_->camera);
-    const TruthLattice lat(*config_, cam);
-    states_ = new std::vector<LatticeState>(lat.reachable(*world_, {world_->start, YawBin(0)}));
+    const TruthLattice lat(*world_, reference_lattice());
+    states_ = new std::vector<LatticeState>(lat.reachable({world_->start, YawBin(0)}));
     bound_ = new excov::sim::ObservableBound(excov::sim::compute_observable_bound(*world_, *config_, *metric_, *states_, 2));
+    bound_->volume_key = excov::sim::ObservableBound::volume_key_of(lat.volume());
   }
   static void TearDownTestSuite() {
     delete bound_;
@@ -210,7 +215,7 @@ TEST_F(ObservableBoundTest, ARunNeverObservesAFaceOutsideIt) {
   std::filesystem::remove(cache);
   save_bound(*bound_, cache);  // reused by the run: same world and config
   o.bound_cache = cache;
-  const auto rep = excov::sim::run_random_walk(*world_, *config_, o);
+  const auto rep = excov::sim::run_random_walk(TruthLattice(*world_, reference_lattice()), *config_, o);
   EXPECT_GT(rep.observed_faces, 0u);
   EXPECT_EQ(rep.observed_outside_bound, 0u);
   EXPECT_EQ(rep.observable_faces, bound_->faces.size());
@@ -261,21 +266,28 @@ TEST_F(ObservableBoundTest, FileRoundTripAndDamage) {
   other.fill({1, 1, 1}, {14, 14, 29}, false);
   other.start = {8, 8, 10};
   const CoverageMetric om(other, *config_);
-  const excov::gen::CameraModel cam(config_->camera);
-  const TruthLattice lat(*config_, cam);
+  const TruthLattice lat(other, reference_lattice());
   bool reused = true;
-  const auto ob = excov::sim::observable_bound(other, *config_, om, lat, 2, path, {}, &reused);
+  const auto ob = excov::sim::observable_bound(lat, *config_, om, 2, path, {}, &reused);
   EXPECT_FALSE(reused);
   EXPECT_EQ(excov::sim::load_bound(path).world_fingerprint, other.fingerprint());
-  (void)excov::sim::observable_bound(other, *config_, om, lat, 2, path, {}, &reused);
+  (void)excov::sim::observable_bound(lat, *config_, om, 2, path, {}, &reused);
   EXPECT_TRUE(reused);
   EXPECT_NE(ob.world_fingerprint, bound_->world_fingerprint);
   // Nor one of another start in the same world: the start decides what is reachable.
   other.start = {8, 9, 10};
   const CoverageMetric om2(other, *config_);
-  (void)excov::sim::observable_bound(other, *config_, om2, lat, 2, path, {}, &reused);
+  (void)excov::sim::observable_bound(lat, *config_, om2, 2, path, {}, &reused);
   EXPECT_FALSE(reused);
   EXPECT_EQ(excov::sim::load_bound(path).start_key, excov::sim::ObservableBound::start_key_of({8, 9, 10}));
+  // Nor one of another flight volume: it decides what is reachable too.
+  const excov::KeyBox lower{{0, 0, 0}, {15, 15, 20}};
+  const TruthLattice low(other, reference_lattice(), lower);
+  (void)excov::sim::observable_bound(low, *config_, om2, 2, path, {}, &reused);
+  EXPECT_FALSE(reused);
+  EXPECT_EQ(excov::sim::load_bound(path).volume_key, excov::sim::ObservableBound::volume_key_of(lower));
+  (void)excov::sim::observable_bound(low, *config_, om2, 2, path, {}, &reused);
+  EXPECT_TRUE(reused);
   // Nor one written by an older excov-sim (version 2: its metric counted
   // faces behind walls nearer than the near plane): a cache miss, not an error.
   {
@@ -285,7 +297,7 @@ TEST_F(ObservableBoundTest, FileRoundTripAndDamage) {
     b[8] = 2;
     std::ofstream(path, std::ios::binary | std::ios::trunc) << b;
     EXPECT_THROW((void)excov::sim::load_bound(path), excov::sim::StaleBoundFile);
-    (void)excov::sim::observable_bound(other, *config_, om2, lat, 2, path, {}, &reused);
+    (void)excov::sim::observable_bound(lat, *config_, om2, 2, path, {}, &reused);
     EXPECT_FALSE(reused);
     EXPECT_NO_THROW((void)excov::sim::load_bound(path));  // replaced by the current version
   }

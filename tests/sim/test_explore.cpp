@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include "config.hpp"
@@ -24,11 +25,9 @@ using excov::sim::WorldGrid;
 namespace {
 
 struct Fixture {
-  excov::test::BuiltTables built = excov::test::build_tables(excov::test::reference_config());
+  const excov::test::BuiltTables& built = excov::test::reference_tables();
   const excov::gen::Config& config = built.config;
   excov::Lattice lattice{built.tables};
-  excov::gen::CameraModel camera{config.camera};
-  excov::sim::TruthLattice truth_lattice{config, camera};
 };
 Fixture& fx() {
   static Fixture f;
@@ -63,25 +62,28 @@ std::string bound_cache(const std::string& world) {
 }
 
 excov::sim::RunReport explore(const WorldGrid& w, const std::string& planner, std::size_t max_steps, excov::PlannerOptions po = {}) {
-  po.volume = excov::sim::world_volume(w);
+  const excov::sim::TruthLattice truth(w, fx().lattice);
+  po.volume = truth.volume();
   po.goal.rule = planner == "frontier" ? excov::GoalRule::kNearest : excov::GoalRule::kUtility;
-  excov::sim::PlannerPilot pilot(planner, fx().lattice, fx().truth_lattice, po);
+  po.path = planner == "coverage" ? excov::PathRule::kCoverage : excov::PathRule::kShortest;
+  excov::sim::PlannerPilot pilot(planner, fx().lattice, po);
   excov::sim::RunOptions o;
   o.steps = max_steps;
-  o.lattice = &fx().truth_lattice;
   o.bound = true;
   o.bound_cache = bound_cache(w.name);
-  return excov::sim::run_pilot(w, fx().config, o, pilot);
+  return excov::sim::run_pilot(truth, fx().config, o, pilot);
 }
 
 }  // namespace
 
 TEST(Explore, PlannersExploreTwoRoomsAndStopByThemselves) {
   const WorldGrid w = two_rooms();
-  for (const char* planner : {"frontier", "gain"}) {
+  std::map<std::string, std::size_t> observed;
+  for (const char* planner : {"frontier", "gain", "coverage"}) {
     const auto rep = explore(w, planner, 1500);
+    observed[planner] = rep.observed_faces;
     double plan = 0;
-    for (double v : rep.plan_ms) plan += v;
+    for (const auto& t : rep.timings) plan += t.total_ms;
     std::printf("%s: %zu states, %.1f m, %zu replans (%.0f ms planning), faces %.1f %% of exposed (%zu of %zu observable), "
                 "known free %.1f %%: %s\n",
                 planner, rep.steps.size(), rep.path_m, rep.replans, plan, rep.observed_percent,
@@ -104,6 +106,8 @@ TEST(Explore, PlannersExploreTwoRoomsAndStopByThemselves) {
     for (const auto& s : rep.steps) far_east = far_east || s.position.x > 60;
     EXPECT_TRUE(far_east) << planner;
   }
+  // The paper's claim, on this world: the coverage path sees more.
+  EXPECT_GT(observed["coverage"], observed["frontier"]);
   std::filesystem::remove(bound_cache(w.name));
 }
 
@@ -118,9 +122,9 @@ TEST(Explore, NoWallsAroundTheWorldNoFlightOutOfItsBox) {
   w.name = "pillars";
   excov::sim::RunOptions o;
   o.steps = 200;
-  o.lattice = &fx().truth_lattice;
   o.bound_cache = bound_cache(w.name);
-  const auto walk = excov::sim::run_random_walk(w, fx().config, o);
+  const excov::sim::TruthLattice truth(w, fx().lattice);
+  const auto walk = excov::sim::run_random_walk(truth, fx().config, o);
   for (const auto& s : walk.steps) EXPECT_TRUE(w.inside(s.position)) << s.position.x << "," << s.position.y << "," << s.position.z;
   EXPECT_EQ(walk.observed_outside_bound, 0u);
   EXPECT_EQ(walk.collisions, 0u);

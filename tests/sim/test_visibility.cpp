@@ -31,10 +31,7 @@ namespace {
 
 using Built = excov::test::BuiltTables;
 using excov::test::build_tables;
-const Built& reference() {
-  static const Built b = build_tables(excov::test::reference_config());
-  return b;
-}
+const Built& reference() { return excov::test::reference_tables(); }
 const Built& stereo() {
   static const Built b = build_tables(excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/stereo-752x480.yaml"));
   return b;

@@ -73,8 +73,11 @@ if [ -n "$SIM" ]; then
   "$SIM" world --out "$T/office.png" --json > "$T/out"; check "excov-sim world --json" 0 $?
   contains "world JSON" "$T/out" '"size":\[200,150,30\],"min":\[0,0,0\],"voxel_size_m":0.1,"occupied":116328'
   [ -z "$("$SIM" world --out "$T/office.png" --quiet)" ]; check "excov-sim world --quiet prints nothing" 0 $?
+  # One reference table for every run below (each would build it in memory otherwise).
+  "$GEN" --config "$SRC/data/configs/reference.yaml" --out "$T/ref.excov" --quiet; check "reference table" 0 $?
+  R=(--table "$T/ref.excov")
   # --no-bound: the office's upper bound renders all 87k lattice states (test_bound covers it).
-  "$SIM" run --steps 8 --snapshots 4 --no-bound --out "$T/run" > "$T/out" 2> "$T/err"; check "excov-sim run (8 moves)" 0 $?
+  "$SIM" run "${R[@]}" --steps 8 --snapshots 4 --no-bound --out "$T/run" > "$T/out" 2> "$T/err"; check "excov-sim run (8 moves)" 0 $?
   [ -s "$T/run/depth-00004.png" ] && [ -s "$T/run/map-00008.png" ]; check "snapshots every 4 states" 0 $?
   contains "run report: no collisions" "$T/run/report.json" '"collisions":0'
   contains "run report: states" "$T/run/report.json" '"states":9'
@@ -83,13 +86,31 @@ if [ -n "$SIM" ]; then
   head -c 8 "$T/run/coverage.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "coverage picture" 0 $?
   "$SIM" run --steps 1 --no-bound --start 0.05 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start in a wall rejected" 4 $?
   contains "start error" "$T/err" "invalid start: the requested start is outside the office or in an occupied voxel"
-  "$SIM" run --steps 1 --no-bound --start 0.15 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start where the body does not fit rejected" 4 $?
+  "$SIM" run "${R[@]}" --steps 1 --no-bound --start 0.15 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start where the body does not fit rejected" 4 $?
   contains "start error names the body" "$T/err" "the body (cylinder r = 0.30 m, h = 0.20 m) does not fit"
   printf 'not a bound file' > "$T/bad.bound"
-  "$SIM" run --steps 1 --bound-cache "$T/bad.bound" --out "$T/run2" 2> "$T/err"; check "damaged bound cache rejected" 4 $?
+  "$SIM" run "${R[@]}" --steps 1 --bound-cache "$T/bad.bound" --out "$T/run2" 2> "$T/err"; check "damaged bound cache rejected" 4 $?
   contains "bound error names the file" "$T/err" "bad.bound: not a valid bound file"
   "$SIM" explore --help > "$T/out" 2>&1; check "excov-sim explore --help" 0 $?
-  contains "explore names its pilots" "$T/out" "random (the scripted test pilot), frontier or gain"
+  contains "explore names its planners" "$T/out" "coverage (best U1 goal, coverage path: the paper's algorithm)"
+  "$SIM" explore "${R[@]}" --steps 6 --no-bound --out "$T/cov" > "$T/out" 2> "$T/err"; check "explore --planner coverage (6 moves)" 0 $?
+  contains "coverage report: solvers" "$T/cov/report.json" '"solvers":{"heuristic":'
+  contains "coverage report: plan parts" "$T/cov/report.json" '"plan_parts_ms":{"goal":{"median":'
+  head -1 "$T/cov/replans.csv" | grep -q '^replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver$'; check "replans.csv header" 0 $?
+  for f in path candidates coverage-path; do
+    head -c 8 "$T/cov/$f.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "picture $f.png" 0 $?
+  done
+  ls "$T/cov" | grep -q partial && { echo "FAIL: a temporary file was left behind"; fails=$((fails + 1)); }
+  "$SIM" explore "${R[@]}" --steps 1 --no-bound --box 5 5 0 1 1 2 --out "$T/ex" 2> "$T/err"; check "inverted --box rejected" 4 $?
+  contains "box error" "$T/err" "invalid input: --box: the minimum corner must not exceed the maximum corner"
+  # A flight volume that leaves out the start: the start check says so.
+  "$SIM" explore "${R[@]}" --steps 1 --no-bound --box 0 0 0 2 2 2 --start 10 7.5 1.05 --out "$T/ex" 2> "$T/err"; check "start outside --box rejected" 4 $?
+  contains "start error names the flight volume" "$T/err" "inside the flight volume"
+  # An output that cannot be written is an I/O error naming the file, and no report is left half-written.
+  mkdir -p "$T/io/report.json"
+  "$SIM" run "${R[@]}" --steps 1 --no-bound --out "$T/io" > /dev/null 2> "$T/err"; check "unwritable report is an I/O error" 3 $?
+  contains "I/O error names the file" "$T/err" "report.json"
+  ls "$T/io" | grep -q partial && { echo "FAIL: a temporary file was left behind after an I/O error"; fails=$((fails + 1)); }
   "$SIM" explore --table "$T/a.excov" --steps 1 --no-bound --out "$T/ex" 2> "$T/err"; check "a table of another config rejected" 4 $?
   contains "table error names the file" "$T/err" "a.excov: the table was made from another config"
   "$SIM" explore --pilot nope --out "$T/ex" 2> "$T/err"; check "unknown pilot is a usage error" 2 $?

@@ -1,6 +1,6 @@
 #include "footprint_image.hpp"
 
-#include "png_file.hpp"
+#include "report_file.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>

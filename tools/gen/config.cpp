@@ -344,7 +344,8 @@ Config parse_config(const std::string& text, const std::string& origin) {
 
   // planner (optional; excov-sim's planner, not table geometry)
   if (const auto pl = r.get(root, "", "planner", false); pl.IsDefined()) {
-    r.check_map(pl, "planner", {"lambda", "kappa", "samples", "solver", "time_limit_s", "replan_fraction", "min_gain", "seed"});
+    r.check_map(pl, "planner", {"lambda", "kappa", "samples", "solver", "time_limit_s", "replan_fraction", "min_gain", "seed",
+                                "finish_samples", "finish_min_faces"});
     auto& p = c.planner;
     if (const auto n = r.get(pl, "planner", "lambda", false); n.IsDefined()) {
       p.lambda_per_s = r.number(n, "planner.lambda");
@@ -371,6 +372,15 @@ Config parse_config(const std::string& text, const std::string& origin) {
       p.replan_fraction = r.number(n, "planner.replan_fraction");
       if (!(p.replan_fraction >= 0 && p.replan_fraction <= 1))
         r.fail(n, "planner.replan_fraction", "a fraction in [0, 1]", show(n));
+    }
+    if (const auto n = r.get(pl, "planner", "finish_samples", false); n.IsDefined()) {
+      p.finish_samples = r.integer(n, "planner.finish_samples");
+      if (p.finish_samples < 0 || p.finish_samples > 100000)
+        r.fail(n, "planner.finish_samples", "a state count in [0, 100000] (0: stop when exploration is done)", show(n));
+    }
+    if (const auto n = r.get(pl, "planner", "finish_min_faces", false); n.IsDefined()) {
+      p.finish_min_faces = r.integer(n, "planner.finish_min_faces");
+      if (p.finish_min_faces < 1) r.fail(n, "planner.finish_min_faces", "a face count >= 1", show(n));
     }
     if (const auto n = r.get(pl, "planner", "min_gain", false); n.IsDefined()) {
       p.min_gain = r.integer(n, "planner.min_gain");

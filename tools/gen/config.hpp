@@ -67,6 +67,12 @@ struct PlannerConfig {
   double replan_fraction = 0.5;      // replan when I(goal) drops below this fraction of its value at selection, [0, 1]
   int min_gain = 0;                  // stop when no candidate goal has I(s) > min_gain, >= 0
   std::uint32_t seed = 1;            // sampling seed
+  // Finishing, the coverage planner's last phase (our extension): once no
+  // candidate has I(s) > min_gain, fly to states that see unobserved good
+  // faces, drawing `finish_samples` reachable states per replan, until none
+  // sees `finish_min_faces`. 0 samples: stop when exploration is done (the paper).
+  int finish_samples = 200;          // [0, 100000]
+  int finish_min_faces = 50;         // >= 1
 };
 
 struct Config {

@@ -48,9 +48,10 @@ ObservableBound compute_observable_bound(const WorldGrid& truth, const gen::Conf
   return b;
 }
 
-ObservableBound observable_bound(const WorldGrid& truth, const gen::Config& config, const CoverageMetric& metric,
-                                 const TruthLattice& lattice, unsigned threads, const std::string& cache_path,
-                                 const BoundProgress& progress, bool* reused) {
+ObservableBound observable_bound(const TruthLattice& lattice, const gen::Config& config, const CoverageMetric& metric, unsigned threads,
+                                 const std::string& cache_path, const BoundProgress& progress, bool* reused) {
+  const WorldGrid& truth = lattice.truth();
+  const std::uint64_t volume_key = ObservableBound::volume_key_of(lattice.volume());
   if (reused) *reused = false;
   if (!cache_path.empty() && std::filesystem::exists(cache_path)) {
     ObservableBound b;
@@ -60,23 +61,26 @@ ObservableBound observable_bound(const WorldGrid& truth, const gen::Config& conf
       b.world_fingerprint = ~truth.fingerprint();  // another version's: recompute and replace it
     }
     if (b.world_fingerprint == truth.fingerprint() && b.config_signature == gen::config_signature(config) &&
-        b.start_key == ObservableBound::start_key_of(truth.start) &&
+        b.start_key == ObservableBound::start_key_of(truth.start) && b.volume_key == volume_key &&
         b.exposed_faces == metric.exposed_count()) {
       if (reused) *reused = true;
       return b;
     }
   }
-  const auto states = lattice.reachable(truth, {truth.start, YawBin(0)});
+  const auto states = lattice.reachable({truth.start, YawBin(0)});
   ObservableBound b = compute_observable_bound(truth, config, metric, states, threads, progress);
+  b.volume_key = volume_key;
   if (!cache_path.empty()) save_bound(b, cache_path);
   return b;
 }
 
 namespace {
 constexpr char kMagic[8] = {'\x89', 'E', 'X', 'B', 'N', 'D', '\r', '\n'};
-constexpr std::uint32_t kVersion = 3;  // 2: the start joined the key; 3: the metric draws faces nearer than the near plane
-// magic, version, reserved, fingerprint, signature, start, states, exposed, count; keys; crc
-constexpr std::size_t kHead = 8 + 4 + 4 + 8 * 6;
+// 2: the start joined the key; 3: the metric draws faces nearer than the
+// near plane; 4: the flight volume joined the key.
+constexpr std::uint32_t kVersion = 4;
+// magic, version, reserved, fingerprint, signature, start, volume, states, exposed, count; keys; crc
+constexpr std::size_t kHead = 8 + 4 + 4 + 8 * 7;
 
 void put64(std::vector<unsigned char>& v, std::uint64_t x) {
   for (int i = 0; i < 8; ++i) v.push_back(static_cast<unsigned char>(x >> (8 * i)));
@@ -97,6 +101,7 @@ void save_bound(const ObservableBound& b, const std::string& path) {
   put64(v, b.world_fingerprint);
   put64(v, b.config_signature);
   put64(v, b.start_key);
+  put64(v, b.volume_key);
   put64(v, b.states);
   put64(v, b.exposed_faces);
   put64(v, keys.size());
@@ -126,8 +131,9 @@ ObservableBound load_bound(const std::string& path) {
   b.world_fingerprint = get64(&v[16]);
   b.config_signature = get64(&v[24]);
   b.start_key = get64(&v[32]);
-  b.states = get64(&v[40]);
-  b.exposed_faces = get64(&v[48]);
+  b.volume_key = get64(&v[40]);
+  b.states = get64(&v[48]);
+  b.exposed_faces = get64(&v[56]);
   for (std::uint64_t i = 0; i < count; ++i) b.faces.insert(get64(&v[kHead + 8 * i]));
   if (b.faces.size() > b.exposed_faces) throw bad("more observable faces than exposed ones");
   return b;

@@ -25,12 +25,16 @@ struct ObservableBound {
   std::uint64_t world_fingerprint = 0;  // WorldGrid::fingerprint()
   std::uint64_t config_signature = 0;   // fnv1a64 of the canonical config
   std::uint64_t start_key = 0;          // start_key(first state's position): the start decides what is reachable
+  std::uint64_t volume_key = 0;         // volume_key_of(flight volume): so does the flight volume
   std::size_t states = 0;               // reachable lattice states rendered
   std::size_t exposed_faces = 0;
   std::unordered_set<std::uint64_t> faces;  // CoverageMetric::key of each observable exposed face
 
   [[nodiscard]] bool observable(const Face& f) const { return faces.count(CoverageMetric::key(f)) != 0; }
   static std::uint64_t start_key_of(VoxelKey start) { return CoverageMetric::key({start, 0}); }
+  static std::uint64_t volume_key_of(const KeyBox& v) {
+    return CoverageMetric::key({v.min, 0}) * 0x100000001B3ull ^ CoverageMetric::key({v.max, 0});
+  }
   [[nodiscard]] double percent() const {
     return exposed_faces ? 100.0 * static_cast<double>(faces.size()) / static_cast<double>(exposed_faces) : 0.0;
   }
@@ -45,14 +49,14 @@ ObservableBound compute_observable_bound(const WorldGrid& truth, const gen::Conf
                                          const std::vector<LatticeState>& states, unsigned threads,
                                          const BoundProgress& progress = {});
 
-// compute_observable_bound over lattice.reachable(truth, {truth.start, yaw 0}),
-// reusing `cache_path` when it holds the bound of this very world, start and config
+// compute_observable_bound over lattice.reachable({truth.start, yaw 0}),
+// reusing `cache_path` when it holds the bound of this very world, start,
+// flight volume and config
 // (and writing it there otherwise; "" for no cache). *reused says which.
-ObservableBound observable_bound(const WorldGrid& truth, const gen::Config& config, const CoverageMetric& metric,
-                                 const TruthLattice& lattice, unsigned threads, const std::string& cache_path,
+ObservableBound observable_bound(const TruthLattice& lattice, const gen::Config& config, const CoverageMetric& metric, unsigned threads, const std::string& cache_path,
                                  const BoundProgress& progress = {}, bool* reused = nullptr);
 
-// A small binary file: magic, version, fingerprint, signature, start, counts, then
+// A small binary file: magic, version, fingerprint, signature, start, volume, counts, then
 // the sorted face keys, and a CRC-32C of all that. Written atomically.
 void save_bound(const ObservableBound& b, const std::string& path);
 // Throws BoundFileError naming the file and what is wrong (bad magic,

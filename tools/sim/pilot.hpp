@@ -1,9 +1,8 @@
 // What flies the MAV in a simulated run. After every executed state the run
-// loop (pilot_run.hpp) asks the pilot for the next move, as an index into
-// the lattice's primitives (the table's PrimitiveId and the truth lattice's
-// index are the same move: both come from one config's make_primitives), or
-// for nothing, which ends the run. Pilots see the map the run builds from
-// the depth images; only the scripted test pilot also sees the truth.
+// loop (pilot_run.hpp) asks the pilot for the next move, a primitive of the
+// table's lattice, or for nothing, which ends the run. Pilots see the map
+// the run builds from the depth images; only the scripted test pilot also
+// sees the truth.
 #pragma once
 
 #include <cstddef>
@@ -15,6 +14,7 @@
 #include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/lattice.hpp"
 #include "excov/runtime/voxel_map.hpp"
+#include "plan_pictures.hpp"
 #include "truth_lattice.hpp"
 #include "world_grid.hpp"
 
@@ -25,10 +25,15 @@ class Pilot {
   virtual ~Pilot() = default;
   [[nodiscard]] virtual std::string name() const = 0;
   // The next move from `state`, or nothing: stop (stop_reason() says why).
-  virtual std::optional<std::size_t> next(const VoxelMap& map, LatticeState state) = 0;
+  // The map is the MAV's own, just updated with the scan from `state`; a
+  // pilot may record its bookkeeping there (the observed faces S).
+  virtual std::optional<PrimitiveId> next(VoxelMap& map, LatticeState state) = 0;
   [[nodiscard]] virtual std::string stop_reason() const = 0;
   [[nodiscard]] virtual std::size_t replans() const { return 0; }
-  [[nodiscard]] virtual std::vector<double> plan_ms() const { return {}; }
+  // Per replan, where the planning time went.
+  [[nodiscard]] virtual std::vector<ReplanTiming> timings() const { return {}; }
+  // The planner's working memory at the end of the run, bytes (0: none).
+  [[nodiscard]] virtual std::size_t scratch_bytes() const { return 0; }
 };
 
 // The scripted test pilot: a uniformly chosen move that is collision-free in
@@ -36,36 +41,48 @@ class Pilot {
 // likely as turns.
 class RandomWalkPilot final : public Pilot {
  public:
-  RandomWalkPilot(const WorldGrid& truth, const TruthLattice& lattice, KeyBox volume, std::uint32_t seed)
-      : truth_(truth), lattice_(lattice), volume_(volume), rng_(seed) {}
+  RandomWalkPilot(const TruthLattice& truth, std::uint32_t seed) : truth_(truth), rng_(seed) {}
   [[nodiscard]] std::string name() const override { return "random-walk"; }
-  std::optional<std::size_t> next(const VoxelMap& map, LatticeState state) override;
+  std::optional<PrimitiveId> next(VoxelMap& map, LatticeState state) override;
   [[nodiscard]] std::string stop_reason() const override { return reason_; }
 
  private:
-  const WorldGrid& truth_;
-  const TruthLattice& lattice_;
-  KeyBox volume_;
+  const TruthLattice& truth_;
   std::mt19937 rng_;
   std::string reason_;
 };
 
 // The planners: ExplorationPlanner on the runtime's lattice over the run's
-// map. "frontier" flies to the nearest candidate goal, "gain" to the best U1.
+// map. "frontier" flies the shortest path to the nearest candidate goal,
+// "gain" the shortest path to the best U1, "coverage" the coverage path to
+// the best U1. After each scan the pilot records the observed faces in the
+// map (the history S), as the MAV's own software does.
 class PlannerPilot final : public Pilot {
  public:
-  // Throws std::invalid_argument when the table's primitives are not the
-  // truth lattice's (a table of another config).
-  PlannerPilot(std::string name, const Lattice& lattice, const TruthLattice& truth_lattice, PlannerOptions options);
+  PlannerPilot(std::string name, const Lattice& lattice, PlannerOptions options)
+      : name_(std::move(name)), planner_(lattice, options), volume_(options.volume) {}
   [[nodiscard]] std::string name() const override { return name_; }
-  std::optional<std::size_t> next(const VoxelMap& map, LatticeState state) override;
+  std::optional<PrimitiveId> next(VoxelMap& map, LatticeState state) override;
   [[nodiscard]] std::string stop_reason() const override { return planner_.stop_reason(); }
+  [[nodiscard]] const ExplorationPlanner& planner() const { return planner_; }
+  // With PlannerOptions::trace: the replan to draw, and the map as it was
+  // then (at the MAV's height over the flight volume). `picture_replan`
+  // picks it (1 = the first); 0 picks the most telling one: the coverage
+  // path visiting the most sampled states, else the longest path to a goal.
+  void set_picture_replan(std::size_t n) { picture_replan_ = n; }
+  [[nodiscard]] const std::optional<MapSlice>& traced_map() const { return traced_map_; }
+  [[nodiscard]] const ReplanTrace& traced() const { return traced_; }
   [[nodiscard]] std::size_t replans() const override { return planner_.replans(); }
-  [[nodiscard]] std::vector<double> plan_ms() const override { return planner_.plan_ms(); }
+  [[nodiscard]] std::vector<ReplanTiming> timings() const override { return planner_.timings(); }
+  [[nodiscard]] std::size_t scratch_bytes() const override { return planner_.scratch_bytes(); }
 
  private:
   std::string name_;
   ExplorationPlanner planner_;
+  KeyBox volume_;
+  std::optional<MapSlice> traced_map_;
+  ReplanTrace traced_;
+  std::size_t picture_replan_ = 0;
 };
 
 }  // namespace excov::sim

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -18,7 +19,7 @@
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
 #include "json_string.hpp"
-#include "png_file.hpp"
+#include "report_file.hpp"
 #include "provenance.hpp"
 #include "truth_lattice.hpp"
 
@@ -93,29 +94,24 @@ void draw_picture(const WorldGrid& w, const CoverageMetric& m, const ObservableB
 }
 }  // namespace
 
-RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, const RunOptions& o,
+RunReport run_random_walk(const TruthLattice& lattice, const gen::Config& config, const RunOptions& o,
                           const std::string& picture_path) {
-  std::optional<TruthLattice> own;
-  const TruthLattice& lattice = o.lattice ? *o.lattice : own.emplace(config, gen::CameraModel(config.camera));
-  RunOptions with = o;
-  with.lattice = &lattice;
-  RandomWalkPilot pilot(truth, lattice, world_volume(truth), o.seed);
-  return run_pilot(truth, config, with, pilot, picture_path);
+  RandomWalkPilot pilot(lattice, o.seed);
+  return run_pilot(lattice, config, o, pilot, picture_path);
 }
 
-RunReport run_pilot(const WorldGrid& truth, const gen::Config& config, const RunOptions& o, Pilot& pilot,
+RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, const RunOptions& o, Pilot& pilot,
                     const std::string& picture_path) {
+  const WorldGrid& truth = lattice.truth();
   DepthNoise noise;
   noise.enabled = o.noise;
   noise.seed = o.seed;
   const DepthCamera camera(config, noise);
-  std::optional<TruthLattice> own_lattice;
-  const TruthLattice& lattice = o.lattice ? *o.lattice : own_lattice.emplace(config, camera.model());
   BeamIntegrator integ(camera.model(), BeamModel::from_config(config));
   VoxelMap map(truth.voxel_size_um(), map_limits(config));
   CoverageMetric metric(truth, config);
   ObservableBound bound;
-  if (o.bound) bound = observable_bound(truth, config, metric, lattice, o.threads, o.bound_cache, o.bound_progress);
+  if (o.bound) bound = observable_bound(lattice, config, metric, o.threads, o.bound_cache, o.bound_progress);
 
   RunReport rep;
   rep.world = truth.name;
@@ -139,6 +135,7 @@ RunReport run_pilot(const WorldGrid& truth, const gen::Config& config, const Run
     metric.observe(pose);
     const double t_met = ms_since(t0);
     rep.steps.push_back({pos, yaw, path, metric.observed_count(), t_render, t_int, t_met});
+    if (o.progress) o.progress({rep.steps.size(), pilot.replans(), path, metric.observed_percent()});
     if (o.snapshot_every && step % o.snapshot_every == 0) {
       char name[32];
       std::snprintf(name, sizeof name, "%05zu", step);
@@ -151,16 +148,19 @@ RunReport run_pilot(const WorldGrid& truth, const gen::Config& config, const Run
       rep.stop_reason = pilot.stop_reason();
       break;
     }
-    const auto& p = lattice.primitives().at(*next);
+    if (next->value() >= lattice.lattice().tables().view().primitives().size())
+      throw std::logic_error("pilot " + pilot.name() + " chose primitive " + std::to_string(next->value()) + ", which does not exist");
+    const auto& p = lattice.lattice().primitive(*next);
     if (p.start_yaw != yaw) throw std::logic_error("pilot " + pilot.name() + " chose a move that starts at another yaw");
     // Executing it: the truth check (a planner trusts its map; the truth decides).
-    if (!TruthLattice::swath_free(truth, pos, p)) ++rep.collisions;
-    pos = {pos.x + p.offset[0], pos.y + p.offset[1], pos.z + p.offset[2]};
+    if (!lattice.swath_free(pos, *next)) ++rep.collisions;
+    pos = pos + VoxelKey{p.dx, p.dy, p.dz};
     yaw = p.end_yaw;
     path += p.length_um / 1e6;
   }
   rep.replans = pilot.replans();
-  rep.plan_ms = pilot.plan_ms();
+  rep.timings = pilot.timings();
+  rep.scratch_bytes = pilot.scratch_bytes();
   rep.exposed_faces = metric.exposed_count();
   rep.observed_faces = metric.observed_count();
   rep.observed_percent = metric.observed_percent();
@@ -210,18 +210,41 @@ std::string to_json(const RunReport& r) {
                                     : "null")
     << ",\"observed_outside_bound\":" << or_null(r.observed_outside_bound) << ",\"path_m\":" << r.path_m
     << ",\"collisions\":" << r.collisions << ",\"stop_reason\":" << tools::json_str(r.stop_reason)
-    << ",\"replans\":" << r.replans << ",\"plan_ms\":";
-  if (r.plan_ms.empty()) {
-    o << "null";
-  } else {
-    auto sorted = r.plan_ms;
-    std::sort(sorted.begin(), sorted.end());
-    auto at = [&](double q) { return sorted[std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size())))]; };
+    << ",\"replans\":" << r.replans;
+  // Planning time per replan: the whole, and its parts (median, p95, total).
+  auto stats = [&](auto part) {
+    std::vector<double> v;
+    for (const auto& t : r.timings) v.push_back(part(t));
+    if (v.empty()) return std::string("null");
+    std::sort(v.begin(), v.end());
+    auto at = [&](double q) { return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))]; };
     double total = 0;
-    for (double v : sorted) total += v;
-    o << "{\"median\":" << at(0.5) << ",\"p95\":" << at(0.95) << ",\"total\":" << total << "}";
-  }
+    for (double x : v) total += x;
+    return "{\"median\":" + num(at(0.5)) + ",\"p95\":" + num(at(0.95)) + ",\"total\":" + num(total) + "}";
+  };
+  o << ",\"plan_ms\":" << stats([](const ReplanTiming& t) { return t.total_ms; }) << ",\"plan_parts_ms\":{\"goal\":"
+    << stats([](const ReplanTiming& t) { return t.goal_ms; }) << ",\"sampling\":" << stats([](const ReplanTiming& t) { return t.sampling_ms; })
+    << ",\"weights\":" << stats([](const ReplanTiming& t) { return t.weights_ms; })
+    << ",\"costs\":" << stats([](const ReplanTiming& t) { return t.costs_ms; })
+    << ",\"solve\":" << stats([](const ReplanTiming& t) { return t.solve_ms; }) << "},\"solvers\":{";
+  // Whose route each replan flew: "shortest", "heuristic", or the second solver's name.
+  std::map<std::string, std::size_t> solvers;
+  for (const auto& t : r.timings) ++solvers[t.solver];
+  bool first = true;
+  for (const auto& [name, n] : solvers) o << (first ? "" : ",") << tools::json_str(name) << ":" << n, first = false;
+  o << "},\"scratch_bytes\":" << r.scratch_bytes;
   o << ",\"ms_per_state\":{\"render\":" << render / n << ",\"integrate\":" << integ / n << ",\"metric\":" << met / n << "}}\n";
+  return o.str();
+}
+
+std::string to_replans_csv(const RunReport& r) {
+  std::ostringstream o;
+  o << "replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver\n";
+  for (std::size_t i = 0; i < r.timings.size(); ++i) {
+    const auto& t = r.timings[i];
+    o << i << "," << t.goal_ms << "," << t.sampling_ms << "," << t.weights_ms << "," << t.costs_ms << "," << t.solve_ms << ","
+      << t.total_ms << "," << t.solver << "\n";
+  }
   return o.str();
 }
 

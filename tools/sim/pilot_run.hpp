@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,12 @@
 #include "world_grid.hpp"
 
 namespace excov::sim {
+
+// What a progress line shows, after each state.
+struct RunProgress {
+  std::size_t states = 0, replans = 0;
+  double path_m = 0, observed_percent = 0;
+};
 
 struct RunOptions {
   std::size_t steps = 200;  // most moves flown (a planner usually stops by itself before)
@@ -33,9 +40,7 @@ struct RunOptions {
   bool bound = true;
   std::string bound_cache;
   BoundProgress bound_progress;
-  // The lattice of `config`, when the caller already built one (its swaths
-  // take about half a second); else the run builds its own.
-  const TruthLattice* lattice = nullptr;
+  std::function<void(const RunProgress&)> progress;  // optional, after each state
 };
 
 struct RunStep {
@@ -50,7 +55,8 @@ struct RunReport {
   std::string world, pilot;
   std::string stop_reason;        // why the pilot stopped, or "step limit"
   std::size_t replans = 0;
-  std::vector<double> plan_ms;    // planning time of each replan
+  std::vector<ReplanTiming> timings;  // where each replan's time went
+  std::size_t scratch_bytes = 0;      // the planner's working memory at the end
   std::uint64_t world_fingerprint = 0;  // WorldGrid::fingerprint()
   std::uint64_t config_signature = 0;
   std::uint32_t seed = 0;
@@ -67,20 +73,20 @@ struct RunReport {
   std::vector<RunStep> steps;
 };
 
-// Flies `pilot` from the truth's start (yaw 0).
-RunReport run_pilot(const WorldGrid& truth, const gen::Config& config, const RunOptions& options, Pilot& pilot,
+// Flies `pilot` through the lattice's world from its start (yaw 0); the
+// lattice's flight volume bounds the upper bound's states.
+RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, const RunOptions& options, Pilot& pilot,
                     const std::string& picture_path = "");
 
-// The flight volume of a world by default: its box.
-inline KeyBox world_volume(const WorldGrid& w) { return {w.min(), w.max()}; }
-
 // Random-walk pilot: at each state, a uniformly chosen collision-free move
-// (by the truth: it is a test pilot) that stays in the world's box,
+// (by the truth: it is a test pilot) that stays in the flight volume,
 // preferring straight moves.
-RunReport run_random_walk(const WorldGrid& truth, const gen::Config& config, const RunOptions& options,
+RunReport run_random_walk(const TruthLattice& lattice, const gen::Config& config, const RunOptions& options,
                           const std::string& picture_path = "");
 
 std::string to_json(const RunReport& r);
 std::string to_csv(const RunReport& r);
+// One line per replan: where its time went and whose route it flew.
+std::string to_replans_csv(const RunReport& r);
 
 }  // namespace excov::sim

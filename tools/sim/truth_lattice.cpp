@@ -1,78 +1,59 @@
 #include "truth_lattice.hpp"
 
 #include <algorithm>
-#include <queue>
 
-#include "swath.hpp"
-#include "yaw_set.hpp"
+#include "excov/runtime/lattice_search.hpp"
 
 namespace excov::sim {
 
-TruthLattice::TruthLattice(const gen::Config& config, const gen::CameraModel& camera) {
-  const auto ys = gen::make_yaw_set(config.yaws);
-  yaw_count_ = static_cast<int>(ys.yaws.size());
-  prims_ = gen::make_primitives(config, camera, ys);
-  for (auto& p : prims_) p.swath = gen::swath_voxels(config, ys.yaws[static_cast<std::size_t>(p.start_yaw)], p);
-  by_yaw_.assign(static_cast<std::size_t>(yaw_count_), {0, 0});
-  // make_primitives groups by start yaw in order.
-  for (std::size_t i = 0; i < prims_.size();) {
-    std::size_t j = i;
-    while (j < prims_.size() && prims_[j].start_yaw == prims_[i].start_yaw) ++j;
-    by_yaw_[static_cast<std::size_t>(prims_[i].start_yaw)] = {i, j};
-    i = j;
-  }
+TruthLattice::TruthLattice(const WorldGrid& truth, const Lattice& lattice, KeyBox volume)
+    : truth_(truth), lattice_(lattice), volume_(volume), map_{truth} {
+  if (lattice.voxel_size_um() != truth.voxel_size_um())
+    throw std::invalid_argument("the table is for " + std::to_string(lattice.voxel_size_um()) + " um voxels, the world has " +
+                                std::to_string(truth.voxel_size_um()) + " um");
 }
+TruthLattice::TruthLattice(const WorldGrid& truth, const Lattice& lattice) : TruthLattice(truth, lattice, world_volume(truth)) {}
 
-bool TruthLattice::swath_free(const WorldGrid& truth, VoxelKey from, const gen::MotionPrimitive& p) {
-  for (const auto& v : p.swath)
-    if (truth.occupied({from.x + v[0], from.y + v[1], from.z + v[2]})) return false;
+bool TruthLattice::swath_free(VoxelKey from, PrimitiveId p) const {
+  for (const auto& v : lattice_.swath(p))
+    if (truth_.occupied(from + VoxelKey{v.dx, v.dy, v.dz})) return false;
   return true;
 }
 
-std::vector<LatticeState> TruthLattice::reachable(const WorldGrid& truth, LatticeState start) const {
+std::vector<LatticeState> TruthLattice::reachable(LatticeState start) const {
   std::vector<LatticeState> out;
-  if (!truth.inside(start.position) || start.yaw.value() >= yaw_count_) return out;
-  auto id = [&](const LatticeState& s) { return truth.cell_index(s.position) * static_cast<std::size_t>(yaw_count_) + s.yaw.value(); };
-  std::vector<bool> seen(truth.cell_count() * static_cast<std::size_t>(yaw_count_));
-  seen[id(start)] = true;
-  out.push_back(start);
-  for (std::size_t head = 0; head < out.size(); ++head) {
-    const LatticeState s = out[head];
-    const auto [b, e] = moves_of_yaw(s.yaw);
-    for (std::size_t i = b; i < e; ++i) {
-      const auto& p = prims_[i];
-      const LatticeState t{{s.position.x + p.offset[0], s.position.y + p.offset[1], s.position.z + p.offset[2]}, YawBin(static_cast<std::uint16_t>(p.end_yaw))};
-      if (!truth.inside(t.position) || seen[id(t)] || !swath_free(truth, s.position, p)) continue;
-      seen[id(t)] = true;
-      out.push_back(t);
-    }
-  }
+  SearchScratch sc;
+  dijkstra(space(), start, kUnreachable - 1, sc);
+  out.reserve(sc.settled_order().size());
+  for (const std::uint32_t n : sc.settled_order()) out.push_back(sc.node(n).state);
   return out;
 }
 
-bool TruthLattice::can_start_at(const WorldGrid& truth, VoxelKey p) const {
-  if (!truth.inside(p) || truth.occupied(p)) return false;
+bool TruthLattice::can_start_at(VoxelKey p) const {
+  if (!volume_.contains(p) || truth_.occupied(p)) return false;
   bool away = false;
-  for (const auto& m : prims_) {
-    if (m.kind == format::PrimitiveKind::kTurn) {
-      if (!swath_free(truth, p, m)) return false;
+  for (std::uint32_t i = 0; i < lattice_.tables().view().primitives().size(); ++i) {
+    const PrimitiveId id(i);
+    const auto& m = lattice_.primitive(id);
+    if (m.kind == static_cast<std::uint8_t>(format::PrimitiveKind::kTurn)) {
+      if (!swath_free(p, id)) return false;
     } else if (m.start_yaw == 0 && !away) {
-      away = swath_free(truth, p, m);
+      away = usable({p, YawBin(0)}, id);
     }
   }
   return away;
 }
 
-std::optional<VoxelKey> TruthLattice::nearest_start(const WorldGrid& truth, VoxelKey from) const {
+std::optional<VoxelKey> TruthLattice::nearest_start(VoxelKey from) const {
   std::vector<std::pair<long, VoxelKey>> order;
-  for (int y = truth.min().y; y <= truth.max().y; ++y)
-    for (int x = truth.min().x; x <= truth.max().x; ++x) {
+  for (int y = volume_.min.y; y <= volume_.max.y; ++y)
+    for (int x = volume_.min.x; x <= volume_.max.x; ++x) {
       const long dx = x - from.x, dy = y - from.y;
       order.push_back({dx * dx + dy * dy, {x, y, from.z}});
     }
   std::sort(order.begin(), order.end());
   for (const auto& [d, k] : order)
-    if (can_start_at(truth, k)) return k;
+    if (can_start_at(k)) return k;
   return std::nullopt;
 }
 

@@ -1,6 +1,8 @@
 #include "world_view.hpp"
 
-#include "png_file.hpp"
+#include "report_file.hpp"
+
+#include <sstream>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -40,8 +42,7 @@ void write_top_view_png(const WorldGrid& w, const std::string& path, int ppv) {
 }
 
 void write_ply(const WorldGrid& w, const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot create file");
+  std::ostringstream f;
   f << "ply\nformat ascii 1.0\ncomment excov world " << w.name << ", occupied voxel centres\nelement vertex "
     << w.occupied_count() << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   const double s = w.voxel_size();
@@ -49,7 +50,7 @@ void write_ply(const WorldGrid& w, const std::string& path) {
     for (int y = w.min().y; y <= w.max().y; ++y)
       for (int x = w.min().x; x <= w.max().x; ++x)
         if (w.occupied({x, y, z})) f << (x + 0.5) * s << " " << (y + 0.5) * s << " " << (z + 0.5) * s << "\n";
-  if (!f) throw std::runtime_error(path + ": write failed");
+  tools::write_file(path, f.str());
 }
 
 }  // namespace excov::sim

@@ -1,0 +1,17 @@
+// The second orienteering solver of the coverage planner, for excov-sim:
+// the CBC MIP (runtime/cbc/, optional: built only when coinor-libcbc-dev is
+// installed; never part of the flight build), warm-started from the
+// heuristic's route.
+#pragma once
+
+#include "excov/runtime/coverage_path.hpp"
+
+namespace excov::sim {
+
+// Whether this excov-sim was built with CBC.
+bool have_cbc();
+// The MIP with `time_limit_s` per instance. Throws std::invalid_argument
+// when CBC was not built in.
+OrienteeringSolver cbc_solver(double time_limit_s);
+
+}  // namespace excov::sim
