@@ -2,6 +2,8 @@
 // formats (orienteering.hpp). Standard library only.
 #include "excov/runtime/orienteering.hpp"
 
+#include "excov/runtime/detail/split_mix.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -139,20 +141,7 @@ OrienteeringReach orienteering_reach(const OrienteeringProblem& p) {
 
 namespace {
 
-// splitmix64 (Steele, Lea, Flood 2014): tiny, seedable, the same sequence
-// everywhere (std distributions are not portable across standard libraries).
-struct SplitMix64 {
-  std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  // [0, n), n > 0; the modulo bias (< n / 2^64) does not matter here.
-  std::uint32_t below(std::uint32_t n) { return static_cast<std::uint32_t>(next() % n); }
-  double unit() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
+using detail::SplitMix64;  // the planner's one generator (detail/split_mix.hpp)
 
 constexpr std::uint32_t kNone = ~std::uint32_t{0};
 
