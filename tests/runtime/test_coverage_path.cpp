@@ -44,7 +44,9 @@ Fixture& fx() {
   return f;
 }
 
-const KeyBox kVolume{{-10, -10, -2}, {10, 10, 3}};
+// The flight volume: inside the room, a few layers high (small enough that
+// the full-lattice references stay quick under qemu and the sanitizers).
+const KeyBox kVolume{{-8, -8, -1}, {8, 8, 1}};
 
 // A room of the flight volume: walls and a ceiling far enough out to be
 // seen, free inside with scattered obstacles (seeded), unknown beyond
@@ -231,13 +233,15 @@ TEST(CoveragePath, ValidWithinBudgetWeightsSequentialAndRouteBestOverOrderedSubs
     }
     // The map was not written: C(s|S) of a sample is what it was.
     // Brute force over every ordered subset of the samples, with costs from
-    // full-lattice A* searches.
+    // full-lattice searches.
     std::map<std::pair<int, int>, std::uint64_t> d;  // -1 = a, -2 = b
     auto node = [&](int i) { return i == -1 ? a : i == -2 ? b : plan.samples[static_cast<std::size_t>(i)]; };
     excov::SearchScratch as;
-    for (int i = -1; i < 6; ++i)
+    for (int i = -1; i < 6; ++i) {
+      excov::dijkstra(space, node(i), excov::kUnreachable - 1, as);  // A* equals it (test_lattice)
       for (int j = -2; j < 6; ++j)
-        if (i != j && j != -1) d[{i, j}] = excov::astar(space, node(i), node(j), as);
+        if (i != j && j != -1) d[{i, j}] = as.cost(node(j));
+    }
     std::uint64_t best = 0;
     std::vector<int> idx{0, 1, 2, 3, 4, 5};
     for (unsigned mask = 0; mask < 64; ++mask) {
