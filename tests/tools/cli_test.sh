@@ -93,7 +93,10 @@ if [ -n "$SIM" ]; then
   contains "bound error names the file" "$T/err" "bad.bound: not a valid bound file"
   "$SIM" explore --help > "$T/out" 2>&1; check "excov-sim explore --help" 0 $?
   contains "explore names its planners" "$T/out" "coverage (best U1 goal, coverage path: the paper's algorithm)"
-  "$SIM" explore "${R[@]}" --steps 6 --no-bound --out "$T/cov" > "$T/out" 2> "$T/err"; check "explore --planner coverage (6 moves)" 0 $?
+  "$SIM" explore "${R[@]}" --steps 6 --no-bound --save-instances "$T/inst" --out "$T/cov" > "$T/out" 2> "$T/err"; check "explore --planner coverage (6 moves)" 0 $?
+  n=$(grep -o '"replans":[0-9]*' "$T/cov/report.json" | cut -d: -f2)
+  [ "$(ls "$T/inst" | wc -l)" = "$n" ]; check "one saved instance per replan ($n)" 0 $?
+  head -1 "$T/inst/instance-00000.op" | grep -q '^excov-orienteering 1$'; check "saved instance format" 0 $?
   contains "coverage report: solvers" "$T/cov/report.json" '"solvers":{"heuristic":'
   contains "coverage report: plan parts" "$T/cov/report.json" '"plan_parts_ms":{"goal":{"median":'
   head -1 "$T/cov/replans.csv" | grep -q '^replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver$'; check "replans.csv header" 0 $?

@@ -270,9 +270,10 @@ int do_run(RunArgs& a) {
     if (a.pilot == "coverage" && a.solver == "cbc") po.coverage.solver = excov::sim::cbc_solver(a.time_limit_s), po.coverage.solver_name = "cbc";
     if (!a.instances_dir.empty()) {
       std::filesystem::create_directories(a.instances_dir);
-      po.coverage.record = [dir = a.instances_dir, n = std::size_t{0}](const excov::OrienteeringProblem& p) mutable {
+      // The planner copies its options each replan: the count lives outside.
+      po.coverage.record = [dir = a.instances_dir, n = std::make_shared<std::size_t>(0)](const excov::OrienteeringProblem& p) {
         char name[32];
-        std::snprintf(name, sizeof name, "/replan-%05zu.op", n++);
+        std::snprintf(name, sizeof name, "/instance-%05zu.op", (*n)++);
         excov::tools::write_file(dir + name, excov::write_orienteering(p));
       };
     }
