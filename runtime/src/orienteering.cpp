@@ -181,7 +181,8 @@ class Heuristic {
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() > o_.time_limit_ms)
         break;
       Tour next = cur;
-      if (!perturb(next)) continue;
+      // Stuck since the last return to the best tour: shake harder.
+      if (!perturb(next, stall >= kRestart)) continue;
       local_search(next, kShake);
       if (better(next, best)) {
         best = next;
@@ -200,9 +201,17 @@ class Heuristic {
   // Tuned on the Tsiligirides sets (docs/benchmarks.md): strong noise on
   // the refill, and barring the removed nodes from it, is what moves the
   // tour to another region of the map; smaller runs or less noise leave it
-  // where the greedy start put it.
+  // where the greedy start put it. kLongRun is for the planner's instances
+  // (few one-way edges between samples, at most 7 nodes between start and
+  // end): there half a route is 1-3 nodes, the refill puts the same
+  // blockers back (a node on the way, free, goes in first and takes the
+  // cheap place), and the walk stays among a handful of local optima while
+  // the optimum can need 3-5 nodes changed at once (docs/benchmarks.md,
+  // "planner instances"). Only once stuck, so that Tsiligirides' routes,
+  // and the search near a good tour, stay as they were.
   static constexpr double kShake = 4;            // refill ratios times a random factor in [1, 1 + kShake)
-  static constexpr double kRunFraction = 0.5;    // a perturbation removes up to this fraction of the nodes
+  static constexpr double kRunFraction = 0.5;    // a perturbation removes up to this fraction of the nodes,
+  static constexpr std::size_t kLongRun = 5;     // or up to this many (all of a short route) after kRestart idle rounds
   static constexpr std::uint32_t kRestart = 20;  // non-improving rounds before going back to the best tour
 
   double at(std::uint32_t i, std::uint32_t j) const { return p_.at(i, j); }
@@ -506,13 +515,16 @@ class Heuristic {
     return commit(t, std::move(seq));
   }
 
-  // Remove a random run of interior nodes (up to half of them); they are
-  // barred from the refill that follows.
-  bool perturb(Tour& t) {
+  // Remove a random run of interior nodes (up to half of them; when
+  // `long_run`, up to kLongRun if that is more: a short route may go
+  // entirely); they are barred from the refill that follows.
+  bool perturb(Tour& t, bool long_run) {
     const std::size_t interior = t.seq.size() - 2;
     if (interior == 0) return false;
+    const std::size_t half = std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(interior) * kRunFraction + 0.5));
+    const std::size_t longest = long_run ? std::min(interior, std::max(half, kLongRun)) : half;
     for (int attempt = 0; attempt < 4; ++attempt) {
-      const auto k = 1 + rng_.below(static_cast<std::uint32_t>(std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(interior) * kRunFraction + 0.5))));
+      const auto k = 1 + rng_.below(static_cast<std::uint32_t>(longest));
       const auto i = 1 + rng_.below(static_cast<std::uint32_t>(interior - k + 1));
       auto seq = t.seq;
       seq.erase(seq.begin() + i, seq.begin() + i + k);

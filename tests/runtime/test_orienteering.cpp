@@ -187,6 +187,83 @@ TEST(Orienteering, HeuristicEqualsExhaustiveOptimumOnSmallInstances) {
   std::printf("  %llu feasible paths enumerated\n", static_cast<unsigned long long>(paths));
 }
 
+// A coverage-planner instance (excov-sim explore --save-instances, the
+// office, 250 steps; replan 32 of 35): 42 samples, costs in ms closed under
+// shortest paths, few edges between samples and most of them one way (none
+// into the start, none out of the end). The optimum 0 8 4 20 2 1 (827, by
+// the exhaustive search here; CBC proves the same) trades 28 (score 285)
+// for 4 (238) and 8 (185, on the way 0 -> 4 for free) and keeps 16 out:
+// 16 lies on the way 0 -> 20 for free, so every refill takes it first, and
+// then 4 no longer fits (no edge 4 -> 16; 16 -> 4 -> 20 adds 1812 ms, 1351
+// are left). The walk's routes have 2-6 nodes between start and end, and
+// perturbations of at most half of them led back to the same 10 local
+// optima (seed 1, 5000 rounds): 689 (0 28 20 2 1) for every seed. Since a
+// stuck walk may take out up to 5 nodes (orienteering.cpp, kLongRun),
+// emptying the route and refilling it without 28, 20 and 2 finds the
+// optimum, within 60 rounds for seeds 1-10.
+TEST(Orienteering, PlannerInstanceNeedsAPerturbationOfTheWholeRoute) {
+  const auto p = excov::parse_orienteering(R"(excov-orienteering 1
+size 42
+start 0
+end 1
+budget 5830
+scores 0 0 370 85 238 17 0 0 185 11 54 20 0 6 32 117 3 32 0 32 34 280 5 35 36 0 21 0 285 5 8 0 16 7 0 0 8 10 0 0 4 0
+costs
+inf 3887 1746 3852 1817 3956 4262 2650 815 4479 2607 3495 2298 2948 2956 1794 296 2642 3722 2242 1298 3173 3194 3394 2017 3352 3500 4462 653 3583 3378 2308 1407 3657 2786 2799 3090 3042 2860 3108 2642 3961
+inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 2733 inf 2202 inf 2802 3108 1496 inf 3325 1549 1845 1144 inf 1802 inf inf 1619 2568 inf inf 2019 1448 inf inf 2198 inf 3308 inf 2429 2224 inf inf 2503 1632 1149 inf 1296 1706 2050 896 2807
+inf 1600 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf 1400 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 3290 1149 3255 inf 3359 3665 2053 inf 3882 2010 2898 1701 2351 2359 1197 inf 2045 3125 1645 701 2576 2597 2797 inf 2755 inf 3865 inf 2986 2781 2121 810 3060 2189 2202 2493 2445 2263 2511 2045 3364
+inf 1860 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 1154 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf 1106 inf inf inf inf inf inf 949 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 1658 inf inf inf inf 3166 inf inf 3348 inf inf inf inf inf inf inf inf 1458 inf inf 2452 579 inf inf 1463 inf 3366 inf 1450 2657 inf inf inf 1655 inf inf inf inf inf inf 2865
+inf 4292 2151 4257 1002 4361 4667 3055 inf 4884 3012 3900 2703 3353 3361 2199 inf 3047 4127 2647 1703 3578 3599 3799 inf 3757 inf 4867 283 3988 3783 3123 1812 4062 3191 3204 3495 3447 3265 3513 3047 4366
+inf 1002 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 1701 inf inf inf 3940 2111 488 inf 2703 inf inf 2282 inf 1376 inf inf inf 1501 inf inf 1807 1067 inf inf 1506 inf 2311 inf 1397 2012 inf inf 1202 1010 inf inf 3157 405 501 inf 1810
+inf 2053 inf 488 inf inf inf inf inf inf inf inf inf inf inf inf inf inf 1853 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 1589 inf inf inf 1658 1964 1040 inf 2181 inf inf inf inf inf inf inf inf 1424 inf inf 875 896 inf inf 1054 inf 2164 inf 1285 1080 inf inf 2674 488 inf inf 875 1877 inf inf 1663
+inf 2324 inf inf inf 3295 3144 1954 inf 3326 1911 inf 1637 inf 3287 inf inf inf 2159 inf inf 2430 2533 inf inf 2199 inf 3344 inf 2430 2635 200 inf 2961 1633 inf inf 2512 2164 2412 inf 2843
+inf 1640 inf inf inf 2564 2460 1106 inf 2642 inf inf 906 inf inf inf inf inf 1475 inf inf 1746 1685 inf inf 1515 inf 2250 inf 744 1951 inf inf 2113 949 inf inf 1781 1316 inf inf 1749
+inf 3277 1171 2650 inf 3346 3652 2040 inf 3869 1997 3016 1688 1746 2346 inf inf 1440 3112 1040 inf 2563 1992 1600 inf 2742 inf 3852 inf 2973 2768 1946 797 3047 2176 1005 2890 1840 2250 2498 1440 3351
+inf 3591 1450 3556 2113 3660 3966 2354 1111 4183 2311 3199 2002 2652 2660 1498 inf 2346 3426 1946 1002 2877 2898 3098 inf 3056 3204 4166 949 3287 3082 2012 1111 3361 2490 2503 2794 2746 2564 2812 2346 3665
+inf 2202 inf 1210 inf 3126 2612 731 inf 2794 653 inf 1468 inf 1154 inf inf inf 2037 inf inf 1898 1310 inf inf 1667 inf 2812 inf 1898 2103 inf inf 1773 1101 inf inf 2343 976 1154 inf 2311
+inf 200 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 2438 inf 1610 inf 2507 2813 1096 inf 3030 1053 inf 849 706 1437 inf inf 400 2273 inf inf 1724 1640 inf inf 1903 inf 2978 inf 2134 1929 906 inf 2103 1337 inf inf 1724 1306 1554 inf 2477
+inf 3181 448 2554 inf 3250 3556 1944 inf 3773 1901 2197 1592 1650 2250 496 inf 1344 3016 944 inf 2467 1896 2096 inf 2646 inf 3756 inf 2877 2672 1602 701 2951 2080 1501 1792 1744 2154 2402 1344 3255
+inf 1898 inf inf inf inf 2308 inf inf 2490 inf inf inf inf inf inf inf inf 1733 inf inf inf 744 inf inf 1363 inf 2508 inf 1594 205 inf inf inf 797 inf inf inf inf inf inf 2007
+inf 1706 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf 1506 inf inf inf inf inf inf 1511 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 2402 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf 2202 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 3490 inf inf inf 3559 3865 2941 inf 4082 inf inf 1901 inf inf inf inf inf 3325 inf inf 2776 2797 inf inf 2955 inf 4065 inf 3186 2981 inf inf 3260 2389 inf inf 2776 2463 inf inf 3564
+inf 605 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf 405 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 2016 inf inf inf inf 2508 inf inf 2690 inf inf inf inf inf inf inf inf 1851 inf inf 200 944 inf inf 1528 inf 2708 inf 1794 405 inf inf inf 997 inf inf inf inf inf inf 2207
+inf 1106 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf 1154 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+inf 4444 2303 4505 inf 4513 4819 3207 inf 5036 3852 4148 2855 3601 3513 2447 inf 3295 4279 2895 1951 3730 3751 4047 inf 3909 inf 5019 inf 4140 3935 3553 2652 4214 3343 3452 3743 3599 3417 4353 3199 4518
+inf 1488 inf inf inf inf 2308 inf inf 2490 inf inf inf inf inf inf inf inf 1323 inf inf 1594 1746 inf inf 1363 inf 2508 inf inf 1799 inf inf inf 797 inf inf inf inf inf inf 2007
+inf 2103 inf inf inf inf 2513 inf inf 2695 inf inf inf inf inf inf inf inf 1938 inf inf 205 949 inf inf 1568 inf 2713 inf 1799 inf inf inf inf 1002 inf inf inf inf inf inf 2212
+inf 2616 inf inf inf 3095 3026 1754 inf 3208 1711 inf 1437 inf 3087 inf inf inf 2451 inf inf 2312 2333 inf inf 2081 inf 3226 inf 2312 2517 inf inf 2761 1515 inf inf 2312 1964 2212 inf 2725
+inf 2890 784 2855 inf 2959 3265 1653 inf 3482 1610 2498 1301 1951 1959 797 inf 1645 2725 1245 inf 2176 2197 2397 inf 2355 inf 3465 inf 2586 2381 1311 inf 2660 1789 1802 2093 2045 1863 2111 1645 2964
+inf 2093 inf inf inf inf 2503 1407 inf 3095 inf inf inf inf inf inf inf inf 1893 inf inf 2199 1951 inf inf 1898 inf 2703 inf 605 2404 inf inf inf 1402 inf inf inf 797 inf inf 2202
+inf 1101 inf inf inf inf 1511 inf inf 1693 inf inf inf inf inf inf inf inf 936 inf inf 797 949 inf inf 566 inf 1711 inf 797 1002 inf inf inf inf inf inf inf inf inf inf 1210
+inf 2834 inf inf inf inf 3244 2265 inf 3426 inf inf inf inf inf inf inf inf 2669 inf inf 2530 2682 inf inf 2299 inf 3444 inf 2530 2735 inf inf 2452 1733 inf inf inf 1655 inf inf 2943
+inf 2306 inf 858 inf 4955 2716 1503 inf 3308 1015 405 3297 inf 2391 inf inf inf 2106 inf inf 2412 2082 inf inf 2111 inf 2916 inf 2002 2617 inf inf 1807 1615 inf inf 4172 1010 1516 inf 2415
+inf 2298 inf inf inf inf 2708 792 inf 3300 inf inf inf inf inf inf inf inf 2098 inf inf 2404 744 inf inf 1693 inf 2908 inf 1994 2609 inf inf 1799 1607 inf inf inf 1002 inf inf 2407
+inf 1296 inf inf inf inf 1706 610 inf 2298 inf inf inf inf inf inf inf inf 1096 inf inf 1402 1154 inf inf 1101 inf 1906 inf 992 1607 inf inf 797 605 inf inf inf inf inf inf 1405
+inf 1792 inf inf inf 3439 2202 989 inf 2794 501 inf 1781 inf 875 inf inf inf 1592 inf inf 1898 1568 inf inf 1597 inf 2402 inf 896 2103 inf inf 1293 1101 inf inf 2656 496 inf inf 1901
+inf 2464 inf inf inf 2533 2839 1192 inf 3056 1245 inf 875 inf 1498 inf inf inf 2299 inf inf 1750 1144 inf inf 1929 inf 3039 inf 2160 1955 inf inf 2199 1363 inf inf 400 1402 1746 inf 2538
+inf 1015 inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf inf 1655 inf inf inf inf inf inf inf inf 501 inf inf inf inf inf inf inf inf inf inf inf inf inf inf
+)",
+                                           "instance-00032.op");
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  const Exhaustive ref(*p);
+  ASSERT_EQ(ref.best, 827);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const auto r = excov::solve_orienteering(*p, {.seed = seed});
+    ASSERT_EQ(excov::route_error(*p, r), "") << "seed " << seed;
+    EXPECT_EQ(r.score, 827u) << "seed " << seed;
+  }
+  EXPECT_EQ(excov::solve_orienteering(*p).nodes, (std::vector<std::uint32_t>{0, 8, 4, 20, 2, 1}));
+}
+
 TEST(Orienteering, MissingDirectEdgeStartsFromTheCheapestPath) {
   // 0 -> 1 has no edge; 0 -> 2 -> 1 costs 4, 0 -> 3 -> 1 costs 6 (worked out by hand).
   OrienteeringProblem p;

@@ -97,16 +97,18 @@ struct OrienteeringOptions {
 
 // Our heuristic: greedy insertion by score per added cost, then iterated
 // local search (2-opt and or-opt to cut cost; insert and replace moves to
-// raise score; perturbation: remove a random run of nodes, refill with noisy
-// ratios and without the removed nodes). On instances that break the
-// triangle inequality (missing edges, raw non-metric costs) it also inserts
-// pairs of nodes, a zero-score bridge included, but no longer chains: there
-// it can miss the optimum (measured in tests/runtime/test_orienteering.cpp);
-// on metric ones (shortest-path costs, as the planner builds them) it found
-// the optimum of every small instance tested. Ties are broken by node index
-// and position, randomness is our own splitmix64, and the file is compiled
-// without floating-point contraction: the same problem and options give the
-// same route on every platform and standard library (time_limit_ms aside).
+// raise score; perturbation: remove a random run of nodes, longer once the
+// walk is stuck, refill with noisy ratios and without the removed nodes).
+// On instances that break the triangle inequality (missing edges, raw
+// non-metric costs) it also inserts pairs of nodes, a zero-score bridge
+// included, but no longer chains: there it can miss the optimum (measured
+// in tests/runtime/test_orienteering.cpp); on metric ones (shortest-path
+// costs, as the planner builds them) it found the optimum of every small
+// instance tested and of the 35 the planner saved on the office. Ties are
+// broken by node index and position, randomness is our own splitmix64, and
+// the file is compiled without floating-point contraction: the same problem
+// and options give the same route on every platform and standard library
+// (time_limit_ms aside).
 //
 // Always returns a valid route, or the empty route (nodes empty, score 0,
 // cost 0) when there is none: when p is invalid (problem_error) or when even
