@@ -1,5 +1,6 @@
 // A minimal on-board consumer: map a table, build a map with one wall, ask
-// the three queries, then ask the exploration planner for a first move.
+// the three queries, then ask the exploration planner for a first move
+// along its coverage path.
 // Builds against the runtime alone (no CGAL, OpenCV, Boost): see
 // tests/tools/embed_test.sh.
 //   embed TABLE.excov
@@ -37,12 +38,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   // The space in front of the wall is known free, the rest unknown: the
-  // planner picks a goal by U1 and returns the first move towards it.
+  // planner picks a goal by U1 and returns the first move of the coverage
+  // path towards it (the paper's algorithm, all on board).
   for (int z = -4; z <= 4; ++z)
     for (int y = -8; y <= 8; ++y)
       for (int x = -4; x <= 4; ++x) map.set_label({x, y, z}, excov::Label::kFree);
   const excov::Lattice lattice(*tables);
-  excov::ExplorationPlanner planner(lattice, {});
+  excov::PlannerOptions options;
+  options.path = excov::PathRule::kCoverage;
+  excov::ExplorationPlanner planner(lattice, options);
   const auto move = planner.next(map, s);
   std::printf("I_empty=%u I_wall=%u C=%u marked=%u C_after=%u planned=%d\n", empty.value(), wall_gain.value(), cover.value(),
               marked.value(), again.value(), move ? 1 : 0);

@@ -128,7 +128,9 @@ TEST(Explore, NoWallsAroundTheWorldNoFlightOutOfItsBox) {
   for (const auto& s : walk.steps) EXPECT_TRUE(w.inside(s.position)) << s.position.x << "," << s.position.y << "," << s.position.z;
   EXPECT_EQ(walk.observed_outside_bound, 0u);
   EXPECT_EQ(walk.collisions, 0u);
-  const auto rep = explore(w, "gain", 1500);
+  // The frontier planner: the flight volume is what is tested here, and its
+  // replans are the cheapest (docs/benchmarks.md: 54 ms against gain's 0.7 s).
+  const auto rep = explore(w, "frontier", 1500);
   std::printf("pillars: %zu states, %zu replans: %s\n", rep.steps.size(), rep.replans, rep.stop_reason.c_str());
   for (const auto& s : rep.steps) EXPECT_TRUE(w.inside(s.position));
   EXPECT_EQ(rep.observed_outside_bound, 0u);
