@@ -133,9 +133,9 @@ class ExplorationPlanner {
     } else {
       path_ = search_.path(*g.goal);
     }
+    if (finishing_) timing.solver += " (finishing)";
     timing.total_ms = detail::ms_since(t0);
     timings_.push_back(timing);
-    if (finishing_) timing.solver += " (finishing)";
     if (tracing) {
       trace_.goal = g.goal;
       trace_.goal_cost_ms = g.cost_ms;
