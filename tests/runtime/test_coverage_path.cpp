@@ -21,7 +21,7 @@
 #include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/observed_overlay.hpp"
 #include "excov/runtime/voxel_map.hpp"
-#include "support/tiny_table.hpp"
+#include "support/tiny_lattice.hpp"
 
 using excov::FreeSpace;
 using excov::KeyBox;
@@ -34,15 +34,7 @@ using excov::YawBin;
 
 namespace {
 
-struct Fixture {
-  excov::test::BuiltTable built = excov::test::build(excov::test::tiny_config());
-  excov::Tables tables = std::move(excov::Tables::from_memory(built.bytes(), "tiny").value());
-  excov::Lattice lattice{tables};
-};
-Fixture& fx() {
-  static Fixture f;
-  return f;
-}
+excov::test::TinyLattice& fx() { return excov::test::tiny_lattice(); }
 
 // The flight volume: inside the room, a few layers high (small enough that
 // the full-lattice references stay quick under qemu and the sanitizers).

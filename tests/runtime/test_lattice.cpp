@@ -12,7 +12,7 @@
 #include "excov/runtime/lattice.hpp"
 #include "excov/runtime/lattice_search.hpp"
 #include "excov/runtime/voxel_map.hpp"
-#include "support/tiny_table.hpp"
+#include "support/tiny_lattice.hpp"
 
 using excov::FreeSpace;
 using excov::KeyBox;
@@ -25,15 +25,7 @@ using excov::YawBin;
 
 namespace {
 
-struct Fixture {
-  excov::test::BuiltTable built = excov::test::build(excov::test::tiny_config());
-  excov::Tables tables = std::move(excov::Tables::from_memory(built.bytes(), "tiny").value());
-  excov::Lattice lattice{tables};
-};
-Fixture& fx() {
-  static Fixture f;
-  return f;
-}
+excov::test::TinyLattice& fx() { return excov::test::tiny_lattice(); }
 
 // A random map over `box`: free with probability p_free, else occupied or unknown.
 VoxelMap random_map(std::uint32_t seed, const KeyBox& box, double p_free, double p_occupied) {

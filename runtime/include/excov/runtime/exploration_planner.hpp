@@ -99,7 +99,6 @@ class ExplorationPlanner {
       g = select_coverage_goal(space, state, go, options_.finish_samples, options_.finish_min_faces,
                                options_.coverage.seed + 0x5EED + replans_, search_, queries_);
       finishing_ = g.goal.has_value();
-      if (finishing_) ++finishing_replans_;
     }
     ReplanTiming timing;
     timing.goal_ms = detail::ms_since(t0);
@@ -123,13 +122,14 @@ class ExplorationPlanner {
     if (options_.path == PathRule::kCoverage) {
       CoverageOptions co = options_.coverage;
       co.seed += replans_;  // a fresh sample each replan, the same on every replay
-      coverage_ = plan_coverage_path(space, state, *g.goal, g.cost_ms, co, coverage_scratch_);
-      path_ = coverage_.path;
-      timing.sampling_ms = coverage_.sampling_ms;
-      timing.weights_ms = coverage_.weights_ms;
-      timing.costs_ms = coverage_.costs_ms;
-      timing.solve_ms = coverage_.solve_ms;
-      timing.solver = coverage_.solver;
+      CoveragePlan plan = plan_coverage_path(space, state, *g.goal, g.cost_ms, co, coverage_scratch_);
+      path_ = plan.path;
+      timing.sampling_ms = plan.sampling_ms;
+      timing.weights_ms = plan.weights_ms;
+      timing.costs_ms = plan.costs_ms;
+      timing.solve_ms = plan.solve_ms;
+      timing.solver = plan.solver;
+      if (tracing) trace_.coverage = std::move(plan);
     } else {
       path_ = search_.path(*g.goal);
     }
@@ -141,7 +141,6 @@ class ExplorationPlanner {
       trace_.goal_cost_ms = g.cost_ms;
       trace_.shortest = search_.path(*g.goal);
       trace_.flown = path_;
-      if (options_.path == PathRule::kCoverage) trace_.coverage = coverage_;
     }
     if (path_.empty()) {  // cannot happen: the current state is never a candidate
       stop_reason_ = "internal: empty path to the goal";
@@ -151,18 +150,9 @@ class ExplorationPlanner {
   }
 
   [[nodiscard]] const std::string& stop_reason() const { return stop_reason_; }
-  // Replans that chose a finishing (coverage) goal.
-  [[nodiscard]] std::size_t finishing_replans() const { return finishing_replans_; }
   [[nodiscard]] std::size_t replans() const { return replans_; }
-  // Per replan: total time, and where it went.
-  [[nodiscard]] std::vector<double> plan_ms() const {
-    std::vector<double> out;
-    for (const auto& t : timings_) out.push_back(t.total_ms);
-    return out;
-  }
+  // Per replan: its total time, where it went, and whose route it flew.
   [[nodiscard]] const std::vector<ReplanTiming>& timings() const { return timings_; }
-  // The last coverage plan (PathRule::kCoverage), for pictures and reports.
-  [[nodiscard]] const CoveragePlan& last_coverage_plan() const { return coverage_; }
   // Memory of the planner's working state (searches, queries, coverage
   // scratch), bytes: what a flight computer must set aside.
   [[nodiscard]] std::size_t scratch_bytes() const {
@@ -201,11 +191,10 @@ class ExplorationPlanner {
   std::optional<LatticeState> goal_;
   std::uint32_t goal_gain_ = 0;
   GoalChoice last_;
-  std::size_t replans_ = 0, finishing_replans_ = 0;
+  std::size_t replans_ = 0;
   bool finishing_ = false;  // the current goal is a coverage goal (its value is C, not I)
   std::vector<ReplanTiming> timings_;
   CoverageScratch coverage_scratch_;
-  CoveragePlan coverage_;
   ReplanTrace trace_;
   std::string stop_reason_;
   std::unordered_set<LatticeState> looked_;  // every state next() was called at
