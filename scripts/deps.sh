@@ -7,27 +7,49 @@ EXCOV_APT_PACKAGES=(
   libopencv-core-dev libopencv-calib3d-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libyaml-cpp-dev libcli11-dev libgtest-dev googletest libgmock-dev libbenchmark-dev
   liboctomap-dev coinor-libcbc-dev clang libclang-rt-14-dev g++-aarch64-linux-gnu qemu-user
+  nodejs npm chromium
 )
 
 excov_ensure_packages() {
   local missing=()
   local p
   for p in "${EXCOV_APT_PACKAGES[@]}"; do
+    # A Node.js from elsewhere (NodeSource's nodejs bundles npm and conflicts
+    # with Debian's npm) will do.
+    if [ "$p" = nodejs ] || [ "$p" = npm ]; then
+      command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 && continue
+    fi
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
       missing+=("$p")
     fi
   done
-  [ ${#missing[@]} -eq 0 ] && return 0
-  echo "excov: installing missing Debian packages: ${missing[*]}" >&2
-  local sudo=()
-  if [ "$(id -u)" -ne 0 ]; then
-    if command -v sudo >/dev/null 2>&1; then sudo=(sudo); else
-      echo "excov: not root and no sudo: install these packages first: ${missing[*]}" >&2
-      return 1
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "excov: installing missing Debian packages: ${missing[*]}" >&2
+    local sudo=()
+    if [ "$(id -u)" -ne 0 ]; then
+      if command -v sudo >/dev/null 2>&1; then sudo=(sudo); else
+        echo "excov: not root and no sudo: install these packages first: ${missing[*]}" >&2
+        return 1
+      fi
     fi
+    "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+    "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
   fi
-  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -qq
-  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  excov_ensure_three
+}
+
+# three.js for the HTML report, from the npm registry as pinned in
+# tools/report/package-lock.json, into tools/report/node_modules (where CMake
+# looks for it): run when it is missing or older than the lock. Without it
+# (no registry) the report cannot be written and its browser test skips.
+excov_ensure_three() {
+  [ -f tools/report/node_modules/three/build/three.module.js ] &&
+    ! [ tools/report/package-lock.json -nt tools/report/node_modules/.package-lock.json ] && return 0
+  echo "excov: installing three.js for the HTML report (npm ci in tools/report)" >&2
+  if ! npm ci --prefix tools/report --no-audit --no-fund --loglevel=error >&2; then
+    echo "excov: npm ci failed: the HTML report cannot be written and its browser test skips" >&2
+  fi
+  return 0
 }
 
 # Configures and builds the tree in build/ (Release, all cores, ccache when present).

@@ -210,6 +210,18 @@ excov_sim_test(test_agreement sim/test_agreement.cpp)
 excov_sim_test(test_visibility sim/test_visibility.cpp)
 excov_sim_test(test_explore sim/test_explore.cpp)
 
+# The HTML report in headless Chromium (tools/html_report_test.sh): the page
+# draws its 3D view offline with no error and its table equals results.csv.
+# Skipped without chromium or the vendored three.js (EXCOV_THREE_DIR, tools/).
+add_executable(html_report_fixture sim/html_report_fixture.cpp)
+target_link_libraries(html_report_fixture PRIVATE excov_sim_lib)
+target_include_directories(html_report_fixture PRIVATE ${EXCOV_TEST_INCLUDES})
+target_compile_definitions(html_report_fixture PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME html_report_browser
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/html_report_test.sh $<TARGET_FILE:html_report_fixture> ${EXCOV_THREE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/html_report)
+set_tests_properties(html_report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # The simulator's tests under ASan + UBSan (the simulator and the generator
 # instrumented; excov_sim_lib_asan in tools/).
 if(EXCOV_SANITIZE)

@@ -77,6 +77,15 @@ set(EXCOV_SIM_SOURCES sim/world_grid.cpp sim/office_world.cpp sim/world_loader.c
 if(NOT TARGET excov::octomap)
   message(FATAL_ERROR "excov-sim needs liboctomap-dev (scripts/deps.sh installs it)")
 endif()
+# The HTML report (html_report.cpp) copies three.js into each page it writes,
+# from npm's tools/report/node_modules (npm ci --prefix tools/report, or
+# scripts/deps.sh); without it write_html_report throws saying so.
+set(EXCOV_THREE_DIR ${PROJECT_SOURCE_DIR}/tools/report/node_modules/three CACHE PATH "The npm package three (for the HTML report)")
+if(NOT EXISTS ${EXCOV_THREE_DIR}/build/three.module.js)
+  message(STATUS "excov: three.js not installed in ${EXCOV_THREE_DIR}: the HTML report will fail until `npm ci --prefix tools/report`")
+endif()
+list(APPEND EXCOV_SIM_SOURCES sim/html_report.cpp)
+set_source_files_properties(sim/html_report.cpp PROPERTIES COMPILE_DEFINITIONS "EXCOV_THREE_DIR=\"${EXCOV_THREE_DIR}\"")
 add_library(excov_sim_lib STATIC ${EXCOV_SIM_SOURCES})
 target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(excov_sim_lib PUBLIC excov::runtime excov_gen_lib ${OpenCV_LIBS} excov::octomap PRIVATE CGAL::CGAL)

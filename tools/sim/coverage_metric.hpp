@@ -44,6 +44,8 @@ class CoverageMetric {
   }
   [[nodiscard]] bool exposed(const Face& f) const { return exposed_.count(key(f)) != 0; }
   [[nodiscard]] bool observed(const Face& f) const { return observed_.count(key(f)) != 0; }
+  // Every exposed face as its key() (unordered), e.g. to draw them all.
+  [[nodiscard]] const std::unordered_set<std::uint64_t>& exposed_keys() const { return exposed_; }
   // How many observed faces are in `keys` (a set of key()s).
   [[nodiscard]] std::size_t observed_in(const std::unordered_set<std::uint64_t>& keys) const {
     std::size_t n = 0;
