@@ -119,9 +119,10 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
       ->expected(6);
   run->add_option("--planner,--pilot", a.pilot,
                   "random (the scripted test pilot), frontier (nearest frontier goal, shortest path), gain (best U1 goal, "
-                  "shortest path) or coverage (best U1 goal, coverage path: the paper's algorithm)")
+                  "shortest path), coverage (best U1 goal, coverage path: the paper's algorithm) or nbv (an NBVP-style "
+                  "receding-horizon tree, not in the paper)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"random", "frontier", "gain", "coverage"}));
+      ->check(CLI::IsMember({"random", "frontier", "gain", "coverage", "nbv"}));
   run->add_option("--table", a.table, "the config's table file (default: generated in memory, a few seconds)");
   run->add_option("--lambda", a.planner.goal.lambda_per_s,
                   "goal selection's lambda, per second of flight (U1 = I exp(-lambda l)); default: the config's planner.lambda")
@@ -260,6 +261,13 @@ int do_run(RunArgs& a) {
   std::unique_ptr<excov::sim::Pilot> pilot;
   if (a.pilot == "random") {
     pilot = std::make_unique<excov::sim::RandomWalkPilot>(lattice, ro.seed);
+  } else if (a.pilot == "nbv") {
+    excov::NbvOptions no;
+    no.lambda_per_s = a.planner.goal.lambda_per_s;  // planner.lambda or --lambda
+    no.min_gain = a.planner.goal.min_gain;
+    no.seed = ro.seed;
+    no.volume = volume;
+    pilot = std::make_unique<excov::sim::NbvPilot>(table_lattice, no);
   } else {
     auto po = a.planner;
     po.volume = volume;

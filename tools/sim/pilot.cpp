@@ -39,4 +39,9 @@ std::optional<PrimitiveId> PlannerPilot::next(VoxelMap& map, LatticeState state)
   return step;
 }
 
+std::optional<PrimitiveId> NbvPilot::next(VoxelMap& map, LatticeState state) {
+  planner_.observe(map, state);
+  return planner_.next(std::as_const(map), state);
+}
+
 }  // namespace excov::sim

@@ -13,6 +13,7 @@
 
 #include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/lattice.hpp"
+#include "excov/runtime/nbv_planner.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "plan_pictures.hpp"
 #include "truth_lattice.hpp"
@@ -83,6 +84,24 @@ class PlannerPilot final : public Pilot {
   std::optional<MapSlice> traced_map_;
   ReplanTrace traced_;
   std::size_t picture_replan_ = 0;
+};
+
+// "nbv": NbvPlanner, the NBVP-style receding-horizon tree (not in the
+// paper; no global fallback). Like PlannerPilot it records the observed
+// faces after each scan, then plans.
+class NbvPilot final : public Pilot {
+ public:
+  NbvPilot(const Lattice& lattice, NbvOptions options) : planner_(lattice, options) {}
+  [[nodiscard]] std::string name() const override { return "nbv"; }
+  std::optional<PrimitiveId> next(VoxelMap& map, LatticeState state) override;
+  [[nodiscard]] std::string stop_reason() const override { return planner_.stop_reason(); }
+  [[nodiscard]] const NbvPlanner& planner() const { return planner_; }
+  [[nodiscard]] std::size_t replans() const override { return planner_.replans(); }
+  [[nodiscard]] std::vector<ReplanTiming> timings() const override { return planner_.timings(); }
+  [[nodiscard]] std::size_t scratch_bytes() const override { return planner_.scratch_bytes(); }
+
+ private:
+  NbvPlanner planner_;
 };
 
 }  // namespace excov::sim

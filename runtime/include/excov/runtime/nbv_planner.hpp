@@ -1,0 +1,311 @@
+// A receding-horizon next-best-view planner in the style of NBVP (Bircher,
+// Kamel, Alexis, Oleynikova, Siegwart, "Receding Horizon Next-Best-View
+// Planner for 3D Exploration", ICRA 2016): a fourth exploration planner,
+// beside the paper's three (issue 11). It is our re-implementation of
+// NBVP's idea on our lattice and our I(s), not NBVP's code.
+//
+// Every call to next() plans afresh from the current state a (the root):
+//  1. Best branch seeding (NBVP's): when the MAV flew the first edge of the
+//     last best branch, the rest of that branch is inserted first, edge by
+//     edge, as far as its edges are still usable; so the planner keeps
+//     heading where it was going instead of oscillating between branches of
+//     similar value.
+//  2. RRT-like growth on the lattice: draw a point uniformly in the flight
+//     volume, take the tree node nearest to it (squared Euclidean distance
+//     of positions, ties to the earlier node) that has moves left to try,
+//     and try one of its yaw's primitives at random. The edge joins the tree
+//     when it is usable (FreeSpace: swath known free, end in the volume, the
+//     body at a free) and its end is no state of the tree yet. Each (node,
+//     primitive) pair is tried once, so the growth ends by itself when the
+//     tree holds every state it can reach, and "nearest" gives RRT's
+//     Voronoi bias: the tree grows outwards, towards the unexplored volume,
+//     rather than thickening around a.
+//  3. Score of a node s: score(parent) + I(s) exp(-lambda l(a -> s)), l the
+//     tree path's cost in seconds (the table's integer milliseconds); the
+//     root scores 0 (the MAV has just looked from there). A node's score is
+//     the value of the branch that ends there.
+//  4. The tree grows to `tree_nodes` states besides the root (seeded ones
+//     included); while no node scores above `min_gain`, on to at most
+//     `max_tree_nodes` (NBVP's initial and cut-off iterations).
+//  5. The first edge of the branch to the best-scoring node (ties to the
+//     earlier node) is flown; the rest is kept for step 1.
+// It stops (nothing, with stop_reason()) when even the largest tree has no
+// node scoring above min_gain. Like NBVP it has no global fallback: when the
+// unexplored space is farther than the tree reaches, the exploration ends
+// there (ExplorationPlanner instead searches every reachable state for a
+// goal); that difference is what the comparison measures.
+//
+// Deterministic: the project's splitmix64 seeded by seed + replan count, and
+// no unordered container decides anything. Standard library only: it runs
+// on the flight computer. After construction a replan allocates nothing
+// (the tree, its index and the try marks are sized once).
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "excov/runtime/detail/split_mix.hpp"
+#include "excov/runtime/exploration_planner.hpp"
+
+namespace excov {
+
+struct NbvOptions {
+  // The discount per second of flight along the branch; 0.25, the paper's
+  // planners' default, so that the four planners weigh distance alike.
+  double lambda_per_s = 0.25;
+  // States a tree holds besides the root before its best branch is taken.
+  // A reference-table move is a 0.2-0.45 m step or a 22.5-degree turn in
+  // place, much shorter than NBVP's 1 m edges, and a position holds 16
+  // states (yaws). Measured on the reference table: 60 states are 30-36
+  // positions, whose farthest lies 2.7 m away when the known free space
+  // ends at 3 m, 5.5 m on open floor (the sampling's Voronoi bias stretches
+  // the tree), about the depth camera's 4 m range; 60 I(s) queries, 20-30
+  // ms a replan (an I(s) costs 0.05-0.35 ms with how much occupied space
+  // hides).
+  std::uint32_t tree_nodes = 60;
+  // When no node of the tree scores above min_gain, it grows on to this
+  // many before the planner gives up (NBVP's cut-off): ten times the
+  // horizon, 200-340 positions, every corner of an 8 m open floor, so a
+  // dead end of a few metres is looked past; 0.13-0.35 s for such a replan.
+  std::uint32_t max_tree_nodes = 600;
+  // A branch is worth flying when its score exceeds this (NBVP's g_zero).
+  std::uint32_t min_gain = 0;
+  std::uint64_t seed = 1;
+  KeyBox volume = kKeyRange;  // the flight volume: states outside are unreachable
+};
+
+// A state of the last tree.
+struct NbvNode {
+  static constexpr std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
+  LatticeState state;
+  std::uint32_t parent = kNoParent;  // node index; kNoParent for the root
+  PrimitiveId via{};                 // the primitive from the parent to this state
+  std::uint64_t cost_ms = 0;         // l(root -> state) along the tree
+  std::uint32_t gain = 0;            // I(state) (0 for the root, or when the query failed)
+  double score = 0;                  // the branch's: parent's + gain exp(-lambda cost)
+};
+
+class NbvPlanner {
+ public:
+  NbvPlanner(const Lattice& lattice, NbvOptions options);
+
+  // Records in the map the faces the scan from `state` has observed, as
+  // ExplorationPlanner::observe does (NBVP does not use them; the
+  // bookkeeping is the same for every planner).
+  template <OccupancyMap M>
+  void observe(M& map, LatticeState state) {
+    (void)mark_observed(map, lattice_.tables(), state, queries_);
+  }
+
+  // The first edge of the best branch of a new tree from `state`, or
+  // nothing: the exploration is over (stop_reason() says why).
+  template <OccupancyMap M>
+  std::optional<PrimitiveId> next(const M& map, LatticeState state);
+
+  [[nodiscard]] const std::string& stop_reason() const { return stop_reason_; }
+  [[nodiscard]] std::size_t replans() const { return replans_; }
+  // Per replan: the tree's time in goal_ms and total_ms, solver "nbv".
+  [[nodiscard]] const std::vector<ReplanTiming>& timings() const { return timings_; }
+  [[nodiscard]] std::size_t scratch_bytes() const {
+    return tree_.capacity() * sizeof(NbvNode) + slots_.capacity() * sizeof(std::uint32_t) + tried_.capacity() +
+           untried_.capacity() * sizeof(std::uint16_t) + branch_.capacity() * sizeof(PrimitiveId) + queries_.bytes();
+  }
+  // The last tree (node 0 is the root; a parent precedes its children).
+  [[nodiscard]] const std::vector<NbvNode>& tree() const { return tree_; }
+  // The best node of the last tree (0 when none scored above min_gain).
+  [[nodiscard]] std::uint32_t best() const { return best_; }
+  // The branch to it from the root, in flight order (empty: stopped).
+  [[nodiscard]] const std::vector<PrimitiveId>& branch() const { return branch_; }
+  // The last tree holds every state it could reach (no move left to try).
+  [[nodiscard]] bool exhausted() const { return exhausted_; }
+
+ private:
+  // Node of `s` in the tree, or kNoParent.
+  [[nodiscard]] std::uint32_t find(LatticeState s) const;
+  void index(std::uint32_t node);
+  void reset(LatticeState root);
+  // Marks move k of `node` tried (k indexes its yaw's primitives).
+  void mark_tried(std::uint32_t node, std::uint32_t k) {
+    tried_[static_cast<std::size_t>(node) * moves_per_yaw_ + k] = 1;
+    --untried_[node];
+  }
+  // Tries edge `p` (move k of its yaw) from `node`; true when it joined.
+  template <OccupancyMap M>
+  bool try_edge(const FreeSpace<M>& space, std::uint32_t node, std::uint32_t k);
+  // One RRT step; false when no node has a move left to try.
+  template <OccupancyMap M>
+  bool grow_once(const FreeSpace<M>& space, detail::SplitMix64& rng);
+
+  const Lattice& lattice_;
+  NbvOptions options_;
+  std::uint32_t capacity_ = 0;       // most nodes a tree holds, root included
+  std::uint32_t moves_per_yaw_ = 0;  // most primitives any yaw has
+  QueryScratch queries_;
+  std::vector<NbvNode> tree_;
+  std::vector<std::uint32_t> slots_;  // open addressing: node + 1, 0 empty
+  std::vector<std::uint8_t> tried_;   // node * moves_per_yaw_ + k
+  std::vector<std::uint16_t> untried_;
+  std::vector<PrimitiveId> branch_;
+  std::optional<LatticeState> expected_;  // where the last first edge leads
+  std::uint32_t best_ = 0;
+  bool exhausted_ = false;
+  std::size_t replans_ = 0;
+  std::vector<ReplanTiming> timings_;
+  std::string stop_reason_;
+};
+
+// ---------------------------------------------------------------------------
+
+inline NbvPlanner::NbvPlanner(const Lattice& lattice, NbvOptions options)
+    : lattice_(lattice), options_(options), queries_(lattice.tables()) {
+  options_.max_tree_nodes = std::max(options_.max_tree_nodes, options_.tree_nodes);
+  capacity_ = options_.max_tree_nodes + 1;
+  for (std::size_t y = 0; y < lattice.yaw_count(); ++y) {
+    const auto [first, last] = lattice.moves_from(YawBin(static_cast<std::uint16_t>(y)));
+    moves_per_yaw_ = std::max(moves_per_yaw_, last.value() - first.value());
+  }
+  std::size_t slots = 16;
+  while (slots < 2 * static_cast<std::size_t>(capacity_)) slots *= 2;  // at most half full
+  slots_.assign(slots, 0);
+  tree_.reserve(capacity_);
+  tried_.reserve(static_cast<std::size_t>(capacity_) * moves_per_yaw_);
+  untried_.reserve(capacity_);
+  branch_.reserve(capacity_);
+}
+
+inline std::uint32_t NbvPlanner::find(LatticeState s) const {
+  for (std::size_t i = std::hash<LatticeState>{}(s) & (slots_.size() - 1);; i = (i + 1) & (slots_.size() - 1)) {
+    if (slots_[i] == 0) return NbvNode::kNoParent;
+    if (tree_[slots_[i] - 1].state == s) return slots_[i] - 1;
+  }
+}
+
+inline void NbvPlanner::index(std::uint32_t node) {
+  std::size_t i = std::hash<LatticeState>{}(tree_[node].state) & (slots_.size() - 1);
+  while (slots_[i] != 0) i = (i + 1) & (slots_.size() - 1);
+  slots_[i] = node + 1;
+}
+
+inline void NbvPlanner::reset(LatticeState root) {
+  std::fill(slots_.begin(), slots_.end(), 0u);
+  tree_.clear();
+  tried_.clear();
+  untried_.clear();
+  tree_.push_back({root});
+  tried_.resize(moves_per_yaw_, 0);
+  const auto [first, last] = lattice_.moves_from(root.yaw);
+  untried_.push_back(static_cast<std::uint16_t>(last.value() - first.value()));
+  index(0);
+}
+
+template <OccupancyMap M>
+bool NbvPlanner::try_edge(const FreeSpace<M>& space, std::uint32_t node, std::uint32_t k) {
+  mark_tried(node, k);
+  const LatticeState s = tree_[node].state;
+  const PrimitiveId p(lattice_.moves_from(s.yaw).first.value() + k);
+  if (!space.usable(s, p)) return false;
+  const LatticeState t = lattice_.apply(s, p);
+  if (find(t) != NbvNode::kNoParent) return false;
+  NbvNode n{t, node, p, tree_[node].cost_ms + lattice_.primitive(p).cost_ms};
+  const auto gain = information_gain(space.map, lattice_.tables(), t, queries_);
+  n.gain = gain ? gain.value() : 0;
+  n.score = tree_[node].score + n.gain * std::exp(-options_.lambda_per_s * static_cast<double>(n.cost_ms) / 1000.0);
+  const auto id = static_cast<std::uint32_t>(tree_.size());
+  tree_.push_back(n);
+  tried_.resize(tried_.size() + moves_per_yaw_, 0);  // within the reserved capacity
+  const auto [first, last] = lattice_.moves_from(t.yaw);
+  untried_.push_back(static_cast<std::uint16_t>(last.value() - first.value()));
+  index(id);
+  return true;
+}
+
+template <OccupancyMap M>
+bool NbvPlanner::grow_once(const FreeSpace<M>& space, detail::SplitMix64& rng) {
+  const KeyBox& v = options_.volume;
+  auto coord = [&](std::int32_t lo, std::int32_t hi) {
+    return static_cast<std::int64_t>(lo) + static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(hi - lo) + 1));
+  };
+  const std::int64_t qx = coord(v.min.x, v.max.x), qy = coord(v.min.y, v.max.y), qz = coord(v.min.z, v.max.z);
+  std::uint32_t nearest = NbvNode::kNoParent;
+  std::int64_t best = std::numeric_limits<std::int64_t>::max();
+  for (std::uint32_t i = 0; i < tree_.size(); ++i) {
+    if (!untried_[i]) continue;
+    const VoxelKey& p = tree_[i].state.position;
+    const std::int64_t dx = p.x - qx, dy = p.y - qy, dz = p.z - qz, d = dx * dx + dy * dy + dz * dz;
+    if (d < best) {
+      best = d;
+      nearest = i;
+    }
+  }
+  if (nearest == NbvNode::kNoParent) return false;
+  // The r-th move of the node's yaw not tried yet.
+  auto r = rng.below(untried_[nearest]);
+  const std::uint8_t* tried = &tried_[static_cast<std::size_t>(nearest) * moves_per_yaw_];
+  std::uint32_t k = 0;
+  for (;; ++k)
+    if (!tried[k] && r-- == 0) break;
+  (void)try_edge(space, nearest, k);
+  return true;
+}
+
+template <OccupancyMap M>
+std::optional<PrimitiveId> NbvPlanner::next(const M& map, LatticeState state) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const FreeSpace<M> space{map, options_.volume, lattice_, true, state.position};
+  detail::SplitMix64 rng{options_.seed + replans_};
+  ++replans_;
+  reset(state);
+  // 1. The rest of the last best branch, when the MAV flew its first edge.
+  if (expected_ && *expected_ == state) {
+    std::uint32_t at = 0;
+    for (std::size_t i = 1; i < branch_.size(); ++i) {
+      const PrimitiveId p = branch_[i];
+      if (lattice_.primitive(p).start_yaw != tree_[at].state.yaw.value()) break;
+      const std::uint32_t k = p.value() - lattice_.moves_from(tree_[at].state.yaw).first.value();
+      if (tried_[static_cast<std::size_t>(at) * moves_per_yaw_ + k] || !try_edge(space, at, k)) break;
+      at = static_cast<std::uint32_t>(tree_.size() - 1);
+    }
+  }
+  // 2-4. Grow until the horizon is reached with a branch worth flying, or
+  // the largest tree is, or nothing is left to try.
+  best_ = 0;
+  for (std::uint32_t i = 1; i < tree_.size(); ++i)
+    if (tree_[i].score > tree_[best_].score) best_ = i;
+  exhausted_ = false;
+  auto worth = [&] { return best_ != 0 && tree_[best_].score > options_.min_gain; };
+  while (tree_.size() - 1 < options_.max_tree_nodes && (tree_.size() - 1 < options_.tree_nodes || !worth())) {
+    const std::size_t before = tree_.size();
+    if (!grow_once(space, rng)) {
+      exhausted_ = true;
+      break;
+    }
+    if (tree_.size() != before && tree_.back().score > tree_[best_].score) best_ = static_cast<std::uint32_t>(before);
+  }
+  // 5. The branch to the best node; fly its first edge.
+  branch_.clear();
+  expected_.reset();
+  ReplanTiming timing;
+  timing.solver = "nbv";
+  if (worth()) {
+    for (std::uint32_t n = best_; n != 0; n = tree_[n].parent) branch_.push_back(tree_[n].via);
+    std::reverse(branch_.begin(), branch_.end());
+    expected_ = lattice_.apply(state, branch_.front());
+  } else {
+    best_ = 0;
+    stop_reason_ = "no branch of the tree (" + std::to_string(tree_.size() - 1) + " states" +
+                   (exhausted_ ? ", every state it could reach" : ", the most max_tree_nodes allows") +
+                   ") has a gain above " + std::to_string(options_.min_gain);
+  }
+  timing.goal_ms = timing.total_ms = detail::ms_since(t0);
+  timings_.push_back(timing);
+  if (branch_.empty()) return std::nullopt;
+  return branch_.front();
+}
+
+}  // namespace excov
