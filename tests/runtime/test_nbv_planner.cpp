@@ -24,6 +24,7 @@
 
 #include "excov/runtime/nbv_planner.hpp"
 #include "excov/runtime/voxel_map.hpp"
+#include "support/synthetic_halls.hpp"
 #include "support/tiny_lattice.hpp"
 
 using excov::KeyBox;
@@ -39,31 +40,11 @@ using excov::YawBin;
 
 namespace {
 
+using excov::test::Halls;
+using excov::test::kVolume;
+using excov::test::kWorld;
+using excov::test::scan;
 excov::test::TinyLattice& fx() { return excov::test::tiny_lattice(); }
-
-// The truth: two halls side by side (solid at |x| >= 11 or |y| >= 11, floor
-// at z <= -3, ceiling at z >= 3), a wall at x = 0 with a door |y| <= 2, and a
-// few seeded pillars. The flight volume stays clear of the walls.
-const KeyBox kWorld{{-12, -12, -4}, {12, 12, 4}};
-const KeyBox kVolume{{-9, -9, -1}, {9, 9, 1}};
-
-struct Halls {
-  std::set<std::pair<int, int>> pillars;
-  explicit Halls(std::uint32_t seed) {
-    std::mt19937 rng(seed);
-    for (int i = 0; i < 6; ++i) {
-      const int x = static_cast<int>(rng() % 15) - 7, y = static_cast<int>(rng() % 15) - 7;
-      // Clear of the starts ((0, 0) and (-5, 0)), the body's reach around them, and the door.
-      if (std::abs(x) + std::abs(y) > 4 && std::abs(x + 5) + std::abs(y) > 3 && std::abs(x) > 1) pillars.insert({x, y});
-    }
-  }
-  [[nodiscard]] bool solid(VoxelKey k) const {
-    if (std::max(std::abs(k.x), std::abs(k.y)) >= 11 || k.z <= -3 || k.z >= 3) return true;
-    if (k.x == 0 && std::abs(k.y) > 2) return true;
-    return pillars.count({k.x, k.y}) > 0;
-  }
-  [[nodiscard]] Label label(VoxelKey k) const { return solid(k) ? Label::kOccupied : Label::kFree; }
-};
 
 // The map the MAV would have after looking around the start: the truth
 // within `known` (Chebyshev in x and y) of the origin, unknown beyond.
@@ -73,22 +54,6 @@ VoxelMap known_around_start(const Halls& h, int known) {
     for (int y = -known; y <= known; ++y)
       for (int x = -known; x <= known; ++x) m.set_label({x, y, z}, h.label({x, y, z}));
   return m;
-}
-
-// A scan of the truth: Alg. 1's visibility with the table's exact
-// occlusion lists (voxels in table order, nearest first; a solid one hides
-// its list), every visible voxel of the frustum taking its true label.
-void scan(VoxelMap& m, const Halls& h, LatticeState s, std::vector<std::uint8_t>& hidden) {
-  const auto& y = fx().tables.yaw(s.yaw);
-  const auto& records = y.frustum->voxels.records;
-  hidden.assign(records.size(), 0);
-  for (std::size_t v = 0; v < records.size(); ++v) {
-    if (hidden[v]) continue;
-    const VoxelKey k = s.position + excov::rotated_offset(records[v], y.quarter_turns);
-    m.set_label(k, h.label(k));
-    if (h.solid(k))
-      for (const auto u : y.frustum->occluded_by(v)) hidden[u] = 1;
-  }
 }
 
 // Usable, from the definition: the end in the volume, and every swath voxel

@@ -42,6 +42,11 @@ struct PlannerOptions {
   // good faces. finish_samples = 0 turns it off (the paper's rule).
   std::uint32_t finish_samples = 200;
   std::uint32_t finish_min_faces = 50;
+  // Keep I(s) between replans (gain_cache.hpp), dropping the values a scan
+  // may have changed. Exact when every change of the map is a scan passed to
+  // observe() (or a region passed to map_changed()); the choices are the
+  // same as without it, only faster.
+  bool cache_gains = true;
 };
 
 // One replan in detail, for pictures (paper Figs. 2 and 4).
@@ -66,15 +71,32 @@ struct ReplanTiming {
 class ExplorationPlanner {
  public:
   ExplorationPlanner(const Lattice& lattice, PlannerOptions options)
-      : lattice_(lattice), options_(options), queries_(lattice.tables()) {}
+      : lattice_(lattice), options_(options), queries_(lattice.tables()), gains_(lattice.tables()),
+        scan_reach_(static_cast<std::int32_t>((std::uint64_t{lattice.tables().metadata().depth_far_um} + kScanMarginUm +
+                                               lattice.tables().voxel_size_um() - 1) /
+                                              lattice.tables().voxel_size_um())) {}
 
   // Records in the map the faces the scan from `state` has observed (the
   // history S of C(s|S)); call it after integrating each scan. Only the
   // coverage path uses S, but the bookkeeping is the same for every rule.
+  // Where the map's labels changed since the last call: from the map, when
+  // it tracks that (LabelChangeTrackingMap, as VoxelMap); else at most the
+  // camera's range (plus 0.5 m for the camera's offset and the sensor
+  // model's band) from the state.
   template <OccupancyMap M>
   void observe(M& map, LatticeState state) {
     (void)mark_observed(map, lattice_.tables(), state, queries_);
+    if constexpr (LabelChangeTrackingMap<M>) {
+      const std::vector<KeyBox> changed = map.take_label_changes();
+      gains_.invalidate(changed);
+    } else {
+      const VoxelKey r{scan_reach_, scan_reach_, scan_reach_};
+      map_changed({state.position + VoxelKey{-r.x, -r.y, -r.z}, state.position + r});
+    }
   }
+  // The map's labels may have changed inside `box` by other means than a
+  // scan passed to observe() (say, a scan from off the lattice).
+  void map_changed(const KeyBox& box) { gains_.invalidate(box); }
 
   // The next move from `state` with the map as it is now, or nothing: the
   // exploration is over (stop_reason() says why).
@@ -86,6 +108,7 @@ class ExplorationPlanner {
     const auto t0 = std::chrono::steady_clock::now();
     GoalOptions go = options_.goal;
     go.looked_from = &looked_;
+    if (options_.cache_gains) go.gains = &gains_;
     const bool tracing = options_.trace;
     if (tracing) {
       trace_ = {};
@@ -94,6 +117,8 @@ class ExplorationPlanner {
       go.trace = &trace_.candidates;
     }
     GoalChoice g = select_goal(space, state, go, search_, queries_);
+    gain_queries_ += g.gain_queries;
+    gain_lookups_ += g.gain_lookups;
     finishing_ = false;
     if (!g.goal && options_.path == PathRule::kCoverage && options_.finish_samples) {
       g = select_coverage_goal(space, state, go, options_.finish_samples, options_.finish_min_faces,
@@ -156,7 +181,7 @@ class ExplorationPlanner {
   // Memory of the planner's working state (searches, queries, coverage
   // scratch), bytes: what a flight computer must set aside.
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
+    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + gains_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
            looked_.size() * (sizeof(LatticeState) + 2 * sizeof(void*)) + looked_.bucket_count() * sizeof(void*);
   }
   // The last replan in detail, when options.trace is set (replan 0: none yet).
@@ -165,6 +190,9 @@ class ExplorationPlanner {
   [[nodiscard]] const std::vector<PrimitiveId>& path() const { return path_; }
   [[nodiscard]] const std::optional<LatticeState>& goal() const { return goal_; }
   [[nodiscard]] const GoalChoice& last_choice() const { return last_; }
+  // Over all replans' goal selections: I(s) evaluated, and taken from the cache.
+  [[nodiscard]] std::size_t gain_queries_total() const { return gain_queries_; }
+  [[nodiscard]] std::size_t gain_lookups_total() const { return gain_lookups_; }
 
  private:
   template <OccupancyMap M>
@@ -182,16 +210,20 @@ class ExplorationPlanner {
            static_cast<double>(gain.value()) < options_.replan_gain_fraction * static_cast<double>(goal_gain_);
   }
 
+  static constexpr std::uint64_t kScanMarginUm = 500000;
   const Lattice& lattice_;
   PlannerOptions options_;
   SearchScratch search_;
   QueryScratch queries_;
+  GainCache gains_;
+  std::int32_t scan_reach_;  // voxels: how far from its state a scan may change the map
   std::vector<PrimitiveId> path_;
   std::size_t step_ = 0;
   std::optional<LatticeState> goal_;
   std::uint32_t goal_gain_ = 0;
   GoalChoice last_;
   std::size_t replans_ = 0;
+  std::size_t gain_queries_ = 0, gain_lookups_ = 0;
   bool finishing_ = false;  // the current goal is a coverage goal (its value is C, not I)
   std::vector<ReplanTiming> timings_;
   CoverageScratch coverage_scratch_;

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "excov/runtime/detail/split_mix.hpp"
+#include "excov/runtime/gain_cache.hpp"
 #include "excov/runtime/lattice_search.hpp"
 #include "excov/runtime/queries.hpp"
 
@@ -57,6 +58,9 @@ struct GoalOptions {
   const std::unordered_set<LatticeState>* looked_from = nullptr;
   // When set, every candidate evaluated is appended here. Optional.
   std::vector<CandidateScore>* trace = nullptr;
+  // When set, I(s) is looked up here first and stored after evaluation; the
+  // owner keeps it exact by invalidating where the map changed. Optional.
+  GainCache* gains = nullptr;
 };
 
 struct GoalChoice {
@@ -65,6 +69,7 @@ struct GoalChoice {
   std::uint32_t gain = 0;            // I(goal)
   std::uint64_t cost_ms = 0;         // l_min(a, goal)
   std::size_t gain_queries = 0;      // I(s) evaluations made
+  std::size_t gain_lookups = 0;      // I(s) values taken from GoalOptions::gains instead
   std::size_t candidates_seen = 0;   // candidate states the search reached
   std::size_t states_settled = 0;
 };
@@ -133,8 +138,14 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     }
     if (!last_near) return true;
     ++best.candidates_seen;
-    const auto gain = information_gain(space.map, t, n.state, query_scratch);
-    ++best.gain_queries;
+    const std::optional<std::uint32_t> cached = o.gains ? o.gains->find(n.state) : std::nullopt;
+    const Result<std::uint32_t> gain = cached ? Result<std::uint32_t>(*cached) : information_gain(space.map, t, n.state, query_scratch);
+    if (cached) {
+      ++best.gain_lookups;
+    } else {
+      ++best.gain_queries;
+      if (o.gains && gain) o.gains->store(n.state, gain.value());
+    }
     if (o.trace && gain) o.trace->push_back({n.state, gain.value(), n.cost, gain.value() * discount});
     if (!gain || gain.value() <= o.min_gain) return true;
     const double u = gain.value() * discount;

@@ -17,6 +17,7 @@
 
 #include <concepts>
 #include <cstdint>
+#include <vector>
 
 #include "excov/format/records.hpp"
 #include "excov/runtime/voxel_key.hpp"
@@ -40,6 +41,15 @@ concept OccupancyMap = requires(const M& m, M& w, VoxelKey k, std::uint8_t faces
 
 template <class M>
 concept GatheringMap = OccupancyMap<M> && requires(const M& m, const KeyBox& b, std::uint8_t* out) { m.gather(b, out); };
+
+// A map that says where its labels changed (VoxelMap does): boxes covering
+// every voxel whose label changed since the last call. Caches of values
+// computed from labels use it (gain_cache.hpp); others fall back to a bound
+// on what a scan can reach.
+template <class M>
+concept LabelChangeTrackingMap = OccupancyMap<M> && requires(M& w) {
+  { w.take_label_changes() } -> std::convertible_to<std::vector<KeyBox>>;
+};
 
 // Packed per-voxel byte of a gathered box.
 constexpr std::uint8_t pack_cell(Label l, std::uint8_t observed_faces) {

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 #include <unordered_map>
 
 #include "excov/runtime/occupancy_map.hpp"
@@ -45,12 +46,18 @@ class VoxelMap {
   void mark_faces_observed(VoxelKey k, std::uint8_t faces);
   void clear_observed_faces();
 
+  // The blocks (as key boxes, each once) where some voxel's label changed
+  // since the last call, and forgets them: what a cache of values computed
+  // from labels must drop (gain_cache.hpp). One consumer per map.
+  std::vector<KeyBox> take_label_changes();
+
   [[nodiscard]] std::size_t block_count() const { return blocks_.size(); }
   [[nodiscard]] std::size_t memory_bytes() const { return blocks_.size() * sizeof(Block); }
 
   struct Block {
     std::int16_t log_odds[kBlockVoxels];
     std::uint8_t state[kBlockVoxels];  // bits 0-1 Label, bits 2-7 observed faces
+    bool label_changed;                // listed in label_changes_ since the last take_label_changes()
   };
 
   // Dense copy of a box (see GatheringMap): block by block, 16-byte runs.
@@ -61,10 +68,12 @@ class VoxelMap {
   static int local(VoxelKey k);
   [[nodiscard]] const Block* find(VoxelKey k) const;
   Block* get_or_add(VoxelKey k);
+  void note_label_change(Block* b, VoxelKey k);
 
   std::uint32_t voxel_um_;
   LogOddsLimits limits_;
   std::unordered_map<std::uint64_t, std::unique_ptr<Block>> blocks_;
+  std::vector<VoxelKey> label_changes_;  // a voxel of each block whose label changed
 };
 
 static_assert(GatheringMap<VoxelMap>);

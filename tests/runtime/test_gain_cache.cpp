@@ -1,0 +1,157 @@
+// The I(s) cache (gain_cache.hpp) and the planner that uses it:
+//  - invalidate() drops exactly the entries whose frustum box meets the
+//    region, checked against the box test written out here, over every
+//    state of a grid and yaw;
+//  - an ExplorationPlanner with the cache makes the same moves, goals and
+//    replans as one without it, over whole exploration loops of a long
+//    corridor (each planner rule), while evaluating fewer I(s): the cache changes
+//    the cost, never a choice.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <utility>
+#include <vector>
+
+#include "excov/runtime/exploration_planner.hpp"
+#include "excov/runtime/gain_cache.hpp"
+#include "support/synthetic_halls.hpp"
+#include "support/tiny_lattice.hpp"
+
+using excov::GainCache;
+using excov::KeyBox;
+using excov::LatticeState;
+using excov::VoxelKey;
+using excov::YawBin;
+
+namespace {
+excov::test::TinyLattice& fx() { return excov::test::tiny_lattice(); }
+
+// Whether the frustum box of `s` shares a voxel with `r`: per voxel, by brute force.
+bool meets_by_voxels(LatticeState s, const KeyBox& r) {
+  const KeyBox& b = fx().tables.yaw(s.yaw).box;
+  for (int z = b.min.z; z <= b.max.z; ++z)
+    for (int y = b.min.y; y <= b.max.y; ++y)
+      for (int x = b.min.x; x <= b.max.x; ++x)
+        if (r.contains(s.position + VoxelKey{x, y, z})) return true;
+  return false;
+}
+// A corridor much longer than the tiny camera's 1 m range, so that a scan
+// changes the map only near the MAV and values far behind it stay cached:
+// solid at |y| >= 6, z outside [-2, 2] and |x| >= 34, pillars every 8 voxels.
+struct Corridor {
+  [[nodiscard]] bool solid(VoxelKey k) const {
+    if (std::abs(k.y) >= 6 || k.z <= -3 || k.z >= 3 || std::abs(k.x) >= 34) return true;
+    return k.x % 8 == 4 && k.y == 3;
+  }
+  [[nodiscard]] excov::Label label(VoxelKey k) const { return solid(k) ? excov::Label::kOccupied : excov::Label::kFree; }
+};
+const KeyBox kCorridorVolume{{-31, -3, -1}, {31, 3, 1}};
+}  // namespace
+
+TEST(GainCache, InvalidateDropsExactlyTheStatesWhoseFrustumBoxMeetsTheRegion) {
+  const auto& t = fx().tables;
+  const KeyBox region{{3, -2, 0}, {4, 1, 0}};
+  GainCache c(t);
+  std::vector<LatticeState> all;
+  for (int x = -12; x <= 12; x += 2)
+    for (int y = -12; y <= 12; y += 2)
+      for (int z = -2; z <= 2; z += 2)
+        for (std::uint16_t k = 0; k < t.yaw_count(); ++k) {
+          const LatticeState s{{x, y, z}, YawBin(k)};
+          c.store(s, static_cast<std::uint32_t>(all.size()));
+          all.push_back(s);
+        }
+  c.invalidate(region);
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const bool meets = meets_by_voxels(all[i], region);
+    dropped += meets;
+    if (meets) EXPECT_FALSE(c.find(all[i]).has_value()) << i;
+    else EXPECT_EQ(c.find(all[i]), std::optional<std::uint32_t>(static_cast<std::uint32_t>(i))) << i;
+  }
+  EXPECT_GT(dropped, 0u);
+  EXPECT_LT(dropped, all.size());
+  EXPECT_EQ(c.size(), all.size() - dropped);
+}
+
+TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
+  const auto& lat = fx().lattice;
+  std::size_t all_cached = 0, all_plain = 0;
+  for (auto [rule, path] : {std::pair{excov::GoalRule::kUtility, excov::PathRule::kShortest},
+                            std::pair{excov::GoalRule::kNearest, excov::PathRule::kShortest},
+                            std::pair{excov::GoalRule::kUtility, excov::PathRule::kCoverage}})
+    {
+      const std::uint32_t seed = 1;
+      SCOPED_TRACE("rule " + std::to_string(static_cast<int>(rule)) + ", path " + std::to_string(static_cast<int>(path)));
+      const Corridor h;
+      excov::PlannerOptions po;
+      po.volume = kCorridorVolume;
+      po.goal.rule = rule;
+      po.path = path;
+      po.coverage.seed = seed;
+      po.coverage.samples = 12;
+      po.finish_samples = 0;
+      excov::PlannerOptions plain = po;
+      plain.cache_gains = false;
+      excov::ExplorationPlanner cached(lat, po), uncached(lat, plain);
+      // Two maps built by the same scans: the planners write S into theirs.
+      excov::VoxelMap m1(fx().tables.voxel_size_um()), m2(fx().tables.voxel_size_um());
+      LatticeState s{{-28, 0, 0}, YawBin(0)};
+      for (const auto& b : lat.body())
+        for (auto* m : {&m1, &m2}) m->set_label(s.position + VoxelKey{b.dx, b.dy, b.dz}, excov::Label::kFree);
+      std::vector<std::uint8_t> hidden;
+      std::size_t steps = 0, queries_cached = 0, queries_plain = 0, lookups = 0;
+      for (; steps < 1000; ++steps) {
+        excov::test::scan(m1, h, s, hidden);
+        excov::test::scan(m2, h, s, hidden);
+        cached.observe(m1, s);
+        uncached.observe(m2, s);
+        const auto a = cached.next(std::as_const(m1), s), b = uncached.next(std::as_const(m2), s);
+        ASSERT_EQ(a, b) << "step " << steps;
+        ASSERT_EQ(cached.goal(), uncached.goal()) << "step " << steps;
+        ASSERT_EQ(cached.replans(), uncached.replans()) << "step " << steps;
+        if (cached.last_choice().gain_queries + cached.last_choice().gain_lookups !=
+            uncached.last_choice().gain_queries + uncached.last_choice().gain_lookups)
+          FAIL() << "the two searches evaluated different candidates at step " << steps;
+        if (!a) break;
+        s = lat.apply(s, *a);
+      }
+      queries_cached = cached.gain_queries_total();
+      queries_plain = uncached.gain_queries_total();
+      lookups = cached.gain_lookups_total();
+      std::printf("%zu steps, %zu replans: I(s) evaluated %zu times with the cache (%zu looked up), %zu without\n", steps,
+                  cached.replans(), queries_cached, lookups, queries_plain);
+      EXPECT_LT(steps, 1000u) << "the loop ends by itself";
+      EXPECT_EQ(queries_cached + lookups, queries_plain);
+      all_cached += queries_cached;
+      all_plain += queries_plain;
+    }
+  // The savings are the office's (docs/benchmarks.md); this world is a few
+  // map blocks long, so most scans change every block a candidate reads.
+  EXPECT_LT(all_cached, all_plain);
+}
+
+TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
+  excov::VoxelMap m(100000);
+  EXPECT_TRUE(m.take_label_changes().empty());
+  m.set_label({1, 2, 3}, excov::Label::kFree);      // block (0, 0, 0)
+  m.set_label({15, 0, 0}, excov::Label::kOccupied);  // the same block
+  m.integrate({-1, 0, 0}, -100);                     // block (-1, 0, 0): unknown -> free
+  m.mark_faces_observed({40, 0, 0}, 1);              // faces are no labels
+  auto boxes = m.take_label_changes();
+  ASSERT_EQ(boxes.size(), 2u);
+  const KeyBox b0{{0, 0, 0}, {15, 15, 15}}, b1{{-16, 0, 0}, {-1, 15, 15}};
+  EXPECT_EQ(boxes[0].min, b0.min);
+  EXPECT_EQ(boxes[0].max, b0.max);
+  EXPECT_EQ(boxes[1].min, b1.min);
+  EXPECT_EQ(boxes[1].max, b1.max);
+  EXPECT_TRUE(m.take_label_changes().empty()) << "taken once";
+  m.set_label({1, 2, 3}, excov::Label::kFree);  // no change of label
+  m.integrate({-1, 0, 0}, -100);               // free stays free
+  EXPECT_TRUE(m.take_label_changes().empty());
+  m.integrate({-1, 0, 0}, 2000);  // free -> occupied
+  boxes = m.take_label_changes();
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_EQ(boxes[0].min, b1.min);
+}
