@@ -52,7 +52,8 @@ excov_ensure_three() {
   return 0
 }
 
-# Configures and builds the tree in build/ (Release, all cores, ccache when present).
+# Configures and builds the tree in build/ (Release, all cores, ccache when
+# present): every target, or only the targets given (excov_build excov-sim).
 excov_build() {
   local jobs
   jobs=$(nproc 2>/dev/null || echo 2)
@@ -60,5 +61,7 @@ excov_build() {
   # Relative paths in the cache keys: a clone in another folder (CI) reuses the cache.
   export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build -j "$jobs"
+  local targets=()
+  [ $# -gt 0 ] && targets=(--target "$@")
+  cmake --build build -j "$jobs" "${targets[@]}"
 }

@@ -225,6 +225,15 @@ add_test(NAME html_report_browser
           ${CMAKE_CURRENT_BINARY_DIR}/html_report)
 set_tests_properties(html_report_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# The experiment in small (tools/table_test.sh): `excov-sim table` on the two
+# rooms, two runs of each planner in two processes, resumed, and its report
+# in the browser. It is the whole-exploration test of the planners.
+add_test(NAME experiment_table
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/table_test.sh $<TARGET_FILE:excov-sim> ${EXCOV_REFERENCE_TABLE}
+          ${CMAKE_CURRENT_BINARY_DIR}/experiment_table ${CMAKE_CURRENT_SOURCE_DIR}/tools/html_report_test.sh
+          $<TARGET_FILE:html_report_fixture> ${EXCOV_THREE_DIR})
+set_tests_properties(experiment_table PROPERTIES FIXTURES_REQUIRED reference_table TIMEOUT 1500 PROCESSORS 2)
+
 # The simulator's tests under ASan + UBSan (the simulator and the generator
 # instrumented; excov_sim_lib_asan in tools/).
 if(EXCOV_SANITIZE)

@@ -247,7 +247,9 @@ int check_page(const std::string& dir, const std::string& dom_path, const std::s
         ++mismatches, std::cout << "  row " << r << " col " << c << ": csv '" << a << "', html '" << b << "'\n";
       }
     }
-  check(mismatches == 0 && csv.size() == 4 && numbers >= 15,
+  // Not vacuous: a header and rows, and a number in every row (any report:
+  // the fixture's 3 rows, or a table's row per planner).
+  check(mismatches == 0 && csv.size() >= 2 && numbers >= csv.size() - 1,
         "the HTML table equals results.csv: " + std::to_string(cells) + " cells, " + std::to_string(numbers) + " numbers, " +
             std::to_string(mismatches) + " differ");
 

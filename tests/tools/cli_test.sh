@@ -71,7 +71,8 @@ if [ -n "$SIM" ]; then
   head -c 8 "$T/office.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "world PNG" 0 $?
   head -1 "$T/office.ply" | grep -q '^ply$'; check "world PLY" 0 $?
   "$SIM" world --out "$T/office.png" --json > "$T/out"; check "excov-sim world --json" 0 $?
-  contains "world JSON" "$T/out" '"size":\[200,150,30\],"min":\[0,0,0\],"voxel_size_m":0.1,"occupied":116328'
+  # 116,328 with 0.9 m doors; 1.2 m doors open 8 doors x 3 voxels x 21 voxels high x 1 thick = 504 more.
+  contains "world JSON" "$T/out" '"size":\[200,150,30\],"min":\[0,0,0\],"voxel_size_m":0.1,"occupied":115824'
   [ -z "$("$SIM" world --out "$T/office.png" --quiet)" ]; check "excov-sim world --quiet prints nothing" 0 $?
   # One reference table for every run below (each would build it in memory otherwise).
   "$GEN" --config "$SRC/data/configs/reference.yaml" --out "$T/ref.excov" --quiet; check "reference table" 0 $?
@@ -99,7 +100,7 @@ if [ -n "$SIM" ]; then
   head -1 "$T/inst/instance-00000.op" | grep -q '^excov-orienteering 1$'; check "saved instance format" 0 $?
   contains "coverage report: solvers" "$T/cov/report.json" '"solvers":{"heuristic":'
   contains "coverage report: plan parts" "$T/cov/report.json" '"plan_parts_ms":{"goal":{"median":'
-  head -1 "$T/cov/replans.csv" | grep -q '^replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver$'; check "replans.csv header" 0 $?
+  head -1 "$T/cov/replans.csv" | grep -q '^replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step$'; check "replans.csv header" 0 $?
   for f in path candidates coverage-path; do
     head -c 8 "$T/cov/$f.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "picture $f.png" 0 $?
   done

@@ -6,9 +6,12 @@
 # logged, nothing was loaded from outside, the screenshot is not blank, and
 # the HTML table equals results.csv. Exits 77 (ctest SKIP) when chromium or
 # the vendored three.js is missing.
-# Usage: html_report_test.sh FIXTURE THREE_DIR [OUT_DIR]  (OUT_DIR is kept: screenshot, DOM, logs)
+# Usage: html_report_test.sh FIXTURE THREE_DIR [OUT_DIR [REPORT_DIR]]
+#   OUT_DIR is kept: screenshot, DOM, logs. With REPORT_DIR (a folder with
+#   index.html and results.csv, e.g. from excov-sim table), that report is
+#   checked instead of the fixture's own.
 set -u
-FIXTURE=$1 THREE=$2 OUT=${3:-}
+FIXTURE=$1 THREE=$2 OUT=${3:-} REPORT=${4:-}
 CHROMIUM=$(command -v chromium || command -v chromium-browser || true)
 if [ -z "$CHROMIUM" ]; then
   echo "SKIP: chromium not found (Debian package chromium; scripts/deps.sh installs it)"; exit 77
@@ -19,7 +22,11 @@ fi
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 if [ -n "$OUT" ]; then rm -rf "$OUT"; mkdir -p "$OUT"; D=$OUT; else D=$T/report; fi
-"$FIXTURE" write "$D" || { echo "FAIL: the fixture could not write the report"; exit 1; }
+if [ -n "$REPORT" ]; then
+  mkdir -p "$D" && cp "$REPORT/index.html" "$REPORT/results.csv" "$D/" || { echo "FAIL: no report in $REPORT"; exit 1; }
+else
+  "$FIXTURE" write "$D" || { echo "FAIL: the fixture could not write the report"; exit 1; }
+fi
 echo "page: $(stat -c %s "$D/index.html") bytes"
 
 browse() {  # browse LOG ARGS...: chromium on the page, offline, with a time budget

@@ -15,6 +15,7 @@
 // rule the tables and the depth camera share).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <unordered_set>
 #include <vector>
@@ -51,6 +52,12 @@ class CoverageMetric {
     std::size_t n = 0;
     for (auto k : observed_) n += keys.count(k);
     return n;
+  }
+  // The observed faces' key()s, ascending.
+  [[nodiscard]] std::vector<std::uint64_t> observed_keys() const {
+    std::vector<std::uint64_t> v(observed_.begin(), observed_.end());
+    std::sort(v.begin(), v.end());
+    return v;
   }
   // Free voxels reachable from the start.
   [[nodiscard]] std::size_t reachable_free_count() const { return reachable_count_; }

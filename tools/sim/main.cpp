@@ -4,6 +4,7 @@
 // map and the independent coverage metric.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "config.hpp"
 #include "excov/runtime/lattice.hpp"
@@ -20,9 +22,14 @@
 #include "excov/runtime/tables.hpp"
 #include "json_string.hpp"
 #include "office_world.hpp"
+#include "two_rooms_world.hpp"
 #include "pilot.hpp"
 #include "pilot_run.hpp"
 #include "provenance.hpp"
+#include "run_files.hpp"
+#include "experiment_table.hpp"
+#include "html_report.hpp"
+#include "coverage_metric.hpp"
 #include "table_builder.hpp"
 #include "report_file.hpp"
 #include "solvers.hpp"
@@ -72,18 +79,19 @@ void add_load_options(CLI::App* cmd, excov::sim::LoadOptions& lo, std::vector<do
 // made by others, at `voxel_um`, with the optional --start (metres).
 excov::sim::WorldGrid make_world(const std::string& load, excov::sim::OfficeParams office, excov::sim::LoadOptions lo,
                                  const std::vector<double>& start, std::uint32_t voxel_um) {
-  if (!load.empty()) {
+  if (!load.empty() && load != "office" && load != "two-rooms") {
     lo.voxel_size_um = voxel_um;
     if (!start.empty()) lo.start = std::array<double, 3>{start[0], start[1], start[2]};
     return excov::sim::load_world(load, lo);
   }
   office.voxel_size_um = voxel_um;
-  excov::sim::WorldGrid w = excov::sim::make_office(office);
+  excov::sim::WorldGrid w = load == "two-rooms" ? excov::sim::make_two_rooms(voxel_um) : excov::sim::make_office(office);
   if (!start.empty()) {
     // Checked: a huge or non-finite --start must not reach an int conversion.
     const auto k = excov::VoxelGrid(voxel_um).key(start[0], start[1], start[2]);
     if (!k || !w.inside(*k) || w.occupied(*k))
-      throw excov::sim::StartError("the requested start is outside the office or in an occupied voxel");
+      throw excov::sim::StartError("the requested start is outside the " + std::string(load == "two-rooms" ? "two rooms" : "office") +
+                                   " or in an occupied voxel");
     w.start = *k;
   }
   return w;
@@ -97,32 +105,51 @@ struct RunArgs {
   excov::sim::LoadOptions lo;
   std::vector<double> start, box;
   std::uint32_t office_seed = 1;
-  bool no_bound = false, quiet = false;
+  bool no_bound = false, quiet = false, no_gain_cache = false;
   std::string bound_cache, solver = "heuristic", instances_dir;
   excov::PlannerOptions planner;
   double time_limit_s = 3;
   std::size_t trace_replan = 0;
 };
 
+// `table` takes the same options as `explore` but its planners from
+// --planners (many runs of each, parallel processes: no --save-instances).
+struct TableArgs {
+  std::vector<std::string> planners{"frontier", "gain", "coverage"};
+  std::size_t runs = 10;
+  unsigned jobs = 2;
+};
+
 void add_run_command(CLI::App& app, const std::string& name, const std::string& what, const std::string& pilot,
-                     std::size_t steps, RunArgs& a) {
+                     std::size_t steps, RunArgs& a, TableArgs* table = nullptr) {
   auto* run = a.cmd = app.add_subcommand(name, what);
   a.pilot = pilot;
   a.ro.steps = steps;
   a.out_dir = "out/" + name;
   run->add_option("--config", a.config_path, "camera + MAV config")->capture_default_str()->check(CLI::ExistingFile);
-  run->add_option("--load", a.load, "world file (.bt, .ot, .pcd, .ply, .stl, .obj); default: the procedural office");
+  run->add_option("--load", a.load,
+                  "world file (.bt, .ot, .pcd, .ply, .stl, .obj), or a procedural world: office (the default) or two-rooms");
   add_load_options(run, a.lo, a.start);
   run->add_option("--box", a.box,
                   "flight volume, metres (xmin ymin zmin xmax ymax zmax; after the --load transform): states outside are "
                   "unreachable for the pilot, the planner and the upper bound (default: the world's box)")
       ->expected(6);
-  run->add_option("--planner,--pilot", a.pilot,
-                  "random (the scripted test pilot), frontier (nearest frontier goal, shortest path), gain (best U1 goal, "
-                  "shortest path), coverage (best U1 goal, coverage path: the paper's algorithm) or nbv (an NBVP-style "
-                  "receding-horizon tree, not in the paper)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"random", "frontier", "gain", "coverage", "nbv"}));
+  const std::string planners_help =
+      "random (the scripted test pilot), frontier (nearest frontier goal, shortest path), gain (best U1 goal, "
+      "shortest path), coverage (best U1 goal, coverage path: the paper's algorithm) or nbv (an NBVP-style "
+      "receding-horizon tree, not in the paper)";
+  const auto planner_names = CLI::IsMember({"random", "frontier", "gain", "coverage", "nbv"});
+  if (table) {
+    run->add_option("--world", a.load, "world file (as --load), or a procedural world: office (the default) or two-rooms");
+    run->add_option("--planners", table->planners, "comma-separated planners, a row each: " + planners_help)
+        ->delimiter(',')
+        ->capture_default_str()
+        ->check(planner_names);
+    run->add_option("--runs", table->runs, "seeded runs per planner (seeds --seed, --seed + 1, ...)")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
+    run->add_option("--jobs", table->jobs, "runs at once, each in its own process (one core each)")->capture_default_str()->check(CLI::Range(1u, 256u));
+  } else {
+    run->add_option("--planner,--pilot", a.pilot, planners_help)->capture_default_str()->check(planner_names);
+  }
   run->add_option("--table", a.table, "the config's table file (default: generated in memory, a few seconds)");
   run->add_option("--lambda", a.planner.goal.lambda_per_s,
                   "goal selection's lambda, per second of flight (U1 = I exp(-lambda l)); default: the config's planner.lambda")
@@ -142,7 +169,7 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_option("--finish-samples", a.planner.finish_samples,
                   "coverage: once exploration is done, go on to states that see unobserved good faces, drawing this many "
                   "reachable states a replan; 0: stop when exploration is done, as the paper (planner.finish_samples)");
-  run->add_option("--save-instances", a.instances_dir,
+  if (!table) run->add_option("--save-instances", a.instances_dir,
                   "write each orienteering instance the coverage planner solves into this folder (for bench_orienteering)");
   run->add_option("--picture-replan", a.trace_replan,
                   "draw this replan's candidate goals (candidates.png) and coverage path (coverage-path.png); 0: the most telling one "
@@ -156,6 +183,7 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_option("--out", a.out_dir, "output folder: report.json, steps.csv, replans.csv, coverage.png")->capture_default_str();
   run->add_option("--snapshots", a.ro.snapshot_every, "every N states, write depth-NNNNN.png and map-NNNNN.png (0: none)")
       ->capture_default_str();
+  run->add_flag("--no-gain-cache", a.no_gain_cache, "evaluate every I(s) afresh at each replan (for benchmarks: the choices are the same)");
   run->add_flag("--no-bound", a.no_bound, "skip the observable-faces upper bound (it renders every reachable lattice state once)");
   run->add_option("--bound-cache", a.bound_cache,
                   "reuse the upper bound from this file when it is of the same world, start, volume and config, else compute "
@@ -208,22 +236,41 @@ void apply_planner_config(RunArgs& a, const excov::gen::PlannerConfig& pc) {
   a.planner.finish_min_faces = static_cast<std::uint32_t>(pc.finish_min_faces);
 }
 
-int do_run(RunArgs& a) {
-  const auto cfg = excov::gen::load_config(a.config_path);
-  apply_planner_config(a, cfg.planner);
-  const auto um = static_cast<std::uint32_t>(std::llround(cfg.voxel_size * 1e6));
-  excov::sim::OfficeParams op;
-  op.seed = a.office_seed;
-  excov::sim::WorldGrid w = make_world(a.load, op, a.lo, a.start, um);
-  std::vector<std::uint64_t> image;
-  const excov::Tables tables = open_tables(a, cfg, image);
-  const excov::Lattice table_lattice(tables);
-  const excov::KeyBox volume = flight_volume(a, w);
-  const excov::sim::TruthLattice lattice(w, table_lattice, volume);
+// Everything a run needs, built once: `explore` flies one pilot from it,
+// `table` forks its runs from it.
+struct RunSetup {
+  explicit RunSetup(RunArgs& a)
+      : cfg(load_config_with_planner(a)), world(make_world(a.load, office_params(a), a.lo, a.start, voxel_um(cfg))),
+        tables(open_tables(a, cfg, image)), table_lattice(tables), volume(flight_volume(a, world)),
+        lattice(world, table_lattice, volume) {
+    place_start(a);
+  }
+  excov::gen::Config cfg;
+  excov::sim::WorldGrid world;
+  std::vector<std::uint64_t> image;  // the bytes of a table built in memory
+  excov::Tables tables;
+  excov::Lattice table_lattice;
+  excov::KeyBox volume;
+  excov::sim::TruthLattice lattice;
+
+ private:
+  static excov::gen::Config load_config_with_planner(RunArgs& a) {
+    auto cfg = excov::gen::load_config(a.config_path);
+    apply_planner_config(a, cfg.planner);
+    return cfg;
+  }
+  static excov::sim::OfficeParams office_params(const RunArgs& a) {
+    excov::sim::OfficeParams op;
+    op.seed = a.office_seed;
+    return op;
+  }
+  static std::uint32_t voxel_um(const excov::gen::Config& c) { return static_cast<std::uint32_t>(std::llround(c.voxel_size * 1e6)); }
   // The body must fit at the start and be able to move; a default start
   // that does not is moved to the nearest place that does, a requested one
   // is an error.
-  if (!lattice.can_start_at(w.start)) {
+  void place_start(const RunArgs& a) {
+    excov::sim::WorldGrid& w = world;
+    if (lattice.can_start_at(w.start)) return;
     const double s = w.voxel_size();
     auto where = [&](excov::VoxelKey k) {
       char b[96];
@@ -243,6 +290,67 @@ int do_run(RunArgs& a) {
     if (!a.quiet) std::cerr << "excov-sim: " << why << "; starting at " << where(*moved) << " instead\n";
     w.start = *moved;
   }
+};
+
+// The pilot named `name` (random, frontier, gain, coverage, nbv) with the
+// run's planner options and `seed`.
+std::unique_ptr<excov::sim::Pilot> make_pilot(const RunArgs& a, const RunSetup& s, const std::string& name, std::uint32_t seed) {
+  if (name == "random") return std::make_unique<excov::sim::RandomWalkPilot>(s.lattice, seed);
+  if (name == "nbv") {
+    excov::NbvOptions no;
+    no.lambda_per_s = a.planner.goal.lambda_per_s;  // planner.lambda or --lambda
+    no.min_gain = a.planner.goal.min_gain;
+    no.seed = seed;
+    no.volume = s.volume;
+    return std::make_unique<excov::sim::NbvPilot>(s.table_lattice, no);
+  }
+  auto po = a.planner;
+  po.volume = s.volume;
+  po.goal.rule = name == "frontier" ? excov::GoalRule::kNearest : excov::GoalRule::kUtility;
+  po.path = name == "coverage" ? excov::PathRule::kCoverage : excov::PathRule::kShortest;
+  po.coverage.seed = seed;
+  po.trace = true;
+  po.cache_gains = !a.no_gain_cache;
+  if (name == "coverage" && a.solver == "cbc") po.coverage.solver = excov::sim::cbc_solver(a.time_limit_s), po.coverage.solver_name = "cbc";
+  if (!a.instances_dir.empty()) {
+    std::filesystem::create_directories(a.instances_dir);
+    // The planner copies its options each replan: the count lives outside.
+    po.coverage.record = [dir = a.instances_dir, n = std::make_shared<std::size_t>(0)](const excov::OrienteeringProblem& p) {
+      char file[32];
+      std::snprintf(file, sizeof file, "/instance-%05zu.op", (*n)++);
+      excov::tools::write_file(dir + file, excov::write_orienteering(p));
+    };
+  }
+  auto pp = std::make_unique<excov::sim::PlannerPilot>(name, s.table_lattice, po);
+  pp->set_picture_replan(a.trace_replan);
+  return pp;
+}
+
+// A finished run's files in `dir`; returns their names for the message.
+std::string write_run_outputs(const RunSetup& s, const excov::sim::RunReport& rep, const excov::sim::Pilot& pilot, const std::string& dir) {
+  excov::tools::write_file(dir + "/report.json", excov::sim::to_json(rep));
+  excov::tools::write_file(dir + "/steps.csv", excov::sim::to_csv(rep));
+  excov::tools::write_file(dir + "/replans.csv", excov::sim::to_replans_csv(rep));
+  excov::tools::write_file(dir + "/run.csv", excov::sim::to_run_csv(rep));
+  excov::sim::write_observed_faces(rep, dir + "/observed-faces.bin");
+  std::vector<excov::VoxelKey> flown;
+  for (const auto& st : rep.steps) flown.push_back(st.position);
+  excov::sim::write_path_png(s.world, flown, rep.path_m, dir + "/path.png");
+  std::string files = "report.json, steps.csv, replans.csv, run.csv, observed-faces.bin, coverage.png, path.png";
+  if (const auto* pp = dynamic_cast<const excov::sim::PlannerPilot*>(&pilot); pp && pp->traced_map()) {
+    const auto& tr = pp->traced();
+    excov::sim::write_candidates_png(*pp->traced_map(), tr, dir + "/candidates.png");
+    files += ", candidates.png";
+    if (pp->name() == "coverage" && tr.goal) {
+      excov::sim::write_coverage_path_png(*pp->traced_map(), tr, s.table_lattice, dir + "/coverage-path.png");
+      files += ", coverage-path.png";
+    }
+  }
+  return files;
+}
+
+int do_run(RunArgs& a) {
+  RunSetup s(a);
   std::filesystem::create_directories(a.out_dir);
   auto& ro = a.ro;
   ro.snapshot_dir = a.out_dir;
@@ -258,63 +366,159 @@ int do_run(RunArgs& a) {
                    p.observed_percent, p.replans);
     };
   }
-  std::unique_ptr<excov::sim::Pilot> pilot;
-  if (a.pilot == "random") {
-    pilot = std::make_unique<excov::sim::RandomWalkPilot>(lattice, ro.seed);
-  } else if (a.pilot == "nbv") {
-    excov::NbvOptions no;
-    no.lambda_per_s = a.planner.goal.lambda_per_s;  // planner.lambda or --lambda
-    no.min_gain = a.planner.goal.min_gain;
-    no.seed = ro.seed;
-    no.volume = volume;
-    pilot = std::make_unique<excov::sim::NbvPilot>(table_lattice, no);
-  } else {
-    auto po = a.planner;
-    po.volume = volume;
-    po.goal.rule = a.pilot == "frontier" ? excov::GoalRule::kNearest : excov::GoalRule::kUtility;
-    po.path = a.pilot == "coverage" ? excov::PathRule::kCoverage : excov::PathRule::kShortest;
-    po.coverage.seed = ro.seed;
-    po.trace = true;
-    if (a.pilot == "coverage" && a.solver == "cbc") po.coverage.solver = excov::sim::cbc_solver(a.time_limit_s), po.coverage.solver_name = "cbc";
-    if (!a.instances_dir.empty()) {
-      std::filesystem::create_directories(a.instances_dir);
-      // The planner copies its options each replan: the count lives outside.
-      po.coverage.record = [dir = a.instances_dir, n = std::make_shared<std::size_t>(0)](const excov::OrienteeringProblem& p) {
-        char name[32];
-        std::snprintf(name, sizeof name, "/instance-%05zu.op", (*n)++);
-        excov::tools::write_file(dir + name, excov::write_orienteering(p));
-      };
-    }
-    auto pp = std::make_unique<excov::sim::PlannerPilot>(a.pilot, table_lattice, po);
-    pp->set_picture_replan(a.trace_replan);
-    pilot = std::move(pp);
-  }
-  const auto rep = excov::sim::run_pilot(lattice, cfg, ro, *pilot, a.out_dir + "/coverage.png");
+  const auto pilot = make_pilot(a, s, a.pilot, ro.seed);
+  const auto rep = excov::sim::run_pilot(s.lattice, s.cfg, ro, *pilot, a.out_dir + "/coverage.png");
   if (tty) std::fprintf(stderr, "\n");
-  excov::tools::write_file(a.out_dir + "/report.json", excov::sim::to_json(rep));
-  excov::tools::write_file(a.out_dir + "/steps.csv", excov::sim::to_csv(rep));
-  excov::tools::write_file(a.out_dir + "/replans.csv", excov::sim::to_replans_csv(rep));
-  std::vector<excov::VoxelKey> flown;
-  for (const auto& s : rep.steps) flown.push_back(s.position);
-  excov::sim::write_path_png(w, flown, rep.path_m, a.out_dir + "/path.png");
-  std::string pictures = "coverage.png, path.png";
-  if (const auto* pp = dynamic_cast<const excov::sim::PlannerPilot*>(pilot.get()); pp && pp->traced_map()) {
-    const auto& tr = pp->traced();
-    excov::sim::write_candidates_png(*pp->traced_map(), tr, a.out_dir + "/candidates.png");
-    pictures += ", candidates.png";
-    if (a.pilot == "coverage" && tr.goal) {
-      excov::sim::write_coverage_path_png(*pp->traced_map(), tr, table_lattice, a.out_dir + "/coverage-path.png");
-      pictures += ", coverage-path.png";
-    }
-  }
+  const std::string files = write_run_outputs(s, rep, *pilot, a.out_dir);
   std::cout << excov::sim::to_json(rep);
   std::cerr << "excov-sim: " << rep.pilot << " stopped after " << rep.steps.size() << " states (" << rep.stop_reason << "); wrote "
-            << a.out_dir << "/report.json, steps.csv, replans.csv, " << pictures << "\n";
+            << a.out_dir << "/" << files << "\n";
   // Invariants of any run: a failed one is a bug, reported as such.
   if (rep.collisions) std::cerr << "excov-sim: " << rep.collisions << " executed moves collided with the truth\n";
   if (rep.observed_outside_bound)
     std::cerr << "excov-sim: " << rep.observed_outside_bound << " observed faces are outside the upper bound\n";
   return rep.collisions == 0 && rep.observed_outside_bound == 0 ? 0 : 1;
+}
+// The source tree's commit, for the report ("unknown" outside a git clone).
+std::string source_commit() {
+  std::string out;
+  if (FILE* p = ::popen("git -C " EXCOV_SOURCE_DIR " describe --always --dirty --abbrev=12 2>/dev/null", "r")) {
+    char b[128];
+    while (std::fgets(b, sizeof b, p)) out += b;
+    ::pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out.empty() ? "unknown" : out;
+}
+
+// "- a\n- b `c`" to "<ul><li>a</li><li>b <code>c</code></li></ul>", escaped.
+std::string markdown_list_to_html(const std::string& md) {
+  std::string out = "<ul>", item;
+  bool code = false;
+  std::istringstream in(md);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("- ", 0) != 0) continue;
+    out += "<li>";
+    for (char c : line.substr(2)) {
+      if (c == '`') out += (code = !code) ? "<code>" : "</code>";
+      else if (c == '<') out += "&lt;";
+      else if (c == '>') out += "&gt;";
+      else if (c == '&') out += "&amp;";
+      else out += c;
+    }
+    if (code) out += "</code>", code = false;
+    out += "</li>";
+  }
+  return out + "</ul>";
+}
+
+int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
+  RunSetup s(a);
+  excov::sim::TableSpec spec;
+  spec.out_dir = a.out_dir;
+  spec.planners = t.planners;
+  spec.runs = t.runs;
+  spec.jobs = t.jobs;
+  spec.first_seed = a.ro.seed;
+  std::filesystem::create_directories(spec.out_dir + "/runs");
+  // The upper bound once, on every thread, before the runs share it.
+  const std::string bound_cache = a.bound_cache.empty() ? spec.out_dir + "/bound.cache" : a.bound_cache;
+  const bool tty = !a.quiet && ::isatty(2);
+  if (!a.no_bound) {
+    const excov::sim::CoverageMetric metric(s.world, s.cfg);
+    excov::sim::BoundProgress progress;
+    if (tty)
+      progress = [](std::size_t done, std::size_t total) {
+        std::fprintf(stderr, "\rexcov-sim: upper bound: %zu / %zu lattice states rendered%s", done, total, done == total ? "\n" : "");
+      };
+    (void)excov::sim::observable_bound(s.lattice, s.cfg, metric, a.ro.threads, bound_cache, progress);
+  }
+  const std::size_t total = spec.planners.size() * spec.runs;
+  if (!a.quiet)
+    std::cerr << "excov-sim: table of " << s.world.name << ": " << total << (total == 1 ? " run" : " runs") << " (" << spec.runs
+              << " per planner), " << spec.jobs << " at once, into " << spec.out_dir << "\n";
+  auto run_one = [&](const excov::sim::TableJob& job, const std::string& dir) {
+    excov::sim::RunOptions ro = a.ro;
+    ro.seed = job.seed;
+    ro.threads = spec.jobs > 1 ? 1 : a.ro.threads;  // one core per process
+    ro.bound = !a.no_bound;
+    ro.bound_cache = bound_cache;
+    ro.snapshot_dir = dir;
+    const auto pilot = make_pilot(a, s, job.planner, job.seed);
+    const auto rep = excov::sim::run_pilot(s.lattice, s.cfg, ro, *pilot, dir + "/coverage.png");
+    std::cerr << "excov-sim: " << rep.pilot << " stopped after " << rep.steps.size() << " states (" << rep.stop_reason
+              << "); wrote " << dir << "/" << write_run_outputs(s, rep, *pilot, dir) << "\n";
+    return rep.collisions == 0 && rep.observed_outside_bound == 0 ? 0 : 1;
+  };
+  auto done = [&](const excov::sim::TableJob& job, std::size_t finished, std::size_t all) {
+    if (a.quiet) return;
+    const std::string f = excov::sim::job_dir(spec, job) + "/run.csv";
+    const auto r = excov::sim::parse_run_csv(excov::sim::read_text_file(f), f);
+    std::fprintf(stderr, "excov-sim: [%zu/%zu] %s: %zu states, %.1f m, %.1f %% of exposed faces", finished, all, job.name().c_str(),
+                 r.states, r.path_m, r.observed_percent());
+    if (r.observable_faces) std::fprintf(stderr, ", %.1f %% of observable", r.observed_of_observable_percent());
+    std::fprintf(stderr, ", %zu collisions, %.0f s (%s)\n", r.collisions, r.run_s, r.stop_reason.c_str());
+  };
+  const std::size_t kept = excov::sim::run_table_jobs(spec, run_one, done);
+  if (kept && !a.quiet) std::cerr << "excov-sim: kept " << kept << " finished runs from before\n";
+  const auto results = excov::sim::read_table_results(spec);
+  const auto table = excov::sim::results_table(results);
+  excov::tools::write_file(spec.out_dir + "/results.csv", excov::sim::to_csv(table));
+  const auto pictures = excov::sim::write_table_pictures(spec, results);
+  char sig[32];
+  std::snprintf(sig, sizeof sig, "%016llx", static_cast<unsigned long long>(excov::gen::config_signature(s.cfg)));
+  char fp[32];
+  std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(s.world.fingerprint()));
+  std::ostringstream about;
+  about << "- World: " << s.world.name << " (fingerprint " << fp << "), start voxel (" << s.world.start.x << ", " << s.world.start.y
+        << ", " << s.world.start.z << ")\n"
+        << "- Config: " << a.config_path << " (signature " << sig << ")\n"
+        << "- Seeds: " << spec.first_seed << " to " << spec.first_seed + spec.runs - 1 << " for every planner"
+        << (a.ro.noise ? ", Kinect-like depth noise on" : ", exact depth") << "\n"
+        << "- Commit: " << source_commit() << "\n"
+        << "- Command: `" << command_line << "`\n"
+        << "- Metric: the simulator's independent renderer (tools/sim/coverage_metric.hpp), never the planner's bookkeeping. "
+           "Exposed faces: faces of occupied truth voxels whose neighbour is free and connected to the start. A face is "
+           "observed from a flown pose when it is within the coverage range and beyond the near plane, faces the camera "
+           "under the config's maximum viewing angle, projects onto at least the config's minimum pixel area, and is not "
+           "hidden by nearer truth geometry in at least one of those pixels. Observable faces: the exposed faces some "
+           "reachable lattice state in the flight volume observes (the upper bound).\n"
+        << "- nbv is our re-implementation of the idea of NBVP (Bircher et al. 2016) on our lattice and queries, not its code.";
+  excov::tools::write_file(spec.out_dir + "/results.md", excov::sim::results_markdown(table, results, about.str(), pictures));
+  // index.html: the table, the pictures, and a 3D view of the world with
+  // each planner's first path and the faces coverage's first run observed.
+  excov::sim::HtmlReport html;
+  html.title = "excov: exploration and coverage on " + s.world.name;
+  html.table = {table.header, table.rows};
+  for (const auto& [file, caption] : pictures) html.pictures.push_back({spec.out_dir + "/" + file, caption});
+  {
+    const excov::sim::CoverageMetric metric(s.world, s.cfg);
+    html.scene = excov::sim::scene_faces(metric, s.world.voxel_size());
+  }
+  const std::string shown = std::find(spec.planners.begin(), spec.planners.end(), "coverage") != spec.planners.end()
+                                ? "coverage"
+                                : spec.planners.front();
+  const auto seen = excov::sim::read_observed_faces(excov::sim::job_dir(spec, {shown, spec.first_seed}) + "/observed-faces.bin");
+  for (std::size_t i = 0; i < html.scene.faces.size(); ++i)
+    html.scene.observed[i] = std::binary_search(seen.begin(), seen.end(), excov::sim::CoverageMetric::key(html.scene.faces[i]));
+  for (const auto& p : spec.planners) {
+    const excov::sim::TableJob job{p, spec.first_seed};
+    excov::sim::ScenePath path{job.name(), {}};
+    for (const auto& k : excov::sim::read_steps_positions(excov::sim::job_dir(spec, job) + "/steps.csv"))
+      path.points.push_back({(k.x + 0.5) * s.world.voxel_size(), (k.y + 0.5) * s.world.voxel_size(), (k.z + 0.5) * s.world.voxel_size()});
+    html.scene.paths.push_back(std::move(path));
+  }
+  html.notes_html = "<p>Faces in the 3D view: observed (green) and not (red) by " + shown + "'s run with seed " +
+                    std::to_string(spec.first_seed) + ".</p>" + markdown_list_to_html(about.str());
+  excov::sim::write_html_report(spec.out_dir + "/index.html", html);
+  std::size_t collisions = 0;
+  for (const auto& r : results) collisions += r.collisions();
+  std::cout << excov::sim::to_csv(table);
+  std::cerr << "excov-sim: wrote " << spec.out_dir << "/index.html, results.md, results.csv";
+  for (const auto& [file, caption] : pictures) std::cerr << ", " << file;
+  std::cerr << "\n";
+  if (collisions) std::cerr << "excov-sim: " << collisions << " executed moves collided with the truth\n";
+  return collisions == 0 ? 0 : 1;
 }
 }  // namespace
 
@@ -329,7 +533,9 @@ int main(int argc, char** argv) {
   excov::sim::OfficeParams office;
   excov::sim::LoadOptions lo;
   double voxel = 0.1;
-  world->add_option("--load", load, "world file made by others: .bt, .ot, .pcd, .ply, .stl or .obj (default: the procedural office)");
+  world->add_option("--load", load,
+                    "world file made by others: .bt, .ot, .pcd, .ply, .stl or .obj; or a procedural world: office (the default) "
+                    "or two-rooms");
   world->add_option("--seed", office.seed, "procedural office seed")->capture_default_str();
   world->add_option("--voxel", voxel, "voxel size, metres")->capture_default_str()->check(CLI::PositiveNumber);
   std::vector<double> world_start;
@@ -347,6 +553,13 @@ int main(int argc, char** argv) {
                   "explore a world with a planner until it stops by itself (frontier, gain or coverage: the paper's three)",
                   "coverage", 5000, explore_args);
 
+  RunArgs table_args;
+  TableArgs table;
+  add_run_command(app, "table",
+                  "the paper's Table I: seeded runs of several planners, in parallel processes, resumable; results.md, "
+                  "results.csv and pictures",
+                  "coverage", 20000, table_args, &table);
+  table_args.out_dir = "out/table";
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -354,6 +567,11 @@ int main(int argc, char** argv) {
   }
   for (RunArgs* a : {&run_args, &explore_args})
     if (a->cmd->parsed()) return guarded([&] { return do_run(*a); });
+  if (table_args.cmd->parsed()) {
+    std::string line = "excov-sim";
+    for (int i = 1; i < argc; ++i) line += std::string(" ") + argv[i];
+    return guarded([&] { return do_table(table_args, table, line); });
+  }
   return guarded([&] {
     const auto um = static_cast<std::uint32_t>(std::llround(voxel * 1e6));
     const excov::sim::WorldGrid w = make_world(load, office, lo, world_start, um);

@@ -25,7 +25,7 @@ WorldGrid make_office(const OfficeParams& p) {
   w.fill({0, Y - t, 0}, {X - 1, Y - 1, Z - 1});
   // Corridor along x in the middle, 2 m wide; rooms north and south of it.
   const std::int32_t cw = vox(2.0), c0 = Y / 2 - cw / 2, c1 = c0 + cw;
-  const std::int32_t door_w = vox(0.9), door_h = vox(2.1);
+  const std::int32_t door_w = vox(p.door_width_m), door_h = vox(2.1);
   for (std::int32_t wall_y : {c0 - t, c1}) {
     w.fill({0, wall_y, 0}, {X - 1, wall_y + t - 1, Z - 1});
   }

@@ -102,6 +102,7 @@ RunReport run_random_walk(const TruthLattice& lattice, const gen::Config& config
 
 RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, const RunOptions& o, Pilot& pilot,
                     const std::string& picture_path) {
+  const auto t_run = std::chrono::steady_clock::now();
   const WorldGrid& truth = lattice.truth();
   DepthNoise noise;
   noise.enabled = o.noise;
@@ -143,7 +144,9 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
       write_map_slice_png(map, truth, pos, o.snapshot_dir + "/map-" + name + ".png");
     }
     if (step == o.steps) break;
+    const std::size_t replans_before = pilot.replans();
     const auto next = pilot.next(map, {pos, YawBin(static_cast<std::uint16_t>(yaw))});
+    if (pilot.replans() > replans_before) rep.replan_steps.push_back(step);
     if (!next) {
       rep.stop_reason = pilot.stop_reason();
       break;
@@ -164,6 +167,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   rep.exposed_faces = metric.exposed_count();
   rep.observed_faces = metric.observed_count();
   rep.observed_percent = metric.observed_percent();
+  rep.observed_face_keys = metric.observed_keys();
   rep.path_m = path;
   if (o.bound) {
     rep.reachable_states = bound.states;
@@ -179,6 +183,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
         known += metric.reachable_free({x, y, z}) && map.label({x, y, z}) == Label::kFree;
   rep.known_free_percent = metric.reachable_free_count() ? 100.0 * static_cast<double>(known) / metric.reachable_free_count() : 0;
   if (!picture_path.empty()) draw_picture(truth, metric, o.bound ? &bound : nullptr, rep.steps, picture_path);
+  rep.run_s = ms_since(t_run) / 1000;
   return rep;
 }
 
@@ -239,11 +244,11 @@ std::string to_json(const RunReport& r) {
 
 std::string to_replans_csv(const RunReport& r) {
   std::ostringstream o;
-  o << "replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver\n";
+  o << "replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step\n";
   for (std::size_t i = 0; i < r.timings.size(); ++i) {
     const auto& t = r.timings[i];
     o << i << "," << t.goal_ms << "," << t.sampling_ms << "," << t.weights_ms << "," << t.costs_ms << "," << t.solve_ms << ","
-      << t.total_ms << "," << t.solver << "\n";
+      << t.total_ms << "," << t.solver << "," << (i < r.replan_steps.size() ? std::to_string(r.replan_steps[i]) : "") << "\n";
   }
   return o.str();
 }

@@ -71,6 +71,9 @@ struct RunReport {
   double path_m = 0;
   std::size_t collisions = 0;     // executed moves whose swath hit truth geometry (must be 0)
   std::vector<RunStep> steps;
+  std::vector<std::size_t> replan_steps;          // per replan, the step (index into steps) it was made at
+  std::vector<std::uint64_t> observed_face_keys;  // CoverageMetric::key()s of the observed faces, ascending
+  double run_s = 0;                               // wall time of the whole run
 };
 
 // Flies `pilot` through the lattice's world from its start (yaw 0); the

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The experiment in small (issue 11): `excov-sim table` on the two rooms,
+# two runs of each planner, from a reference table. Checks what the
+# experiment must show on any world: every run ends by itself (no step
+# limit), zero collisions, no face observed outside the upper bound, every
+# planner flew through the door into the east room beyond the camera's
+# reach from the west (x > 6 m), the coverage planner observes more faces
+# than frontier in every run, results.csv has a row per planner with the
+# figures of the runs' run.csv, the report and pictures exist; then the
+# table is resumed (every run kept, the same results.csv), and one deleted
+# run is run again. The report is then checked in headless Chromium by
+# html_report_test.sh when that is available.
+# Usage: table_test.sh EXCOV_SIM REFERENCE_TABLE OUT_DIR [HTML_TEST FIXTURE THREE_DIR]
+set -u
+SIM=$1 REF=$2 OUT=$3
+shift 3
+fails=0
+check() {  # check NAME EXPECTED ACTUAL
+  if [ "$2" = "$3" ]; then echo "ok: $1"; else echo "FAIL: $1 (expected $2, got $3)"; fails=$((fails + 1)); fi
+}
+rm -rf "$OUT"
+P=frontier,gain,coverage,nbv
+"$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > "$OUT.stdout" 2> "$OUT.stderr"
+check "excov-sim table exit" 0 $?
+cat "$OUT.stderr"
+for p in frontier gain coverage nbv; do
+  for s in 1 2; do
+    d="$OUT/runs/$p-$s"
+    [ -f "$d/run.csv" ] || { echo "FAIL: $d/run.csv missing"; fails=$((fails + 1)); continue; }
+    row=$(sed -n 2p "$d/run.csv")
+    # Fields: ...,collisions (9), ..., stop_reason (15, quoted).
+    check "$p-$s: collisions" 0 "$(echo "$row" | cut -d, -f9)"
+    case "$row" in *'"step limit"') echo "FAIL: $p-$s stopped at the step limit"; fails=$((fails + 1)) ;; *) echo "ok: $p-$s ended by itself" ;; esac
+    check "$p-$s: observed faces outside the bound" 0 "$(grep -o '"observed_outside_bound":[0-9]*' "$d/report.json" | cut -d: -f2)"
+    far=$(awk -F, 'NR > 1 && $2 > 60 { n++ } END { print n + 0 }' "$d/steps.csv")
+    if [ "$far" -gt 0 ]; then echo "ok: $p-$s reached the east room"; else echo "FAIL: $p-$s never reached x > 6 m"; fails=$((fails + 1)); fi
+  done
+done
+for s in 1 2; do
+  f=$(sed -n 2p "$OUT/runs/frontier-$s/run.csv" | cut -d, -f6)
+  c=$(sed -n 2p "$OUT/runs/coverage-$s/run.csv" | cut -d, -f6)
+  if [ -n "$c" ] && [ -n "$f" ] && [ "$c" -gt "$f" ]; then echo "ok: seed $s: coverage observed $c faces, frontier $f"
+  else echo "FAIL: seed $s: coverage observed $c faces, frontier $f"; fails=$((fails + 1)); fi
+done
+check "results.csv rows" 5 "$(wc -l < "$OUT/results.csv")"
+# The table's observed-faces mean for coverage equals the runs' own figures.
+want=$(awk -F, 'FNR == 2 { s += 100 * $8 / $7; n++ } END { printf "%.1f", s / n }' "$OUT"/runs/coverage-*/run.csv)
+check "coverage's % of observable in results.csv" "$want" "$(awk -F, '$1 == "coverage" { print $7 }' "$OUT/results.csv")"
+for f in results.md index.html paths.png coverage-maps.png coverage-vs-length.png planning-time.png; do
+  [ -s "$OUT/$f" ] && echo "ok: $f" || { echo "FAIL: $f missing"; fails=$((fails + 1)); }
+done
+grep -q "measured on another world and simulator" "$OUT/results.md"; check "results.md shows the paper's Table I, marked" 0 $?
+cp "$OUT/results.csv" "$OUT.first.csv"
+# Resumed: every run kept, nothing run again, the same figures.
+"$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > /dev/null 2> "$OUT.stderr2"
+check "resumed table exit" 0 $?
+grep -q "kept 8 finished runs" "$OUT.stderr2"; check "resume keeps all 8 runs" 0 $?
+# Columns 1-12 (figures of the runs); 13-16 are times, which vary.
+same_figures() { cmp -s <(cut -d, -f1-12 "$OUT/results.csv") <(cut -d, -f1-12 "$OUT.first.csv"); }
+cmp -s "$OUT/results.csv" "$OUT.first.csv"; check "resumed results.csv is the same, times included (no run was redone)" 0 $?
+# A run deleted, one left half-written: only that one runs again.
+rm -rf "$OUT/runs/gain-2"
+mkdir -p "$OUT/runs/gain-2.partial" && echo junk > "$OUT/runs/gain-2.partial/run.csv"
+"$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > /dev/null 2> "$OUT.stderr3"
+check "table after a deleted run exit" 0 $?
+grep -q "kept 7 finished runs" "$OUT.stderr3"; check "only the deleted run runs again" 0 $?
+[ ! -e "$OUT/runs/gain-2.partial" ] && [ -f "$OUT/runs/gain-2/run.csv" ]; check "the partial run was replaced" 0 $?
+same_figures; check "the rerun gives the same figures in results.csv (gain is deterministic)" 0 $?
+if [ $# -ge 3 ]; then
+  bash "$1" "$2" "$3" "$OUT/browser" "$OUT"
+  rc=$?
+  if [ "$rc" = 77 ]; then echo "skipped: the report in a browser (chromium or three.js missing)"
+  else check "the table's report in headless Chromium" 0 $rc; fi
+fi
+[ "$fails" = 0 ] && echo "ok: table_test" || { echo "FAIL: table_test ($fails)"; exit 1; }

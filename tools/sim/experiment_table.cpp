@@ -1,0 +1,323 @@
+#include "experiment_table.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "line_plot.hpp"
+#include "report_file.hpp"
+
+namespace excov::sim {
+
+namespace fs = std::filesystem;
+
+std::vector<TableJob> table_jobs(const TableSpec& spec) {
+  std::vector<TableJob> jobs;
+  for (const auto& p : spec.planners)
+    for (std::size_t k = 0; k < spec.runs; ++k) jobs.push_back({p, spec.first_seed + static_cast<std::uint32_t>(k)});
+  return jobs;
+}
+
+std::string job_dir(const TableSpec& spec, const TableJob& job) { return spec.out_dir + "/runs/" + job.name(); }
+
+std::size_t run_table_jobs(const TableSpec& spec, const std::function<int(const TableJob&, const std::string&)>& run_one,
+                           const std::function<void(const TableJob&, std::size_t, std::size_t)>& done) {
+  const auto jobs = table_jobs(spec);
+  std::vector<TableJob> todo;
+  for (const auto& j : jobs)
+    if (!fs::exists(job_dir(spec, j))) todo.push_back(j);
+  const std::size_t kept = jobs.size() - todo.size();
+  std::size_t finished = kept;
+  std::map<pid_t, TableJob> running;
+  std::string failure;
+  auto reap = [&] {
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    const TableJob job = running.at(pid);
+    running.erase(pid);
+    const std::string dir = job_dir(spec, job), partial = dir + ".partial";
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (code == 0 || code == 1) {
+      fs::rename(partial, dir);
+      done(job, ++finished, jobs.size());
+    } else if (failure.empty()) {
+      failure = "run " + job.name() + " failed (exit " + std::to_string(code) + "); its log: " + partial + "/log.txt";
+    }
+  };
+  for (const auto& job : todo) {
+    if (!failure.empty()) break;
+    while (running.size() >= std::max(1u, spec.jobs)) reap();
+    if (!failure.empty()) break;
+    const std::string partial = job_dir(spec, job) + ".partial";
+    fs::remove_all(partial);
+    fs::create_directories(partial);
+    std::cout.flush();
+    std::cerr.flush();
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+    if (pid == 0) {
+      int code = 3;
+      const int log = ::open((partial + "/log.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (log >= 0) ::dup2(log, 1), ::dup2(log, 2), ::close(log);
+      try {
+        code = run_one(job, partial);
+      } catch (const std::exception& e) {
+        std::cerr << "excov-sim: run " << job.name() << ": " << e.what() << "\n";
+      }
+      std::cout.flush();
+      std::cerr.flush();
+      std::_Exit(code);  // no atexit handlers or static destructors of the parent's state
+    }
+    running.emplace(pid, job);
+  }
+  while (!running.empty()) reap();
+  if (!failure.empty()) throw std::runtime_error(failure);
+  return kept;
+}
+
+std::size_t PlannerResult::collisions() const {
+  std::size_t n = 0;
+  for (const auto& r : runs) n += r.collisions;
+  return n;
+}
+
+namespace {
+// The total_ms column of a replans.csv.
+std::vector<double> replan_times(const std::string& file) {
+  std::istringstream in(read_text_file(file));
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,", 0) != 0)
+    throw std::runtime_error(file + ": not a replans.csv (unexpected header)");
+  std::vector<double> v;
+  while (std::getline(in, line)) {
+    std::istringstream f(line);
+    std::string cell;
+    for (int i = 0; i <= 6 && std::getline(f, cell, ','); ++i)
+      if (i == 6) v.push_back(std::stod(cell));
+  }
+  return v;
+}
+
+struct Curve {
+  std::vector<double> x, y;
+};
+// Columns `cx` and `cy` of a CSV file with a header.
+Curve csv_columns(const std::string& file, int cx, int cy) {
+  std::istringstream in(read_text_file(file));
+  std::string line;
+  std::getline(in, line);
+  Curve c;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream f(line);
+    std::string cell;
+    while (std::getline(f, cell, ',')) cells.push_back(cell);
+    if (static_cast<int>(cells.size()) <= std::max(cx, cy) || cells[cx].empty() || cells[cy].empty()) continue;
+    c.x.push_back(std::stod(cells[cx]));
+    c.y.push_back(std::stod(cells[cy]));
+  }
+  return c;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+// Sample standard deviation (n - 1); 0 for one run.
+double stdev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+// The q-quantile by the nearest rank (the value of a real replan).
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
+}
+std::string fixed(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+template <class F>
+std::vector<double> each(const PlannerResult& p, F f) {
+  std::vector<double> v;
+  for (const auto& r : p.runs) v.push_back(f(r));
+  return v;
+}
+}  // namespace
+
+std::vector<PlannerResult> read_table_results(const TableSpec& spec) {
+  std::vector<PlannerResult> out;
+  for (const auto& p : spec.planners) {
+    PlannerResult pr;
+    pr.planner = p;
+    for (const auto& j : table_jobs(spec)) {
+      if (j.planner != p) continue;
+      const std::string dir = job_dir(spec, j);
+      pr.runs.push_back(parse_run_csv(read_text_file(dir + "/run.csv"), dir + "/run.csv"));
+      const auto t = replan_times(dir + "/replans.csv");
+      pr.replan_ms.insert(pr.replan_ms.end(), t.begin(), t.end());
+    }
+    out.push_back(std::move(pr));
+  }
+  return out;
+}
+
+ResultsTable results_table(const std::vector<PlannerResult>& results) {
+  ResultsTable t;
+  t.header = {"planner",         "runs",          "path_m_mean",   "path_m_std",         "exposed_pct_mean",  "exposed_pct_std",
+              "observable_pct_mean", "observable_pct_std", "known_free_pct_mean", "known_free_pct_std", "collisions",
+              "replans_mean",    "plan_ms_median", "plan_ms_p95",  "compute_s_mean",     "run_s_mean"};
+  for (const auto& p : results) {
+    const auto path = each(p, [](const RunSummary& r) { return r.path_m; });
+    const auto exposed = each(p, [](const RunSummary& r) { return r.observed_percent(); });
+    const auto observable = each(p, [](const RunSummary& r) { return r.observed_of_observable_percent(); });
+    const auto known = each(p, [](const RunSummary& r) { return r.known_free_percent; });
+    const auto replans = each(p, [](const RunSummary& r) { return static_cast<double>(r.replans); });
+    const auto compute = each(p, [](const RunSummary& r) { return r.plan_total_ms / 1000; });
+    const auto wall = each(p, [](const RunSummary& r) { return r.run_s; });
+    t.rows.push_back({p.planner, std::to_string(p.runs.size()), fixed(mean(path), 1), fixed(stdev(path), 1),
+                      fixed(mean(exposed), 1), fixed(stdev(exposed), 1), fixed(mean(observable), 1), fixed(stdev(observable), 1),
+                      fixed(mean(known), 1), fixed(stdev(known), 1), std::to_string(p.collisions()), fixed(mean(replans), 1),
+                      fixed(quantile(p.replan_ms, 0.5), 1), fixed(quantile(p.replan_ms, 0.95), 1), fixed(mean(compute), 1),
+                      fixed(mean(wall), 1)});
+  }
+  return t;
+}
+
+std::string to_csv(const ResultsTable& t) {
+  std::string s;
+  auto line = [&](const std::vector<std::string>& cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i) s += (i ? "," : "") + cells[i];
+    s += "\n";
+  };
+  line(t.header);
+  for (const auto& r : t.rows) line(r);
+  return s;
+}
+
+namespace {
+// A picture with a caption bar above it.
+cv::Mat captioned(const cv::Mat& img, const std::string& caption) {
+  cv::Mat out(img.rows + 30, img.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  img.copyTo(out(cv::Rect(0, 30, img.cols, img.rows)));
+  cv::putText(out, caption, {8, 21}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+  return out;
+}
+// Panels side by side, `per_row` a row, padded to the largest.
+cv::Mat grid_of(const std::vector<cv::Mat>& panels, int per_row) {
+  int w = 0, h = 0;
+  for (const auto& p : panels) w = std::max(w, p.cols), h = std::max(h, p.rows);
+  const int n = static_cast<int>(panels.size()), cols = std::min(n, per_row), rows = (n + per_row - 1) / per_row;
+  cv::Mat out(rows * (h + 10), cols * (w + 10), CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int i = 0; i < n; ++i) panels[i].copyTo(out(cv::Rect((i % per_row) * (w + 10), (i / per_row) * (h + 10), panels[i].cols, panels[i].rows)));
+  return out;
+}
+cv::Mat read_png(const std::string& path) {
+  cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
+  if (m.empty()) throw std::runtime_error(path + ": cannot read the picture");
+  return m;
+}
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> write_table_pictures(const TableSpec& spec,
+                                                                      const std::vector<PlannerResult>& results) {
+  std::vector<std::pair<std::string, std::string>> written;
+  const std::string dir = spec.out_dir;
+  auto first_dir = [&](const std::string& planner) { return job_dir(spec, {planner, spec.first_seed}); };
+  std::vector<cv::Mat> panels;
+  for (const auto& p : results) panels.push_back(captioned(read_png(first_dir(p.planner) + "/path.png"), p.planner + ", seed " + std::to_string(spec.first_seed)));
+  if (!panels.empty()) {
+    tools::write_png(dir + "/paths.png", grid_of(panels, 2));
+    written.emplace_back("paths.png", "Flown paths at flight height, the first run of each planner (paper Fig. 6).");
+  }
+  const bool both = std::any_of(results.begin(), results.end(), [](const auto& p) { return p.planner == "frontier"; }) &&
+                    std::any_of(results.begin(), results.end(), [](const auto& p) { return p.planner == "coverage"; });
+  if (both) {
+    tools::write_png(dir + "/coverage-maps.png",
+                     grid_of({captioned(read_png(first_dir("frontier") + "/coverage.png"), "frontier"),
+                              captioned(read_png(first_dir("coverage") + "/coverage.png"), "coverage")},
+                             2));
+    written.emplace_back("coverage-maps.png",
+                         "Final coverage of frontier (left) and coverage (right), first runs: per column of the top view, the "
+                         "share of observable wall faces observed, red none to green all; grey: no lattice state can see it "
+                         "(paper Fig. 7).");
+  }
+  std::vector<PlotSeries> cov, plan;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& p = results[i];
+    for (const auto& j : table_jobs(spec)) {
+      if (j.planner != p.planner) continue;
+      const std::string d = job_dir(spec, j);
+      const auto& r = p.runs[j.seed - spec.first_seed];
+      PlotSeries c{p.planner, plot_colour(i), {}}, t{p.planner, plot_colour(i), {}};
+      const Curve steps = csv_columns(d + "/steps.csv", 5, 6);  // path_m, faces_observed
+      const double denom = r.observable_faces ? static_cast<double>(r.observable_faces) : static_cast<double>(r.exposed_faces);
+      for (std::size_t k = 0; k < steps.x.size(); ++k) c.xy.emplace_back(steps.x[k], 100.0 * steps.y[k] / std::max(1.0, denom));
+      const Curve times = csv_columns(d + "/replans.csv", 8, 6);  // step, total_ms
+      for (std::size_t k = 0; k < times.x.size(); ++k) t.xy.emplace_back(times.x[k], times.y[k]);
+      cov.push_back(std::move(c));
+      plan.push_back(std::move(t));
+    }
+  }
+  const bool bound = !results.empty() && !results[0].runs.empty() && results[0].runs[0].observable_faces;
+  tools::write_png(dir + "/coverage-vs-length.png",
+                   line_plot({"Faces observed against path length, one curve per run", "path length (m)",
+                              bound ? "% of observable faces" : "% of exposed faces"},
+                             cov));
+  written.emplace_back("coverage-vs-length.png", "Coverage against path length, one curve per run.");
+  tools::write_png(dir + "/planning-time.png",
+                   line_plot({"Planning time per replan", "step (states flown)", "replan time (ms, log scale)", true}, plan));
+  written.emplace_back("planning-time.png", "Planning time of each replan against the step it was made at, one curve per run.");
+  return written;
+}
+
+std::string results_markdown(const ResultsTable& t, const std::vector<PlannerResult>& results, const std::string& about,
+                             const std::vector<std::pair<std::string, std::string>>& pictures) {
+  std::ostringstream o;
+  o << "# Exploration and coverage: Table I on our world\n\n" << about << "\n\n";
+  o << "| planner | runs | path length (m) | % exposed faces observed | % observable faces observed | % reachable free space known | "
+       "collisions | replans | plan ms/replan median | p95 | compute s/run | run s |\n";
+  o << "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  for (const auto& r : t.rows)
+    o << "| " << r[0] << " | " << r[1] << " | " << r[2] << " ± " << r[3] << " | " << r[4] << " ± " << r[5] << " | " << r[6]
+      << " ± " << r[7] << " | " << r[8] << " ± " << r[9] << " | " << r[10] << " | " << r[11] << " | " << r[12] << " | " << r[13]
+      << " | " << r[14] << " | " << r[15] << " |\n";
+  o << "\nMean ± sample standard deviation over the runs; planning time per replan pooled over all runs of a planner; compute: "
+       "the planner's time per run; run: the whole simulated run (rendering, mapping, metric, planning) on one core.\n\n";
+  o << "The paper's Table I, **measured on another world and simulator** (v-rep office, 10 runs each):\n\n"
+       "| planner | path length (m) | % faces observed |\n| --- | ---: | ---: |\n"
+       "| frontier | 98.4 | 74.1 |\n| gain (U1 goal, shortest path) | 112.0 | 79.0 |\n| coverage (U1 goal, coverage path) | 136.1 | "
+       "89.9 |\n\n";
+  o << "## Why the runs stopped\n\n";
+  for (const auto& p : results) {
+    std::map<std::string, int> why;
+    for (const auto& r : p.runs) ++why[r.stop_reason];
+    for (const auto& [reason, n] : why) o << "- " << p.planner << ", " << n << " run" << (n == 1 ? "" : "s") << ": " << reason << "\n";
+  }
+  o << "\n## Pictures\n\n";
+  for (const auto& [file, caption] : pictures) o << "![" << file << "](" << file << ")\n\n" << caption << "\n\n";
+  return o.str();
+}
+
+}  // namespace excov::sim

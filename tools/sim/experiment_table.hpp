@@ -1,0 +1,85 @@
+// `excov-sim table`: the paper's Table I on our worlds. Seeded runs of each
+// planner from the same start, each until it stops by itself, in forked
+// processes over the cores; then per planner the mean and standard deviation
+// of what the runs measured, written as results.csv, results.md and
+// pictures. A run's files go to DIR/runs/PLANNER-SEED.partial and are
+// renamed to DIR/runs/PLANNER-SEED when it ends, so an interrupted table is
+// resumed by running the same command again: finished runs are kept,
+// partial ones are run again.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "run_files.hpp"
+
+namespace excov::sim {
+
+struct TableSpec {
+  std::string out_dir;
+  std::vector<std::string> planners;
+  std::size_t runs = 10;
+  std::uint32_t first_seed = 1;  // run k has seed first_seed + k
+  unsigned jobs = 2;             // processes at once
+};
+
+struct TableJob {
+  std::string planner;
+  std::uint32_t seed = 0;
+  [[nodiscard]] std::string name() const { return planner + "-" + std::to_string(seed); }
+};
+
+// The runs of the table, planner by planner.
+std::vector<TableJob> table_jobs(const TableSpec& spec);
+// DIR/runs/NAME: the finished run's folder.
+std::string job_dir(const TableSpec& spec, const TableJob& job);
+
+// Runs every job whose folder does not exist yet, each in a child process
+// (fork: the parent's world, tables and bound are shared, not rebuilt) that
+// calls `run_one(job, dir)` with its output folder and its stdout and
+// stderr going to dir/log.txt. run_one returns the exit code: 0, or 1 when
+// the run broke an invariant (both keep the run), anything else is a failure:
+// no new runs start, and std::runtime_error names the run and its log.
+// `done(job, finished, total)` is called in the parent as each run ends.
+// Returns how many runs were already there.
+std::size_t run_table_jobs(const TableSpec& spec, const std::function<int(const TableJob&, const std::string&)>& run_one,
+                           const std::function<void(const TableJob&, std::size_t, std::size_t)>& done);
+
+// Per planner, what its runs measured.
+struct PlannerResult {
+  std::string planner;
+  std::vector<RunSummary> runs;
+  std::vector<double> replan_ms;  // every replan's time over all runs
+  [[nodiscard]] std::size_t collisions() const;
+};
+
+// Reads every run's run.csv and replans.csv; throws naming the file when
+// one is missing or malformed.
+std::vector<PlannerResult> read_table_results(const TableSpec& spec);
+
+// The table as text: the header and a row per planner, the same strings in
+// results.csv, results.md and the HTML report.
+struct ResultsTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+ResultsTable results_table(const std::vector<PlannerResult>& results);
+std::string to_csv(const ResultsTable& t);
+
+// The pictures, into spec.out_dir: paths.png (run 1 of each planner over
+// the world's slice at flight height, paper Fig. 6), coverage-maps.png
+// (frontier's and coverage's final coverage, Fig. 7, when both ran),
+// coverage-vs-length.png and planning-time.png (one curve per run).
+// Returns their file names, with captions.
+std::vector<std::pair<std::string, std::string>> write_table_pictures(const TableSpec& spec,
+                                                                      const std::vector<PlannerResult>& results);
+
+// results.md: the table, the paper's Table I beside it, why runs stopped,
+// `about` (world, commands, config, seeds, commit, the metric's definition:
+// given by the caller) and the pictures.
+std::string results_markdown(const ResultsTable& table, const std::vector<PlannerResult>& results, const std::string& about,
+                             const std::vector<std::pair<std::string, std::string>>& pictures);
+
+}  // namespace excov::sim
