@@ -59,13 +59,13 @@ grep -q "kept 8 finished runs" "$OUT.stderr2"; check "resume keeps all 8 runs" 0
 same_figures() { cmp -s <(cut -d, -f1-12 "$OUT/results.csv") <(cut -d, -f1-12 "$OUT.first.csv"); }
 cmp -s "$OUT/results.csv" "$OUT.first.csv"; check "resumed results.csv is the same, times included (no run was redone)" 0 $?
 # A run deleted, one left half-written: only that one runs again.
-rm -rf "$OUT/runs/gain-2"
-mkdir -p "$OUT/runs/gain-2.partial" && echo junk > "$OUT/runs/gain-2.partial/run.csv"
+rm -rf "$OUT/runs/nbv-2"
+mkdir -p "$OUT/runs/nbv-2.partial" && echo junk > "$OUT/runs/nbv-2.partial/run.csv"
 "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > /dev/null 2> "$OUT.stderr3"
 check "table after a deleted run exit" 0 $?
 grep -q "kept 7 finished runs" "$OUT.stderr3"; check "only the deleted run runs again" 0 $?
-[ ! -e "$OUT/runs/gain-2.partial" ] && [ -f "$OUT/runs/gain-2/run.csv" ]; check "the partial run was replaced" 0 $?
-same_figures; check "the rerun gives the same figures in results.csv (gain is deterministic)" 0 $?
+[ ! -e "$OUT/runs/nbv-2.partial" ] && [ -f "$OUT/runs/nbv-2/run.csv" ]; check "the partial run was replaced" 0 $?
+same_figures; check "the rerun gives the same figures in results.csv (nbv is deterministic per seed)" 0 $?
 if [ $# -ge 3 ]; then
   bash "$1" "$2" "$3" "$OUT/browser" "$OUT"
   rc=$?

@@ -179,8 +179,15 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_option("--office-seed", a.office_seed, "procedural office seed (without --load)")->capture_default_str();
   run->add_option("--steps", a.ro.steps, "most moves to fly")->capture_default_str();
   run->add_flag("--noise", a.ro.noise, "Kinect-like depth noise");
-  run->add_option("--threads", a.ro.threads, "threads for rendering and the upper bound")->capture_default_str()->check(CLI::Range(1u, 256u));
-  run->add_option("--out", a.out_dir, "output folder: report.json, steps.csv, replans.csv, coverage.png")->capture_default_str();
+  run->add_option("--threads", a.ro.threads,
+                  table ? "threads for the upper bound (and for rendering with --jobs 1; more jobs render on one thread each)"
+                        : "threads for rendering and the upper bound")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 256u));
+  run->add_option("--out", a.out_dir,
+                  table ? "output folder: results.csv, results.md, index.html, pictures, runs/PLANNER-SEED/ (the same command resumes it)"
+                        : "output folder: report.json, steps.csv, replans.csv, run.csv, pictures")
+      ->capture_default_str();
   run->add_option("--snapshots", a.ro.snapshot_every, "every N states, write depth-NNNNN.png and map-NNNNN.png (0: none)")
       ->capture_default_str();
   run->add_flag("--no-gain-cache", a.no_gain_cache, "evaluate every I(s) afresh at each replan (for benchmarks: the choices are the same)");
