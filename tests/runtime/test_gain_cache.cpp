@@ -1,8 +1,11 @@
-// The I(s) cache (gain_cache.hpp) and the planner that uses it:
+// The I(s) and edge caches (gain_cache.hpp, edge_cache.hpp) and the planner
+// that uses them:
+//  - a cached edge is usable exactly when the swath check says so, over
+//    random maps changed between the queries (the body exemption included);
 //  - invalidate() drops exactly the entries whose frustum box meets the
 //    region, checked against the box test written out here, over every
 //    state of a grid and yaw;
-//  - an ExplorationPlanner with the cache makes the same moves, goals and
+//  - an ExplorationPlanner with the caches makes the same moves, goals and
 //    replans as one without it, over whole exploration loops of a long
 //    corridor (each planner rule), while evaluating fewer I(s): the cache changes
 //    the cost, never a choice.
@@ -10,14 +13,17 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <utility>
 #include <vector>
 
 #include "excov/runtime/exploration_planner.hpp"
+#include "excov/runtime/edge_cache.hpp"
 #include "excov/runtime/gain_cache.hpp"
 #include "support/synthetic_halls.hpp"
 #include "support/tiny_lattice.hpp"
 
+using excov::EdgeCache;
 using excov::GainCache;
 using excov::KeyBox;
 using excov::LatticeState;
@@ -94,6 +100,7 @@ TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
       po.finish_samples = 0;
       excov::PlannerOptions plain = po;
       plain.cache_gains = false;
+      plain.cache_edges = false;
       excov::ExplorationPlanner cached(lat, po), uncached(lat, plain);
       // Two maps built by the same scans: the planners write S into theirs.
       excov::VoxelMap m1(fx().tables.voxel_size_um()), m2(fx().tables.voxel_size_um());
@@ -154,4 +161,57 @@ TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
   boxes = m.take_label_changes();
   ASSERT_EQ(boxes.size(), 1u);
   EXPECT_EQ(boxes[0].min, b1.min);
+}
+
+TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
+  const auto& lat = fx().lattice;
+  std::mt19937 rng(7);
+  excov::VoxelMap m(fx().tables.voxel_size_um());
+  // Larger than the body exemption's reach around the MAV, so most states are cached.
+  const KeyBox area{{-28, -28, -6}, {28, 28, 6}}, volume{{-22, -22, -2}, {22, 22, 2}};
+  auto random_label = [&] {
+    const auto r = rng() % 100;
+    return r < 97 ? excov::Label::kFree : r < 99 ? excov::Label::kUnknown : excov::Label::kOccupied;
+  };
+  for (int z = area.min.z; z <= area.max.z; ++z)
+    for (int y = area.min.y; y <= area.max.y; ++y)
+      for (int x = area.min.x; x <= area.max.x; ++x) m.set_label({x, y, z}, random_label());
+  (void)m.take_label_changes();
+  EdgeCache cache(lat);
+  auto coord = [&](const KeyBox& b, int a) {
+    const int lo = a == 0 ? b.min.x : a == 1 ? b.min.y : b.min.z, hi = a == 0 ? b.max.x : a == 1 ? b.max.y : b.max.z;
+    return lo + static_cast<int>(rng() % static_cast<unsigned>(hi - lo + 1));
+  };
+  // The same states every round, so most answers come from the cache and a
+  // stale entry would show.
+  std::vector<LatticeState> pool;
+  for (int i = 0; i < 300; ++i)
+    pool.push_back({{coord(volume, 0), coord(volume, 1), coord(volume, 2)}, YawBin(static_cast<std::uint16_t>(rng() % fx().tables.yaw_count()))});
+  std::size_t checked = 0, usable = 0, kept = 0, dropped = 0;
+  for (int round = 0; round < 20; ++round) {
+    const VoxelKey mav{coord(volume, 0), coord(volume, 1), coord(volume, 2)};
+    const excov::FreeSpace<excov::VoxelMap> cached{m, volume, lat, true, mav, &cache}, plain{m, volume, lat, true, mav};
+    for (int q = 0; q < 600; ++q) {
+      const LatticeState s = pool[rng() % pool.size()];
+      const auto [first, last] = lat.moves_from(s.yaw);
+      const excov::PrimitiveId p(first.value() + static_cast<std::uint32_t>(rng() % (last.value() - first.value())));
+      const bool want = plain.usable(s, p);
+      ASSERT_EQ(cached.usable(s, p), want) << "round " << round << ", query " << q;
+      ++checked;
+      usable += want;
+    }
+    // Between rounds the map changes in a few places, as a scan would.
+    for (int k = 0; k < 200; ++k) m.set_label({coord(area, 0), coord(area, 1), coord(area, 2)}, random_label());
+    const std::size_t before = cache.size();
+    cache.invalidate(m.take_label_changes());
+    kept += cache.size();
+    dropped += before - cache.size();
+  }
+  std::printf("%zu edge checks, %zu usable; over the rounds %zu cache entries kept and %zu dropped by map changes\n", checked, usable,
+              kept, dropped);
+  EXPECT_GT(kept, 0u);
+  EXPECT_GT(dropped, 0u);
+  EXPECT_GT(usable, checked / 20) << "the maps leave some edges usable";
+  EXPECT_LT(usable, checked) << "and some not";
+  EXPECT_GT(cache.size(), 0u);
 }

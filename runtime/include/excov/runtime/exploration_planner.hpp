@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "excov/runtime/coverage_path.hpp"
+#include "excov/runtime/edge_cache.hpp"
 #include "excov/runtime/goal_selection.hpp"
 
 namespace excov {
@@ -47,6 +48,9 @@ struct PlannerOptions {
   // observe() (or a region passed to map_changed()); the choices are the
   // same as without it, only faster.
   bool cache_gains = true;
+  // The same for edge usability (edge_cache.hpp), which the searches check
+  // swath voxel by swath voxel: the largest part of a late replan.
+  bool cache_edges = true;
 };
 
 // One replan in detail, for pictures (paper Figs. 2 and 4).
@@ -71,7 +75,7 @@ struct ReplanTiming {
 class ExplorationPlanner {
  public:
   ExplorationPlanner(const Lattice& lattice, PlannerOptions options)
-      : lattice_(lattice), options_(options), queries_(lattice.tables()), gains_(lattice.tables()),
+      : lattice_(lattice), options_(options), queries_(lattice.tables()), gains_(lattice.tables()), edges_(lattice),
         scan_reach_(static_cast<std::int32_t>((std::uint64_t{lattice.tables().metadata().depth_far_um} + kScanMarginUm +
                                                lattice.tables().voxel_size_um() - 1) /
                                               lattice.tables().voxel_size_um())) {}
@@ -89,6 +93,7 @@ class ExplorationPlanner {
     if constexpr (LabelChangeTrackingMap<M>) {
       const std::vector<KeyBox> changed = map.take_label_changes();
       gains_.invalidate(changed);
+      edges_.invalidate(changed);
     } else {
       const VoxelKey r{scan_reach_, scan_reach_, scan_reach_};
       map_changed({state.position + VoxelKey{-r.x, -r.y, -r.z}, state.position + r});
@@ -96,13 +101,16 @@ class ExplorationPlanner {
   }
   // The map's labels may have changed inside `box` by other means than a
   // scan passed to observe() (say, a scan from off the lattice).
-  void map_changed(const KeyBox& box) { gains_.invalidate(box); }
+  void map_changed(const KeyBox& box) {
+    gains_.invalidate(box);
+    edges_.invalidate(std::span<const KeyBox>(&box, 1));
+  }
 
   // The next move from `state` with the map as it is now, or nothing: the
   // exploration is over (stop_reason() says why).
   template <OccupancyMap M>
   std::optional<PrimitiveId> next(const M& map, LatticeState state) {
-    const FreeSpace<M> space{map, options_.volume, lattice_, true, state.position};
+    const FreeSpace<M> space{map, options_.volume, lattice_, true, state.position, options_.cache_edges ? &edges_ : nullptr};
     looked_.insert(state);  // the caller has just scanned from here
     if (!needs_replan(space, state)) return path_[step_++];
     const auto t0 = std::chrono::steady_clock::now();
@@ -181,7 +189,7 @@ class ExplorationPlanner {
   // Memory of the planner's working state (searches, queries, coverage
   // scratch), bytes: what a flight computer must set aside.
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + gains_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
+    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + gains_.bytes() + edges_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
            looked_.size() * (sizeof(LatticeState) + 2 * sizeof(void*)) + looked_.bucket_count() * sizeof(void*);
   }
   // The last replan in detail, when options.trace is set (replan 0: none yet).
@@ -216,6 +224,7 @@ class ExplorationPlanner {
   SearchScratch search_;
   QueryScratch queries_;
   GainCache gains_;
+  EdgeCache edges_;
   std::int32_t scan_reach_;  // voxels: how far from its state a scan may change the map
   std::vector<PrimitiveId> path_;
   std::size_t step_ = 0;

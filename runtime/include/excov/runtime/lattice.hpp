@@ -69,6 +69,11 @@ class Lattice {
 // free whatever the map says (the MAV stands there: its first move is
 // possible before its sensor has seen the space it occupies, and a voxel the
 // sensor model blurred into "occupied" next to a wall does not trap it).
+class EdgeCache;
+// Defined in edge_cache.hpp (FreeSpace::usable through a cache).
+template <class Space>
+bool cached_usable(EdgeCache& cache, const Space& space, LatticeState s, PrimitiveId p);
+
 template <OccupancyMap M>
 struct FreeSpace {
   const M& map;
@@ -76,6 +81,9 @@ struct FreeSpace {
   const Lattice& lattice;
   bool exempt = false;
   VoxelKey exempt_position{};
+  // Optional: usability kept between replans (edge_cache.hpp); whoever sets
+  // it includes edge_cache.hpp and keeps the cache exact.
+  EdgeCache* edges = nullptr;
 
   [[nodiscard]] bool free(VoxelKey k) const {
     if (map.label(k) == Label::kFree) return true;
@@ -88,6 +96,9 @@ struct FreeSpace {
   }
   // Edge p from s: its end in the volume and every swath voxel free.
   [[nodiscard]] bool usable(LatticeState s, PrimitiveId p) const {
+    return edges ? cached_usable(*edges, *this, s, p) : usable_uncached(s, p);
+  }
+  [[nodiscard]] bool usable_uncached(LatticeState s, PrimitiveId p) const {
     const LatticeState t = lattice.apply(s, p);
     if (!volume.contains(t.position)) return false;
     for (const auto& v : lattice.swath(p))
@@ -113,3 +124,7 @@ struct std::hash<excov::LatticeState> {
     return std::hash<excov::VoxelKey>{}(s.position) * 31u + s.yaw.value();
   }
 };
+
+// FreeSpace's optional cache: defined after the lattice it reads, so every
+// user of FreeSpace sees cached_usable's definition.
+#include "excov/runtime/edge_cache.hpp"
