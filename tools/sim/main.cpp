@@ -469,7 +469,7 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
     std::fprintf(stderr, ", %zu collisions, %.0f s (%s)\n", r.collisions, r.run_s, r.stop_reason.c_str());
   };
   const std::size_t kept = excov::sim::run_table_jobs(spec, run_one, done);
-  if (kept && !a.quiet) std::cerr << "excov-sim: kept " << kept << " finished runs from before\n";
+  if (kept && !a.quiet) std::cerr << "excov-sim: kept " << kept << (kept == 1 ? " finished run" : " finished runs") << " from before\n";
   const auto results = excov::sim::read_table_results(spec);
   const auto table = excov::sim::results_table(results);
   excov::tools::write_file(spec.out_dir + "/results.csv", excov::sim::to_csv(table));
