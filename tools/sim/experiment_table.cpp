@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -95,31 +97,15 @@ std::size_t PlannerResult::collisions() const {
 }
 
 namespace {
-// The total_ms column of a replans.csv.
-std::vector<double> replan_times(const std::string& file) {
-  std::istringstream in(read_text_file(file));
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,", 0) != 0)
-    throw std::runtime_error(file + ": not a replans.csv (unexpected header)");
-  std::vector<double> v;
-  while (std::getline(in, line)) {
-    std::istringstream f(line);
-    std::string cell;
-    for (int i = 0; i <= 6 && std::getline(f, cell, ','); ++i)
-      if (i == 6) v.push_back(std::stod(cell));
-  }
-  return v;
-}
-
 struct Curve {
   std::vector<double> x, y;
 };
-// Columns `cx` and `cy` of a CSV file with a header.
-Curve csv_columns(const std::string& file, int cx, int cy) {
+// Columns `cx` and `cy` of a CSV file whose header starts with `header`.
+Curve csv_columns(const std::string& file, const std::string& header, int cx, int cy) {
   std::istringstream in(read_text_file(file));
   std::string line;
   std::getline(in, line);
+  if (line.rfind(header, 0) != 0) throw std::runtime_error(file + ": unexpected header (expected it to start " + header + ")");
   Curve c;
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
@@ -132,6 +118,9 @@ Curve csv_columns(const std::string& file, int cx, int cy) {
   }
   return c;
 }
+
+constexpr const char* kReplansHeader = "replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step";
+constexpr const char* kStepsHeader = "step,x,y,z,yaw,path_m,faces_observed,";
 
 double mean(const std::vector<double>& v) {
   double s = 0;
@@ -175,7 +164,7 @@ std::vector<PlannerResult> read_table_results(const TableSpec& spec) {
       if (j.planner != p) continue;
       const std::string dir = job_dir(spec, j);
       pr.runs.push_back(parse_run_csv(read_text_file(dir + "/run.csv"), dir + "/run.csv"));
-      const auto t = replan_times(dir + "/replans.csv");
+      const auto t = csv_columns(dir + "/replans.csv", kReplansHeader, 6, 6).y;  // total_ms
       pr.replan_ms.insert(pr.replan_ms.end(), t.begin(), t.end());
     }
     out.push_back(std::move(pr));
@@ -271,10 +260,10 @@ std::vector<std::pair<std::string, std::string>> write_table_pictures(const Tabl
       const std::string d = job_dir(spec, j);
       const auto& r = p.runs[j.seed - spec.first_seed];
       PlotSeries c{p.planner, plot_colour(i), {}}, t{p.planner, plot_colour(i), {}};
-      const Curve steps = csv_columns(d + "/steps.csv", 5, 6);  // path_m, faces_observed
+      const Curve steps = csv_columns(d + "/steps.csv", kStepsHeader, 5, 6);  // path_m, faces_observed
       const double denom = r.observable_faces ? static_cast<double>(r.observable_faces) : static_cast<double>(r.exposed_faces);
       for (std::size_t k = 0; k < steps.x.size(); ++k) c.xy.emplace_back(steps.x[k], 100.0 * steps.y[k] / std::max(1.0, denom));
-      const Curve times = csv_columns(d + "/replans.csv", 8, 6);  // step, total_ms
+      const Curve times = csv_columns(d + "/replans.csv", kReplansHeader, 8, 6);  // step, total_ms
       for (std::size_t k = 0; k < times.x.size(); ++k) t.xy.emplace_back(times.x[k], times.y[k]);
       cov.push_back(std::move(c));
       plan.push_back(std::move(t));

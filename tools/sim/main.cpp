@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -358,6 +359,31 @@ std::string write_run_outputs(const RunSetup& s, const excov::sim::RunReport& re
   return files;
 }
 
+// A progress line for the upper bound (on a tty).
+void bound_progress_line(std::size_t done, std::size_t total) {
+  std::fprintf(stderr, "\rexcov-sim: upper bound: %zu / %zu lattice states rendered%s", done, total, done == total ? "\n" : "");
+}
+
+// Flies the pilot `name` with `seed`, writes the run's files into `dir`
+// and says so, and reports a broken invariant: what `explore` does once and
+// each of `table`'s runs does in its process. `after_run` is called between
+// the flight and the files (explore ends its progress line there).
+excov::sim::RunReport fly(const RunArgs& a, const RunSetup& s, const excov::sim::RunOptions& ro, const std::string& name,
+                          const std::string& dir, const std::function<void()>& after_run = {}) {
+  const auto pilot = make_pilot(a, s, name, ro.seed);
+  auto rep = excov::sim::run_pilot(s.lattice, s.cfg, ro, *pilot, dir + "/coverage.png");
+  if (after_run) after_run();
+  const std::string files = write_run_outputs(s, rep, *pilot, dir);
+  std::cerr << "excov-sim: " << rep.pilot << " stopped after " << rep.steps.size() << " states (" << rep.stop_reason << "); wrote "
+            << dir << "/" << files << "\n";
+  // Invariants of any run: a failed one is a bug, reported as such.
+  if (rep.collisions) std::cerr << "excov-sim: " << rep.collisions << " executed moves collided with the truth\n";
+  if (rep.observed_outside_bound)
+    std::cerr << "excov-sim: " << rep.observed_outside_bound << " observed faces are outside the upper bound\n";
+  return rep;
+}
+int invariant_exit(const excov::sim::RunReport& rep) { return rep.collisions == 0 && rep.observed_outside_bound == 0 ? 0 : 1; }
+
 int do_run(RunArgs& a) {
   RunSetup s(a);
   std::filesystem::create_directories(a.out_dir);
@@ -367,26 +393,17 @@ int do_run(RunArgs& a) {
   ro.bound_cache = a.bound_cache;
   const bool tty = !a.quiet && ::isatty(2);
   if (tty) {
-    ro.bound_progress = [](std::size_t done, std::size_t total) {
-      std::fprintf(stderr, "\rexcov-sim: upper bound: %zu / %zu lattice states rendered%s", done, total, done == total ? "\n" : "");
-    };
+    ro.bound_progress = bound_progress_line;
     ro.progress = [](const excov::sim::RunProgress& p) {
       std::fprintf(stderr, "\rexcov-sim: %zu states, %.1f m, %.1f %% of exposed faces observed, %zu replans   ", p.states, p.path_m,
                    p.observed_percent, p.replans);
     };
   }
-  const auto pilot = make_pilot(a, s, a.pilot, ro.seed);
-  const auto rep = excov::sim::run_pilot(s.lattice, s.cfg, ro, *pilot, a.out_dir + "/coverage.png");
-  if (tty) std::fprintf(stderr, "\n");
-  const std::string files = write_run_outputs(s, rep, *pilot, a.out_dir);
+  const auto rep = fly(a, s, ro, a.pilot, a.out_dir, [tty] {
+    if (tty) std::fprintf(stderr, "\n");
+  });
   std::cout << excov::sim::to_json(rep);
-  std::cerr << "excov-sim: " << rep.pilot << " stopped after " << rep.steps.size() << " states (" << rep.stop_reason << "); wrote "
-            << a.out_dir << "/" << files << "\n";
-  // Invariants of any run: a failed one is a bug, reported as such.
-  if (rep.collisions) std::cerr << "excov-sim: " << rep.collisions << " executed moves collided with the truth\n";
-  if (rep.observed_outside_bound)
-    std::cerr << "excov-sim: " << rep.observed_outside_bound << " observed faces are outside the upper bound\n";
-  return rep.collisions == 0 && rep.observed_outside_bound == 0 ? 0 : 1;
+  return invariant_exit(rep);
 }
 // The source tree's commit, for the report ("unknown" outside a git clone).
 std::string source_commit() {
@@ -402,7 +419,7 @@ std::string source_commit() {
 
 // "- a\n- b `c`" to "<ul><li>a</li><li>b <code>c</code></li></ul>", escaped.
 std::string markdown_list_to_html(const std::string& md) {
-  std::string out = "<ul>", item;
+  std::string out = "<ul>";
   bool code = false;
   std::istringstream in(md);
   for (std::string line; std::getline(in, line);) {
@@ -433,14 +450,12 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   // The upper bound once, on every thread, before the runs share it.
   const std::string bound_cache = a.bound_cache.empty() ? spec.out_dir + "/bound.cache" : a.bound_cache;
   const bool tty = !a.quiet && ::isatty(2);
+  // One metric for the bound and the report's faces (its exposed faces are
+  // the truth's; the runs' observations come from their own files).
+  const excov::sim::CoverageMetric metric(s.world, s.cfg);
   if (!a.no_bound) {
-    const excov::sim::CoverageMetric metric(s.world, s.cfg);
-    excov::sim::BoundProgress progress;
-    if (tty)
-      progress = [](std::size_t done, std::size_t total) {
-        std::fprintf(stderr, "\rexcov-sim: upper bound: %zu / %zu lattice states rendered%s", done, total, done == total ? "\n" : "");
-      };
-    (void)excov::sim::observable_bound(s.lattice, s.cfg, metric, a.ro.threads, bound_cache, progress);
+    (void)excov::sim::observable_bound(s.lattice, s.cfg, metric, a.ro.threads, bound_cache,
+                                       tty ? excov::sim::BoundProgress(bound_progress_line) : excov::sim::BoundProgress());
   }
   const std::size_t total = spec.planners.size() * spec.runs;
   if (!a.quiet)
@@ -453,11 +468,7 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
     ro.bound = !a.no_bound;
     ro.bound_cache = bound_cache;
     ro.snapshot_dir = dir;
-    const auto pilot = make_pilot(a, s, job.planner, job.seed);
-    const auto rep = excov::sim::run_pilot(s.lattice, s.cfg, ro, *pilot, dir + "/coverage.png");
-    std::cerr << "excov-sim: " << rep.pilot << " stopped after " << rep.steps.size() << " states (" << rep.stop_reason
-              << "); wrote " << dir << "/" << write_run_outputs(s, rep, *pilot, dir) << "\n";
-    return rep.collisions == 0 && rep.observed_outside_bound == 0 ? 0 : 1;
+    return invariant_exit(fly(a, s, ro, job.planner, dir));
   };
   auto done = [&](const excov::sim::TableJob& job, std::size_t finished, std::size_t all) {
     if (a.quiet) return;
@@ -500,10 +511,7 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   html.title = "excov: exploration and coverage on " + s.world.name;
   html.table = {table.header, table.rows};
   for (const auto& [file, caption] : pictures) html.pictures.push_back({spec.out_dir + "/" + file, caption});
-  {
-    const excov::sim::CoverageMetric metric(s.world, s.cfg);
-    html.scene = excov::sim::scene_faces(metric, s.world.voxel_size());
-  }
+  html.scene = excov::sim::scene_faces(metric, s.world.voxel_size());
   const std::string shown = std::find(spec.planners.begin(), spec.planners.end(), "coverage") != spec.planners.end()
                                 ? "coverage"
                                 : spec.planners.front();

@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "excov/runtime/detail/erase_meeting.hpp"
 #include "excov/runtime/lattice.hpp"
 
 namespace excov {
@@ -55,17 +56,10 @@ class EdgeCache {
 
   // The map's labels may have changed inside these boxes.
   void invalidate(std::span<const KeyBox> changed) {
-    if (changed.empty() || entries_.empty()) return;
-    for (auto it = entries_.begin(); it != entries_.end();) {
-      const KeyBox& b = boxes_[it->first.yaw.value()];
-      const KeyBox f{it->first.position + b.min, it->first.position + b.max};
-      bool meets = false;
-      for (const KeyBox& c : changed)
-        if ((meets = f.min.x <= c.max.x && f.max.x >= c.min.x && f.min.y <= c.max.y && f.max.y >= c.min.y && f.min.z <= c.max.z &&
-                     f.max.z >= c.min.z))
-          break;
-      it = meets ? entries_.erase(it) : std::next(it);
-    }
+    detail::erase_meeting(entries_, changed, [&](LatticeState st) {
+      const KeyBox& b = boxes_[st.yaw.value()];
+      return KeyBox{st.position + b.min, st.position + b.max};
+    });
   }
   void clear() { entries_.clear(); }
 

@@ -9,13 +9,13 @@
 // Standard library only.
 #pragma once
 
-#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <unordered_map>
 #include <vector>
 
+#include "excov/runtime/detail/erase_meeting.hpp"
 #include "excov/runtime/lattice.hpp"
 #include "excov/runtime/tables.hpp"
 
@@ -35,18 +35,10 @@ class GainCache {
   // The map's labels may have changed inside `changed`: drop every entry
   // whose frustum box meets one of its boxes (one pass over the entries).
   void invalidate(std::span<const KeyBox> changed) {
-    if (changed.empty() || gains_.empty()) return;
-    KeyBox all = changed.front();
-    for (const KeyBox& c : changed) all = {min(all.min, c.min), max(all.max, c.max)};
-    for (auto it = gains_.begin(); it != gains_.end();) {
-      const KeyBox& b = tables_->yaw(it->first.yaw).box;
-      const KeyBox f{it->first.position + b.min, it->first.position + b.max};
-      bool meets = false;
-      if (overlap(f, all))
-        for (const KeyBox& c : changed)
-          if ((meets = overlap(f, c))) break;
-      it = meets ? gains_.erase(it) : std::next(it);
-    }
+    detail::erase_meeting(gains_, changed, [&](LatticeState st) {
+      const KeyBox& b = tables_->yaw(st.yaw).box;
+      return KeyBox{st.position + b.min, st.position + b.max};
+    });
   }
   void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
   void clear() { gains_.clear(); }
@@ -57,12 +49,6 @@ class GainCache {
   }
 
  private:
-  static VoxelKey min(VoxelKey a, VoxelKey b) { return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}; }
-  static VoxelKey max(VoxelKey a, VoxelKey b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
-  static bool overlap(const KeyBox& a, const KeyBox& b) {
-    return a.min.x <= b.max.x && a.max.x >= b.min.x && a.min.y <= b.max.y && a.max.y >= b.min.y && a.min.z <= b.max.z &&
-           a.max.z >= b.min.z;
-  }
   const Tables* tables_;
   std::unordered_map<LatticeState, std::uint32_t> gains_;
 };

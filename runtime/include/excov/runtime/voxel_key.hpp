@@ -24,6 +24,10 @@ struct KeyBox {
   [[nodiscard]] constexpr bool contains(VoxelKey k) const {
     return k.x >= min.x && k.y >= min.y && k.z >= min.z && k.x <= max.x && k.y <= max.y && k.z <= max.z;
   }
+  // Whether the two boxes share a key.
+  [[nodiscard]] constexpr bool meets(const KeyBox& o) const {
+    return min.x <= o.max.x && max.x >= o.min.x && min.y <= o.max.y && max.y >= o.min.y && min.z <= o.max.z && max.z >= o.min.z;
+  }
 };
 
 // Keys every map in excov must accept: |coordinate| < 2^20 voxels (105 km at
