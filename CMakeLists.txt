@@ -14,7 +14,12 @@ endif()
 
 option(EXCOV_TOOLS "Build excov-gen and excov-dump (needs CGAL, OpenCV, Boost, yaml-cpp, CLI11)" ON)
 option(EXCOV_TESTS "Build the tests" ON)
-option(EXCOV_SANITIZE "Build formats tests with ASan+UBSan too" ON)
+option(EXCOV_SANITIZE "Build the format and runtime tests under ASan+UBSan (and the runtime's under TSan) too" ON)
+# The generator (CGAL) and simulator instrumented as well: about 40 % of a
+# cold build's compile time and 6 minutes of tests, so off in ./scripts/test,
+# where the fuzzers still run their untrusted-input code (config parser,
+# world loaders) under ASan+UBSan.
+option(EXCOV_SANITIZE_TOOLS "Also build the generator and simulator tests under ASan+UBSan (slow)" OFF)
 option(EXCOV_CROSS_CHECK "Build the runtime-only golden check (tests/cross), e.g. when cross-compiling" OFF)
 
 add_compile_options(-Wall -Wextra)

@@ -95,7 +95,7 @@ function(excov_sanitized_test name flags)
   target_link_options(${name} PRIVATE ${flags})
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
-if(EXCOV_SANITIZE)
+if(EXCOV_SANITIZE_TOOLS)
   # The generator itself under ASan + UBSan (excov_gen_lib_asan, see tools/).
   add_executable(test_generator_asan gen/test_config.cpp gen/test_bruteforce.cpp gen/test_roundtrip.cpp)
   target_link_libraries(test_generator_asan PRIVATE excov_gen_lib_asan GTest::gtest_main)
@@ -103,7 +103,9 @@ if(EXCOV_SANITIZE)
   target_compile_definitions(test_generator_asan PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME test_generator_asan COMMAND test_generator_asan)
   set_tests_properties(test_generator_asan PROPERTIES TIMEOUT 900)
-
+endif()
+if(EXCOV_SANITIZE)
+  # The runtime (queries, lattice, planner) under ASan + UBSan, and under TSan.
   excov_sanitized_test(test_runtime_asan "-fsanitize=address,undefined;-fno-sanitize-recover=all"
                        runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp runtime/test_orienteering.cpp runtime/test_coverage_path.cpp
                        runtime/test_nbv_planner.cpp runtime/test_gain_cache.cpp)
@@ -236,7 +238,7 @@ set_tests_properties(experiment_table PROPERTIES FIXTURES_REQUIRED reference_tab
 
 # The simulator's tests under ASan + UBSan (the simulator and the generator
 # instrumented; excov_sim_lib_asan in tools/).
-if(EXCOV_SANITIZE)
+if(EXCOV_SANITIZE_TOOLS)
   add_executable(test_sim_asan sim/test_worlds.cpp sim/test_sensor.cpp sim/test_metric.cpp sim/test_bound.cpp)
   target_link_libraries(test_sim_asan PRIVATE excov_sim_lib_asan GTest::gtest_main)
   target_include_directories(test_sim_asan PRIVATE ${EXCOV_TEST_INCLUDES})

@@ -46,7 +46,7 @@ find_package(Threads REQUIRED)
 target_link_libraries(excov_gen_lib PUBLIC Threads::Threads)
 
 # The same generator under ASan + UBSan, for tests/ (test_generator_asan).
-if(EXCOV_TESTS AND EXCOV_SANITIZE)
+if(EXCOV_TESTS AND EXCOV_SANITIZE_TOOLS)
   add_library(excov_gen_lib_asan STATIC ${EXCOV_GEN_SOURCES})
   target_include_directories(excov_gen_lib_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gen)
   target_link_libraries(excov_gen_lib_asan PUBLIC excov::format Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
@@ -96,7 +96,7 @@ if(TARGET excov::cbc)
   target_compile_definitions(excov_sim_lib PRIVATE EXCOV_HAVE_CBC)
 endif()
 # The same simulator under ASan + UBSan, on the sanitized generator (test_sim_asan).
-if(EXCOV_TESTS AND EXCOV_SANITIZE)
+if(EXCOV_TESTS AND EXCOV_SANITIZE_TOOLS)
   add_library(excov_sim_lib_asan STATIC ${EXCOV_SIM_SOURCES})
   target_include_directories(excov_sim_lib_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_link_libraries(excov_sim_lib_asan PUBLIC excov::runtime excov_gen_lib_asan ${OpenCV_LIBS} excov::octomap

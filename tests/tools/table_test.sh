@@ -5,7 +5,8 @@
 # limit), zero collisions, no face observed outside the upper bound, every
 # planner flew through the door into the east room beyond the camera's
 # reach from the west (x > 6 m), the coverage planner observes more faces
-# than frontier in every run, results.csv has a row per planner with the
+# than frontier in every run, frontier and gain (no random numbers, exact
+# depth) are flown once instead of once per seed, results.csv has a row per planner with the
 # figures of the runs' run.csv, the report and pictures exist; then the
 # table is resumed (every run kept, the same results.csv), and one deleted
 # run is run again. The report is then checked in headless Chromium by
@@ -24,7 +25,10 @@ P=frontier,gain,coverage,nbv
 check "excov-sim table exit" 0 $?
 cat "$OUT.stderr"
 for p in frontier gain coverage nbv; do
-  for s in 1 2; do
+  seeds="1 2"
+  case $p in frontier|gain) seeds=1 ;; esac
+  [ ! -e "$OUT/runs/$p-2" ] || [ "$seeds" != 1 ]; check "$p: flown once when no seed changes its run" 0 $?
+  for s in $seeds; do
     d="$OUT/runs/$p-$s"
     [ -f "$d/run.csv" ] || { echo "FAIL: $d/run.csv missing"; fails=$((fails + 1)); continue; }
     row=$(sed -n 2p "$d/run.csv")
@@ -37,12 +41,14 @@ for p in frontier gain coverage nbv; do
   done
 done
 for s in 1 2; do
-  f=$(sed -n 2p "$OUT/runs/frontier-$s/run.csv" | cut -d, -f6)
+  f=$(sed -n 2p "$OUT/runs/frontier-1/run.csv" | cut -d, -f6)
   c=$(sed -n 2p "$OUT/runs/coverage-$s/run.csv" | cut -d, -f6)
   if [ -n "$c" ] && [ -n "$f" ] && [ "$c" -gt "$f" ]; then echo "ok: seed $s: coverage observed $c faces, frontier $f"
   else echo "FAIL: seed $s: coverage observed $c faces, frontier $f"; fails=$((fails + 1)); fi
 done
 check "results.csv rows" 5 "$(wc -l < "$OUT/results.csv")"
+check "results.csv runs per planner" "frontier 1 gain 1 coverage 2 nbv 2" "$(awk -F, 'NR > 1 { printf "%s%s %s", (NR > 2 ? " " : ""), $1, $2 }' "$OUT/results.csv")"
+grep -q "frontier and gain, which draw no random numbers, give the same run for every seed: they are flown once, with seed 1" "$OUT/results.md"; check "results.md says which planners were flown once" 0 $?
 # The table's observed-faces mean for coverage equals the runs' own figures.
 want=$(awk -F, 'FNR == 2 { s += 100 * $8 / $7; n++ } END { printf "%.1f", s / n }' "$OUT"/runs/coverage-*/run.csv)
 check "coverage's % of observable in results.csv" "$want" "$(awk -F, '$1 == "coverage" { print $7 }' "$OUT/results.csv")"
@@ -54,7 +60,7 @@ cp "$OUT/results.csv" "$OUT.first.csv"
 # Resumed: every run kept, nothing run again, the same figures.
 "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > /dev/null 2> "$OUT.stderr2"
 check "resumed table exit" 0 $?
-grep -q "kept 8 finished runs" "$OUT.stderr2"; check "resume keeps all 8 runs" 0 $?
+grep -q "kept 6 finished runs" "$OUT.stderr2"; check "resume keeps all 6 runs" 0 $?
 # Columns 1-12 (figures of the runs); 13-16 are times, which vary.
 same_figures() { cmp -s <(cut -d, -f1-12 "$OUT/results.csv") <(cut -d, -f1-12 "$OUT.first.csv"); }
 cmp -s "$OUT/results.csv" "$OUT.first.csv"; check "resumed results.csv is the same, times included (no run was redone)" 0 $?
@@ -63,7 +69,7 @@ rm -rf "$OUT/runs/nbv-2"
 mkdir -p "$OUT/runs/nbv-2.partial" && echo junk > "$OUT/runs/nbv-2.partial/run.csv"
 "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > /dev/null 2> "$OUT.stderr3"
 check "table after a deleted run exit" 0 $?
-grep -q "kept 7 finished runs" "$OUT.stderr3"; check "only the deleted run runs again" 0 $?
+grep -q "kept 5 finished runs" "$OUT.stderr3"; check "only the deleted run runs again" 0 $?
 [ ! -e "$OUT/runs/nbv-2.partial" ] && [ -f "$OUT/runs/nbv-2/run.csv" ]; check "the partial run was replaced" 0 $?
 same_figures; check "the rerun gives the same figures in results.csv (nbv is deterministic per seed)" 0 $?
 if [ $# -ge 3 ]; then

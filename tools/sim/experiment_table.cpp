@@ -25,10 +25,16 @@ namespace excov::sim {
 
 namespace fs = std::filesystem;
 
+bool seed_changes_run(const std::string& planner, bool depth_noise) {
+  return depth_noise || (planner != "frontier" && planner != "gain");
+}
+
 std::vector<TableJob> table_jobs(const TableSpec& spec) {
   std::vector<TableJob> jobs;
-  for (const auto& p : spec.planners)
-    for (std::size_t k = 0; k < spec.runs; ++k) jobs.push_back({p, spec.first_seed + static_cast<std::uint32_t>(k)});
+  for (const auto& p : spec.planners) {
+    const bool once = std::find(spec.seedless.begin(), spec.seedless.end(), p) != spec.seedless.end();
+    for (std::size_t k = 0; k < (once ? 1 : spec.runs); ++k) jobs.push_back({p, spec.first_seed + static_cast<std::uint32_t>(k)});
+  }
   return jobs;
 }
 
@@ -127,9 +133,9 @@ double mean(const std::vector<double>& v) {
   for (double x : v) s += x;
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
-// Sample standard deviation (n - 1); 0 for one run.
+// Sample standard deviation (n - 1); undefined for one run.
 double stdev(const std::vector<double>& v) {
-  if (v.size() < 2) return 0;
+  if (v.size() < 2) return std::nan("");
   const double m = mean(v);
   double s = 0;
   for (double x : v) s += (x - m) * (x - m);
@@ -185,9 +191,11 @@ ResultsTable results_table(const std::vector<PlannerResult>& results) {
     const auto replans = each(p, [](const RunSummary& r) { return static_cast<double>(r.replans); });
     const auto compute = each(p, [](const RunSummary& r) { return r.plan_total_ms / 1000; });
     const auto wall = each(p, [](const RunSummary& r) { return r.run_s; });
-    t.rows.push_back({p.planner, std::to_string(p.runs.size()), fixed(mean(path), 1), fixed(stdev(path), 1),
-                      fixed(mean(exposed), 1), fixed(stdev(exposed), 1), fixed(mean(observable), 1), fixed(stdev(observable), 1),
-                      fixed(mean(known), 1), fixed(stdev(known), 1), std::to_string(p.collisions()), fixed(mean(replans), 1),
+    // One run has no standard deviation: its cell stays empty.
+    auto sd = [](const std::vector<double>& v) { return v.size() < 2 ? std::string() : fixed(stdev(v), 1); };
+    t.rows.push_back({p.planner, std::to_string(p.runs.size()), fixed(mean(path), 1), sd(path), fixed(mean(exposed), 1),
+                      sd(exposed), fixed(mean(observable), 1), sd(observable), fixed(mean(known), 1), sd(known),
+                      std::to_string(p.collisions()), fixed(mean(replans), 1),
                       fixed(quantile(p.replan_ms, 0.5), 1), fixed(quantile(p.replan_ms, 0.95), 1), fixed(mean(compute), 1),
                       fixed(mean(wall), 1)});
   }
@@ -288,11 +296,12 @@ std::string results_markdown(const ResultsTable& t, const std::vector<PlannerRes
   o << "| planner | runs | path length (m) | % exposed faces observed | % observable faces observed | % reachable free space known | "
        "collisions | replans | plan ms/replan median | p95 | compute s/run | run s |\n";
   o << "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  auto pm = [](const std::string& m, const std::string& sd) { return sd.empty() ? m : m + " ± " + sd; };
   for (const auto& r : t.rows)
-    o << "| " << r[0] << " | " << r[1] << " | " << r[2] << " ± " << r[3] << " | " << r[4] << " ± " << r[5] << " | " << r[6]
-      << " ± " << r[7] << " | " << r[8] << " ± " << r[9] << " | " << r[10] << " | " << r[11] << " | " << r[12] << " | " << r[13]
-      << " | " << r[14] << " | " << r[15] << " |\n";
-  o << "\nMean ± sample standard deviation over the runs; planning time per replan pooled over all runs of a planner; compute: "
+    o << "| " << r[0] << " | " << r[1] << " | " << pm(r[2], r[3]) << " | " << pm(r[4], r[5]) << " | " << pm(r[6], r[7]) << " | "
+      << pm(r[8], r[9]) << " | " << r[10] << " | " << r[11] << " | " << r[12] << " | " << r[13] << " | " << r[14] << " | " << r[15]
+      << " |\n";
+  o << "\nMean ± sample standard deviation over the runs (the mean alone for one run); planning time per replan pooled over all runs of a planner; compute: "
        "the planner's time per run; run: the whole simulated run (rendering, mapping, metric, planning) on one core.\n\n";
   o << "The paper's Table I, **measured on another world and simulator** (v-rep office, 10 runs each):\n\n"
        "| planner | path length (m) | % faces observed |\n| --- | ---: | ---: |\n"

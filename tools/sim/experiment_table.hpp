@@ -23,7 +23,15 @@ struct TableSpec {
   std::size_t runs = 10;
   std::uint32_t first_seed = 1;  // run k has seed first_seed + k
   unsigned jobs = 2;             // processes at once
+  // Planners whose run no seed changes (see seed_changes_run): flown once,
+  // with first_seed, instead of `runs` copies of the same run.
+  std::vector<std::string> seedless;
 };
+
+// Whether the seed changes a run of `planner`: it does for the random walk,
+// coverage (its samples) and nbv (its tree), and for every planner with
+// depth noise; frontier and gain draw no random numbers.
+bool seed_changes_run(const std::string& planner, bool depth_noise);
 
 struct TableJob {
   std::string planner;
@@ -31,7 +39,8 @@ struct TableJob {
   [[nodiscard]] std::string name() const { return planner + "-" + std::to_string(seed); }
 };
 
-// The runs of the table, planner by planner.
+// The runs of the table, planner by planner: `runs` seeds each, one for
+// the seedless planners.
 std::vector<TableJob> table_jobs(const TableSpec& spec);
 // DIR/runs/NAME: the finished run's folder.
 std::string job_dir(const TableSpec& spec, const TableJob& job);

@@ -39,6 +39,13 @@
 #include "world_view.hpp"
 
 namespace {
+
+// "a, b and c"-style lists for messages: the items with `sep` between.
+std::string join(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (const auto& x : items) out += (out.empty() ? "" : sep) + x;
+  return out;
+}
 // Runs a subcommand and maps its errors to exit codes: 4 for a bad input
 // file (config or world), 3 for anything else (I/O).
 template <class Fn>
@@ -146,7 +153,7 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
         ->delimiter(',')
         ->capture_default_str()
         ->check(planner_names);
-    run->add_option("--runs", table->runs, "seeded runs per planner (seeds --seed, --seed + 1, ...)")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
+    run->add_option("--runs", table->runs, "seeded runs per planner (seeds --seed, --seed + 1, ...); one of frontier and gain without --noise, since no seed changes their run")->capture_default_str()->check(CLI::Range(std::size_t{1}, std::size_t{1000}));
     run->add_option("--jobs", table->jobs, "runs at once, each in its own process (one core each)")->capture_default_str()->check(CLI::Range(1u, 256u));
   } else {
     run->add_option("--planner,--pilot", a.pilot, planners_help)->capture_default_str()->check(planner_names);
@@ -446,6 +453,8 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   spec.runs = t.runs;
   spec.jobs = t.jobs;
   spec.first_seed = a.ro.seed;
+  for (const auto& p : spec.planners)
+    if (!excov::sim::seed_changes_run(p, a.ro.noise)) spec.seedless.push_back(p);
   std::filesystem::create_directories(spec.out_dir + "/runs");
   // The upper bound once, on every thread, before the runs share it.
   const std::string bound_cache = a.bound_cache.empty() ? spec.out_dir + "/bound.cache" : a.bound_cache;
@@ -457,10 +466,13 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
     (void)excov::sim::observable_bound(s.lattice, s.cfg, metric, a.ro.threads, bound_cache,
                                        tty ? excov::sim::BoundProgress(bound_progress_line) : excov::sim::BoundProgress());
   }
-  const std::size_t total = spec.planners.size() * spec.runs;
-  if (!a.quiet)
+  const std::size_t total = excov::sim::table_jobs(spec).size();
+  if (!a.quiet) {
     std::cerr << "excov-sim: table of " << s.world.name << ": " << total << (total == 1 ? " run" : " runs") << " (" << spec.runs
-              << " per planner), " << spec.jobs << " at once, into " << spec.out_dir << "\n";
+              << " per planner";
+    if (!spec.seedless.empty()) std::cerr << "; one of " << join(spec.seedless, ", ") << ", which no seed changes";
+    std::cerr << "), " << spec.jobs << " at once, into " << spec.out_dir << "\n";
+  }
   auto run_one = [&](const excov::sim::TableJob& job, const std::string& dir) {
     excov::sim::RunOptions ro = a.ro;
     ro.seed = job.seed;
@@ -493,8 +505,13 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   about << "- World: " << s.world.name << " (fingerprint " << fp << "), start voxel (" << s.world.start.x << ", " << s.world.start.y
         << ", " << s.world.start.z << ")\n"
         << "- Config: " << a.config_path << " (signature " << sig << ")\n"
-        << "- Seeds: " << spec.first_seed << " to " << spec.first_seed + spec.runs - 1 << " for every planner"
-        << (a.ro.noise ? ", Kinect-like depth noise on" : ", exact depth") << "\n"
+        << "- Seeds: " << spec.first_seed << " to " << spec.first_seed + spec.runs - 1
+        << (a.ro.noise ? "; Kinect-like depth noise on" : "; exact depth")
+        << (spec.seedless.empty() ? std::string()
+                                  : ", so " + join(spec.seedless, " and ") +
+                                        ", which draw no random numbers, give the same run for every seed: they are flown once, "
+                                        "with seed " + std::to_string(spec.first_seed))
+        << "\n"
         << "- Commit: " << source_commit() << "\n"
         << "- Command: `" << command_line << "`\n"
         << "- Metric: the simulator's independent renderer (tools/sim/coverage_metric.hpp), never the planner's bookkeeping. "
