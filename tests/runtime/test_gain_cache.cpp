@@ -2,15 +2,18 @@
 // that uses them:
 //  - a cached edge is usable exactly when the swath check says so, over
 //    random maps changed between the queries (the body exemption included);
-//  - invalidate() drops exactly the entries whose frustum box meets the
-//    region, checked against the box test written out here, over every
-//    state of a grid and yaw;
+//  - FrustumFootprints::may_meet is exactly the cell-level test written
+//    out here from the frustum's voxel records, and never misses a box that
+//    holds a frustum voxel, over random boxes and every yaw;
+//  - invalidate() drops exactly the entries whose frustum cells meet the
+//    region, over every state of a grid and yaw;
 //  - an ExplorationPlanner with the caches makes the same moves, goals and
 //    replans as one without it, over whole exploration loops of a long
 //    corridor (each planner rule), while evaluating fewer I(s): the cache changes
 //    the cost, never a choice.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -19,6 +22,7 @@
 
 #include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/edge_cache.hpp"
+#include "excov/runtime/frustum_footprint.hpp"
 #include "excov/runtime/gain_cache.hpp"
 #include "support/synthetic_halls.hpp"
 #include "support/tiny_lattice.hpp"
@@ -33,13 +37,27 @@ using excov::YawBin;
 namespace {
 excov::test::TinyLattice& fx() { return excov::test::tiny_lattice(); }
 
-// Whether the frustum box of `s` shares a voxel with `r`: per voxel, by brute force.
-bool meets_by_voxels(LatticeState s, const KeyBox& r) {
-  const KeyBox& b = fx().tables.yaw(s.yaw).box;
-  for (int z = b.min.z; z <= b.max.z; ++z)
-    for (int y = b.min.y; y <= b.max.y; ++y)
-      for (int x = b.min.x; x <= b.max.x; ++x)
-        if (r.contains(s.position + VoxelKey{x, y, z})) return true;
+// Whether a voxel of the frustum of `s` (from its records, rotated) is in `r`.
+bool frustum_voxel_in(LatticeState s, const KeyBox& r) {
+  const auto& f = fx().tables.yaw(s.yaw);
+  for (const auto& v : f.frustum->voxels.records)
+    if (r.contains(s.position + excov::rotated_offset(v, f.quarter_turns))) return true;
+  return false;
+}
+// Whether a 4^3 cell of the frustum box of `s` (cut from the box's lowest
+// corner, clipped to the box) that holds a frustum voxel meets `r`: the
+// cells written out voxel by voxel.
+bool frustum_cell_meets(LatticeState s, const KeyBox& r) {
+  const auto& f = fx().tables.yaw(s.yaw);
+  const VoxelKey lo = s.position + f.box.min, hi = s.position + f.box.max;
+  auto cell_lo = [](int v, int l) { return l + (v - l) / 4 * 4; };
+  for (const auto& v : f.frustum->voxels.records) {
+    const VoxelKey k = s.position + excov::rotated_offset(v, f.quarter_turns);
+    const KeyBox cell{{cell_lo(k.x, lo.x), cell_lo(k.y, lo.y), cell_lo(k.z, lo.z)},
+                      {std::min(cell_lo(k.x, lo.x) + 3, hi.x), std::min(cell_lo(k.y, lo.y) + 3, hi.y),
+                       std::min(cell_lo(k.z, lo.z) + 3, hi.z)}};
+    if (cell.meets(r)) return true;
+  }
   return false;
 }
 // A corridor much longer than the tiny camera's 1 m range, so that a scan
@@ -55,7 +73,42 @@ struct Corridor {
 const KeyBox kCorridorVolume{{-31, -3, -1}, {31, 3, 1}};
 }  // namespace
 
-TEST(GainCache, InvalidateDropsExactlyTheStatesWhoseFrustumBoxMeetsTheRegion) {
+TEST(FrustumFootprints, MayMeetIsTheCellTestAndNeverMissesAFrustumVoxel) {
+  const auto& t = fx().tables;
+  static_assert(excov::FrustumFootprints::kCell == 4, "frustum_cell_meets writes the cells out at 4");
+  const excov::FrustumFootprints fp(t);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> at(-16, 16), len(0, 9);
+  std::size_t with_voxel = 0, box_only = 0, cells_only = 0;
+  for (std::uint16_t k = 0; k < t.yaw_count(); ++k)
+    for (int i = 0; i < 300; ++i) {
+      const LatticeState s{{at(rng) / 4, at(rng) / 4, at(rng) / 8}, YawBin(k)};
+      const VoxelKey a{at(rng), at(rng), at(rng) / 2};
+      const KeyBox r{a, a + VoxelKey{len(rng), len(rng), len(rng) / 2}};
+      const bool got = fp.may_meet(s, r), voxel = frustum_voxel_in(s, r);
+      ASSERT_EQ(got, frustum_cell_meets(s, r)) << "yaw " << k << " box " << i;
+      if (voxel) {
+        ASSERT_TRUE(got) << "yaw " << k << " box " << i << " holds a frustum voxel";
+      }
+      const KeyBox& b = t.yaw(s.yaw).box;
+      const bool meets_box = KeyBox{s.position + b.min, s.position + b.max}.meets(r);
+      if (!meets_box) {
+        ASSERT_FALSE(got) << "yaw " << k << " box " << i << " is outside the frustum box";
+      }
+      with_voxel += voxel;
+      cells_only += got && !voxel;
+      box_only += meets_box && !got;
+    }
+  std::printf("%zu boxes hold a frustum voxel; %zu more meet a marked cell only; %zu meet the frustum box but no marked cell\n",
+              with_voxel, cells_only, box_only);
+  // The point of the footprint: boxes that meet the frustum's box but none
+  // of its voxels' cells, whose cached I(s) stays (here 0 would mean the
+  // test boxes never probed the box's empty corners).
+  EXPECT_GT(box_only, 0u);
+  EXPECT_GT(with_voxel, 0u);
+}
+
+TEST(GainCache, InvalidateDropsExactlyTheStatesWhoseFrustumCellsMeetTheRegion) {
   const auto& t = fx().tables;
   const KeyBox region{{3, -2, 0}, {4, 1, 0}};
   GainCache c(t);
@@ -71,7 +124,7 @@ TEST(GainCache, InvalidateDropsExactlyTheStatesWhoseFrustumBoxMeetsTheRegion) {
   c.invalidate(region);
   std::size_t dropped = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
-    const bool meets = meets_by_voxels(all[i], region);
+    const bool meets = frustum_cell_meets(all[i], region);
     dropped += meets;
     if (meets) EXPECT_FALSE(c.find(all[i]).has_value()) << i;
     else EXPECT_EQ(c.find(all[i]), std::optional<std::uint32_t>(static_cast<std::uint32_t>(i))) << i;

@@ -35,6 +35,9 @@ class Pilot {
   [[nodiscard]] virtual std::vector<ReplanTiming> timings() const { return {}; }
   // The planner's working memory at the end of the run, bytes (0: none).
   [[nodiscard]] virtual std::size_t scratch_bytes() const { return 0; }
+  // Over the run: I(s) evaluated, and I(s) taken from the planner's cache.
+  [[nodiscard]] virtual std::size_t gain_queries() const { return 0; }
+  [[nodiscard]] virtual std::size_t gain_lookups() const { return 0; }
 };
 
 // The scripted test pilot: a uniformly chosen move that is collision-free in
@@ -76,6 +79,8 @@ class PlannerPilot final : public Pilot {
   [[nodiscard]] std::size_t replans() const override { return planner_.replans(); }
   [[nodiscard]] std::vector<ReplanTiming> timings() const override { return planner_.timings(); }
   [[nodiscard]] std::size_t scratch_bytes() const override { return planner_.scratch_bytes(); }
+  [[nodiscard]] std::size_t gain_queries() const override { return planner_.gain_queries_total(); }
+  [[nodiscard]] std::size_t gain_lookups() const override { return planner_.gain_lookups_total(); }
 
  private:
   std::string name_;

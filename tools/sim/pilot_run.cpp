@@ -164,6 +164,8 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   rep.replans = pilot.replans();
   rep.timings = pilot.timings();
   rep.scratch_bytes = pilot.scratch_bytes();
+  rep.gain_queries = pilot.gain_queries();
+  rep.gain_lookups = pilot.gain_lookups();
   rep.exposed_faces = metric.exposed_count();
   rep.observed_faces = metric.observed_count();
   rep.observed_percent = metric.observed_percent();
@@ -237,7 +239,7 @@ std::string to_json(const RunReport& r) {
   for (const auto& t : r.timings) ++solvers[t.solver];
   bool first = true;
   for (const auto& [name, n] : solvers) o << (first ? "" : ",") << tools::json_str(name) << ":" << n, first = false;
-  o << "},\"scratch_bytes\":" << r.scratch_bytes;
+  o << "},\"scratch_bytes\":" << r.scratch_bytes << ",\"gain_queries\":" << r.gain_queries << ",\"gain_lookups\":" << r.gain_lookups;
   o << ",\"ms_per_state\":{\"render\":" << render / n << ",\"integrate\":" << integ / n << ",\"metric\":" << met / n << "}}\n";
   return o.str();
 }

@@ -57,6 +57,8 @@ struct RunReport {
   std::size_t replans = 0;
   std::vector<ReplanTiming> timings;  // where each replan's time went
   std::size_t scratch_bytes = 0;      // the planner's working memory at the end
+  std::size_t gain_queries = 0;       // I(s) evaluated by the planner
+  std::size_t gain_lookups = 0;       // I(s) taken from its cache instead
   std::uint64_t world_fingerprint = 0;  // WorldGrid::fingerprint()
   std::uint64_t config_signature = 0;
   std::uint32_t seed = 0;

@@ -1,9 +1,10 @@
-// I(s) kept between replans. I(s) reads only the map's labels inside the
-// state's frustum box (position + Tables::yaw(s.yaw).box), so a cached value
-// stays exact until a label in that box changes. The owner says where the
-// map may have changed (`invalidate`: a VoxelMap lists the blocks whose
-// labels changed), and every entry whose box meets that region is dropped;
-// the rest are reused. Goal selection re-evaluates most
+// I(s) kept between replans. I(s) reads only the map's labels at the
+// state's frustum voxels, so a cached value stays exact until one of those
+// labels changes. The owner says where the map may have changed
+// (`invalidate`: a VoxelMap lists the blocks whose labels changed), and
+// every entry whose frustum may hold a voxel of that region is dropped
+// (its box meets it, and so does a cell of its FrustumFootprints); the
+// rest are reused. Goal selection re-evaluates most
 // candidates each replan while the MAV's scans change the map only near it,
 // so most of its I(s) calls (the planner's largest cost) become lookups.
 // Standard library only.
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "excov/runtime/detail/erase_meeting.hpp"
+#include "excov/runtime/frustum_footprint.hpp"
 #include "excov/runtime/lattice.hpp"
 #include "excov/runtime/tables.hpp"
 
@@ -23,7 +25,7 @@ namespace excov {
 
 class GainCache {
  public:
-  explicit GainCache(const Tables& tables) : tables_(&tables) {}
+  explicit GainCache(const Tables& tables) : tables_(&tables), footprints_(tables) {}
 
   [[nodiscard]] std::optional<std::uint32_t> find(LatticeState s) const {
     const auto it = gains_.find(s);
@@ -33,23 +35,30 @@ class GainCache {
   void store(LatticeState s, std::uint32_t gain) { gains_[s] = gain; }
 
   // The map's labels may have changed inside `changed`: drop every entry
-  // whose frustum box meets one of its boxes (one pass over the entries).
+  // whose frustum may hold a voxel of one of its boxes (one pass over the
+  // entries).
   void invalidate(std::span<const KeyBox> changed) {
-    detail::erase_meeting(gains_, changed, [&](LatticeState st) {
-      const KeyBox& b = tables_->yaw(st.yaw).box;
-      return KeyBox{st.position + b.min, st.position + b.max};
-    });
+    detail::erase_meeting(
+        gains_, changed,
+        [&](LatticeState st) {
+          const KeyBox& b = tables_->yaw(st.yaw).box;
+          return KeyBox{st.position + b.min, st.position + b.max};
+        },
+        [&](LatticeState st, const KeyBox& c) { return footprints_.may_meet(st, c); });
   }
   void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
   void clear() { gains_.clear(); }
 
   [[nodiscard]] std::size_t size() const { return gains_.size(); }
   [[nodiscard]] std::size_t bytes() const {
-    return gains_.size() * (sizeof(LatticeState) + sizeof(std::uint32_t) + 2 * sizeof(void*)) + gains_.bucket_count() * sizeof(void*);
+    return gains_.size() * (sizeof(LatticeState) + sizeof(std::uint32_t) + 2 * sizeof(void*)) +
+           gains_.bucket_count() * sizeof(void*) + footprints_.bytes();
   }
+  [[nodiscard]] const FrustumFootprints& footprints() const { return footprints_; }
 
  private:
   const Tables* tables_;
+  FrustumFootprints footprints_;
   std::unordered_map<LatticeState, std::uint32_t> gains_;
 };
 

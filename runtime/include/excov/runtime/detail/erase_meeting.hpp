@@ -12,9 +12,11 @@
 
 namespace excov::detail {
 
-// `box_of(key)`: the keys the entry's value depends on.
-template <class Map, class BoxOf>
-void erase_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of) {
+// `box_of(key)`: a box holding the keys the entry's value depends on;
+// `reads(key, box)`: whether the entry may depend on a key of `box`, asked
+// only when box_of(key) meets it (a finer test, as FrustumFootprints).
+template <class Map, class BoxOf, class Reads>
+void erase_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, Reads reads) {
   if (changed.empty() || entries.empty()) return;
   KeyBox hull = changed.front();
   for (const KeyBox& c : changed)
@@ -22,9 +24,15 @@ void erase_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of) 
             {std::max(hull.max.x, c.max.x), std::max(hull.max.y, c.max.y), std::max(hull.max.z, c.max.z)}};
   for (auto it = entries.begin(); it != entries.end();) {
     const KeyBox f = box_of(it->first);
-    const bool meets = f.meets(hull) && std::any_of(changed.begin(), changed.end(), [&](const KeyBox& c) { return f.meets(c); });
+    const bool meets = f.meets(hull) && std::any_of(changed.begin(), changed.end(),
+                                                    [&](const KeyBox& c) { return f.meets(c) && reads(it->first, c); });
     it = meets ? entries.erase(it) : std::next(it);
   }
+}
+// The same when an entry may depend on every key of its box.
+template <class Map, class BoxOf>
+void erase_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of) {
+  erase_meeting(entries, changed, box_of, [](const auto&, const KeyBox&) { return true; });
 }
 
 }  // namespace excov::detail
