@@ -43,7 +43,7 @@ TEST(Config, TinyAndShippedConfigsParse) {
   EXPECT_DOUBLE_EQ(c.camera.coverage_far, 0.8);
   EXPECT_EQ(c.lattice_voxels(), 1);
   EXPECT_EQ(c.yaws.count, 16);
-  for (const char* f : {"reference.yaml", "stereo-752x480.yaml"})
+  for (const char* f : {"reference.yaml", "stereo-752x480.yaml", "statue.yaml"})
     EXPECT_NO_THROW(excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/" + f)) << f;
 }
 
@@ -114,7 +114,7 @@ TEST(Config, MissingFile) {
 }
 
 TEST(Config, CanonicalYamlRoundTrips) {
-  for (const char* f : {"reference.yaml", "stereo-752x480.yaml"}) {
+  for (const char* f : {"reference.yaml", "stereo-752x480.yaml", "statue.yaml"}) {
     const auto a = excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/" + f);
     const auto y = excov::gen::config_to_yaml(a);
     const auto b = parse_config(y, "roundtrip");
@@ -183,7 +183,7 @@ TEST(Config, PlannerDefaults) {
   EXPECT_DOUBLE_EQ(p.replan_fraction, 0.5);
   EXPECT_EQ(p.min_gain, 0);
   EXPECT_EQ(p.seed, 1u);
-  for (const char* f : {"reference.yaml", "stereo-752x480.yaml"}) {  // they spell out the defaults
+  for (const char* f : {"reference.yaml", "stereo-752x480.yaml", "statue.yaml"}) {  // they spell out the defaults
     const auto s = excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/" + f).planner;
     EXPECT_DOUBLE_EQ(s.lambda_per_s, p.lambda_per_s) << f;
     EXPECT_DOUBLE_EQ(s.kappa, p.kappa) << f;

@@ -181,6 +181,32 @@ TEST(WorldLoader, TransformFloorCeilingAndStart) {
   EXPECT_NE(error_of(path, o).find("requested start is outside the world or occupied"), std::string::npos);
 }
 
+// --margin: free space around the points on every side but below the floor;
+// the floor slab spans it, the ceiling goes above it. Points: voxels
+// (10,0,5) and (10,0,15) at 0.1 m; margin 0.25 m is 3 voxels (rounded up).
+TEST(WorldLoader, MarginAddsFreeSpaceAroundButNotUnderTheFloor) {
+  const auto path = tmp_file("m.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1.05 0.05 0.55\n1.05 0.05 1.55\n");
+  excov::sim::LoadOptions o;
+  o.margin_m = 0.25;
+  const auto w = excov::sim::load_world(path, o);
+  EXPECT_EQ(w.min(), (VoxelKey{10 - 1 - 3, 0 - 1 - 3, 5 - 1 - 3}));
+  EXPECT_EQ(w.max(), (VoxelKey{10 + 1 + 3, 0 + 1 + 3, 15 + 1 + 3}));
+  EXPECT_EQ(w.occupied_count(), 2u);
+  o.add_floor = o.add_ceiling = true;
+  const auto c = excov::sim::load_world(path, o);
+  EXPECT_EQ(c.min(), (VoxelKey{6, -4, 3}));   // floor at z = 4, one voxel below it, no margin under it
+  EXPECT_EQ(c.max(), (VoxelKey{14, 4, 20}));  // ceiling at z = 15 + 1 + 3 = 19, one voxel above it
+  EXPECT_EQ(c.occupied_count(), 2u + 2u * 9u * 9u);  // both slabs span the 9 x 9 voxels of the grown box
+  EXPECT_TRUE(c.occupied({6, -4, 4}));
+  EXPECT_TRUE(c.occupied({14, 4, 19}));
+  EXPECT_FALSE(c.occupied({10, 0, 18}));  // the margin below the ceiling is free
+  // A start in the margin, outside the points' own box, is accepted.
+  o.start = {std::array<double, 3>{0.75, 0.35, 0.55}};  // voxel (7, 3, 5)
+  EXPECT_EQ(excov::sim::load_world(path, o).start, (VoxelKey{7, 3, 5}));
+  o.margin_m = -1;
+  EXPECT_NE(error_of(path, o).find("margin must be 0 to 1000 m"), std::string::npos);
+}
+
 TEST(RealEnvironments, Geb079MatchesItsDocumentedVoxelCount) {
   if (!std::filesystem::exists(kData + "geb079.bt")) GTEST_SKIP() << kData << " not found: shared data absent";
   excov::sim::LoadOptions o;

@@ -76,6 +76,10 @@ int guarded(Fn&& fn) {
 void add_load_options(CLI::App* cmd, excov::sim::LoadOptions& lo, std::vector<double>& start) {
   cmd->add_flag("--floor", lo.add_floor, "--load: close the scan with a floor slab");
   cmd->add_flag("--ceiling", lo.add_ceiling, "--load: close the scan with a ceiling slab");
+  cmd->add_option("--margin", lo.margin_m,
+                  "--load: free space around the scan, metres, on every side but below a --floor (to fly around a structure "
+                  "seen from outside; the world's box, and so the default flight volume, grows with it)")
+      ->check(CLI::Range(0.0, 1000.0));
   cmd->add_option("--yaw", lo.yaw_deg, "--load: rotate the world about z, degrees")->capture_default_str();
   cmd->add_option("--translate", lo.translate, "--load: then translate it, metres (x y z)")->expected(3);
   cmd->add_option("--start", start,

@@ -288,9 +288,13 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
     lo = {std::min(lo.x, k.x), std::min(lo.y, k.y), std::min(lo.z, k.z)};
     hi = {std::max(hi.x, k.x), std::max(hi.y, k.y), std::max(hi.z, k.z)};
   }
-  // One voxel of margin, plus the optional floor and ceiling slabs.
-  const VoxelKey gmin{lo.x - 1, lo.y - 1, lo.z - 1 - (o.add_floor ? 1 : 0)};
-  const VoxelKey gmax{hi.x + 1, hi.y + 1, hi.z + 1 + (o.add_ceiling ? 1 : 0)};
+  // One voxel of margin and the asked-for free space (none below a floor),
+  // plus the optional floor and ceiling slabs.
+  if (!(o.margin_m >= 0 && o.margin_m <= 1000)) fail(path, "", "the margin must be 0 to 1000 m");
+  const std::int32_t m = static_cast<std::int32_t>(std::ceil(o.margin_m / s - 1e-9));
+  const std::int32_t floor_z = lo.z - 1, ceiling_z = hi.z + 1 + m;
+  const VoxelKey gmin{lo.x - 1 - m, lo.y - 1 - m, o.add_floor ? floor_z - 1 : lo.z - 1 - m};
+  const VoxelKey gmax{hi.x + 1 + m, hi.y + 1 + m, o.add_ceiling ? ceiling_z + 1 : hi.z + 1 + m};
   const double volume = double(gmax.x - gmin.x + 1) * double(gmax.y - gmin.y + 1) * double(gmax.z - gmin.z + 1);
   if (volume > o.max_voxels)
     fail(path, "", "the world's box is " + std::to_string(static_cast<long long>(volume)) + " voxels at this resolution (at most " +
@@ -298,8 +302,8 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   WorldGrid w(o.voxel_size_um, gmin, gmax.x - gmin.x + 1, gmax.y - gmin.y + 1, gmax.z - gmin.z + 1);
   w.name = path.substr(path.find_last_of('/') + 1);
   for (const auto& k : keys) w.set_occupied(k);
-  if (o.add_floor) w.fill({gmin.x, gmin.y, lo.z - 1}, {gmax.x, gmax.y, lo.z - 1});
-  if (o.add_ceiling) w.fill({gmin.x, gmin.y, hi.z + 1}, {gmax.x, gmax.y, hi.z + 1});
+  if (o.add_floor) w.fill({gmin.x, gmin.y, floor_z}, {gmax.x, gmax.y, floor_z});
+  if (o.add_ceiling) w.fill({gmin.x, gmin.y, ceiling_z}, {gmax.x, gmax.y, ceiling_z});
   // Start: as asked, or the free voxel nearest to the box centre at 1 m above its floor.
   VoxelKey want;
   if (o.start) {

@@ -25,6 +25,10 @@ struct LoadOptions {
   std::uint32_t voxel_size_um = 100000;
   bool add_floor = false;    // a slab one voxel below the lowest point
   bool add_ceiling = false;  // and one above the highest
+  // Free space added around the geometry, metres, on every side but below a
+  // floor (a ceiling goes above it): room to fly around a structure seen
+  // from outside, which a scan's own box leaves none of.
+  double margin_m = 0;
   double yaw_deg = 0;        // world frame: rotate about z, then translate
   std::array<double, 3> translate{};
   // Start position in metres (after the transform); default: the free voxel
