@@ -474,7 +474,7 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   if (!a.quiet) {
     std::cerr << "excov-sim: table of " << s.world.name << ": " << total << (total == 1 ? " run" : " runs") << " (" << spec.runs
               << " per planner";
-    if (!spec.seedless.empty()) std::cerr << "; one of " << join(spec.seedless, ", ") << ", which no seed changes";
+    if (!spec.seedless.empty() && spec.runs > 1) std::cerr << "; one of " << join(spec.seedless, ", ") << ", which no seed changes";
     std::cerr << "), " << spec.jobs << " at once, into " << spec.out_dir << "\n";
   }
   auto run_one = [&](const excov::sim::TableJob& job, const std::string& dir) {
@@ -511,7 +511,7 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
         << "- Config: " << a.config_path << " (signature " << sig << ")\n"
         << "- Seeds: " << spec.first_seed << " to " << spec.first_seed + spec.runs - 1
         << (a.ro.noise ? "; Kinect-like depth noise on" : "; exact depth")
-        << (spec.seedless.empty() ? std::string()
+        << (spec.seedless.empty() || spec.runs == 1 ? std::string()
                                   : ", so " + join(spec.seedless, " and ") +
                                         ", which draw no random numbers, give the same run for every seed: they are flown once, "
                                         "with seed " + std::to_string(spec.first_seed))
