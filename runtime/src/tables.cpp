@@ -37,8 +37,7 @@ Result<Tables> Tables::finish(Tables t, std::span<const std::byte> bytes, const 
     KeyBox b{{hi, hi, hi}, {lo, lo, lo}};
     for (const auto& r : fr.frustum->voxels.records) {
       const VoxelKey k = rotated_offset(r, y.quarter_turns);
-      b.min = {std::min(b.min.x, k.x), std::min(b.min.y, k.y), std::min(b.min.z, k.z)};
-      b.max = {std::max(b.max.x, k.x), std::max(b.max.y, k.y), std::max(b.max.z, k.z)};
+      b = b.hull(k);
     }
     if (fr.frustum->voxels.records.empty()) b = {{0, 0, 0}, {0, 0, 0}};
     fr.box = {{b.min.x - 1, b.min.y - 1, b.min.z - 1}, {b.max.x + 1, b.max.y + 1, b.max.z + 1}};

@@ -133,9 +133,8 @@ double mean(const std::vector<double>& v) {
   for (double x : v) s += x;
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
-// Sample standard deviation (n - 1); undefined for one run.
+// Sample standard deviation (n - 1). Precondition: two values or more.
 double stdev(const std::vector<double>& v) {
-  if (v.size() < 2) return std::nan("");
   const double m = mean(v);
   double s = 0;
   for (double x : v) s += (x - m) * (x - m);

@@ -31,8 +31,7 @@ class EdgeCache {
       KeyBox box{{0, 0, 0}, {0, 0, 0}};
       for (std::uint32_t p = first.value(); p < last.value(); ++p)
         for (const auto& v : lattice.swath(PrimitiveId(p))) {
-          box = {{std::min(box.min.x, int{v.dx}), std::min(box.min.y, int{v.dy}), std::min(box.min.z, int{v.dz})},
-                 {std::max(box.max.x, int{v.dx}), std::max(box.max.y, int{v.dy}), std::max(box.max.z, int{v.dz})}};
+          box = box.hull(VoxelKey{v.dx, v.dy, v.dz});
           swath = std::max({swath, std::abs(int{v.dx}), std::abs(int{v.dy}), std::abs(int{v.dz})});
         }
       boxes_[y] = box;

@@ -54,7 +54,6 @@ class GainCache {
     return gains_.size() * (sizeof(LatticeState) + sizeof(std::uint32_t) + 2 * sizeof(void*)) +
            gains_.bucket_count() * sizeof(void*) + footprints_.bytes();
   }
-  [[nodiscard]] const FrustumFootprints& footprints() const { return footprints_; }
 
  private:
   const Tables* tables_;

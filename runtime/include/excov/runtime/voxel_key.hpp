@@ -4,6 +4,7 @@
 // out-of-range coordinates rejected) and an unchecked one for hot loops.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <compare>
 #include <cstdint>
@@ -24,6 +25,12 @@ struct KeyBox {
   [[nodiscard]] constexpr bool contains(VoxelKey k) const {
     return k.x >= min.x && k.y >= min.y && k.z >= min.z && k.x <= max.x && k.y <= max.y && k.z <= max.z;
   }
+  // The smallest box holding both.
+  [[nodiscard]] constexpr KeyBox hull(const KeyBox& o) const {
+    return {{std::min(min.x, o.min.x), std::min(min.y, o.min.y), std::min(min.z, o.min.z)},
+            {std::max(max.x, o.max.x), std::max(max.y, o.max.y), std::max(max.z, o.max.z)}};
+  }
+  [[nodiscard]] constexpr KeyBox hull(VoxelKey k) const { return hull(KeyBox{k, k}); }
   // Whether the two boxes share a key.
   [[nodiscard]] constexpr bool meets(const KeyBox& o) const {
     return min.x <= o.max.x && max.x >= o.min.x && min.y <= o.max.y && max.y >= o.min.y && min.z <= o.max.z && max.z >= o.min.z;

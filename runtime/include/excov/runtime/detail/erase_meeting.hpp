@@ -19,9 +19,7 @@ template <class Map, class BoxOf, class Reads>
 void erase_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, Reads reads) {
   if (changed.empty() || entries.empty()) return;
   KeyBox hull = changed.front();
-  for (const KeyBox& c : changed)
-    hull = {{std::min(hull.min.x, c.min.x), std::min(hull.min.y, c.min.y), std::min(hull.min.z, c.min.z)},
-            {std::max(hull.max.x, c.max.x), std::max(hull.max.y, c.max.y), std::max(hull.max.z, c.max.z)}};
+  for (const KeyBox& c : changed) hull = hull.hull(c);
   for (auto it = entries.begin(); it != entries.end();) {
     const KeyBox f = box_of(it->first);
     const bool meets = f.meets(hull) && std::any_of(changed.begin(), changed.end(),
