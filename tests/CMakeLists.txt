@@ -91,7 +91,9 @@ function(excov_sanitized_test name flags)
   target_link_libraries(${name} PRIVATE excov_gen_lib GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES} ${PROJECT_SOURCE_DIR}/runtime/include)
   target_compile_definitions(${name} PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_compile_options(${name} PRIVATE ${flags} -fno-omit-frame-pointer -O1 -g)
+  # -g1 (line tables) is all a sanitizer report needs for file:line, and
+  # compiles in 2/3 of the time of -g: these builds are the suite's largest.
+  target_compile_options(${name} PRIVATE ${flags} -fno-omit-frame-pointer -O1 -g1)
   target_link_options(${name} PRIVATE ${flags})
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
@@ -202,18 +204,23 @@ set(EXCOV_REFERENCE_TABLE ${CMAKE_CURRENT_BINARY_DIR}/reference.excov)
 add_test(NAME reference_table
   COMMAND excov-gen --config ${PROJECT_SOURCE_DIR}/data/configs/reference.yaml --out ${EXCOV_REFERENCE_TABLE} --quiet)
 set_tests_properties(reference_table PROPERTIES FIXTURES_SETUP reference_table)
-function(excov_sim_test name)
-  add_executable(${name} ${ARGN})
+function(excov_sim_test name)  # sources... [COST seconds] (see "Scheduling" below)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "COST" "")
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE excov_sim_lib GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES})
   target_compile_definitions(${name} PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set(cost "")
+  if(arg_COST)
+    set(cost COST ${arg_COST})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES FIXTURES_REQUIRED reference_table ENVIRONMENT "EXCOV_REFERENCE_TABLE=${EXCOV_REFERENCE_TABLE}")
+    PROPERTIES FIXTURES_REQUIRED reference_table ENVIRONMENT "EXCOV_REFERENCE_TABLE=${EXCOV_REFERENCE_TABLE}" ${cost})
 endfunction()
 excov_sim_test(test_bound sim/test_bound.cpp)
 excov_sim_test(test_agreement sim/test_agreement.cpp)
 excov_sim_test(test_visibility sim/test_visibility.cpp)
-excov_sim_test(test_explore sim/test_explore.cpp)
+excov_sim_test(test_explore sim/test_explore.cpp COST 100)
 
 # The HTML report in headless Chromium (tools/html_report_test.sh): the page
 # draws its 3D view offline with no error and its table equals results.csv.
@@ -249,4 +256,17 @@ if(EXCOV_SANITIZE_TOOLS)
   add_test(NAME test_sim_asan COMMAND test_sim_asan --gtest_filter=-ObservableBoundTest.IsTheUnionOfWhatReachableStatesSee)
   set_tests_properties(test_sim_asan PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED reference_table
                        ENVIRONMENT "EXCOV_REFERENCE_TABLE=${EXCOV_REFERENCE_TABLE}")
+endif()
+
+# Scheduling. `ctest -j` starts the tests by descending COST, and a clean
+# clone (CI) has no timing history yet (Testing/Temporary/CTestCostData.txt):
+# without these, the longest tests are among the last to start and finish
+# alone on one core. Seconds measured on 2 shared cores (2026-12-17).
+set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES COST 460)
+set_tests_properties(fuzz_table_and_config PROPERTIES COST 300)
+set_tests_properties(experiment_table PROPERTIES COST 250)
+set_tests_properties(runtime_only_build PROPERTIES COST 100)
+if(EXCOV_SANITIZE)
+  set_tests_properties(test_runtime_asan PROPERTIES COST 250)
+  set_tests_properties(corruption_under_asan_ubsan PROPERTIES COST 30)
 endif()

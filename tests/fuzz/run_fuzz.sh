@@ -14,7 +14,8 @@ printf '\000FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n1
 printf '\001ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$OUT/corpus-world/b"
 printf '\002solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n' > "$OUT/corpus-world/c"
 printf '\003v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n' > "$OUT/corpus-world/d"
-FLAGS="-std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
+# Line tables only: enough for file:line in a crash report, and a faster compile.
+FLAGS="-std=c++20 -O1 -gline-tables-only -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
 INC="-I$SRC/formats/include -I$SRC/runtime/include -I$SRC/tools/gen"
 $CXX $FLAGS $INC "$SRC/tests/fuzz/fuzz_table.cpp" "$SRC"/runtime/src/*.cpp -o "$OUT/fuzz_table"
 $CXX $FLAGS $INC "$SRC/tests/fuzz/fuzz_config.cpp" "$SRC/tools/gen/config.cpp" -lyaml-cpp -o "$OUT/fuzz_config"
