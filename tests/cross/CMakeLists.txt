@@ -16,7 +16,7 @@ if(EXCOV_CROSS_CHECK AND CMAKE_CROSSCOMPILING)
   add_subdirectory(${EXCOV_GTEST_SOURCE} ${CMAKE_CURRENT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
   set(tests_dir ${PROJECT_SOURCE_DIR}/tests)
   foreach(t IN ITEMS format/test_crc32c format/test_corruption runtime/test_queries runtime/test_concurrency runtime/test_lattice
-               runtime/test_orienteering runtime/test_coverage_path runtime/test_nbv_planner runtime/test_gain_cache)
+               runtime/test_orienteering runtime/test_coverage_path runtime/test_nbv_planner runtime/test_gain_cache runtime/test_gain_bound)
     get_filename_component(name ${t} NAME)
     add_executable(${name} ${tests_dir}/${t}.cpp)
     target_link_libraries(${name} PRIVATE excov::runtime gtest_main)

@@ -18,7 +18,7 @@ cmake --build "$W/build" -j 2 > "$W/build.log" || { tail -30 "$W/build.log"; exi
 [ "$(od -An -tx1 -j 18 -N 2 "$W/build/tests/cross/runtime_golden" | tr -d ' ')" = "b700" ] ||
   { echo "FAIL: runtime_golden is not an aarch64 binary"; exit 1; }
 qemu-aarch64 -L /usr/aarch64-linux-gnu "$W/build/tests/cross/runtime_golden" "$W/tiny.excov" "$W/golden.txt"
-for t in test_crc32c test_corruption test_queries test_concurrency test_lattice test_orienteering test_coverage_path test_nbv_planner test_gain_cache; do
+for t in test_crc32c test_corruption test_queries test_concurrency test_lattice test_orienteering test_coverage_path test_nbv_planner test_gain_cache test_gain_bound; do
   echo "== $t on aarch64 (qemu)"
   EXCOV_TEST_TABLES="$W" qemu-aarch64 -L /usr/aarch64-linux-gnu "$W/build/tests/cross/$t" --gtest_brief=1
 done

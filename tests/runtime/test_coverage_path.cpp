@@ -21,6 +21,7 @@
 #include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/observed_overlay.hpp"
 #include "excov/runtime/voxel_map.hpp"
+#include "support/plain_map.hpp"
 #include "support/tiny_lattice.hpp"
 
 using excov::FreeSpace;
@@ -58,14 +59,7 @@ VoxelMap room(std::uint32_t seed, int known = 10) {
 }
 
 // The map's labels without gather(): the overlay's lookup path.
-struct PlainMap {
-  const VoxelMap& m;
-  [[nodiscard]] std::uint32_t voxel_size_um() const { return m.voxel_size_um(); }
-  [[nodiscard]] KeyBox key_range() const { return m.key_range(); }
-  [[nodiscard]] Label label(VoxelKey k) const { return m.label(k); }
-  [[nodiscard]] std::uint8_t observed_faces(VoxelKey k) const { return m.observed_faces(k); }
-  void mark_faces_observed(VoxelKey, std::uint8_t) { ADD_FAILURE() << "the overlay wrote into its map"; }
-};
+using excov::test::PlainMap;
 
 std::vector<LatticeState> random_states(std::uint32_t seed, std::size_t n) {
   std::mt19937 rng(seed);

@@ -154,6 +154,7 @@ TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
       excov::PlannerOptions plain = po;
       plain.cache_gains = false;
       plain.cache_edges = false;
+      plain.bound_gains = false;
       excov::ExplorationPlanner cached(lat, po), uncached(lat, plain);
       // Two maps built by the same scans: the planners write S into theirs.
       excov::VoxelMap m1(fx().tables.voxel_size_um()), m2(fx().tables.voxel_size_um());
@@ -171,8 +172,8 @@ TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
         ASSERT_EQ(a, b) << "step " << steps;
         ASSERT_EQ(cached.goal(), uncached.goal()) << "step " << steps;
         ASSERT_EQ(cached.replans(), uncached.replans()) << "step " << steps;
-        if (cached.last_choice().gain_queries + cached.last_choice().gain_lookups !=
-            uncached.last_choice().gain_queries + uncached.last_choice().gain_lookups)
+        const auto& c = cached.last_choice();
+        if (c.gain_queries + c.gain_lookups + c.gain_skipped != uncached.last_choice().gain_queries)
           FAIL() << "the two searches evaluated different candidates at step " << steps;
         if (!a) break;
         s = lat.apply(s, *a);
@@ -180,10 +181,12 @@ TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
       queries_cached = cached.gain_queries_total();
       queries_plain = uncached.gain_queries_total();
       lookups = cached.gain_lookups_total();
-      std::printf("%zu steps, %zu replans: I(s) evaluated %zu times with the cache (%zu looked up), %zu without\n", steps,
-                  cached.replans(), queries_cached, lookups, queries_plain);
+      const std::size_t skipped = cached.gain_skipped_total();
+      std::printf("%zu steps, %zu replans: I(s) evaluated %zu times with the caches and the bound (%zu looked up, %zu "
+                  "ruled out by the bound), %zu without\n",
+                  steps, cached.replans(), queries_cached, lookups, skipped, queries_plain);
       EXPECT_LT(steps, 1000u) << "the loop ends by itself";
-      EXPECT_EQ(queries_cached + lookups, queries_plain);
+      EXPECT_EQ(queries_cached + lookups + skipped, queries_plain);
       all_cached += queries_cached;
       all_plain += queries_plain;
     }

@@ -117,7 +117,7 @@ struct RunArgs {
   excov::sim::LoadOptions lo;
   std::vector<double> start, box;
   std::uint32_t office_seed = 1;
-  bool no_bound = false, quiet = false, no_gain_cache = false, no_edge_cache = false;
+  bool no_bound = false, quiet = false, no_gain_cache = false, no_edge_cache = false, no_gain_bound = false;
   std::string bound_cache, solver = "heuristic", instances_dir;
   excov::PlannerOptions planner;
   double time_limit_s = 3;
@@ -203,6 +203,9 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_option("--snapshots", a.ro.snapshot_every, "every N states, write depth-NNNNN.png and map-NNNNN.png (0: none)")
       ->capture_default_str();
   run->add_flag("--no-gain-cache", a.no_gain_cache, "evaluate every I(s) afresh at each replan (for benchmarks: the choices are the same)");
+  run->add_flag("--no-gain-bound", a.no_gain_bound,
+                "evaluate I(s) of every candidate the lazy order reaches, even where its bound cannot win (for benchmarks: the "
+                "choices are the same)");
   run->add_flag("--no-edge-cache", a.no_edge_cache, "check every swath afresh at each replan (for benchmarks: the choices are the same)");
   run->add_flag("--no-bound", a.no_bound, "skip the observable-faces upper bound (it renders every reachable lattice state once)");
   run->add_option("--bound-cache", a.bound_cache,
@@ -332,6 +335,7 @@ std::unique_ptr<excov::sim::Pilot> make_pilot(const RunArgs& a, const RunSetup& 
   po.trace = true;
   po.cache_gains = !a.no_gain_cache;
   po.cache_edges = !a.no_edge_cache;
+  po.bound_gains = !a.no_gain_bound;
   if (name == "coverage" && a.solver == "cbc") po.coverage.solver = excov::sim::cbc_solver(a.time_limit_s), po.coverage.solver_name = "cbc";
   if (!a.instances_dir.empty()) {
     std::filesystem::create_directories(a.instances_dir);

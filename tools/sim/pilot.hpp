@@ -35,9 +35,11 @@ class Pilot {
   [[nodiscard]] virtual std::vector<ReplanTiming> timings() const { return {}; }
   // The planner's working memory at the end of the run, bytes (0: none).
   [[nodiscard]] virtual std::size_t scratch_bytes() const { return 0; }
-  // Over the run: I(s) evaluated, and I(s) taken from the planner's cache.
+  // Over the run: I(s) evaluated, I(s) taken from the planner's cache, and
+  // candidates whose bound on I(s) ruled them out unevaluated.
   [[nodiscard]] virtual std::size_t gain_queries() const { return 0; }
   [[nodiscard]] virtual std::size_t gain_lookups() const { return 0; }
+  [[nodiscard]] virtual std::size_t gain_skipped() const { return 0; }
 };
 
 // The scripted test pilot: a uniformly chosen move that is collision-free in
@@ -81,6 +83,7 @@ class PlannerPilot final : public Pilot {
   [[nodiscard]] std::size_t scratch_bytes() const override { return planner_.scratch_bytes(); }
   [[nodiscard]] std::size_t gain_queries() const override { return planner_.gain_queries_total(); }
   [[nodiscard]] std::size_t gain_lookups() const override { return planner_.gain_lookups_total(); }
+  [[nodiscard]] std::size_t gain_skipped() const override { return planner_.gain_skipped_total(); }
 
  private:
   std::string name_;

@@ -166,6 +166,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   rep.scratch_bytes = pilot.scratch_bytes();
   rep.gain_queries = pilot.gain_queries();
   rep.gain_lookups = pilot.gain_lookups();
+  rep.gain_skipped = pilot.gain_skipped();
   rep.exposed_faces = metric.exposed_count();
   rep.observed_faces = metric.observed_count();
   rep.observed_percent = metric.observed_percent();
@@ -239,7 +240,8 @@ std::string to_json(const RunReport& r) {
   for (const auto& t : r.timings) ++solvers[t.solver];
   bool first = true;
   for (const auto& [name, n] : solvers) o << (first ? "" : ",") << tools::json_str(name) << ":" << n, first = false;
-  o << "},\"scratch_bytes\":" << r.scratch_bytes << ",\"gain_queries\":" << r.gain_queries << ",\"gain_lookups\":" << r.gain_lookups;
+  o << "},\"scratch_bytes\":" << r.scratch_bytes << ",\"gain_queries\":" << r.gain_queries << ",\"gain_lookups\":" << r.gain_lookups
+    << ",\"gain_skipped\":" << r.gain_skipped;
   o << ",\"ms_per_state\":{\"render\":" << render / n << ",\"integrate\":" << integ / n << ",\"metric\":" << met / n << "}}\n";
   return o.str();
 }

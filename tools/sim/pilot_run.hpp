@@ -59,6 +59,7 @@ struct RunReport {
   std::size_t scratch_bytes = 0;      // the planner's working memory at the end
   std::size_t gain_queries = 0;       // I(s) evaluated by the planner
   std::size_t gain_lookups = 0;       // I(s) taken from its cache instead
+  std::size_t gain_skipped = 0;       // candidates its bound on I(s) ruled out
   std::uint64_t world_fingerprint = 0;  // WorldGrid::fingerprint()
   std::uint64_t config_signature = 0;
   std::uint32_t seed = 0;

@@ -92,19 +92,26 @@ void write_candidates_png(const MapSlice& m, const ReplanTrace& tr, const std::s
   Canvas c(m.box);
   draw_map(c, m);
   double best = 0;
-  for (const auto& k : tr.candidates) best = std::max(best, k.utility);
-  // Lowest utility first, so the best ones are drawn on top.
+  std::size_t bounded = 0;
+  for (const auto& k : tr.candidates)
+    if (k.bounded) ++bounded;
+    else best = std::max(best, k.utility);
+  // Ruled out by the bound first (grey), then by utility, lowest first, so
+  // the best ones are drawn on top.
   auto order = tr.candidates;
-  std::stable_sort(order.begin(), order.end(), [](const CandidateScore& a, const CandidateScore& b) { return a.utility < b.utility; });
+  std::stable_sort(order.begin(), order.end(), [](const CandidateScore& a, const CandidateScore& b) {
+    return a.bounded != b.bounded ? a.bounded : a.utility < b.utility;
+  });
   for (const auto& k : order) {
     const double r = best > 0 ? k.utility / best : 0;  // blue (low U1) to red (high)
-    cv::circle(c.img, c.px(k.state.position), kPpv, cv::Scalar(255 * (1 - r), 40, 255 * r), cv::FILLED, cv::LINE_AA);
+    const cv::Scalar colour = k.bounded ? cv::Scalar(150, 150, 150) : cv::Scalar(255 * (1 - r), 40, 255 * r);
+    cv::circle(c.img, c.px(k.state.position), kPpv, colour, cv::FILLED, cv::LINE_AA);
   }
   cv::circle(c.img, c.px(tr.from.position), 2 * kPpv, cv::Scalar(0, 170, 0), cv::FILLED);
   if (tr.goal) cv::circle(c.img, c.px(tr.goal->position), 3 * kPpv, cv::Scalar(0, 0, 220), 2, cv::LINE_AA);
   char t[200];
-  std::snprintf(t, sizeof t, "replan %zu: %zu candidate goals evaluated, colour = U1 = I exp(-lambda l) (blue low, red high)", tr.replan,
-                tr.candidates.size());
+  std::snprintf(t, sizeof t, "replan %zu: %zu candidate goals evaluated, colour = U1 = I exp(-lambda l) (blue low, red high); %zu grey: bound on I too low",
+                tr.replan, tr.candidates.size() - bounded, bounded);
   c.text(t, 0);
   if (tr.goal) {
     const auto it = std::find_if(tr.candidates.begin(), tr.candidates.end(), [&](const CandidateScore& k) { return k.state == *tr.goal; });

@@ -48,6 +48,10 @@ struct PlannerOptions {
   // observe() (or a region passed to map_changed()); the choices are the
   // same as without it, only faster.
   bool cache_gains = true;
+  // Skip candidates whose upper bound on I(s) (gain_bound.hpp: unknown
+  // voxels per 4^3 cell) cannot beat the best U1 so far. Exact under the
+  // same contract as cache_gains; the choices are the same as without it.
+  bool bound_gains = true;
   // The same for edge usability (edge_cache.hpp), which the searches check
   // swath voxel by swath voxel: the largest part of a late replan.
   bool cache_edges = true;
@@ -75,7 +79,7 @@ struct ReplanTiming {
 class ExplorationPlanner {
  public:
   ExplorationPlanner(const Lattice& lattice, PlannerOptions options)
-      : lattice_(lattice), options_(options), queries_(lattice.tables()), gains_(lattice.tables()), edges_(lattice),
+      : lattice_(lattice), options_(options), queries_(lattice.tables()), gains_(lattice.tables()), bounds_(lattice.tables()), edges_(lattice),
         scan_reach_(static_cast<std::int32_t>((std::uint64_t{lattice.tables().metadata().depth_far_um} + kScanMarginUm +
                                                lattice.tables().voxel_size_um() - 1) /
                                               lattice.tables().voxel_size_um())) {}
@@ -93,6 +97,7 @@ class ExplorationPlanner {
     if constexpr (LabelChangeTrackingMap<M>) {
       const std::vector<KeyBox> changed = map.take_label_changes();
       gains_.invalidate(changed);
+      bounds_.invalidate(changed);
       edges_.invalidate(changed);
     } else {
       const VoxelKey r{scan_reach_, scan_reach_, scan_reach_};
@@ -103,6 +108,7 @@ class ExplorationPlanner {
   // scan passed to observe() (say, a scan from off the lattice).
   void map_changed(const KeyBox& box) {
     gains_.invalidate(box);
+    bounds_.invalidate(box);
     edges_.invalidate(std::span<const KeyBox>(&box, 1));
   }
 
@@ -117,6 +123,7 @@ class ExplorationPlanner {
     GoalOptions go = options_.goal;
     go.looked_from = &looked_;
     if (options_.cache_gains) go.gains = &gains_;
+    if (options_.bound_gains) go.bound = &bounds_;
     const bool tracing = options_.trace;
     if (tracing) {
       trace_ = {};
@@ -127,6 +134,7 @@ class ExplorationPlanner {
     GoalChoice g = select_goal(space, state, go, search_, queries_);
     gain_queries_ += g.gain_queries;
     gain_lookups_ += g.gain_lookups;
+    gain_skipped_ += g.gain_skipped;
     finishing_ = false;
     if (!g.goal && options_.path == PathRule::kCoverage && options_.finish_samples) {
       g = select_coverage_goal(space, state, go, options_.finish_samples, options_.finish_min_faces,
@@ -189,7 +197,7 @@ class ExplorationPlanner {
   // Memory of the planner's working state (searches, queries, coverage
   // scratch), bytes: what a flight computer must set aside.
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + gains_.bytes() + edges_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
+    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + gains_.bytes() + bounds_.bytes() + edges_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
            looked_.size() * (sizeof(LatticeState) + 2 * sizeof(void*)) + looked_.bucket_count() * sizeof(void*);
   }
   // The last replan in detail, when options.trace is set (replan 0: none yet).
@@ -198,9 +206,11 @@ class ExplorationPlanner {
   [[nodiscard]] const std::vector<PrimitiveId>& path() const { return path_; }
   [[nodiscard]] const std::optional<LatticeState>& goal() const { return goal_; }
   [[nodiscard]] const GoalChoice& last_choice() const { return last_; }
-  // Over all replans' goal selections: I(s) evaluated, and taken from the cache.
+  // Over all replans' goal selections: I(s) evaluated, taken from the cache,
+  // and not needed (the candidate's bound could not win).
   [[nodiscard]] std::size_t gain_queries_total() const { return gain_queries_; }
   [[nodiscard]] std::size_t gain_lookups_total() const { return gain_lookups_; }
+  [[nodiscard]] std::size_t gain_skipped_total() const { return gain_skipped_; }
 
  private:
   template <OccupancyMap M>
@@ -224,6 +234,7 @@ class ExplorationPlanner {
   SearchScratch search_;
   QueryScratch queries_;
   GainCache gains_;
+  GainBound bounds_;
   EdgeCache edges_;
   std::int32_t scan_reach_;  // voxels: how far from its state a scan may change the map
   std::vector<PrimitiveId> path_;
@@ -232,7 +243,7 @@ class ExplorationPlanner {
   std::uint32_t goal_gain_ = 0;
   GoalChoice last_;
   std::size_t replans_ = 0;
-  std::size_t gain_queries_ = 0, gain_lookups_ = 0;
+  std::size_t gain_queries_ = 0, gain_lookups_ = 0, gain_skipped_ = 0;
   bool finishing_ = false;  // the current goal is a coverage goal (its value is C, not I)
   std::vector<ReplanTiming> timings_;
   CoverageScratch coverage_scratch_;

@@ -17,7 +17,10 @@
 // soon as max|V_psi| * exp(-lambda * l) falls below the best U1 found: no
 // later state can beat it, since I(s) <= max|V_psi|. Ties go to the state
 // settled first (lower cost, then key order), so the lazy and the exhaustive
-// evaluation choose the same goal.
+// evaluation choose the same goal. With a GainBound (gain_bound.hpp), the
+// lazy evaluation also skips each candidate whose bound B(s) >= I(s) cannot
+// beat the best U1 found (or is no more than min_gain): the same choice
+// again, with fewer I(s) calls.
 #pragma once
 
 #include <algorithm>
@@ -29,6 +32,7 @@
 #include <vector>
 
 #include "excov/runtime/detail/split_mix.hpp"
+#include "excov/runtime/gain_bound.hpp"
 #include "excov/runtime/gain_cache.hpp"
 #include "excov/runtime/lattice_search.hpp"
 #include "excov/runtime/queries.hpp"
@@ -46,6 +50,10 @@ struct CandidateScore {
   std::uint32_t gain = 0;    // I(s)
   std::uint64_t cost_ms = 0; // l_min(a, s)
   double utility = 0;        // U1(s)
+  // Not evaluated: GoalOptions::bound ruled it out. `gain` then holds the
+  // bound B(s) >= I(s), and `utility` B(s) exp(-lambda l), which could not
+  // beat the best candidate at that point.
+  bool bounded = false;
 };
 
 struct GoalOptions {
@@ -61,6 +69,10 @@ struct GoalOptions {
   // When set, I(s) is looked up here first and stored after evaluation; the
   // owner keeps it exact by invalidating where the map changed. Optional.
   GainCache* gains = nullptr;
+  // When set, the lazy evaluation skips a candidate whose upper bound on
+  // I(s) cannot beat the best (the trace lists it, marked `bounded`); the
+  // owner keeps it exact like `gains`. Optional.
+  GainBound* bound = nullptr;
 };
 
 struct GoalChoice {
@@ -70,6 +82,7 @@ struct GoalChoice {
   std::uint64_t cost_ms = 0;         // l_min(a, goal)
   std::size_t gain_queries = 0;      // I(s) evaluations made
   std::size_t gain_lookups = 0;      // I(s) values taken from GoalOptions::gains instead
+  std::size_t gain_skipped = 0;      // candidates GoalOptions::bound ruled out unevaluated
   std::size_t candidates_seen = 0;   // candidate states the search reached
   std::size_t states_settled = 0;
 };
@@ -113,6 +126,15 @@ bool near_frontier(const M& map, VoxelKey p, std::int32_t reach, const KeyBox& v
 }
 
 namespace detail {
+// What information_gain checks before it reads the map (GainBound's precondition).
+template <OccupancyMap M>
+bool frustum_in_range(const M& map, const Tables& t, LatticeState s) {
+  if (!t.valid(s.yaw)) return false;
+  const KeyBox range = map.key_range();
+  const KeyBox& b = t.yaw(s.yaw).box;
+  return range.contains(s.position + b.min) && range.contains(s.position + b.max);
+}
+
 // One pass of goal selection; `lazy` stops at the bound.
 template <OccupancyMap M>
 GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
@@ -139,6 +161,16 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     if (!last_near) return true;
     ++best.candidates_seen;
     const std::optional<std::uint32_t> cached = o.gains ? o.gains->find(n.state) : std::nullopt;
+    if (!cached && lazy && o.bound && frustum_in_range(space.map, t, n.state)) {
+      // B >= I, and x -> x * discount is monotone in floating point too: a
+      // candidate whose bound loses, loses.
+      const std::uint32_t b = o.bound->upper_bound(space.map, n.state);
+      if (b <= o.min_gain || (o.rule == GoalRule::kUtility && best.goal && b * discount <= best.utility)) {
+        ++best.gain_skipped;
+        if (o.trace) o.trace->push_back({n.state, b, n.cost, b * discount, true});
+        return true;
+      }
+    }
     const Result<std::uint32_t> gain = cached ? Result<std::uint32_t>(*cached) : information_gain(space.map, t, n.state, query_scratch);
     if (cached) {
       ++best.gain_lookups;

@@ -1,0 +1,191 @@
+// The upper bound on I(s) (gain_bound.hpp) and goal selection's use of it:
+//  - B(s) equals the sum over 4^3 cells of min(unknown voxels, V_psi voxels),
+//    written out here voxel by voxel from the records and map.label(), for
+//    every yaw and every position phase, through a VoxelMap (gather) and a
+//    label-only map alike, and B(s) >= I(s);
+//  - after random label changes reported to invalidate(), it still equals
+//    the written-out sum (no stale block), and it does not without the
+//    report (so the test would see a missing invalidation);
+//  - lazy goal selection with the bound chooses exactly what the exhaustive
+//    evaluation chooses, on random maps, for both goal rules, with fewer
+//    I(s) calls than without the bound.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <vector>
+
+#include "excov/runtime/gain_bound.hpp"
+#include "excov/runtime/goal_selection.hpp"
+#include "excov/runtime/queries.hpp"
+#include "excov/runtime/voxel_map.hpp"
+#include "support/plain_map.hpp"
+#include "support/tiny_lattice.hpp"
+
+using excov::KeyBox;
+using excov::Label;
+using excov::LatticeState;
+using excov::VoxelKey;
+using excov::YawBin;
+
+namespace {
+excov::test::TinyLattice& fx() { return excov::test::tiny_lattice(); }
+
+int floor4(int v) { return v >= 0 ? v / 4 : -((-v + 3) / 4); }
+
+// sum over cells of min(unknown voxels in the cell, V_psi voxels in it),
+// from the records and labels one by one.
+template <class M>
+std::uint32_t written_out_bound(const M& map, LatticeState s) {
+  const auto& f = fx().tables.yaw(s.yaw);
+  std::map<std::array<int, 3>, std::uint32_t> in_cell;
+  for (std::size_t i = 0; i < f.frustum->voxels.records.size(); ++i) {
+    if (f.frustum->voxels.records[i].flags & excov::format::kVoxelOccluder) continue;
+    const VoxelKey k = s.position + excov::rotated_offset(f.frustum->voxels.records[i], f.quarter_turns);
+    ++in_cell[{floor4(k.x), floor4(k.y), floor4(k.z)}];
+  }
+  std::uint32_t sum = 0;
+  for (const auto& [c, n] : in_cell) {
+    std::uint32_t unknown = 0;
+    for (int z = 0; z < 4; ++z)
+      for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) unknown += map.label({4 * c[0] + x, 4 * c[1] + y, 4 * c[2] + z}) == Label::kUnknown;
+    sum += std::min(unknown, n);
+  }
+  return sum;
+}
+
+// Unknown, free and occupied voxels at random in a box around the origin
+// (the rest of key space unknown).
+void randomise(excov::VoxelMap& m, std::mt19937& rng, int count) {
+  std::uniform_int_distribution<int> at(-20, 20), z(-8, 8), label(0, 9);
+  for (int i = 0; i < count; ++i) {
+    const int l = label(rng);
+    m.set_label({at(rng), at(rng), z(rng)}, l < 5 ? Label::kFree : l < 7 ? Label::kOccupied : Label::kUnknown);
+  }
+}
+
+std::vector<LatticeState> states_of_every_phase(std::mt19937& rng) {
+  std::vector<LatticeState> out;
+  std::uniform_int_distribution<int> at(-9, 9);
+  for (std::uint16_t k = 0; k < fx().tables.yaw_count(); ++k)
+    for (int i = 0; i < 24; ++i) out.push_back({{at(rng), at(rng), at(rng) / 3}, YawBin(k)});
+  return out;
+}
+}  // namespace
+
+TEST(GainBound, IsTheCellSumWrittenOutAndAtLeastI) {
+  const auto& t = fx().tables;
+  excov::QueryScratch qs(t);
+  std::mt19937 rng(7);
+  std::size_t checked = 0, tight = 0;
+  std::array<bool, 64> phases{};
+  for (int map_no = 0; map_no < 6; ++map_no) {
+    excov::VoxelMap m(t.voxel_size_um());
+    randomise(m, rng, 4000 + 3000 * map_no);
+    excov::GainBound fast(t), plain(t);
+    const excov::test::PlainMap pm{m};
+    for (const LatticeState& s : states_of_every_phase(rng)) {
+      const std::uint32_t want = written_out_bound(m, s);
+      ASSERT_EQ(fast.upper_bound(m, s), want) << "map " << map_no;
+      ASSERT_EQ(plain.upper_bound(pm, s), want) << "map " << map_no << " (label-only map)";
+      const auto i = excov::information_gain(m, t, s, qs);
+      ASSERT_TRUE(i) << i.error().message;
+      ASSERT_GE(want, i.value());
+      tight += want == i.value();
+      phases[(s.position.z & 3) * 16 + (s.position.y & 3) * 4 + (s.position.x & 3)] = true;
+      ++checked;
+    }
+  }
+  for (int z = 0; z < 4; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 4; ++x) EXPECT_TRUE(phases[z * 16 + y * 4 + x]) << "phase " << x << y << z << " never tried";
+  std::printf("%zu states, %zu with B(s) = I(s)\n", checked, tight);
+  EXPECT_LT(tight, checked);  // the bound is not I(s) itself on these maps
+}
+
+TEST(GainBound, InvalidatedBlocksAreRecountedAndOnlyThose) {
+  const auto& t = fx().tables;
+  std::mt19937 rng(11);
+  excov::VoxelMap m(t.voxel_size_um());
+  randomise(m, rng, 6000);
+  (void)m.take_label_changes();
+  excov::GainBound b(t), unaware(t);
+  const auto states = states_of_every_phase(rng);
+  for (const auto& s : states) {
+    (void)b.upper_bound(m, s);
+    (void)unaware.upper_bound(m, s);
+  }
+  std::size_t stale = 0;
+  for (int round = 0; round < 5; ++round) {
+    randomise(m, rng, 1500);
+    const std::vector<KeyBox> changed = m.take_label_changes();
+    ASSERT_FALSE(changed.empty());
+    const std::size_t kept = b.blocks();
+    b.invalidate(changed);
+    EXPECT_LT(b.blocks(), kept);
+    for (const auto& s : states) {
+      ASSERT_EQ(b.upper_bound(m, s), written_out_bound(m, s)) << "round " << round;
+      stale += unaware.upper_bound(m, s) != written_out_bound(m, s);
+    }
+  }
+  // Without the report the counts are the old map's: this test sees it.
+  EXPECT_GT(stale, 0u);
+  // A region larger than the stored blocks (walked block by block otherwise).
+  b.invalidate(excov::kKeyRange);
+  EXPECT_EQ(b.blocks(), 0u);
+}
+
+TEST(GainBound, LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries) {
+  const auto& t = fx().tables;
+  const auto& lat = fx().lattice;
+  excov::SearchScratch ss;
+  excov::QueryScratch qs(t);
+  std::mt19937 rng(5);
+  std::size_t with_bound = 0, without = 0, skipped = 0, goals = 0;
+  for (int map_no = 0; map_no < 6; ++map_no) {
+    excov::VoxelMap m(t.voxel_size_um());
+    // Mostly known free space with unknown pockets, so that both the goals
+    // and the candidates the bound rules out exist.
+    for (int z = -4; z <= 4; ++z)
+      for (int y = -10; y <= 10; ++y)
+        for (int x = -10; x <= 10; ++x) m.set_label({x, y, z}, Label::kFree);
+    std::uniform_int_distribution<int> at(-10, 10), zz(-4, 4), len(0, 4);
+    for (int p = 0; p < 8; ++p) {
+      const VoxelKey a{at(rng), at(rng), zz(rng)};
+      const int l = len(rng);
+      const Label fill = p % 3 == 0 ? Label::kOccupied : Label::kUnknown;
+      for (int z = 0; z <= l / 2; ++z)
+        for (int y = 0; y <= l; ++y)
+          for (int x = 0; x <= l; ++x) m.set_label(a + VoxelKey{x, y, z}, fill);
+    }
+    const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(map_no % t.yaw_count()))};
+    for (const auto& b : lat.body()) m.set_label(a.position + VoxelKey{b.dx, b.dy, b.dz}, Label::kFree);
+    const KeyBox volume{{-9, -9, -3}, {9, 9, 3}};
+    const excov::FreeSpace<excov::VoxelMap> space{m, volume, lat, true, a.position};
+    for (const auto rule : {excov::GoalRule::kUtility, excov::GoalRule::kNearest}) {
+      excov::GoalOptions o;
+      o.rule = rule;
+      o.lambda_per_s = 0.5;
+      const excov::GoalChoice all = excov::select_goal_exhaustive(space, a, o, ss, qs);
+      const excov::GoalChoice lazy = excov::select_goal(space, a, o, ss, qs);
+      excov::GainBound bound(t);
+      o.bound = &bound;
+      const excov::GoalChoice pruned = excov::select_goal(space, a, o, ss, qs);
+      ASSERT_EQ(pruned.goal, all.goal) << "map " << map_no;
+      ASSERT_EQ(pruned.utility, all.utility) << "map " << map_no;
+      ASSERT_EQ(pruned.goal, lazy.goal) << "map " << map_no;
+      ASSERT_EQ(pruned.gain_queries + pruned.gain_skipped, lazy.gain_queries) << "map " << map_no;
+      with_bound += pruned.gain_queries;
+      without += lazy.gain_queries;
+      skipped += pruned.gain_skipped;
+      goals += all.goal.has_value();
+    }
+  }
+  std::printf("I(s) queries: %zu with the bound (%zu skipped), %zu without, over 6 maps and 2 rules (%zu goals)\n",
+              with_bound, skipped, without, goals);
+  EXPECT_GT(goals, 6u);
+  EXPECT_LT(with_bound, without);
+}
