@@ -21,7 +21,11 @@ int VoxelMap::local(VoxelKey k) {
 }
 
 const VoxelMap::Block* VoxelMap::find(VoxelKey k) const {
-  const auto it = blocks_.find(block_id(k.x >> kBlockBits, k.y >> kBlockBits, k.z >> kBlockBits));
+  return find_block(block_id(k.x >> kBlockBits, k.y >> kBlockBits, k.z >> kBlockBits));
+}
+
+const VoxelMap::Block* VoxelMap::find_block(std::uint64_t id) const {
+  const auto it = blocks_.find(id);
   return it == blocks_.end() ? nullptr : it->second.get();
 }
 

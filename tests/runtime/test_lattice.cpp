@@ -12,6 +12,7 @@
 #include "excov/runtime/lattice.hpp"
 #include "excov/runtime/lattice_search.hpp"
 #include "excov/runtime/voxel_map.hpp"
+#include "support/plain_map.hpp"
 #include "support/tiny_lattice.hpp"
 
 using excov::FreeSpace;
@@ -191,6 +192,38 @@ TEST(Lattice, UnknownBlocksAndTheStartBodyIsFree) {
     moved = moved || sc.node(i).state.position.x > 0;
   }
   EXPECT_TRUE(moved);
+}
+
+TEST(Lattice, UsableThroughTheMapsCursorEqualsLabelByLabel) {
+  // VoxelMap is a CursorMap, so FreeSpace reads swaths through its cursor;
+  // PlainMap has labels only: both must agree on every edge, with the start
+  // body exempt and without.
+  const auto& lat = fx().lattice;
+  std::size_t edges = 0, usable = 0;
+  for (std::uint32_t seed = 1; seed <= 2; ++seed) {
+    const KeyBox box{{-14, -14, -4}, {14, 14, 4}};
+    const VoxelMap m = random_map(seed, box, 0.93, 0.04);
+    const excov::test::PlainMap plain{m};
+    for (const bool exempt : {false, true}) {
+      const FreeSpace<VoxelMap> fast{m, box, lat, exempt, {0, 0, 0}};
+      const FreeSpace<excov::test::PlainMap> slow{plain, box, lat, exempt, {0, 0, 0}};
+      for (int z = -2; z <= 2; ++z)
+        for (int y = -11; y <= 11; ++y)
+          for (int x = -11; x <= 11; ++x)
+            for (std::uint16_t k = 0; k < fx().tables.yaw_count(); ++k) {
+              const LatticeState s{{x, y, z}, YawBin(k)};
+              const auto [first, last] = lat.moves_from(s.yaw);
+              for (PrimitiveId p = first; p.value() < last.value(); p = PrimitiveId(p.value() + 1)) {
+                const bool u = fast.usable_uncached(s, p);
+                ASSERT_EQ(u, slow.usable_uncached(s, p)) << "seed " << seed << " state " << x << "," << y << "," << z;
+                ++edges;
+                usable += u;
+              }
+            }
+    }
+  }
+  EXPECT_GT(usable, 0u);  // both answers occur
+  EXPECT_LT(usable, edges);
 }
 
 TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {

@@ -529,6 +529,28 @@ TEST(QueriesScenes, MarkObservedIsSubmodularBookkeeping) {
   for (std::size_t i = 0; i < others.size(); ++i) EXPECT_LE(excov::coverage_gain(m, t, others[i], scratch).value(), before[i]);
 }
 
+TEST(VoxelMapTest, CursorLabelsEqualLabelAlongAnyKeySequence) {
+  VoxelMap m(100000);
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> at(-40, 40), lab(0, 2);
+  for (int i = 0; i < 20000; ++i) m.set_label({at(rng), at(rng), at(rng)}, static_cast<Label>(lab(rng)));
+  m.set_label({excov::kKeyLimit - 1, 0, 0}, Label::kOccupied);
+  auto c = m.cursor();
+  // Runs of neighbours (the same block, then across block edges), jumps,
+  // and keys outside the key range.
+  VoxelKey k{0, 0, 0};
+  std::uniform_int_distribution<int> step(-1, 1), jump(0, 30);
+  for (int i = 0; i < 200000; ++i) {
+    if (jump(rng) == 0) k = {at(rng), at(rng), at(rng)};
+    else k = k + VoxelKey{step(rng), step(rng), step(rng)};
+    ASSERT_EQ(c.label(k), m.label(k)) << k.x << "," << k.y << "," << k.z;
+  }
+  for (const VoxelKey far : {VoxelKey{excov::kKeyLimit - 1, 0, 0}, VoxelKey{excov::kKeyLimit, 0, 0},
+                             VoxelKey{-excov::kKeyLimit - 1, 0, 0}, VoxelKey{0, 0, excov::kKeyLimit}})
+    EXPECT_EQ(c.label(far), m.label(far));
+  EXPECT_EQ(c.label({excov::kKeyLimit - 1, 0, 0}), Label::kOccupied);
+}
+
 TEST(VoxelMapTest, LabelsFacesGatherAndClamping) {
   VoxelMap m(100000);
   const std::vector<VoxelKey> keys{{0, 0, 0}, {-1, -1, -1}, {15, 16, -17}, {-1000, 999, 3}, {excov::kKeyLimit - 1, 0, 0}};

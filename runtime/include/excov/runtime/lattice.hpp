@@ -85,10 +85,10 @@ struct FreeSpace {
   // it includes edge_cache.hpp and keeps the cache exact.
   EdgeCache* edges = nullptr;
 
-  [[nodiscard]] bool free(VoxelKey k) const {
-    if (map.label(k) == Label::kFree) return true;
-    // Unknown, or occupied by a sensor model's blur next to a wall: where
-    // the body is, there is nothing.
+  [[nodiscard]] bool free(VoxelKey k) const { return map.label(k) == Label::kFree || exempted(k); }
+  // Unknown, or occupied by a sensor model's blur next to a wall: where the
+  // body is, there is nothing.
+  [[nodiscard]] bool exempted(VoxelKey k) const {
     if (!exempt) return false;
     for (const auto& b : lattice.body())
       if (exempt_position + VoxelKey{b.dx, b.dy, b.dz} == k) return true;
@@ -101,8 +101,16 @@ struct FreeSpace {
   [[nodiscard]] bool usable_uncached(LatticeState s, PrimitiveId p) const {
     const LatticeState t = lattice.apply(s, p);
     if (!volume.contains(t.position)) return false;
-    for (const auto& v : lattice.swath(p))
-      if (!free(s.position + VoxelKey{v.dx, v.dy, v.dz})) return false;
+    if constexpr (CursorMap<M>) {
+      auto c = map.cursor();
+      for (const auto& v : lattice.swath(p)) {
+        const VoxelKey k = s.position + VoxelKey{v.dx, v.dy, v.dz};
+        if (c.label(k) != Label::kFree && !exempted(k)) return false;
+      }
+    } else {
+      for (const auto& v : lattice.swath(p))
+        if (!free(s.position + VoxelKey{v.dx, v.dy, v.dz})) return false;
+    }
     return true;
   }
 };

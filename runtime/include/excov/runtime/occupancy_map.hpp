@@ -51,6 +51,13 @@ concept LabelChangeTrackingMap = OccupancyMap<M> && requires(M& w) {
   { w.take_label_changes() } -> std::convertible_to<std::vector<KeyBox>>;
 };
 
+// A map that hands out a cursor: label() that keeps what it looked up last,
+// for runs of nearby keys (VoxelMap::Cursor). The swath checks use it.
+template <class M>
+concept CursorMap = OccupancyMap<M> && requires(const M& m, VoxelKey k) {
+  { m.cursor().label(k) } -> std::same_as<Label>;
+};
+
 // Packed per-voxel byte of a gathered box.
 constexpr std::uint8_t pack_cell(Label l, std::uint8_t observed_faces) {
   return static_cast<std::uint8_t>(static_cast<unsigned>(l) | ((observed_faces & kAllFaces) << 2));

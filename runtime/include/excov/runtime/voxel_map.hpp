@@ -20,6 +20,7 @@ class VoxelMap {
   static constexpr int kBlockBits = 4;  // 16 voxels per block edge
   static constexpr int kBlockEdge = 1 << kBlockBits;
   static constexpr int kBlockVoxels = kBlockEdge * kBlockEdge * kBlockEdge;
+  struct Block;  // below
 
   // Log-odds in units of 1/256 (so +/-32767 is +/-128 in natural log-odds),
   // clamped to [min, max] as in OctoMap.
@@ -35,6 +36,30 @@ class VoxelMap {
 
   [[nodiscard]] Label label(VoxelKey k) const;
   [[nodiscard]] std::uint8_t observed_faces(VoxelKey k) const;
+
+  // label() that remembers the last block it looked up: one hash lookup per
+  // block a run of nearby keys visits instead of one per key (a swath check
+  // reads a few hundred voxels of a few blocks). Valid while the map is not
+  // written; one per thread (CursorMap).
+  class Cursor {
+   public:
+    explicit Cursor(const VoxelMap& m) : map_(&m) {}
+    [[nodiscard]] Label label(VoxelKey k) {
+      if (!kKeyRange.contains(k)) return Label::kUnknown;
+      const std::uint64_t id = block_id(k.x >> kBlockBits, k.y >> kBlockBits, k.z >> kBlockBits);
+      if (id != id_) {
+        id_ = id;
+        block_ = map_->find_block(id);
+      }
+      return block_ ? static_cast<Label>(block_->state[local(k)] & 3u) : Label::kUnknown;
+    }
+
+   private:
+    const VoxelMap* map_;
+    std::uint64_t id_ = ~std::uint64_t{0};  // no block id has every bit set
+    const Block* block_ = nullptr;
+  };
+  [[nodiscard]] Cursor cursor() const { return Cursor(*this); }
   [[nodiscard]] std::int16_t log_odds(VoxelKey k) const;
 
   // Sets a label directly (tests, ground truth, map import). Keys outside
@@ -67,6 +92,7 @@ class VoxelMap {
   static std::uint64_t block_id(std::int32_t bx, std::int32_t by, std::int32_t bz);
   static int local(VoxelKey k);
   [[nodiscard]] const Block* find(VoxelKey k) const;
+  [[nodiscard]] const Block* find_block(std::uint64_t id) const;
   Block* get_or_add(VoxelKey k);
   void note_label_change(Block* b, VoxelKey k);
 
