@@ -328,3 +328,50 @@ TEST(NbvPlanner, ExplorationLoopMakesProgressWithUsableMovesOnlyAndEndsByItself)
   }
   EXPECT_EQ(stopped, 3u);  // each exploration ended by itself
 }
+
+TEST(NbvPlanner, CachesChangeNoTreeAndNoMove) {
+  // Two planners fly the same exploration, one with the caches (I(s), edge
+  // usability) and one without: every tree and every move must be the
+  // same, while the cached one queries I(s) less.
+  const auto& lat = fx().lattice;
+  std::size_t with = 0, without = 0, lookups = 0;
+  for (std::uint32_t seed = 1; seed <= 2; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Halls h(seed);
+    NbvOptions o;
+    o.volume = kVolume;
+    o.seed = seed;
+    NbvOptions plain = o;
+    plain.caches = false;
+    NbvPlanner cached(lat, o), uncached(lat, plain);
+    VoxelMap m1(fx().tables.voxel_size_um()), m2(fx().tables.voxel_size_um());
+    LatticeState s{{-5, 0, 0}, YawBin(0)};
+    for (const auto& b : lat.body())
+      for (auto* m : {&m1, &m2}) m->set_label(s.position + VoxelKey{b.dx, b.dy, b.dz}, Label::kFree);
+    std::vector<std::uint8_t> hidden;
+    std::size_t steps = 0;
+    for (; steps < 600; ++steps) {
+      scan(m1, h, s, hidden);
+      scan(m2, h, s, hidden);
+      cached.observe(m1, s);
+      uncached.observe(m2, s);
+      const auto a = cached.next(std::as_const(m1), s), b = uncached.next(std::as_const(m2), s);
+      ASSERT_EQ(a, b) << "step " << steps;
+      ASSERT_EQ(cached.tree().size(), uncached.tree().size()) << "step " << steps;
+      for (std::size_t i = 0; i < cached.tree().size(); ++i) {
+        ASSERT_EQ(cached.tree()[i].state, uncached.tree()[i].state) << "step " << steps << " node " << i;
+        ASSERT_EQ(cached.tree()[i].gain, uncached.tree()[i].gain) << "step " << steps << " node " << i;
+      }
+      if (!a) break;
+      s = lat.apply(s, *a);
+    }
+    EXPECT_LT(steps, 600u);
+    EXPECT_EQ(cached.gain_queries_total() + cached.gain_lookups_total(), uncached.gain_queries_total());
+    EXPECT_EQ(uncached.gain_lookups_total(), 0u);
+    with += cached.gain_queries_total();
+    without += uncached.gain_queries_total();
+    lookups += cached.gain_lookups_total();
+  }
+  std::printf("I(s) queried %zu times with the caches (%zu looked up), %zu without\n", with, lookups, without);
+  EXPECT_LT(with, without);
+}

@@ -202,7 +202,7 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
       ->capture_default_str();
   run->add_option("--snapshots", a.ro.snapshot_every, "every N states, write depth-NNNNN.png and map-NNNNN.png (0: none)")
       ->capture_default_str();
-  run->add_flag("--no-gain-cache", a.no_gain_cache, "evaluate every I(s) afresh at each replan (for benchmarks: the choices are the same)");
+  run->add_flag("--no-gain-cache", a.no_gain_cache, "evaluate every I(s) afresh at each replan (for benchmarks: the choices are the same; nbv: no caches at all)");
   run->add_flag("--no-gain-bound", a.no_gain_bound,
                 "evaluate I(s) of every candidate the lazy order reaches, even where its bound cannot win (for benchmarks: the "
                 "choices are the same)");
@@ -325,6 +325,7 @@ std::unique_ptr<excov::sim::Pilot> make_pilot(const RunArgs& a, const RunSetup& 
     no.min_gain = a.planner.goal.min_gain;
     no.seed = seed;
     no.volume = s.volume;
+    no.caches = !a.no_gain_cache && !a.no_edge_cache;  // nbv's are one switch
     return std::make_unique<excov::sim::NbvPilot>(s.table_lattice, no);
   }
   auto po = a.planner;

@@ -107,6 +107,8 @@ class NbvPilot final : public Pilot {
   [[nodiscard]] std::size_t replans() const override { return planner_.replans(); }
   [[nodiscard]] std::vector<ReplanTiming> timings() const override { return planner_.timings(); }
   [[nodiscard]] std::size_t scratch_bytes() const override { return planner_.scratch_bytes(); }
+  [[nodiscard]] std::size_t gain_queries() const override { return planner_.gain_queries_total(); }
+  [[nodiscard]] std::size_t gain_lookups() const override { return planner_.gain_lookups_total(); }
 
  private:
   NbvPlanner planner_;

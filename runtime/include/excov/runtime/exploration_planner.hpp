@@ -20,8 +20,8 @@
 #include <vector>
 
 #include "excov/runtime/coverage_path.hpp"
-#include "excov/runtime/edge_cache.hpp"
 #include "excov/runtime/goal_selection.hpp"
+#include "excov/runtime/planner_caches.hpp"
 
 namespace excov {
 
@@ -79,51 +79,34 @@ struct ReplanTiming {
 class ExplorationPlanner {
  public:
   ExplorationPlanner(const Lattice& lattice, PlannerOptions options)
-      : lattice_(lattice), options_(options), queries_(lattice.tables()), gains_(lattice.tables()), bounds_(lattice.tables()), edges_(lattice),
-        scan_reach_(static_cast<std::int32_t>((std::uint64_t{lattice.tables().metadata().depth_far_um} + kScanMarginUm +
-                                               lattice.tables().voxel_size_um() - 1) /
-                                              lattice.tables().voxel_size_um())) {}
+      : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice) {}
 
   // Records in the map the faces the scan from `state` has observed (the
   // history S of C(s|S)); call it after integrating each scan. Only the
   // coverage path uses S, but the bookkeeping is the same for every rule.
-  // Where the map's labels changed since the last call: from the map, when
-  // it tracks that (LabelChangeTrackingMap, as VoxelMap); else at most the
-  // camera's range (plus 0.5 m for the camera's offset and the sensor
-  // model's band) from the state.
+  // It also tells the caches where the map's labels changed
+  // (PlannerCaches::map_observed).
   template <OccupancyMap M>
   void observe(M& map, LatticeState state) {
     (void)mark_observed(map, lattice_.tables(), state, queries_);
-    if constexpr (LabelChangeTrackingMap<M>) {
-      const std::vector<KeyBox> changed = map.take_label_changes();
-      gains_.invalidate(changed);
-      bounds_.invalidate(changed);
-      edges_.invalidate(changed);
-    } else {
-      const VoxelKey r{scan_reach_, scan_reach_, scan_reach_};
-      map_changed({state.position + VoxelKey{-r.x, -r.y, -r.z}, state.position + r});
-    }
+    caches_.map_observed(map, state);
   }
   // The map's labels may have changed inside `box` by other means than a
   // scan passed to observe() (say, a scan from off the lattice).
-  void map_changed(const KeyBox& box) {
-    gains_.invalidate(box);
-    bounds_.invalidate(box);
-    edges_.invalidate(std::span<const KeyBox>(&box, 1));
-  }
+  void map_changed(const KeyBox& box) { caches_.map_changed(box); }
 
   // The next move from `state` with the map as it is now, or nothing: the
   // exploration is over (stop_reason() says why).
   template <OccupancyMap M>
   std::optional<PrimitiveId> next(const M& map, LatticeState state) {
-    const FreeSpace<M> space{map, options_.volume, lattice_, true, state.position, options_.cache_edges ? &edges_ : nullptr};
+    const FreeSpace<M> space{map, options_.volume, lattice_, true, state.position, options_.cache_edges ? &caches_.edges : nullptr};
     looked_.insert(state);  // the caller has just scanned from here
     if (!needs_replan(space, state)) return path_[step_++];
     const auto t0 = std::chrono::steady_clock::now();
     GoalOptions go = options_.goal;
     go.looked_from = &looked_;
-    if (options_.cache_gains) go.gains = &gains_;
-    if (options_.bound_gains) go.bound = &bounds_;
+    if (options_.cache_gains) go.gains = &caches_.gains;
+    if (options_.bound_gains) go.bound = &caches_.bounds;
     const bool tracing = options_.trace;
     if (tracing) {
       trace_ = {};
@@ -197,7 +180,7 @@ class ExplorationPlanner {
   // Memory of the planner's working state (searches, queries, coverage
   // scratch), bytes: what a flight computer must set aside.
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + gains_.bytes() + bounds_.bytes() + edges_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
+    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + caches_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
            looked_.size() * (sizeof(LatticeState) + 2 * sizeof(void*)) + looked_.bucket_count() * sizeof(void*);
   }
   // The last replan in detail, when options.trace is set (replan 0: none yet).
@@ -228,15 +211,11 @@ class ExplorationPlanner {
            static_cast<double>(gain.value()) < options_.replan_gain_fraction * static_cast<double>(goal_gain_);
   }
 
-  static constexpr std::uint64_t kScanMarginUm = 500000;
   const Lattice& lattice_;
   PlannerOptions options_;
   SearchScratch search_;
   QueryScratch queries_;
-  GainCache gains_;
-  GainBound bounds_;
-  EdgeCache edges_;
-  std::int32_t scan_reach_;  // voxels: how far from its state a scan may change the map
+  PlannerCaches caches_;
   std::vector<PrimitiveId> path_;
   std::size_t step_ = 0;
   std::optional<LatticeState> goal_;

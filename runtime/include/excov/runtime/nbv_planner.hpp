@@ -37,8 +37,14 @@
 //
 // Deterministic: the project's splitmix64 seeded by seed + replan count, and
 // no unordered container decides anything. Standard library only: it runs
-// on the flight computer. After construction a replan allocates nothing
-// (the tree, its index and the try marks are sized once).
+// on the flight computer. The tree, its index and the try marks are sized
+// once; the caches (NbvOptions::caches) grow with what the MAV has seen.
+//
+// The caches (planner_caches.hpp, as ExplorationPlanner's) keep I(s) and
+// edge usability between replans, where consecutive trees hold many of the
+// same states. The trees are the same with them as without. (The bound on
+// I(s) does not help here: every node's I(s) enters its branch's score, and
+// the bound is almost never 0, since unknown space behind walls counts.)
 #pragma once
 
 #include <algorithm>
@@ -52,6 +58,7 @@
 
 #include "excov/runtime/detail/split_mix.hpp"
 #include "excov/runtime/exploration_planner.hpp"
+#include "excov/runtime/planner_caches.hpp"
 
 namespace excov {
 
@@ -78,6 +85,9 @@ struct NbvOptions {
   std::uint32_t min_gain = 0;
   std::uint64_t seed = 1;
   KeyBox volume = kKeyRange;  // the flight volume: states outside are unreachable
+  // Keep I(s) and edge usability between replans (exact when every change
+  // of the map is a scan passed to observe(), or a box to map_changed()).
+  bool caches = true;
 };
 
 // A state of the last tree.
@@ -97,11 +107,16 @@ class NbvPlanner {
 
   // Records in the map the faces the scan from `state` has observed, as
   // ExplorationPlanner::observe does (NBVP does not use them; the
-  // bookkeeping is the same for every planner).
+  // bookkeeping is the same for every planner), and tells the caches where
+  // the map changed.
   template <OccupancyMap M>
   void observe(M& map, LatticeState state) {
     (void)mark_observed(map, lattice_.tables(), state, queries_);
+    caches_.map_observed(map, state);
   }
+  // The map's labels may have changed inside `box` by other means than a
+  // scan passed to observe().
+  void map_changed(const KeyBox& box) { caches_.map_changed(box); }
 
   // The first edge of the best branch of a new tree from `state`, or
   // nothing: the exploration is over (stop_reason() says why).
@@ -114,8 +129,12 @@ class NbvPlanner {
   [[nodiscard]] const std::vector<ReplanTiming>& timings() const { return timings_; }
   [[nodiscard]] std::size_t scratch_bytes() const {
     return tree_.capacity() * sizeof(NbvNode) + slots_.capacity() * sizeof(std::uint32_t) + tried_.capacity() +
-           untried_.capacity() * sizeof(std::uint16_t) + branch_.capacity() * sizeof(PrimitiveId) + queries_.bytes();
+           untried_.capacity() * sizeof(std::uint16_t) + branch_.capacity() * sizeof(PrimitiveId) + queries_.bytes() +
+           caches_.bytes();
   }
+  // Over all replans: I(s) evaluated, and taken from the cache.
+  [[nodiscard]] std::size_t gain_queries_total() const { return gain_queries_; }
+  [[nodiscard]] std::size_t gain_lookups_total() const { return gain_lookups_; }
   // The last tree (node 0 is the root; a parent precedes its children).
   [[nodiscard]] const std::vector<NbvNode>& tree() const { return tree_; }
   // The best node of the last tree (0 when none scored above min_gain).
@@ -135,6 +154,9 @@ class NbvPlanner {
     tried_[static_cast<std::size_t>(node) * moves_per_yaw_ + k] = 1;
     --untried_[node];
   }
+  // I(t) for a new node, through the caches when on.
+  template <OccupancyMap M>
+  std::uint32_t gain_of(const M& map, LatticeState t);
   // Tries edge `p` (move k of its yaw) from `node`; true when it joined.
   template <OccupancyMap M>
   bool try_edge(const FreeSpace<M>& space, std::uint32_t node, std::uint32_t k);
@@ -147,6 +169,8 @@ class NbvPlanner {
   std::uint32_t capacity_ = 0;       // most nodes a tree holds, root included
   std::uint32_t moves_per_yaw_ = 0;  // most primitives any yaw has
   QueryScratch queries_;
+  PlannerCaches caches_;
+  std::size_t gain_queries_ = 0, gain_lookups_ = 0;
   std::vector<NbvNode> tree_;
   std::vector<std::uint32_t> slots_;  // open addressing: node + 1, 0 empty
   std::vector<std::uint8_t> tried_;   // node * moves_per_yaw_ + k
@@ -163,7 +187,7 @@ class NbvPlanner {
 // ---------------------------------------------------------------------------
 
 inline NbvPlanner::NbvPlanner(const Lattice& lattice, NbvOptions options)
-    : lattice_(lattice), options_(options), queries_(lattice.tables()) {
+    : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice) {
   options_.max_tree_nodes = std::max(options_.max_tree_nodes, options_.tree_nodes);
   capacity_ = options_.max_tree_nodes + 1;
   for (std::size_t y = 0; y < lattice.yaw_count(); ++y) {
@@ -205,6 +229,21 @@ inline void NbvPlanner::reset(LatticeState root) {
 }
 
 template <OccupancyMap M>
+std::uint32_t NbvPlanner::gain_of(const M& map, LatticeState t) {
+  if (options_.caches) {
+    if (const auto cached = caches_.gains.find(t)) {
+      ++gain_lookups_;
+      return *cached;
+    }
+  }
+  ++gain_queries_;
+  const auto gain = information_gain(map, lattice_.tables(), t, queries_);
+  if (!gain) return 0;  // a frustum leaving the map's key range: nothing to learn there
+  if (options_.caches) caches_.gains.store(t, gain.value());
+  return gain.value();
+}
+
+template <OccupancyMap M>
 bool NbvPlanner::try_edge(const FreeSpace<M>& space, std::uint32_t node, std::uint32_t k) {
   mark_tried(node, k);
   const LatticeState s = tree_[node].state;
@@ -213,8 +252,7 @@ bool NbvPlanner::try_edge(const FreeSpace<M>& space, std::uint32_t node, std::ui
   const LatticeState t = lattice_.apply(s, p);
   if (find(t) != NbvNode::kNoParent) return false;
   NbvNode n{t, node, p, tree_[node].cost_ms + lattice_.primitive(p).cost_ms};
-  const auto gain = information_gain(space.map, lattice_.tables(), t, queries_);
-  n.gain = gain ? gain.value() : 0;
+  n.gain = gain_of(space.map, t);
   n.score = tree_[node].score + n.gain * std::exp(-options_.lambda_per_s * static_cast<double>(n.cost_ms) / 1000.0);
   const auto id = static_cast<std::uint32_t>(tree_.size());
   tree_.push_back(n);
@@ -257,7 +295,7 @@ bool NbvPlanner::grow_once(const FreeSpace<M>& space, detail::SplitMix64& rng) {
 template <OccupancyMap M>
 std::optional<PrimitiveId> NbvPlanner::next(const M& map, LatticeState state) {
   const auto t0 = std::chrono::steady_clock::now();
-  const FreeSpace<M> space{map, options_.volume, lattice_, true, state.position};
+  const FreeSpace<M> space{map, options_.volume, lattice_, true, state.position, options_.caches ? &caches_.edges : nullptr};
   detail::SplitMix64 rng{options_.seed + replans_};
   ++replans_;
   reset(state);

@@ -1,0 +1,62 @@
+// What a planner keeps between replans: I(s) per state (GainCache), the
+// unknown voxels per cell behind the bound on I(s) (GainBound) and edge
+// usability per state (EdgeCache). Each is exact as long as every change
+// of the map's labels is reported here: after each scan, map_observed()
+// (from the map itself when it tracks its label changes, as VoxelMap does;
+// else everything within the camera's range + 0.5 m of the scan's state),
+// and map_changed(box) for any other change (a scan from off the lattice, a
+// map merge). The planners' choices are the same with the caches as
+// without; only faster. Standard library only.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "excov/runtime/edge_cache.hpp"
+#include "excov/runtime/gain_bound.hpp"
+#include "excov/runtime/gain_cache.hpp"
+#include "excov/runtime/lattice.hpp"
+
+namespace excov {
+
+class PlannerCaches {
+ public:
+  explicit PlannerCaches(const Lattice& lattice)
+      : gains(lattice.tables()), bounds(lattice.tables()), edges(lattice),
+        scan_reach_(static_cast<std::int32_t>((std::uint64_t{lattice.tables().metadata().depth_far_um} + kScanMarginUm +
+                                               lattice.tables().voxel_size_um() - 1) /
+                                              lattice.tables().voxel_size_um())) {}
+
+  // The map after a scan from `state` has been integrated into it.
+  template <OccupancyMap M>
+  void map_observed(M& map, LatticeState state) {
+    if constexpr (LabelChangeTrackingMap<M>) {
+      const std::vector<KeyBox> changed = map.take_label_changes();
+      invalidate(changed);
+    } else {
+      const VoxelKey r{scan_reach_, scan_reach_, scan_reach_};
+      map_changed({state.position + VoxelKey{-r.x, -r.y, -r.z}, state.position + r});
+    }
+  }
+  // The map's labels may have changed inside `box`.
+  void map_changed(const KeyBox& box) { invalidate(std::span<const KeyBox>(&box, 1)); }
+
+  [[nodiscard]] std::size_t bytes() const { return gains.bytes() + bounds.bytes() + edges.bytes(); }
+
+  GainCache gains;
+  GainBound bounds;
+  EdgeCache edges;
+
+ private:
+  void invalidate(std::span<const KeyBox> changed) {
+    gains.invalidate(changed);
+    bounds.invalidate(changed);
+    edges.invalidate(changed);
+  }
+
+  static constexpr std::uint64_t kScanMarginUm = 500000;  // the camera's offset and the sensor model's band
+  std::int32_t scan_reach_;  // voxels: how far from its state a scan may change the map
+};
+
+}  // namespace excov
