@@ -121,7 +121,8 @@ if(EXCOV_SANITIZE)
   add_executable(test_corruption_asan format/test_corruption.cpp format/test_crc32c.cpp)
   target_link_libraries(test_corruption_asan PRIVATE excov_gen_lib GTest::gtest_main)
   target_include_directories(test_corruption_asan PRIVATE ${EXCOV_TEST_INCLUDES})
-  target_compile_options(test_corruption_asan PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(test_corruption_asan PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                         -O1 -g1)
   target_link_options(test_corruption_asan PRIVATE -fsanitize=address,undefined)
   add_test(NAME corruption_under_asan_ubsan COMMAND test_corruption_asan)
 endif()
@@ -179,8 +180,9 @@ add_test(NAME runtime_only_build
 set_tests_properties(runtime_only_build PROPERTIES TIMEOUT 900)
 
 # libFuzzer (clang, ASan + UBSan): verify() + accessors + queries, and the
-# config parser, for a bounded time (EXCOV_FUZZ_SECONDS, default 60).
-set(EXCOV_FUZZ_SECONDS 60 CACHE STRING "Seconds the fuzz test runs the table target (the config target half that)")
+# config parser, for a bounded time (EXCOV_FUZZ_SECONDS, default 30: a
+# smoke run inside the suite's 30 minutes; a campaign sets it to hours).
+set(EXCOV_FUZZ_SECONDS 30 CACHE STRING "Seconds the fuzz test runs the table target (the config target half that)")
 add_test(NAME fuzz_table_and_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen> ${EXCOV_FUZZ_SECONDS}
           ${PROJECT_BINARY_DIR}/fuzz)

@@ -18,7 +18,15 @@ cmake --build "$W/build" -j 2 > "$W/build.log" || { tail -30 "$W/build.log"; exi
 [ "$(od -An -tx1 -j 18 -N 2 "$W/build/tests/cross/runtime_golden" | tr -d ' ')" = "b700" ] ||
   { echo "FAIL: runtime_golden is not an aarch64 binary"; exit 1; }
 qemu-aarch64 -L /usr/aarch64-linux-gnu "$W/build/tests/cross/runtime_golden" "$W/tiny.excov" "$W/golden.txt"
+# Every case runs under qemu but three: large random sweeps of logic the
+# other cases of their suites also run here (the queries' literal Alg. 2,
+# whole explorations replayed with and without caches, the lazy choice
+# against the exhaustive one): 30-76 s each under qemu, 5-10 s on the host,
+# where the suite runs them in full.
+HOST_ONLY=Queries.CoverageMatchesLiteralAlg2ExactlyAndZBufferClosely:GainCache.PlannerWithTheCacheChoosesExactlyAsWithout
+HOST_ONLY=$HOST_ONLY:GainBound.LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries
+echo "host only (not under qemu): ${HOST_ONLY//:/, }"
 for t in test_crc32c test_corruption test_queries test_concurrency test_lattice test_orienteering test_coverage_path test_nbv_planner test_gain_cache test_gain_bound; do
   echo "== $t on aarch64 (qemu)"
-  EXCOV_TEST_TABLES="$W" qemu-aarch64 -L /usr/aarch64-linux-gnu "$W/build/tests/cross/$t" --gtest_brief=1
+  EXCOV_TEST_TABLES="$W" qemu-aarch64 -L /usr/aarch64-linux-gnu "$W/build/tests/cross/$t" --gtest_brief=1 --gtest_filter="-$HOST_ONLY"
 done
