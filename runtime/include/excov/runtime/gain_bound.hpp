@@ -47,7 +47,7 @@ class GainBound {
   std::uint32_t upper_bound(const M& map, LatticeState s) {
     const Phase& ph = phase(s);
     const VoxelKey q{s.position.x >> kCellShift, s.position.y >> kCellShift, s.position.z >> kCellShift};
-    const VoxelKey b0 = block_of(q + ph.min), b1 = block_of(q + ph.max);
+    const VoxelKey b0 = block_of(q + ph.extent.min), b1 = block_of(q + ph.extent.max);
     const std::int32_t nx = b1.x - b0.x + 1, ny = b1.y - b0.y + 1;
     // The blocks this frustum spans, looked up once each.
     local_.assign(static_cast<std::size_t>(nx) * ny * (b1.z - b0.z + 1), nullptr);
@@ -101,7 +101,7 @@ class GainBound {
   struct Phase {
     bool built = false;
     std::vector<CellCount> cells;  // z, y, x order
-    VoxelKey min{}, max{};         // offset range of `cells`
+    KeyBox extent{};               // hull of the offsets in `cells`
   };
 
   // A cell's index within its block's Counts (coordinates 0..3).
@@ -141,11 +141,9 @@ class GainBound {
     for (const auto& [c, n] : per_cell)
       p.cells.push_back({static_cast<std::int16_t>(c[2]), static_cast<std::int16_t>(c[1]), static_cast<std::int16_t>(c[0]), n});
     if (!p.cells.empty()) {
-      p.min = p.max = {p.cells[0].dx, p.cells[0].dy, p.cells[0].dz};
-      for (const CellCount& e : p.cells) {
-        p.min = {std::min<std::int32_t>(p.min.x, e.dx), std::min<std::int32_t>(p.min.y, e.dy), std::min<std::int32_t>(p.min.z, e.dz)};
-        p.max = {std::max<std::int32_t>(p.max.x, e.dx), std::max<std::int32_t>(p.max.y, e.dy), std::max<std::int32_t>(p.max.z, e.dz)};
-      }
+      const VoxelKey first{p.cells[0].dx, p.cells[0].dy, p.cells[0].dz};
+      p.extent = {first, first};
+      for (const CellCount& e : p.cells) p.extent = p.extent.hull(VoxelKey{e.dx, e.dy, e.dz});
     }
     p.built = true;
     return p;
@@ -169,14 +167,7 @@ class GainBound {
     if (box.min.x <= box.max.x && box.min.y <= box.max.y && box.min.z <= box.max.z) {
       const std::int32_t sx = box.max.x - box.min.x + 1, sy = box.max.y - box.min.y + 1, sz = box.max.z - box.min.z + 1;
       counted_.resize(static_cast<std::size_t>(sx) * sy * sz);
-      if constexpr (GatheringMap<M>) {
-        map.gather(box, counted_.data());
-      } else {
-        std::size_t i = 0;
-        for (std::int32_t z = box.min.z; z <= box.max.z; ++z)
-          for (std::int32_t y = box.min.y; y <= box.max.y; ++y)
-            for (std::int32_t x = box.min.x; x <= box.max.x; ++x, ++i) counted_[i] = pack_cell(map.label({x, y, z}), 0);
-      }
+      gather_cells(map, box, counted_.data());
       std::size_t i = 0;
       for (std::int32_t z = 0; z < sz; ++z)
         for (std::int32_t y = 0; y < sy; ++y)

@@ -102,14 +102,7 @@ bool near_frontier(const M& map, VoxelKey p, std::int32_t reach, const KeyBox& v
   const std::int32_t r = reach + 1, n = 2 * r + 1;
   const KeyBox box{p + VoxelKey{-r, -r, -r}, p + VoxelKey{r, r, r}};
   cells.resize(static_cast<std::size_t>(n) * n * n);
-  if constexpr (GatheringMap<M>) {
-    map.gather(box, cells.data());
-  } else {
-    std::size_t i = 0;
-    for (std::int32_t z = box.min.z; z <= box.max.z; ++z)
-      for (std::int32_t y = box.min.y; y <= box.max.y; ++y)
-        for (std::int32_t x = box.min.x; x <= box.max.x; ++x, ++i) cells[i] = pack_cell(map.label({x, y, z}), 0);
-  }
+  gather_cells(map, box, cells.data());
   auto label = [&](std::int32_t x, std::int32_t y, std::int32_t z) {
     return static_cast<Label>(cells[(static_cast<std::size_t>(z + r) * n + (y + r)) * n + (x + r)] & 3u);
   };

@@ -63,4 +63,21 @@ constexpr std::uint8_t pack_cell(Label l, std::uint8_t observed_faces) {
   return static_cast<std::uint8_t>(static_cast<unsigned>(l) | ((observed_faces & kAllFaces) << 2));
 }
 
+// A dense copy of `box` (one pack_cell byte per key, x fastest, the box's
+// volume in bytes at `out`): through gather() when the map has it, else key
+// by key, with the same bytes.
+template <OccupancyMap M>
+void gather_cells(const M& map, const KeyBox& box, std::uint8_t* out) {
+  if constexpr (GatheringMap<M>) {
+    map.gather(box, out);
+  } else {
+    for (std::int32_t z = box.min.z; z <= box.max.z; ++z)
+      for (std::int32_t y = box.min.y; y <= box.max.y; ++y)
+        for (std::int32_t x = box.min.x; x <= box.max.x; ++x) {
+          const VoxelKey k{x, y, z};
+          *out++ = pack_cell(map.label(k), map.observed_faces(k));
+        }
+  }
+}
+
 }  // namespace excov

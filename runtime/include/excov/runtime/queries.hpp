@@ -81,17 +81,7 @@ Result<const std::uint8_t*> gather_frustum(const M& map, const Tables& t, Lattic
     return Error{ErrorCode::kBadArgument, "frustum of the state leaves the map's key range"};
   scratch.reserve(t);
   std::uint8_t* cells = scratch.cells_.data();
-  if constexpr (GatheringMap<M>) {
-    map.gather(box, cells);
-  } else {
-    std::size_t i = 0;
-    for (std::int32_t z = box.min.z; z <= box.max.z; ++z)
-      for (std::int32_t yy = box.min.y; yy <= box.max.y; ++yy)
-        for (std::int32_t x = box.min.x; x <= box.max.x; ++x, ++i) {
-          const VoxelKey k{x, yy, z};
-          cells[i] = pack_cell(map.label(k), map.observed_faces(k));
-        }
-  }
+  gather_cells(map, box, cells);
   return static_cast<const std::uint8_t*>(cells);
 }
 
