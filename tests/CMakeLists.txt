@@ -1,4 +1,21 @@
-find_package(GTest REQUIRED)
+if(CMAKE_CROSSCOMPILING)
+  # The installed libgtest is for the host: build GoogleTest for the target
+  # from Debian's source package (googletest, a dependency of libgtest-dev).
+  # ctest runs the tests through CMAKE_CROSSCOMPILING_EMULATOR (qemu-aarch64,
+  # tests/cross/run_aarch64.sh), and so does gtest_discover_tests.
+  set(EXCOV_GTEST_SOURCE /usr/src/googletest CACHE PATH "GoogleTest sources to build for the target")
+  if(NOT EXISTS ${EXCOV_GTEST_SOURCE}/CMakeLists.txt)
+    message(FATAL_ERROR "cross-compiled tests need GoogleTest's sources at ${EXCOV_GTEST_SOURCE} (apt: googletest)")
+  endif()
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${EXCOV_GTEST_SOURCE} ${CMAKE_CURRENT_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  if(NOT TARGET GTest::gtest_main)
+    add_library(GTest::gtest_main ALIAS gtest_main)
+  endif()
+else()
+  find_package(GTest REQUIRED)
+endif()
 include(GoogleTest)
 
 set(EXCOV_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR})
@@ -87,6 +104,14 @@ excov_test(test_roundtrip gen/test_roundtrip.cpp)
 set(EXCOV_RUNTIME_SOURCES ${PROJECT_SOURCE_DIR}/runtime/src/mapped_file.cpp ${PROJECT_SOURCE_DIR}/runtime/src/tables.cpp
     ${PROJECT_SOURCE_DIR}/runtime/src/lattice.cpp ${PROJECT_SOURCE_DIR}/runtime/src/budget_region.cpp ${PROJECT_SOURCE_DIR}/runtime/src/orienteering.cpp
     ${PROJECT_SOURCE_DIR}/runtime/src/voxel_map.cpp ${PROJECT_SOURCE_DIR}/runtime/src/query_core.cpp)
+# Large random sweeps, run in full by the normal suite: under a sanitizer or
+# qemu they would take 30-76 s each to re-run code paths the other cases of
+# their suites also run there (the queries' literal Alg. 2, whole explorations
+# replayed with and without caches, the lazy goal choice against the
+# exhaustive one).
+set(EXCOV_LARGE_SWEEPS Queries.CoverageMatchesLiteralAlg2ExactlyAndZBufferClosely
+    GainCache.PlannerWithTheCacheChoosesExactlyAsWithout GainBound.LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries)
+list(JOIN EXCOV_LARGE_SWEEPS ":" EXCOV_LARGE_SWEEPS_FILTER)
 function(excov_sanitized_test name flags)
   add_executable(${name} ${ARGN} ${EXCOV_RUNTIME_SOURCES})
   target_link_libraries(${name} PRIVATE excov_gen_lib GTest::gtest_main)
@@ -96,7 +121,7 @@ function(excov_sanitized_test name flags)
   # compiles in 2/3 of the time of -g: these builds are the suite's largest.
   target_compile_options(${name} PRIVATE ${flags} -fno-omit-frame-pointer -O1 -g1)
   target_link_options(${name} PRIVATE ${flags})
-  add_test(NAME ${name} COMMAND ${name})
+  add_test(NAME ${name} COMMAND ${name} --gtest_filter=-${EXCOV_LARGE_SWEEPS_FILTER})
 endfunction()
 if(EXCOV_SANITIZE_TOOLS)
   # The generator itself under ASan + UBSan (excov_gen_lib_asan, see tools/).
@@ -172,12 +197,6 @@ add_test(NAME install_and_consume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           $<TARGET_FILE:excov-gen>)
 
-# The runtime-only build of this tree (-DEXCOV_TOOLS=OFF) configures, builds
-# and passes its tests, on tiny tables from this excov-gen.
-add_test(NAME runtime_only_build
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/runtime_only_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen>
-          ${CMAKE_CXX_COMPILER} "${CMAKE_GENERATOR}")
-set_tests_properties(runtime_only_build PROPERTIES TIMEOUT 900)
 
 # libFuzzer (clang, ASan + UBSan): verify() + accessors + queries, and the
 # config parser, for a bounded time (EXCOV_FUZZ_SECONDS, default 30: a
@@ -188,11 +207,14 @@ add_test(NAME fuzz_table_and_config
           ${PROJECT_BINARY_DIR}/fuzz)
 set_tests_properties(fuzz_table_and_config PROPERTIES TIMEOUT 600)
 
-# The runtime cross-compiled for aarch64 and run under qemu on an x86-64 table.
+# The runtime-only build (-DEXCOV_TOOLS=OFF), as a flight computer builds it
+# first: cross-compiled for aarch64, its ctest suite (the runtime and format
+# tests, on tiny tables this excov-gen writes) run under qemu, and the golden
+# answers compared with this machine's.
 add_test(NAME runtime_on_aarch64_under_qemu
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cross/run_aarch64.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen>
-          $<TARGET_FILE:runtime_golden> ${PROJECT_BINARY_DIR}/aarch64)
-set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES TIMEOUT 600)
+          $<TARGET_FILE:runtime_golden> ${PROJECT_BINARY_DIR}/aarch64 "${EXCOV_LARGE_SWEEPS}")
+set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES TIMEOUT 900)
 
 excov_test(test_worlds sim/test_worlds.cpp)
 target_link_libraries(test_worlds PRIVATE excov_sim_lib)
@@ -268,7 +290,6 @@ endif()
 set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES COST 460)
 set_tests_properties(fuzz_table_and_config PROPERTIES COST 300)
 set_tests_properties(experiment_table PROPERTIES COST 250)
-set_tests_properties(runtime_only_build PROPERTIES COST 100)
 if(EXCOV_SANITIZE)
   set_tests_properties(test_runtime_asan PROPERTIES COST 250)
   set_tests_properties(corruption_under_asan_ubsan PROPERTIES COST 30)
