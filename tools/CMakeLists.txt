@@ -71,7 +71,7 @@ endif()
 
 # excov-sim: worlds, depth camera, beam-model mapping, the metric and its
 # upper bound, the run loop.
-set(EXCOV_SIM_SOURCES sim/world_grid.cpp sim/office_world.cpp sim/two_rooms_world.cpp sim/world_loader.cpp sim/world_view.cpp
+set(EXCOV_SIM_SOURCES sim/world_grid.cpp sim/clearance.cpp sim/office_world.cpp sim/two_rooms_world.cpp sim/world_loader.cpp sim/world_view.cpp
   sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp
   sim/mesh_files.cpp sim/mesh_voxelizer.cpp sim/truth_lattice.cpp sim/observable_bound.cpp sim/pilot.cpp sim/solvers.cpp sim/plan_pictures.cpp
   sim/run_files.cpp sim/experiment_table.cpp sim/line_plot.cpp)

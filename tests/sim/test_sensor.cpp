@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include <Eigen/Geometry>
 
 #include "beam_integrator.hpp"
+#include "clearance.hpp"
 #include "config.hpp"
 #include "support/reference_config.hpp"
 #include "depth_camera.hpp"
@@ -99,6 +101,106 @@ TEST(DepthCamera, MatchesBruteForceRayBoxIntersection) {
       }
     EXPECT_GT(hits, 100) << "yaw " << yaw;
   }
+}
+
+TEST(Clearance, IsTheLargestAllFreeCubeWrittenOut) {
+  // Brute force: the largest r whose (2r+1)^3 cube around the cell holds no
+  // occupied cell (outside the grid is free), -1 on an occupied cell.
+  std::mt19937 rng(5);
+  for (int density : {2, 30, 300}) {  // occupied cells per 1000
+    WorldGrid w(100000, {-3, 4, -2}, 13, 9, 7);
+    for (int z = -2; z < 5; ++z)
+      for (int y = 4; y < 13; ++y)
+        for (int x = -3; x < 10; ++x) w.set_occupied({x, y, z}, static_cast<int>(rng() % 1000) < density);
+    const excov::sim::Clearance c(w);
+    for (int z = -2; z < 5; ++z)
+      for (int y = 4; y < 13; ++y)
+        for (int x = -3; x < 10; ++x) {
+          int want = -1;
+          for (int r = 0; r < 20; ++r) {
+            bool free = true;
+            for (int dz = -r; dz <= r && free; ++dz)
+              for (int dy = -r; dy <= r && free; ++dy)
+                for (int dx = -r; dx <= r && free; ++dx) free = !w.occupied({x + dx, y + dy, z + dz});
+            if (!free) break;
+            want = r;
+          }
+          if (want == 19) want = excov::sim::Clearance::kMax;  // no occupied cell at all: the cap
+          ASSERT_EQ(c.radius({x, y, z}), want) << "density " << density << " cell " << x << "," << y << "," << z;
+        }
+  }
+  // A grid with no occupied cell: every cell at the cap.
+  const WorldGrid empty(100000, {0, 0, 0}, 5, 5, 5);
+  EXPECT_EQ(excov::sim::Clearance(empty).radius({2, 2, 2}), excov::sim::Clearance::kMax);
+}
+
+TEST(DepthCamera, JumpingOverClearCubesGivesTheStepwiseDepthBitForBit) {
+  // The fast traversal against the cell-by-cell one, every answer equal as a
+  // double: random rays (axis-parallel and diagonal ones included, which
+  // graze edges and corners), origins on the lattice's exact centres and
+  // anywhere, inside and outside the grid, in an open world (no walls: rays
+  // leave the grid) and in a cluttered one, and every pixel ray of the
+  // reference camera at every yaw in the office.
+  using excov::sim::trace_depth_voxels;
+  using excov::sim::trace_depth_voxels_stepwise;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> uni(0, 1);
+  std::size_t compared = 0, hits = 0;
+  for (int world = 0; world < 3; ++world) {
+    WorldGrid w(100000, {-20, -16, -6}, 48, 40, 14);
+    const int n = world == 0 ? 30 : world == 1 ? 600 : 3000;
+    for (int i = 0; i < n; ++i) {
+      const VoxelKey a{static_cast<int>(rng() % 48) - 20, static_cast<int>(rng() % 40) - 16, static_cast<int>(rng() % 14) - 6};
+      const int len = static_cast<int>(rng() % 6);
+      w.fill(a, {a.x + (i % 3 == 0 ? len : 0), a.y + (i % 3 == 1 ? len : 0), a.z + (i % 3 == 2 ? len : 0)});
+    }
+    const excov::sim::Clearance c(w);
+    for (int i = 0; i < 40000; ++i) {
+      Eigen::Vector3d o;
+      for (int a = 0; a < 3; ++a) {
+        const double lo = a == 0 ? -26 : a == 1 ? -22 : -9, span = a == 0 ? 60 : a == 1 ? 52 : 20;  // some outside
+        o[a] = lo + span * uni(rng);
+        if (i % 4 == 0) o[a] = std::floor(o[a]) + 0.5;  // a cell centre: rays through edges and corners
+        if (i % 4 == 1) o[a] = std::floor(o[a] * 1048576.0) / 1048576.0;
+      }
+      Eigen::Vector3d d;
+      for (int a = 0; a < 3; ++a) d[a] = 2 * uni(rng) - 1;
+      switch (i % 7) {
+        case 0: d[rng() % 3] = 0; break;                                       // in a coordinate plane
+        case 1: d = Eigen::Vector3d(rng() % 3 - 1.0, rng() % 3 - 1.0, rng() % 3 - 1.0); break;  // axes, diagonals
+        case 2: d[rng() % 3] = -0.0; break;
+        default: break;
+      }
+      if (d.isZero()) d.x() = 1;
+      const double tmax = 1 + 60 * uni(rng);
+      const double want = trace_depth_voxels_stepwise(w, o, d, tmax), got = trace_depth_voxels(c, o, d, tmax);
+      ASSERT_EQ(std::memcmp(&want, &got, sizeof want), 0)
+          << "world " << world << " ray " << i << ": stepwise " << want << ", fast " << got;
+      ++compared;
+      hits += want != 0;
+    }
+  }
+  // Every pixel of the reference camera at every yaw, from the office's start
+  // and from a lattice state beside a wall.
+  const auto cfg = reference_config();
+  const auto office = excov::sim::make_office({});
+  const excov::sim::Clearance c(office);
+  const excov::sim::DepthCamera cam(cfg);
+  const auto range = cam.range();
+  for (VoxelKey at : {office.start, VoxelKey{office.start.x, office.min().y + 4, office.start.z}})
+    for (std::size_t yaw = 0; yaw < 16; ++yaw) {
+      const auto pose = excov::sim::lattice_camera_pose(cfg, at, yaw);
+      const Eigen::Vector3d o = excov::sim::camera_centre_voxels(pose, office.voxel_size());
+      const auto& rays = cam.model().pixel_rays();
+      for (std::size_t i = 0; i < rays.size(); i += 3) {
+        const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
+        const double want = trace_depth_voxels_stepwise(office, o, d, range.far), got = trace_depth_voxels(c, o, d, range.far);
+        ASSERT_EQ(std::memcmp(&want, &got, sizeof want), 0) << "office yaw " << yaw << " pixel " << i;
+        ++compared;
+        hits += want != 0;
+      }
+    }
+  EXPECT_GT(hits, compared / 4);  // most rays end on something: the comparison is not of misses only
 }
 
 TEST(DepthCamera, NoiseIsSeededAndGrowsWithDepth) {

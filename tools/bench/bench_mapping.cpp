@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "beam_integrator.hpp"
+#include "clearance.hpp"
 #include "config.hpp"
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
@@ -19,6 +20,7 @@ using namespace excov;
 struct Scene {
   gen::Config config = gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml");
   sim::WorldGrid world = sim::make_office({});
+  sim::Clearance clearance{world};
   sim::DepthCamera camera{config};
   std::vector<sim::CameraPose> poses;
   std::vector<sim::DepthImage> images;
@@ -27,7 +29,7 @@ struct Scene {
       auto p = std::make_unique<Scene>();
       for (std::size_t yaw = 0; yaw < 16; ++yaw) {
         p->poses.push_back(sim::lattice_camera_pose(p->config, p->world.start, yaw));
-        p->images.push_back(p->camera.render(p->world, p->poses.back(), 2));
+        p->images.push_back(p->camera.render(p->clearance, p->poses.back(), 2));
       }
       return p;
     }();
@@ -39,11 +41,33 @@ void BM_RenderDepth(benchmark::State& st) {
   auto& s = Scene::get();
   std::size_t i = 0;
   for (auto _ : st) {
-    auto img = s.camera.render(s.world, s.poses[i++ % 16], static_cast<unsigned>(st.range(0)));
+    auto img = s.camera.render(s.clearance, s.poses[i++ % 16], static_cast<unsigned>(st.range(0)));
     benchmark::DoNotOptimize(img.depth.data());
   }
 }
 BENCHMARK(BM_RenderDepth)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One image's rays on one core, cell by cell (the reference) and jumping over
+// the clearance's free cubes (what render() does): the same depths.
+template <bool kFast>
+void BM_TraceImage(benchmark::State& st) {
+  auto& s = Scene::get();
+  const auto& rays = s.camera.model().pixel_rays();
+  std::size_t i = 0;
+  double sum = 0;
+  for (auto _ : st) {
+    const auto& pose = s.poses[i++ % 16];
+    const Eigen::Vector3d o = sim::camera_centre_voxels(pose, s.world.voxel_size());
+    for (const auto& r : rays) {
+      const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(r.x(), r.y(), 1.0);
+      sum += kFast ? sim::trace_depth_voxels(s.clearance, o, d, s.camera.range().far)
+                   : sim::trace_depth_voxels_stepwise(s.world, o, d, s.camera.range().far);
+    }
+  }
+  benchmark::DoNotOptimize(sum);
+}
+BENCHMARK(BM_TraceImage<false>)->Name("BM_TraceImageStepwise")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TraceImage<true>)->Name("BM_TraceImageClearance")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_IntegrateBeamModel(benchmark::State& st) {
   auto& s = Scene::get();

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "camera_model.hpp"
+#include "clearance.hpp"
 #include "config.hpp"
 #include "depth_range.hpp"
 #include "world_grid.hpp"
@@ -52,6 +53,10 @@ struct DepthImage {
 class DepthCamera {
  public:
   DepthCamera(const gen::Config& c, DepthNoise noise = {});
+  // One image of the world (its Clearance: build it once per world; the
+  // WorldGrid overload builds one per call).
+  [[nodiscard]] DepthImage render(const Clearance& w, const CameraPose& pose, unsigned threads = 2,
+                                  std::uint32_t frame = 0) const;
   [[nodiscard]] DepthImage render(const WorldGrid& w, const CameraPose& pose, unsigned threads = 2,
                                   std::uint32_t frame = 0) const;
   [[nodiscard]] const gen::CameraModel& model() const { return model_; }
@@ -67,7 +72,12 @@ class DepthCamera {
 
 // Depth of the first occupied voxel along a ray, or 0 when there is none
 // within max_depth, all in voxel units: the direction's camera-frame z
-// component is 1 so the ray parameter is depth.
-double trace_depth_voxels(const WorldGrid& w, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_depth);
+// component is 1 so the ray parameter is depth. The camera's own voxel never
+// blocks; only a voxel whose interior the ray enters does.
+double trace_depth_voxels(const Clearance& c, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_depth);
+// The same answer, bit for bit, cell by cell (the reference; also the path
+// for a camera outside the grid).
+double trace_depth_voxels_stepwise(const WorldGrid& w, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                   double max_depth);
 
 }  // namespace excov::sim

@@ -108,6 +108,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   noise.enabled = o.noise;
   noise.seed = o.seed;
   const DepthCamera camera(config, noise);
+  const Clearance clearance(truth);
   BeamIntegrator integ(camera.model(), BeamModel::from_config(config));
   VoxelMap map(truth.voxel_size_um(), map_limits(config));
   CoverageMetric metric(truth, config);
@@ -127,7 +128,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   for (std::size_t step = 0; step <= o.steps; ++step) {
     const CameraPose pose = lattice_camera_pose(config, pos, static_cast<std::size_t>(yaw));
     auto t0 = std::chrono::steady_clock::now();
-    const DepthImage img = camera.render(truth, pose, o.threads, static_cast<std::uint32_t>(step));
+    const DepthImage img = camera.render(clearance, pose, o.threads, static_cast<std::uint32_t>(step));
     const double t_render = ms_since(t0);
     t0 = std::chrono::steady_clock::now();
     integ.integrate(map, img, pose, o.threads);
