@@ -13,6 +13,9 @@ if(CMAKE_CROSSCOMPILING)
   if(NOT TARGET GTest::gtest_main)
     add_library(GTest::gtest_main ALIAS gtest_main)
   endif()
+  # Under qemu every case costs 5-20 times more: the random sweeps run a
+  # quarter of their cases (support/sweep.hpp).
+  add_compile_definitions(EXCOV_REDUCED_SWEEPS)
 else()
   find_package(GTest REQUIRED)
 endif()
@@ -120,6 +123,7 @@ function(excov_sanitized_test name flags)
   # -g1 (line tables) is all a sanitizer report needs for file:line, and
   # compiles in 2/3 of the time of -g: these builds are the suite's largest.
   target_compile_options(${name} PRIVATE ${flags} -fno-omit-frame-pointer -O1 -g1)
+  target_compile_definitions(${name} PRIVATE EXCOV_REDUCED_SWEEPS)  # a quarter of each random sweep (support/sweep.hpp)
   target_link_options(${name} PRIVATE ${flags})
   add_test(NAME ${name} COMMAND ${name} --gtest_filter=-${EXCOV_LARGE_SWEEPS_FILTER})
 endfunction()
@@ -149,6 +153,7 @@ if(EXCOV_SANITIZE)
   target_compile_options(test_corruption_asan PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
                          -O1 -g1)
   target_link_options(test_corruption_asan PRIVATE -fsanitize=address,undefined)
+  target_compile_definitions(test_corruption_asan PRIVATE EXCOV_REDUCED_SWEEPS)
   add_test(NAME corruption_under_asan_ubsan COMMAND test_corruption_asan)
 endif()
 

@@ -8,6 +8,7 @@
 #include "excov/format/verify.hpp"
 #include "excov/format/writer.hpp"
 #include "support/tiny_table.hpp"
+#include "support/sweep.hpp"
 
 namespace fmt = excov::format;
 
@@ -331,7 +332,7 @@ TEST(Corruption, RandomByteEditsNeverCrash) {
   const auto& w = good_image();
   std::uint64_t x = 0x9E3779B97F4A7C15ull;
   int rejected = 0;
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < static_cast<int>(excov::test::sweep(300)); ++trial) {
     auto c = w;
     for (int k = 0; k < 4; ++k) {
       x ^= x << 13, x ^= x >> 7, x ^= x << 17;

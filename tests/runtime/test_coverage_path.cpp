@@ -23,6 +23,7 @@
 #include "excov/runtime/voxel_map.hpp"
 #include "support/plain_map.hpp"
 #include "support/tiny_lattice.hpp"
+#include "support/sweep.hpp"
 
 using excov::FreeSpace;
 using excov::KeyBox;
@@ -129,7 +130,7 @@ TEST(BudgetRegion, IsTheEllipseOfTheFullSearches) {
   const auto& lat = fx().lattice;
   excov::SearchScratch f, r, full_f, full_r;
   excov::BudgetRegion region;
-  for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+  for (const std::uint32_t seed : excov::test::sweep_seeds(8)) {
     const VoxelMap m = room(seed);
     const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
     const FreeSpace<VoxelMap> space{m, kVolume, lat, true, a.position};
@@ -172,7 +173,7 @@ TEST(CoveragePath, ValidWithinBudgetWeightsSequentialAndRouteBestOverOrderedSubs
   excov::SearchScratch full;
   excov::QueryScratch qs(t);
   std::size_t detours = 0;
-  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+  for (const std::uint32_t seed : excov::test::sweep_seeds(6)) {
     VoxelMap m = room(seed);
     const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
     (void)excov::mark_observed(m, t, a, qs);  // S: the scan from a

@@ -14,6 +14,7 @@
 #include "excov/runtime/voxel_map.hpp"
 #include "support/plain_map.hpp"
 #include "support/tiny_lattice.hpp"
+#include "support/sweep.hpp"
 
 using excov::FreeSpace;
 using excov::KeyBox;
@@ -101,7 +102,7 @@ TEST(Lattice, DijkstraEqualsTheNaiveFixedPointOnRandomMaps) {
   const KeyBox map_box{{-9, -9, -4}, {9, 9, 5}};
   std::size_t compared = 0;
   excov::SearchScratch sc;
-  for (std::uint32_t seed = 1; seed <= 12; ++seed) {
+  for (const std::uint32_t seed : excov::test::sweep_seeds(12)) {
     const VoxelMap m = random_map(seed, map_box, 0.80 + 0.015 * seed, 0.05);
     const LatticeState src{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
     const auto ref = fixed_point(m, volume, src);
@@ -124,7 +125,7 @@ TEST(Lattice, DijkstraEqualsTheNaiveFixedPointOnRandomMaps) {
     }
     compared += ref.size();
   }
-  EXPECT_GT(compared, 2000u);
+  EXPECT_GT(compared, 2000u * excov::test::sweep(12) / 12);  // states per map: the comparison is not of tiny searches
 }
 
 TEST(Lattice, PathsReplayAndBackwardAndAStarAgreeWithDijkstra) {
@@ -233,7 +234,7 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
   excov::SearchScratch sc;
   excov::QueryScratch qs(t);
   std::size_t lazy_queries = 0, full_queries = 0, found = 0;
-  for (std::uint32_t seed = 1; seed <= 30; ++seed) {
+  for (const std::uint32_t seed : excov::test::sweep_seeds(30)) {
     // Explored near the start, unknown further out.
     VoxelMap m(t.voxel_size_um());
     std::mt19937 rng(seed);
@@ -263,11 +264,11 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
     lazy_queries += lazy.gain_queries;
     full_queries += full.gain_queries;
   }
-  EXPECT_GE(found, 25u);
+  EXPECT_GE(found * 30, 25u * excov::test::sweep(30));  // at least 25 of 30 maps have a goal (pro rata for a reduced sweep)
   EXPECT_LT(lazy_queries, full_queries);  // lazy evaluation saves queries
   RecordProperty("lazy_gain_queries", static_cast<int>(lazy_queries));
   RecordProperty("exhaustive_gain_queries", static_cast<int>(full_queries));
-  std::printf("I(s) queries: lazy %zu, exhaustive %zu over 30 maps\n", lazy_queries, full_queries);
+  std::printf("I(s) queries: lazy %zu, exhaustive %zu over %u maps\n", lazy_queries, full_queries, excov::test::sweep(30));
 }
 
 TEST(GoalSelection, NothingLeftToExploreStops) {
