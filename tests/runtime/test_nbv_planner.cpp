@@ -100,7 +100,8 @@ std::uint32_t check_tree(const NbvPlanner& p, const VoxelMap& m, const NbvOption
     EXPECT_EQ(n.cost_ms, par.cost_ms + lat.primitive(n.via).cost_ms);
     const auto gain = excov::information_gain(m, fx().tables, n.state, qs);
     EXPECT_TRUE(gain);
-    EXPECT_EQ(n.gain, gain ? gain.value() : 0u);
+    // A state looked from before gains nothing.
+    EXPECT_EQ(n.gain, p.looked_from().count(n.state) ? 0u : gain ? gain.value() : 0u);
     const double want = par.score + n.gain * std::exp(-o.lambda_per_s * static_cast<double>(n.cost_ms) / 1000.0);
     EXPECT_DOUBLE_EQ(n.score, want);
     if (n.score > tree[best].score) best = i;
@@ -327,6 +328,36 @@ TEST(NbvPlanner, ExplorationLoopMakesProgressWithUsableMovesOnlyAndEndsByItself)
     }
   }
   EXPECT_EQ(stopped, 3u);  // each exploration ended by itself
+}
+
+TEST(NbvPlanner, AStateLookedFromGainsNothingSoTheMavDoesNotTurnBackToIt) {
+  // The worst case of what a look leaves unknown: a map no scan changes (no
+  // observe()), so every I(s) stays what it was. Each move must still lead
+  // towards a state not looked from yet, and once the reachable states with
+  // I(s) > 0 have all been looked from, the exploration ends by itself. (Without
+  // the rule it turns between two yaws in place until the step limit.)
+  const auto& lat = fx().lattice;
+  const Halls h(1);
+  const VoxelMap m = known_around_start(h, 3);
+  NbvOptions o;
+  o.volume = {{-2, -2, 0}, {2, 2, 0}};  // one layer of 5 x 5 positions, 16 yaws each
+  NbvPlanner p(lat, o);
+  LatticeState s{{0, 0, 0}, YawBin(0)};
+  std::set<LatticeState> looked;
+  std::size_t steps = 0;
+  for (; steps < 2000; ++steps) {
+    looked.insert(s);
+    const auto move = p.next(m, s);
+    if (!move) break;
+    const std::uint32_t best = check_tree(p, m, o, s);
+    ASSERT_NE(best, 0u) << "step " << steps;
+    EXPECT_FALSE(looked.count(p.tree()[best].state)) << "step " << steps << ": the best branch ends where the MAV has looked from";
+    s = lat.apply(s, *move);
+  }
+  EXPECT_LT(steps, 2000u) << "no end by itself";
+  EXPECT_EQ(p.looked_from().size(), looked.size());
+  EXPECT_LE(looked.size(), 5u * 5u * 16u);
+  std::printf("%zu steps, %zu states looked from: %s\n", steps, looked.size(), p.stop_reason().c_str());
 }
 
 TEST(NbvPlanner, CachesChangeNoTreeAndNoMove) {

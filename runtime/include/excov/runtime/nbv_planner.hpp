@@ -23,7 +23,13 @@
 //  3. Score of a node s: score(parent) + I(s) exp(-lambda l(a -> s)), l the
 //     tree path's cost in seconds (the table's integer milliseconds); the
 //     root scores 0 (the MAV has just looked from there). A node's score is
-//     the value of the branch that ends there.
+//     the value of the branch that ends there. A state the MAV has looked
+//     from before gains 0 too, as the paper's planners skip such goals
+//     (GoalOptions::looked_from); NBVP does not. What a look left unknown,
+//     the same look leaves unknown again, and without the rule the tree
+//     sends the MAV back to it: on the FR-079 scan nbv turned in place
+//     between two yaws from step 336 to the step limit, both keeping I(s) >
+//     0 (docs/runtime.md).
 //  4. The tree grows to `tree_nodes` states besides the root (seeded ones
 //     included); while no node scores above `min_gain`, on to at most
 //     `max_tree_nodes` (NBVP's initial and cut-off iterations).
@@ -54,6 +60,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "excov/runtime/detail/split_mix.hpp"
@@ -130,7 +137,8 @@ class NbvPlanner {
   [[nodiscard]] std::size_t scratch_bytes() const {
     return tree_.capacity() * sizeof(NbvNode) + slots_.capacity() * sizeof(std::uint32_t) + tried_.capacity() +
            untried_.capacity() * sizeof(std::uint16_t) + branch_.capacity() * sizeof(PrimitiveId) + queries_.bytes() +
-           caches_.bytes();
+           caches_.bytes() + looked_.size() * (sizeof(LatticeState) + 2 * sizeof(void*)) +
+           looked_.bucket_count() * sizeof(void*);
   }
   // Over all replans: I(s) evaluated, and taken from the cache.
   [[nodiscard]] std::size_t gain_queries_total() const { return gain_queries_; }
@@ -143,6 +151,8 @@ class NbvPlanner {
   [[nodiscard]] const std::vector<PrimitiveId>& branch() const { return branch_; }
   // The last tree holds every state it could reach (no move left to try).
   [[nodiscard]] bool exhausted() const { return exhausted_; }
+  // Every state next() was called at: the states that gain 0 in a tree.
+  [[nodiscard]] const std::unordered_set<LatticeState>& looked_from() const { return looked_; }
 
  private:
   // Node of `s` in the tree, or kNoParent.
@@ -177,6 +187,7 @@ class NbvPlanner {
   std::vector<std::uint16_t> untried_;
   std::vector<PrimitiveId> branch_;
   std::optional<LatticeState> expected_;  // where the last first edge leads
+  std::unordered_set<LatticeState> looked_;  // every state next() was called at
   std::uint32_t best_ = 0;
   bool exhausted_ = false;
   std::size_t replans_ = 0;
@@ -252,7 +263,7 @@ bool NbvPlanner::try_edge(const FreeSpace<M>& space, std::uint32_t node, std::ui
   const LatticeState t = lattice_.apply(s, p);
   if (find(t) != NbvNode::kNoParent) return false;
   NbvNode n{t, node, p, tree_[node].cost_ms + lattice_.primitive(p).cost_ms};
-  n.gain = gain_of(space.map, t);
+  n.gain = looked_.count(t) ? 0 : gain_of(space.map, t);
   n.score = tree_[node].score + n.gain * std::exp(-options_.lambda_per_s * static_cast<double>(n.cost_ms) / 1000.0);
   const auto id = static_cast<std::uint32_t>(tree_.size());
   tree_.push_back(n);
@@ -298,6 +309,7 @@ std::optional<PrimitiveId> NbvPlanner::next(const M& map, LatticeState state) {
   const FreeSpace<M> space{map, options_.volume, lattice_, true, state.position, options_.caches ? &caches_.edges : nullptr};
   detail::SplitMix64 rng{options_.seed + replans_};
   ++replans_;
+  looked_.insert(state);  // the caller has just scanned from here
   reset(state);
   // 1. The rest of the last best branch, when the MAV flew its first edge.
   if (expected_ && *expected_ == state) {
