@@ -65,6 +65,10 @@ double trace_depth_voxels_stepwise(const WorldGrid& w, const Eigen::Vector3d& o,
   }
 }
 
+// Below this clearance stepping is cheaper than a jump's dozen divisions
+// (bench_mapping, BM_TraceImage*: in single runs 3 and 6 gained less than 4).
+constexpr int kJumpRadius = 4;
+
 // The same traversal, with the same event times (every crossing is the
 // division from its plane, as above), so the same answer bit for bit; less
 // work per cell:
@@ -72,17 +76,13 @@ double trace_depth_voxels_stepwise(const WorldGrid& w, const Eigen::Vector3d& o,
 //    left before it leaves the grid (the camera is inside it);
 //  - each axis keeps the crossing after next too, so the division is off
 //    the chain of dependent steps;
-//  - in a cell of clearance r >= 2 the ray jumps to where it leaves the
+//  - in a cell of clearance r >= kJumpRadius the ray jumps to where it leaves the
 //    all-free cube of radius r: the exit time T is the smallest of the cube
 //    faces' crossings, and each axis has then crossed exactly the planes
 //    whose crossing is <= T (ties step together, as cell by cell). An
 //    estimate from o + T d is corrected with those exact crossings, which
 //    are monotone in the plane, so the state after the jump is the one the
 //    cell-by-cell walk reaches at T.
-// Below this clearance stepping is cheaper than a jump's dozen divisions
-// (bench_mapping, BM_TraceImage*).
-constexpr int kJumpRadius = 4;
-
 double trace_depth_voxels(const Clearance& c, const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double t_max_all) {
   const WorldGrid& w = c.grid();
   int p[3];
