@@ -10,10 +10,12 @@ set -eu
 SRC=$1 GEN=$2 HOST=$3 W=$4 HOST_ONLY_LIST=${5:-}
 command -v aarch64-linux-gnu-g++ >/dev/null && command -v qemu-aarch64 >/dev/null ||
   { echo "SKIP: g++-aarch64-linux-gnu or qemu-user not installed"; exit 0; }
-rm -rf "$W/bare" "$W/build"
+# The bare configure must start afresh (a cached EXCOV_TEST_TABLES would
+# hide what it checks); the build folder is reused, every option set below.
+rm -rf "$W/bare"
 mkdir -p "$W"
 args=(-S "$SRC" -DCMAKE_TOOLCHAIN_FILE="$SRC/cmake/aarch64-linux-gnu.cmake" -DCMAKE_BUILD_TYPE=Release
-      -DEXCOV_TOOLS=OFF -DEXCOV_CROSS_CHECK=ON "-DCMAKE_CROSSCOMPILING_EMULATOR=qemu-aarch64;-L;/usr/aarch64-linux-gnu")
+      -DEXCOV_TOOLS=OFF -DEXCOV_TESTS=ON "-DCMAKE_CROSSCOMPILING_EMULATOR=qemu-aarch64;-L;/usr/aarch64-linux-gnu")
 # Without tables it still configures, and says which tests it leaves out.
 cmake "${args[@]}" -B "$W/bare" > "$W/bare.log" 2>&1 || { cat "$W/bare.log"; echo "FAIL: runtime-only configure"; exit 1; }
 grep -q 'excov: EXCOV_TOOLS=OFF' "$W/bare.log" || { cat "$W/bare.log"; echo "FAIL: no message about the tests left out"; exit 1; }

@@ -14,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "excov/runtime/detail/hashed_bytes.hpp"
 #include "excov/runtime/lattice_search.hpp"
 
 namespace excov {
@@ -44,7 +45,7 @@ class BudgetRegion {
   // Memory held (capacity, the index's nodes estimated), bytes.
   [[nodiscard]] std::size_t bytes() const {
     return states_.capacity() * sizeof(LatticeState) + (from_a_.capacity() + to_b_.capacity()) * 8 +
-           index_.size() * (sizeof(LatticeState) + 4 + 2 * sizeof(void*)) + index_.bucket_count() * sizeof(void*) +
+           detail::hashed_bytes(index_, sizeof(LatticeState) + 4) +
            (first_.capacity() + source_.capacity() + target_.capacity() + cost_.capacity()) * 4 + via_.capacity() * sizeof(PrimitiveId) +
            heap_.capacity() * sizeof(HeapItem);
   }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "excov/runtime/detail/erase_meeting.hpp"
+#include "excov/runtime/detail/hashed_bytes.hpp"
 #include "excov/runtime/lattice.hpp"
 
 namespace excov {
@@ -64,7 +65,7 @@ class EdgeCache {
 
   [[nodiscard]] std::size_t size() const { return entries_.size(); }
   [[nodiscard]] std::size_t bytes() const {
-    return entries_.size() * (sizeof(LatticeState) + sizeof(Entry) + 2 * sizeof(void*)) + entries_.bucket_count() * sizeof(void*);
+    return detail::hashed_bytes(entries_, sizeof(LatticeState) + sizeof(Entry));
   }
 
  private:

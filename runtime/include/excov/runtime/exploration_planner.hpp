@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "excov/runtime/coverage_path.hpp"
+#include "excov/runtime/detail/hashed_bytes.hpp"
 #include "excov/runtime/goal_selection.hpp"
 #include "excov/runtime/planner_caches.hpp"
 
@@ -181,7 +182,7 @@ class ExplorationPlanner {
   // scratch), bytes: what a flight computer must set aside.
   [[nodiscard]] std::size_t scratch_bytes() const {
     return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + caches_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
-           looked_.size() * (sizeof(LatticeState) + 2 * sizeof(void*)) + looked_.bucket_count() * sizeof(void*);
+           detail::hashed_bytes(looked_, sizeof(LatticeState));
   }
   // The last replan in detail, when options.trace is set (replan 0: none yet).
   [[nodiscard]] const ReplanTrace& trace() const { return trace_; }

@@ -25,6 +25,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "excov/runtime/detail/hashed_bytes.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "excov/runtime/occupancy_map.hpp"
 #include "excov/runtime/tables.hpp"
@@ -83,8 +84,8 @@ class GainBound {
 
   [[nodiscard]] std::size_t blocks() const { return blocks_.size(); }
   [[nodiscard]] std::size_t bytes() const {
-    std::size_t n = blocks_.size() * (sizeof(std::uint64_t) + sizeof(Counts) + 2 * sizeof(void*)) +
-                    blocks_.bucket_count() * sizeof(void*) + local_.capacity() * sizeof(void*) + counted_.capacity();
+    std::size_t n = detail::hashed_bytes(blocks_, sizeof(std::uint64_t) + sizeof(Counts)) + local_.capacity() * sizeof(void*) +
+                    counted_.capacity();
     for (const Phase& p : phases_) n += p.cells.capacity() * sizeof(CellCount);
     return n;
   }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "excov/runtime/detail/erase_meeting.hpp"
+#include "excov/runtime/detail/hashed_bytes.hpp"
 #include "excov/runtime/frustum_footprint.hpp"
 #include "excov/runtime/lattice.hpp"
 #include "excov/runtime/tables.hpp"
@@ -51,8 +52,7 @@ class GainCache {
 
   [[nodiscard]] std::size_t size() const { return gains_.size(); }
   [[nodiscard]] std::size_t bytes() const {
-    return gains_.size() * (sizeof(LatticeState) + sizeof(std::uint32_t) + 2 * sizeof(void*)) +
-           gains_.bucket_count() * sizeof(void*) + footprints_.bytes();
+    return detail::hashed_bytes(gains_, sizeof(LatticeState) + sizeof(std::uint32_t)) + footprints_.bytes();
   }
 
  private:

@@ -63,6 +63,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "excov/runtime/detail/hashed_bytes.hpp"
 #include "excov/runtime/detail/split_mix.hpp"
 #include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/planner_caches.hpp"
@@ -137,8 +138,7 @@ class NbvPlanner {
   [[nodiscard]] std::size_t scratch_bytes() const {
     return tree_.capacity() * sizeof(NbvNode) + slots_.capacity() * sizeof(std::uint32_t) + tried_.capacity() +
            untried_.capacity() * sizeof(std::uint16_t) + branch_.capacity() * sizeof(PrimitiveId) + queries_.bytes() +
-           caches_.bytes() + looked_.size() * (sizeof(LatticeState) + 2 * sizeof(void*)) +
-           looked_.bucket_count() * sizeof(void*);
+           caches_.bytes() + detail::hashed_bytes(looked_, sizeof(LatticeState));
   }
   // Over all replans: I(s) evaluated, and taken from the cache.
   [[nodiscard]] std::size_t gain_queries_total() const { return gain_queries_; }
