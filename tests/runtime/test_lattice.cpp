@@ -271,6 +271,68 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
   std::printf("I(s) queries: lazy %zu, exhaustive %zu over %u maps\n", lazy_queries, full_queries, excov::test::sweep(30));
 }
 
+TEST(GoalSelection, FinishingGoalIsTheBestSampledCoverageAndReusesTheU1Search) {
+  // Fully known maps (no frontier, so U1 finds no goal and its search runs
+  // whole). The finishing goal maximises C(s|S) exp(-lambda l) over the
+  // sampled reachable states: with every state sampled, it is the brute-force
+  // argmax over the naive fixed point's states (ties: lower cost, then key
+  // order); with a few sampled, select_coverage_goal_among on the U1 search
+  // equals a fresh select_coverage_goal.
+  const auto& lat = fx().lattice;
+  const auto& t = fx().tables;
+  const KeyBox volume{{-6, -6, -1}, {6, 6, 2}};
+  const KeyBox map_box{{-12, -12, -5}, {12, 12, 6}};
+  excov::SearchScratch sc, fresh_sc;
+  excov::QueryScratch qs(t);
+  std::size_t goals = 0;
+  for (const std::uint32_t seed : excov::test::sweep_seeds(8)) {
+    VoxelMap m = random_map(seed, map_box, 0.97, 0.03);
+    const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
+    m.set_label(a.position, Label::kFree);
+    excov::GoalOptions o;
+    o.lambda_per_s = 0.1 + 0.05 * seed;
+    const std::uint32_t min_faces = seed % 3;
+    const FreeSpace<VoxelMap> space{m, volume, lat};
+    const auto u1 = excov::select_goal(space, a, o, sc, qs);
+    ASSERT_FALSE(u1.goal) << "seed " << seed;
+    ASSERT_TRUE(u1.search_complete);
+    // The reference: every reachable state but a, by the naive costs.
+    const auto ref = fixed_point(m, volume, a);
+    const auto all = excov::select_coverage_goal_among(space, o, static_cast<std::uint32_t>(ref.size()), min_faces, seed, sc, qs);
+    std::optional<LatticeState> best;
+    double best_u = 0;
+    std::uint64_t best_cost = 0;
+    for (const auto& [s, c] : ref) {  // key order
+      if (s == a) continue;
+      const auto cov = excov::coverage_gain(m, t, s, qs);
+      if (!cov || cov.value() < min_faces || cov.value() == 0) continue;
+      const double u = cov.value() * std::exp(-o.lambda_per_s * static_cast<double>(c) / 1000.0);
+      if (!best || u > best_u || (u == best_u && c < best_cost)) best = s, best_u = u, best_cost = c;
+    }
+    ASSERT_EQ(all.goal.has_value(), best.has_value()) << "seed " << seed;
+    if (best) {
+      EXPECT_EQ(*all.goal, *best) << "seed " << seed;
+      EXPECT_EQ(all.utility, best_u);
+      EXPECT_EQ(all.cost_ms, best_cost);
+      ++goals;
+    }
+    EXPECT_EQ(all.states_settled, ref.size());
+    // A few sampled: the same draw from the reused search as from a fresh one.
+    for (const std::uint32_t samples : {1u, 5u, 40u}) {
+      const auto reused = excov::select_coverage_goal_among(space, o, samples, min_faces, seed + samples, sc, qs);
+      const auto again = excov::select_coverage_goal(space, a, o, samples, min_faces, seed + samples, fresh_sc, qs);
+      ASSERT_EQ(reused.goal.has_value(), again.goal.has_value()) << "seed " << seed << " samples " << samples;
+      if (reused.goal) {
+        EXPECT_EQ(*reused.goal, *again.goal);
+        EXPECT_EQ(reused.utility, again.utility);
+        EXPECT_EQ(reused.gain, again.gain);
+      }
+      EXPECT_EQ(reused.gain_queries, std::min<std::size_t>(samples, ref.size() - 1));
+    }
+  }
+  EXPECT_GT(goals, 0u);  // the comparison is not of empty choices
+}
+
 TEST(GoalSelection, NothingLeftToExploreStops) {
   // A closed, fully known room: no frontier voxel, so no goal.
   const auto& lat = fx().lattice;

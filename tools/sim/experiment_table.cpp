@@ -125,7 +125,6 @@ Curve csv_columns(const std::string& file, const std::string& header, int cx, in
   return c;
 }
 
-constexpr const char* kReplansHeader = "replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step";
 constexpr const char* kStepsHeader = "step,x,y,z,yaw,path_m,faces_observed,";
 
 double mean(const std::vector<double>& v) {
@@ -169,7 +168,7 @@ std::vector<PlannerResult> read_table_results(const TableSpec& spec) {
       if (j.planner != p) continue;
       const std::string dir = job_dir(spec, j);
       pr.runs.push_back(parse_run_csv(read_text_file(dir + "/run.csv"), dir + "/run.csv"));
-      const auto t = csv_columns(dir + "/replans.csv", kReplansHeader, 6, 6).y;  // total_ms
+      const auto t = csv_columns(dir + "/replans.csv", kReplansCsvHeader, 6, 6).y;  // total_ms
       pr.replan_ms.insert(pr.replan_ms.end(), t.begin(), t.end());
     }
     out.push_back(std::move(pr));
@@ -270,7 +269,7 @@ std::vector<std::pair<std::string, std::string>> write_table_pictures(const Tabl
       const Curve steps = csv_columns(d + "/steps.csv", kStepsHeader, 5, 6);  // path_m, faces_observed
       const double denom = r.observable_faces ? static_cast<double>(r.observable_faces) : static_cast<double>(r.exposed_faces);
       for (std::size_t k = 0; k < steps.x.size(); ++k) c.xy.emplace_back(steps.x[k], 100.0 * steps.y[k] / std::max(1.0, denom));
-      const Curve times = csv_columns(d + "/replans.csv", kReplansHeader, 8, 6);  // step, total_ms
+      const Curve times = csv_columns(d + "/replans.csv", kReplansCsvHeader, 8, 6);  // step, total_ms
       for (std::size_t k = 0; k < times.x.size(); ++k) t.xy.emplace_back(times.x[k], times.y[k]);
       cov.push_back(std::move(c));
       plan.push_back(std::move(t));

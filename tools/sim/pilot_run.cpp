@@ -249,11 +249,13 @@ std::string to_json(const RunReport& r) {
 
 std::string to_replans_csv(const RunReport& r) {
   std::ostringstream o;
-  o << "replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step\n";
+  o << kReplansCsvHeader << "\n";
   for (std::size_t i = 0; i < r.timings.size(); ++i) {
     const auto& t = r.timings[i];
     o << i << "," << t.goal_ms << "," << t.sampling_ms << "," << t.weights_ms << "," << t.costs_ms << "," << t.solve_ms << ","
-      << t.total_ms << "," << t.solver << "," << (i < r.replan_steps.size() ? std::to_string(r.replan_steps[i]) : "") << "\n";
+      << t.total_ms << "," << t.solver << "," << (i < r.replan_steps.size() ? std::to_string(r.replan_steps[i]) : "") << ","
+      << t.finish_ms << "," << t.settled << "," << t.candidates << "," << t.gain_queries << "," << t.gain_lookups << ","
+      << t.gain_skipped << "\n";
   }
   return o.str();
 }

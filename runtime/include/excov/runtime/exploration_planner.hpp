@@ -74,7 +74,12 @@ struct ReplanTrace {
 // shortest path).
 struct ReplanTiming {
   double goal_ms = 0, sampling_ms = 0, weights_ms = 0, costs_ms = 0, solve_ms = 0, total_ms = 0;
+  // The part of goal_ms spent choosing a finishing goal (after U1 found none).
+  double finish_ms = 0;
   std::string solver;  // "shortest", "heuristic" or the second solver's name
+  // The U1 selection's work: states settled, candidates reached, I(s)
+  // evaluated, taken from the cache, and ruled out by the bound.
+  std::size_t settled = 0, candidates = 0, gain_queries = 0, gain_lookups = 0, gain_skipped = 0;
 };
 
 class ExplorationPlanner {
@@ -119,13 +124,22 @@ class ExplorationPlanner {
     gain_queries_ += g.gain_queries;
     gain_lookups_ += g.gain_lookups;
     gain_skipped_ += g.gain_skipped;
+    ReplanTiming timing;
+    timing.settled = g.states_settled;
+    timing.candidates = g.candidates_seen;
+    timing.gain_queries = g.gain_queries;
+    timing.gain_lookups = g.gain_lookups;
+    timing.gain_skipped = g.gain_skipped;
     finishing_ = false;
     if (!g.goal && options_.path == PathRule::kCoverage && options_.finish_samples) {
-      g = select_coverage_goal(space, state, go, options_.finish_samples, options_.finish_min_faces,
-                               options_.coverage.seed + 0x5EED + replans_, search_, queries_);
+      const auto t1 = std::chrono::steady_clock::now();
+      // U1 found no goal, so its search is whole: sample from it.
+      const std::uint64_t seed = options_.coverage.seed + 0x5EED + replans_;
+      g = g.search_complete ? select_coverage_goal_among(space, go, options_.finish_samples, options_.finish_min_faces, seed, search_, queries_)
+                            : select_coverage_goal(space, state, go, options_.finish_samples, options_.finish_min_faces, seed, search_, queries_);
       finishing_ = g.goal.has_value();
+      timing.finish_ms = detail::ms_since(t1);
     }
-    ReplanTiming timing;
     timing.goal_ms = detail::ms_since(t0);
     timing.solver = "shortest";
     ++replans_;

@@ -85,6 +85,10 @@ struct GoalChoice {
   std::size_t gain_skipped = 0;      // candidates GoalOptions::bound ruled out unevaluated
   std::size_t candidates_seen = 0;   // candidate states the search reached
   std::size_t states_settled = 0;
+  // The search was never stopped early: the SearchScratch holds every state
+  // within GoalOptions::max_cost_ms, as dijkstra() alone would leave it
+  // (select_coverage_goal_among can reuse it). True whenever no goal is found.
+  bool search_complete = false;
 };
 
 // How far (Chebyshev, voxels) a frontier voxel may be from a candidate's
@@ -141,10 +145,11 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
   // are usually settled close together, so this saves most re-tests).
   std::optional<VoxelKey> last_pos;
   bool last_near = false;
+  best.search_complete = true;
   dijkstra(space, a, o.max_cost_ms, search_scratch, [&](const SearchNode& n) {
     ++best.states_settled;
     const double discount = std::exp(-o.lambda_per_s * static_cast<double>(n.cost) / 1000.0);
-    if (lazy && best.goal && max_gain * discount < best.utility) return false;
+    if (lazy && best.goal && max_gain * discount < best.utility) return best.search_complete = false;
     if (n.parent == SearchNode::kNoParent) return true;  // a: the MAV has just looked from there
     if (o.looked_from && o.looked_from->count(n.state)) return true;
     if (!last_pos || *last_pos != n.state.position) {
@@ -180,7 +185,8 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
       best.gain = gain.value();
       best.cost_ms = n.cost;
     }
-    return o.rule != GoalRule::kNearest;  // the nearest: the first one found
+    // The nearest: the first one found.
+    return best.search_complete = o.rule != GoalRule::kNearest;
   });
   return best;
 }
@@ -206,23 +212,29 @@ GoalChoice select_goal_exhaustive(const FreeSpace<M>& space, LatticeState a, con
 // reachable within o.max_cost_ms, the one maximising
 // C(s|S) exp(-lambda l_min(a, s)) with C(s|S) >= min_faces. `gain` of the
 // choice holds C(goal|S). States looked from are no candidates.
+// select_coverage_goal_among does the same from a search already made
+// (`settled`: dijkstra from a within o.max_cost_ms, say a select_goal whose
+// GoalChoice::search_complete is set), which saves the second search when
+// U1 has just found no goal.
 template <OccupancyMap M>
-GoalChoice select_coverage_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, std::uint32_t samples,
-                                std::uint32_t min_faces, std::uint64_t seed, SearchScratch& search_scratch,
-                                QueryScratch& query_scratch) {
+GoalChoice select_coverage_goal_among(const FreeSpace<M>& space, const GoalOptions& o, std::uint32_t samples,
+                                      std::uint32_t min_faces, std::uint64_t seed, const SearchScratch& settled,
+                                      QueryScratch& query_scratch) {
   GoalChoice best;
-  dijkstra(space, a, o.max_cost_ms, search_scratch);
+  // Positions in the settle order (node indices are discovery order).
+  const std::vector<std::uint32_t>& order = settled.settled_order();
   std::vector<std::uint32_t> pool;
-  for (const std::uint32_t n : search_scratch.settled_order()) {
-    const SearchNode& node = search_scratch.node(n);
+  for (std::uint32_t k = 0; k < order.size(); ++k) {
+    const SearchNode& node = settled.node(order[k]);
     if (node.parent == SearchNode::kNoParent || (o.looked_from && o.looked_from->count(node.state))) continue;
-    pool.push_back(n);
+    pool.push_back(k);
   }
-  best.states_settled = search_scratch.settled_order().size();
+  best.states_settled = order.size();
+  best.search_complete = true;
   detail::sample_without_replacement(pool, samples, seed);
-  std::sort(pool.begin(), pool.end());  // settle order: ties go to the cheaper state
-  for (const std::uint32_t n : pool) {
-    const SearchNode& node = search_scratch.node(n);
+  std::sort(pool.begin(), pool.end());  // settle order: ties go to the cheaper state, then the lower key
+  for (const std::uint32_t k : pool) {
+    const SearchNode& node = settled.node(order[k]);
     ++best.candidates_seen;
     const auto c = coverage_gain(space.map, space.lattice.tables(), node.state, query_scratch);
     ++best.gain_queries;
@@ -237,6 +249,14 @@ GoalChoice select_coverage_goal(const FreeSpace<M>& space, LatticeState a, const
     }
   }
   return best;
+}
+
+template <OccupancyMap M>
+GoalChoice select_coverage_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, std::uint32_t samples,
+                                std::uint32_t min_faces, std::uint64_t seed, SearchScratch& search_scratch,
+                                QueryScratch& query_scratch) {
+  dijkstra(space, a, o.max_cost_ms, search_scratch);
+  return select_coverage_goal_among(space, o, samples, min_faces, seed, search_scratch, query_scratch);
 }
 
 }  // namespace excov
