@@ -155,6 +155,7 @@ TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
       plain.cache_gains = false;
       plain.cache_edges = false;
       plain.bound_gains = false;
+      plain.cache_frontier = false;
       excov::ExplorationPlanner cached(lat, po), uncached(lat, plain);
       // Two maps built by the same scans: the planners write S into theirs.
       excov::VoxelMap m1(fx().tables.voxel_size_um()), m2(fx().tables.voxel_size_um());

@@ -117,7 +117,8 @@ struct RunArgs {
   excov::sim::LoadOptions lo;
   std::vector<double> start, box;
   std::uint32_t office_seed = 1;
-  bool no_bound = false, quiet = false, no_gain_cache = false, no_edge_cache = false, no_gain_bound = false;
+  bool no_bound = false, quiet = false, no_gain_cache = false, no_edge_cache = false, no_gain_bound = false,
+       no_frontier_cache = false;
   std::string bound_cache, solver = "heuristic", instances_dir;
   excov::PlannerOptions planner;
   double time_limit_s = 3;
@@ -207,6 +208,8 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
                 "evaluate I(s) of every candidate the lazy order reaches, even where its bound cannot win (for benchmarks: the "
                 "choices are the same)");
   run->add_flag("--no-edge-cache", a.no_edge_cache, "check every swath afresh at each replan (for benchmarks: the choices are the same)");
+  run->add_flag("--no-frontier-cache", a.no_frontier_cache,
+                "test each candidate position for frontier voxels voxel by voxel, not through the per-block counts (for benchmarks: the choices are the same)");
   run->add_flag("--no-bound", a.no_bound, "skip the observable-faces upper bound (it renders every reachable lattice state once)");
   run->add_option("--bound-cache", a.bound_cache,
                   "reuse the upper bound from this file when it is of the same world, start, volume and config, else compute "
@@ -336,6 +339,7 @@ std::unique_ptr<excov::sim::Pilot> make_pilot(const RunArgs& a, const RunSetup& 
   po.trace = true;
   po.cache_gains = !a.no_gain_cache;
   po.cache_edges = !a.no_edge_cache;
+  po.cache_frontier = !a.no_frontier_cache;
   po.bound_gains = !a.no_gain_bound;
   if (name == "coverage" && a.solver == "cbc") po.coverage.solver = excov::sim::cbc_solver(a.time_limit_s), po.coverage.solver_name = "cbc";
   if (!a.instances_dir.empty()) {

@@ -56,6 +56,9 @@ struct PlannerOptions {
   // The same for edge usability (edge_cache.hpp), which the searches check
   // swath voxel by swath voxel: the largest part of a late replan.
   bool cache_edges = true;
+  // The same for the frontier voxels near each position (frontier_index.hpp),
+  // the candidate test of goal selection.
+  bool cache_frontier = true;
 };
 
 // One replan in detail, for pictures (paper Figs. 2 and 4).
@@ -113,6 +116,7 @@ class ExplorationPlanner {
     go.looked_from = &looked_;
     if (options_.cache_gains) go.gains = &caches_.gains;
     if (options_.bound_gains) go.bound = &caches_.bounds;
+    if (options_.cache_frontier) go.frontier = &caches_.frontier;
     const bool tracing = options_.trace;
     if (tracing) {
       trace_ = {};

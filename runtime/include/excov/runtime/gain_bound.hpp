@@ -25,6 +25,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "excov/runtime/detail/block_id.hpp"
 #include "excov/runtime/detail/hashed_bytes.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "excov/runtime/occupancy_map.hpp"
@@ -113,17 +114,8 @@ class GainBound {
   static VoxelKey block_of_voxel(VoxelKey k) {
     return {k.x >> kBlockVoxelShift, k.y >> kBlockVoxelShift, k.z >> kBlockVoxelShift};
   }
-  // Block coordinates lie within +-2^16 (keys within +-2^20): 20 bits each.
-  static std::uint64_t pack(VoxelKey b) {
-    constexpr std::int32_t kBias = 1 << 19;
-    return (std::uint64_t(std::uint32_t(b.z + kBias)) << 40) | (std::uint64_t(std::uint32_t(b.y + kBias)) << 20) |
-           std::uint64_t(std::uint32_t(b.x + kBias));
-  }
-  static VoxelKey unpack(std::uint64_t id) {
-    constexpr std::int32_t kBias = 1 << 19;
-    constexpr std::uint64_t m = (1u << 20) - 1;
-    return {std::int32_t(id & m) - kBias, std::int32_t((id >> 20) & m) - kBias, std::int32_t((id >> 40) & m) - kBias};
-  }
+  static std::uint64_t pack(VoxelKey b) { return detail::pack_block(b); }
+  static VoxelKey unpack(std::uint64_t id) { return detail::unpack_block(id); }
 
   const Phase& phase(LatticeState s) {
     const std::size_t k = s.yaw.value() * kPhases + std::size_t((s.position.z & 3) << 4 | (s.position.y & 3) << 2 | (s.position.x & 3));

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "excov/runtime/detail/split_mix.hpp"
+#include "excov/runtime/frontier_index.hpp"
 #include "excov/runtime/gain_bound.hpp"
 #include "excov/runtime/gain_cache.hpp"
 #include "excov/runtime/lattice_search.hpp"
@@ -73,6 +74,9 @@ struct GoalOptions {
   // I(s) cannot beat the best (the trace lists it, marked `bounded`); the
   // owner keeps it exact like `gains`. Optional.
   GainBound* bound = nullptr;
+  // When set, the candidate test reads frontier voxels from here instead of
+  // the map (the same answers); the owner keeps it exact like `gains`. Optional.
+  FrontierIndex* frontier = nullptr;
 };
 
 struct GoalChoice {
@@ -154,7 +158,8 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     if (o.looked_from && o.looked_from->count(n.state)) return true;
     if (!last_pos || *last_pos != n.state.position) {
       last_pos = n.state.position;
-      last_near = near_frontier(space.map, n.state.position, reach, space.volume, cells);
+      last_near = o.frontier ? o.frontier->near(space.map, n.state.position, reach, space.volume)
+                             : near_frontier(space.map, n.state.position, reach, space.volume, cells);
     }
     if (!last_near) return true;
     ++best.candidates_seen;

@@ -1,6 +1,7 @@
 // What a planner keeps between replans: I(s) per state (GainCache), the
-// unknown voxels per cell behind the bound on I(s) (GainBound) and edge
-// usability per state (EdgeCache). Each is exact as long as every change
+// unknown voxels per cell behind the bound on I(s) (GainBound), edge
+// usability per state (EdgeCache) and the frontier voxels per block
+// (FrontierIndex). Each is exact as long as every change
 // of the map's labels is reported here: after each scan, map_observed()
 // (from the map itself when it tracks its label changes, as VoxelMap does;
 // else everything within the camera's range + 0.5 m of the scan's state),
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "excov/runtime/edge_cache.hpp"
+#include "excov/runtime/frontier_index.hpp"
 #include "excov/runtime/gain_bound.hpp"
 #include "excov/runtime/gain_cache.hpp"
 #include "excov/runtime/lattice.hpp"
@@ -42,17 +44,19 @@ class PlannerCaches {
   // The map's labels may have changed inside `box`.
   void map_changed(const KeyBox& box) { invalidate(std::span<const KeyBox>(&box, 1)); }
 
-  [[nodiscard]] std::size_t bytes() const { return gains.bytes() + bounds.bytes() + edges.bytes(); }
+  [[nodiscard]] std::size_t bytes() const { return gains.bytes() + bounds.bytes() + edges.bytes() + frontier.bytes(); }
 
   GainCache gains;
   GainBound bounds;
   EdgeCache edges;
+  FrontierIndex frontier;
 
  private:
   void invalidate(std::span<const KeyBox> changed) {
     gains.invalidate(changed);
     bounds.invalidate(changed);
     edges.invalidate(changed);
+    frontier.invalidate(changed);
   }
 
   static constexpr std::uint64_t kScanMarginUm = 500000;  // the camera's offset and the sensor model's band
