@@ -285,10 +285,27 @@ TEST(GoalSelection, FinishingGoalIsTheBestSampledCoverageAndReusesTheU1Search) {
   excov::SearchScratch sc, fresh_sc;
   excov::QueryScratch qs(t);
   std::size_t goals = 0;
-  for (const std::uint32_t seed : excov::test::sweep_seeds(8)) {
-    VoxelMap m = random_map(seed, map_box, 0.97, 0.03);
+  const auto seeds = excov::test::sweep_seeds(6);
+  for (const std::uint32_t seed : seeds) {
+    // Free, with random full-height pillars (none within 2 voxels of the
+    // start, so that it can move), inside a shell of random occupied voxels
+    // beyond the volume: faces to see, and detours around the pillars.
+    VoxelMap m(t.voxel_size_um());
+    std::mt19937 rng(seed);
+    std::vector<bool> pillar(static_cast<std::size_t>(map_box.max.x - map_box.min.x + 1) * (map_box.max.y - map_box.min.y + 1));
+    for (int y = map_box.min.y; y <= map_box.max.y; ++y)
+      for (int x = map_box.min.x; x <= map_box.max.x; ++x)
+        pillar[static_cast<std::size_t>(y - map_box.min.y) * (map_box.max.x - map_box.min.x + 1) + (x - map_box.min.x)] =
+            std::max(std::abs(x), std::abs(y)) > 2 && rng() % 100 < 4 + seed;
+    for (int z = map_box.min.z; z <= map_box.max.z; ++z)
+      for (int y = map_box.min.y; y <= map_box.max.y; ++y)
+        for (int x = map_box.min.x; x <= map_box.max.x; ++x) {
+          const bool inside = std::abs(x) <= 8 && std::abs(y) <= 8 && z >= -2 && z <= 3;
+          const bool solid = inside ? pillar[static_cast<std::size_t>(y - map_box.min.y) * (map_box.max.x - map_box.min.x + 1) + (x - map_box.min.x)]
+                                    : rng() % 100 < 30;
+          m.set_label({x, y, z}, solid ? Label::kOccupied : Label::kFree);
+        }
     const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
-    m.set_label(a.position, Label::kFree);
     excov::GoalOptions o;
     o.lambda_per_s = 0.1 + 0.05 * seed;
     const std::uint32_t min_faces = seed % 3;
@@ -330,7 +347,7 @@ TEST(GoalSelection, FinishingGoalIsTheBestSampledCoverageAndReusesTheU1Search) {
       EXPECT_EQ(reused.gain_queries, std::min<std::size_t>(samples, ref.size() - 1));
     }
   }
-  EXPECT_GT(goals, 0u);  // the comparison is not of empty choices
+  EXPECT_EQ(goals, seeds.size());  // every map has faces to see: the comparison is not of empty choices
 }
 
 TEST(GoalSelection, NothingLeftToExploreStops) {
