@@ -155,13 +155,14 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     const double discount = std::exp(-o.lambda_per_s * static_cast<double>(n.cost) / 1000.0);
     if (lazy && best.goal && max_gain * discount < best.utility) return best.search_complete = false;
     if (n.parent == SearchNode::kNoParent) return true;  // a: the MAV has just looked from there
-    if (o.looked_from && o.looked_from->count(n.state)) return true;
     if (!last_pos || *last_pos != n.state.position) {
       last_pos = n.state.position;
       last_near = o.frontier ? o.frontier->near(space.map, n.state.position, reach, space.volume)
                              : near_frontier(space.map, n.state.position, reach, space.volume, cells);
     }
     if (!last_near) return true;
+    // After the frontier test, which rules out most states for less than a hash lookup.
+    if (o.looked_from && o.looked_from->count(n.state)) return true;
     ++best.candidates_seen;
     const std::optional<std::uint32_t> cached = o.gains ? o.gains->find(n.state) : std::nullopt;
     if (!cached && lazy && o.bound && frustum_in_range(space.map, t, n.state)) {
