@@ -2,7 +2,8 @@
 # Where a coverage exploration's replanning time goes, at its early, middle
 # and late stages (thirds of its replans): goal selection, sampling (the
 # budget region), weights, costs, solving and the whole replan, median and
-# p95 in milliseconds, from excov-sim's replans.csv. Also the planner's
+# p95 in milliseconds, and the states settled, candidates and I(s) queries
+# of goal selection, from excov-sim's replans.csv. Also the planner's
 # scratch memory. Usage:
 #   tools/bench/bench_replans.sh BUILD_DIR OUT_DIR [excov-sim explore options...]
 # e.g. tools/bench/bench_replans.sh build out/bench-replans --table out/reference.excov --no-bound
@@ -10,17 +11,19 @@ set -eu
 BUILD=$1 OUT=$2
 shift 2
 "$BUILD/tools/excov-sim" explore --planner coverage --out "$OUT" --quiet "$@" > "$OUT.json"
-awk -F, 'NR > 1 { n++; for (i = 2; i <= 7; i++) v[n, i] = $i }
+awk -F, 'NR > 1 { n++; for (i = 2; i <= NF; i++) v[n, i] = $i }
 END {
-  split("goal sampling weights costs solve total", name, " ")
+  # replans.csv columns: the times (ms), then the work of goal selection (counts)
+  nc = split("2 3 4 5 6 7 11 12 13", col, " ")
+  split("goal sampling weights costs solve total settled candidates I(s)", name, " ")
   printf "%-8s %8s", "stage", "replans"
-  for (i = 2; i <= 7; i++) printf " %18s", name[i - 1] " med/p95"
+  for (c = 1; c <= nc; c++) printf " %18s", name[c] " med/p95"
   printf "\n"
   for (st = 0; st < 3; st++) {
     lo = int(st * n / 3) + 1; hi = int((st + 1) * n / 3)
     printf "%-8s %8d", (st == 0 ? "early" : st == 1 ? "middle" : "late"), hi - lo + 1
-    for (i = 2; i <= 7; i++) {
-      m = 0
+    for (c = 1; c <= nc; c++) {
+      i = col[c]; m = 0
       for (k = lo; k <= hi; k++) a[++m] = v[k, i] + 0
       # insertion sort (a few hundred values)
       for (x = 2; x <= m; x++) { t = a[x]; y = x - 1; while (y > 0 && a[y] > t) { a[y + 1] = a[y]; y-- } a[y + 1] = t }
