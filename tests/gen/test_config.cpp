@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "config.hpp"
 #include "provenance.hpp"
@@ -35,6 +38,17 @@ void expect_error(const std::string& yaml, std::initializer_list<const char*> pa
   for (const char* p : parts) EXPECT_NE(e.find(p), std::string::npos) << "missing '" << p << "' in: " << e;
 }
 
+// Every config shipped in data/configs/ (a new one is checked without
+// editing a list here), in name order.
+std::vector<std::string> shipped_configs() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(EXCOV_SOURCE_DIR) + "/data/configs"))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  if (out.size() < 4) throw std::logic_error("test setup: data/configs/ should hold at least the four shipped configs");
+  return out;
+}
+
 }  // namespace
 
 TEST(Config, TinyAndShippedConfigsParse) {
@@ -43,8 +57,8 @@ TEST(Config, TinyAndShippedConfigsParse) {
   EXPECT_DOUBLE_EQ(c.camera.coverage_far, 0.8);
   EXPECT_EQ(c.lattice_voxels(), 1);
   EXPECT_EQ(c.yaws.count, 16);
-  for (const char* f : {"reference.yaml", "stereo-752x480.yaml", "statue.yaml"})
-    EXPECT_NO_THROW(excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/" + f)) << f;
+  for (const std::string& f : shipped_configs())
+    EXPECT_NO_THROW(excov::gen::load_config(f)) << f;
 }
 
 TEST(Config, ErrorNamesLineFieldExpectedAndActual) {
@@ -114,8 +128,8 @@ TEST(Config, MissingFile) {
 }
 
 TEST(Config, CanonicalYamlRoundTrips) {
-  for (const char* f : {"reference.yaml", "stereo-752x480.yaml", "statue.yaml"}) {
-    const auto a = excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/" + f);
+  for (const std::string& f : shipped_configs()) {
+    const auto a = excov::gen::load_config(f);
     const auto y = excov::gen::config_to_yaml(a);
     const auto b = parse_config(y, "roundtrip");
     EXPECT_EQ(excov::gen::config_to_yaml(b), y) << f;
@@ -183,8 +197,8 @@ TEST(Config, PlannerDefaults) {
   EXPECT_DOUBLE_EQ(p.replan_fraction, 0.5);
   EXPECT_EQ(p.min_gain, 0);
   EXPECT_EQ(p.seed, 1u);
-  for (const char* f : {"reference.yaml", "stereo-752x480.yaml", "statue.yaml"}) {  // they spell out the defaults
-    const auto s = excov::gen::load_config(std::string(EXCOV_SOURCE_DIR) + "/data/configs/" + f).planner;
+  for (const std::string& f : shipped_configs()) {  // they spell out the defaults
+    const auto s = excov::gen::load_config(f).planner;
     EXPECT_DOUBLE_EQ(s.lambda_per_s, p.lambda_per_s) << f;
     EXPECT_DOUBLE_EQ(s.kappa, p.kappa) << f;
     EXPECT_EQ(s.samples, p.samples) << f;
