@@ -229,6 +229,8 @@ excov_test(test_sensor sim/test_sensor.cpp)
 target_link_libraries(test_sensor PRIVATE excov_sim_lib)
 excov_test(test_metric sim/test_metric.cpp)
 target_link_libraries(test_metric PRIVATE excov_sim_lib)
+excov_test(test_results_table sim/test_results_table.cpp)
+target_link_libraries(test_results_table PRIVATE excov_sim_lib)
 # The simulator tests that fly the reference config map one table file,
 # written once by excov-gen (support/built_tables.hpp, reference_tables()),
 # instead of each test process spending ~10 s building it.

@@ -191,8 +191,12 @@ ResultsTable results_table(const std::vector<PlannerResult>& results) {
     const auto wall = each(p, [](const RunSummary& r) { return r.run_s; });
     // One run has no standard deviation: its cell stays empty.
     auto sd = [](const std::vector<double>& v) { return v.size() < 2 ? std::string() : fixed(stdev(v), 1); };
+    // Without the upper bound (--no-bound) the share of observable faces is
+    // not known: its cells stay empty rather than read 0.
+    const bool bound = !p.runs.empty() && std::all_of(p.runs.begin(), p.runs.end(), [](const RunSummary& r) { return r.observable_faces > 0; });
     t.rows.push_back({p.planner, std::to_string(p.runs.size()), fixed(mean(path), 1), sd(path), fixed(mean(exposed), 1),
-                      sd(exposed), fixed(mean(observable), 1), sd(observable), fixed(mean(known), 1), sd(known),
+                      sd(exposed), bound ? fixed(mean(observable), 1) : std::string(), bound ? sd(observable) : std::string(),
+                      fixed(mean(known), 1), sd(known),
                       std::to_string(p.collisions()), fixed(mean(replans), 1),
                       fixed(quantile(p.replan_ms, 0.5), 1), fixed(quantile(p.replan_ms, 0.95), 1), fixed(mean(compute), 1),
                       fixed(mean(wall), 1)});
@@ -300,7 +304,10 @@ std::string results_markdown(const ResultsTable& t, const std::vector<PlannerRes
       << pm(r[8], r[9]) << " | " << r[10] << " | " << r[11] << " | " << r[12] << " | " << r[13] << " | " << r[14] << " | " << r[15]
       << " |\n";
   o << "\nMean ± sample standard deviation over the runs (the mean alone for one run); planning time per replan pooled over all runs of a planner; compute: "
-       "the planner's time per run; run: the whole simulated run (rendering, mapping, metric, planning) on one core.\n\n";
+       "the planner's time per run; run: the whole simulated run (rendering, mapping, metric, planning) on one core.";
+  if (std::any_of(t.rows.begin(), t.rows.end(), [](const auto& r) { return r[6].empty(); }))
+    o << " An empty % of observable faces: the upper bound was not computed (--no-bound).";
+  o << "\n\n";
   o << "The paper's Table I, **measured on another world and simulator** (v-rep office, 10 runs each):\n\n"
        "| planner | path length (m) | % faces observed |\n| --- | ---: | ---: |\n"
        "| frontier | 98.4 | 74.1 |\n| gain (U1 goal, shortest path) | 112.0 | 79.0 |\n| coverage (U1 goal, coverage path) | 136.1 | "
