@@ -125,9 +125,6 @@ class ExplorationPlanner {
       go.trace = &trace_.candidates;
     }
     GoalChoice g = select_goal(space, state, go, search_, queries_);
-    gain_queries_ += g.gain_queries;
-    gain_lookups_ += g.gain_lookups;
-    gain_skipped_ += g.gain_skipped;
     ReplanTiming timing;
     timing.settled = g.states_settled;
     timing.candidates = g.candidates_seen;
@@ -137,10 +134,9 @@ class ExplorationPlanner {
     finishing_ = false;
     if (!g.goal && options_.path == PathRule::kCoverage && options_.finish_samples) {
       const auto t1 = std::chrono::steady_clock::now();
-      // U1 found no goal, so its search is whole: sample from it.
-      const std::uint64_t seed = options_.coverage.seed + 0x5EED + replans_;
-      g = g.search_complete ? select_coverage_goal_among(space, go, options_.finish_samples, options_.finish_min_faces, seed, search_, queries_)
-                            : select_coverage_goal(space, state, go, options_.finish_samples, options_.finish_min_faces, seed, search_, queries_);
+      // U1 found no goal, so its search ran whole (GoalChoice::search_complete): sample from it.
+      g = select_coverage_goal_among(space, go, options_.finish_samples, options_.finish_min_faces,
+                                     options_.coverage.seed + 0x5EED + replans_, search_, queries_);
       finishing_ = g.goal.has_value();
       timing.finish_ms = detail::ms_since(t1);
     }
@@ -210,11 +206,17 @@ class ExplorationPlanner {
   [[nodiscard]] const GoalChoice& last_choice() const { return last_; }
   // Over all replans' goal selections: I(s) evaluated, taken from the cache,
   // and not needed (the candidate's bound could not win).
-  [[nodiscard]] std::size_t gain_queries_total() const { return gain_queries_; }
-  [[nodiscard]] std::size_t gain_lookups_total() const { return gain_lookups_; }
-  [[nodiscard]] std::size_t gain_skipped_total() const { return gain_skipped_; }
+  [[nodiscard]] std::size_t gain_queries_total() const { return total(&ReplanTiming::gain_queries); }
+  [[nodiscard]] std::size_t gain_lookups_total() const { return total(&ReplanTiming::gain_lookups); }
+  [[nodiscard]] std::size_t gain_skipped_total() const { return total(&ReplanTiming::gain_skipped); }
 
  private:
+  // A count of the replans' goal selections, summed over the run.
+  [[nodiscard]] std::size_t total(std::size_t ReplanTiming::*count) const {
+    std::size_t n = 0;
+    for (const ReplanTiming& t : timings_) n += t.*count;
+    return n;
+  }
   template <OccupancyMap M>
   bool needs_replan(const FreeSpace<M>& space, LatticeState state) {
     if (!goal_ || step_ >= path_.size() || state == *goal_) return true;
@@ -241,7 +243,6 @@ class ExplorationPlanner {
   std::uint32_t goal_gain_ = 0;
   GoalChoice last_;
   std::size_t replans_ = 0;
-  std::size_t gain_queries_ = 0, gain_lookups_ = 0, gain_skipped_ = 0;
   bool finishing_ = false;  // the current goal is a coverage goal (its value is C, not I)
   std::vector<ReplanTiming> timings_;
   CoverageScratch coverage_scratch_;

@@ -15,8 +15,8 @@
 #pragma once
 
 #include <algorithm>
-#include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -40,10 +40,9 @@ class FrontierIndex {
   // A call with another volume than the last starts afresh.
   template <OccupancyMap M>
   bool near(const M& map, VoxelKey p, std::int32_t reach, const KeyBox& volume) {
-    if (!has_volume_ || !(volume.min == volume_.min && volume.max == volume_.max)) {
+    if (volume_ != volume) {
       blocks_.clear();
       volume_ = volume;
-      has_volume_ = true;
     }
     // Frontier voxels lie in the volume: clip the query to it.
     const KeyBox q{{std::max(p.x - reach, volume.min.x), std::max(p.y - reach, volume.min.y), std::max(p.z - reach, volume.min.z)},
@@ -125,9 +124,9 @@ class FrontierIndex {
       for (std::int32_t y = 0; y < kEdge; ++y)
         for (std::int32_t x = 0; x < kEdge; ++x) {
           bool frontier = false;
-          if (label(x, y, z) == Label::kFree && volume_.contains(o + VoxelKey{x, y, z}))
+          if (label(x, y, z) == Label::kFree && volume_->contains(o + VoxelKey{x, y, z}))
             for (const auto& d : step)
-              if (label(x + d[0], y + d[1], z + d[2]) == Label::kUnknown && volume_.contains(o + VoxelKey{x + d[0], y + d[1], z + d[2]})) {
+              if (label(x + d[0], y + d[1], z + d[2]) == Label::kUnknown && volume_->contains(o + VoxelKey{x + d[0], y + d[1], z + d[2]})) {
                 frontier = true;
                 break;
               }
@@ -141,8 +140,7 @@ class FrontierIndex {
 
   std::unordered_map<std::uint64_t, Block> blocks_;
   std::vector<std::uint8_t> cells_;  // scratch: one block and its shell
-  KeyBox volume_{};
-  bool has_volume_ = false;
+  std::optional<KeyBox> volume_;  // the volume the counts are of
 };
 
 }  // namespace excov

@@ -72,11 +72,11 @@ class GainBound {
       const std::uint64_t n = std::uint64_t(hi.x - lo.x + 1) * std::uint64_t(hi.y - lo.y + 1) * std::uint64_t(hi.z - lo.z + 1);
       if (n > blocks_.size()) {  // a large region: walk the stored blocks instead
         const KeyBox bb{lo, hi};
-        std::erase_if(blocks_, [&](const auto& kv) { return bb.contains(unpack(kv.first)); });
+        std::erase_if(blocks_, [&](const auto& kv) { return bb.contains(detail::unpack_block(kv.first)); });
       } else {
         for (std::int32_t z = lo.z; z <= hi.z; ++z)
           for (std::int32_t y = lo.y; y <= hi.y; ++y)
-            for (std::int32_t x = lo.x; x <= hi.x; ++x) blocks_.erase(pack({x, y, z}));
+            for (std::int32_t x = lo.x; x <= hi.x; ++x) blocks_.erase(detail::pack_block({x, y, z}));
       }
     }
   }
@@ -114,9 +114,6 @@ class GainBound {
   static VoxelKey block_of_voxel(VoxelKey k) {
     return {k.x >> kBlockVoxelShift, k.y >> kBlockVoxelShift, k.z >> kBlockVoxelShift};
   }
-  static std::uint64_t pack(VoxelKey b) { return detail::pack_block(b); }
-  static VoxelKey unpack(std::uint64_t id) { return detail::unpack_block(id); }
-
   const Phase& phase(LatticeState s) {
     const std::size_t k = s.yaw.value() * kPhases + std::size_t((s.position.z & 3) << 4 | (s.position.y & 3) << 2 | (s.position.x & 3));
     Phase& p = phases_[k];
@@ -147,7 +144,7 @@ class GainBound {
   // no frustum a query accepts, and more can only loosen the bound).
   template <OccupancyMap M>
   const std::uint8_t* unknown_counts(const M& map, VoxelKey b) {
-    const std::uint64_t id = pack(b);
+    const std::uint64_t id = detail::pack_block(b);
     if (const auto it = blocks_.find(id); it != blocks_.end()) return it->second.data();
     constexpr std::int32_t n = 1 << kBlockVoxelShift;
     const VoxelKey o{b.x * n, b.y * n, b.z * n};

@@ -32,6 +32,7 @@ struct KeyBox {
   }
   [[nodiscard]] constexpr KeyBox hull(VoxelKey k) const { return hull(KeyBox{k, k}); }
   // Whether the two boxes share a key.
+  constexpr bool operator==(const KeyBox&) const = default;
   [[nodiscard]] constexpr bool meets(const KeyBox& o) const {
     return min.x <= o.max.x && max.x >= o.min.x && min.y <= o.max.y && max.y >= o.min.y && min.z <= o.max.z && max.z >= o.min.z;
   }
