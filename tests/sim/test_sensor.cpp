@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 
@@ -201,6 +202,39 @@ TEST(DepthCamera, JumpingOverClearCubesGivesTheStepwiseDepthBitForBit) {
       }
     }
   EXPECT_GT(hits, compared / 4);  // most rays end on something: the comparison is not of misses only
+}
+
+TEST(DepthCamera, PixelStepMeasuresItsGridAsTheFullImageAndNothingElse) {
+  // Steps 2, 3 and 7 (7 and 3 do not divide the 640 x 480 image, and 7 not the
+  // two threads' 240-row halves: the second half's first row is 245), from a
+  // state beside a wall in the office: a kept pixel holds the full image's
+  // depth bit for bit, every other pixel is kTooClose, which the integrator
+  // skips.
+  const auto cfg = reference_config();
+  const auto office = excov::sim::make_office({});
+  const excov::sim::Clearance c(office);
+  const auto pose = excov::sim::lattice_camera_pose(cfg, {office.start.x, office.min().y + 4, office.start.z}, 3);
+  const auto full = excov::sim::DepthCamera(cfg).render(c, pose, 2);
+  std::size_t returns = 0;
+  for (int k : {2, 3, 7}) {
+    const excov::sim::DepthCamera cam(cfg, {}, k);
+    EXPECT_EQ(cam.pixel_step(), k);
+    for (unsigned threads : {1u, 2u}) {
+      const auto img = cam.render(c, pose, threads);
+      ASSERT_EQ(img.width, full.width);
+      ASSERT_EQ(img.height, full.height);
+      std::size_t kept = 0;
+      for (int v = 0; v < img.height; ++v)
+        for (int u = 0; u < img.width; ++u) {
+          const float want = u % k == 0 && v % k == 0 ? full.at(u, v) : excov::sim::kTooClose, got = img.at(u, v);
+          ASSERT_EQ(std::memcmp(&want, &got, sizeof want), 0) << "step " << k << ", " << threads << " threads, pixel " << u << "," << v;
+          if (u % k == 0 && v % k == 0) ++kept, returns += std::isfinite(got) && got > 0;
+        }
+      EXPECT_EQ(kept, static_cast<std::size_t>((640 + k - 1) / k) * ((480 + k - 1) / k));
+    }
+  }
+  EXPECT_GT(returns, 0u);  // the wall is in view: kept pixels are not all misses
+  EXPECT_THROW(excov::sim::DepthCamera(cfg, {}, 0), std::invalid_argument);
 }
 
 TEST(DepthCamera, NoiseIsSeededAndGrowsWithDepth) {

@@ -85,6 +85,11 @@ if [ -n "$SIM" ]; then
   grep -q '"observed_faces":0,' "$T/run/report.json" && { echo "FAIL: a run observed nothing"; fails=$((fails + 1)); }
   [ "$(wc -l < "$T/run/steps.csv")" = 10 ]; check "steps.csv: header + 9 states" 0 $?
   head -c 8 "$T/run/coverage.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "coverage picture" 0 $?
+  contains "run report: depth pixel step" "$T/run/report.json" '"depth_pixel_step":1,'
+  "$SIM" run "${R[@]}" --steps 2 --no-bound --depth-step 3 --out "$T/run4" > /dev/null 2> "$T/err"; check "excov-sim run --depth-step 3" 0 $?
+  contains "run report: depth pixel step 3" "$T/run4/report.json" '"depth_pixel_step":3,'
+  "$SIM" run "${R[@]}" --steps 1 --no-bound --depth-step 0 --out "$T/run4" 2> "$T/err"; check "--depth-step 0 is a usage error" 2 $?
+  contains "depth step error names the option" "$T/err" "depth-step"
   "$SIM" run --steps 1 --no-bound --start 0.05 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start in a wall rejected" 4 $?
   contains "start error" "$T/err" "invalid start: the requested start is outside the office or in an occupied voxel"
   "$SIM" run "${R[@]}" --steps 1 --no-bound --start 0.15 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start where the body does not fit rejected" 4 $?

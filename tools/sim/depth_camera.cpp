@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "view_frustum.hpp"
@@ -24,8 +26,10 @@ Eigen::Vector3d camera_centre_voxels(const CameraPose& pose, double voxel_size) 
   return c;
 }
 
-DepthCamera::DepthCamera(const gen::Config& c, DepthNoise noise)
-    : model_(c.camera), range_(gen::depth_range_voxels(c)), far_m_(c.camera.depth_far), noise_(noise) {}
+DepthCamera::DepthCamera(const gen::Config& c, DepthNoise noise, int pixel_step)
+    : model_(c.camera), range_(gen::depth_range_voxels(c)), far_m_(c.camera.depth_far), noise_(noise), step_(pixel_step) {
+  if (pixel_step < 1) throw std::invalid_argument("depth camera pixel step " + std::to_string(pixel_step) + ": must be at least 1");
+}
 
 double trace_depth_voxels_stepwise(const WorldGrid& w, const Eigen::Vector3d& o, const Eigen::Vector3d& dir, double t_max_all) {
   // The grid is the unit lattice, t stays the depth parameter.
@@ -169,8 +173,8 @@ DepthImage DepthCamera::render(const Clearance& c, const CameraPose& pose, unsig
   auto rows = [&](int v0, int v1) {
     std::mt19937 rng(noise_.seed * 2654435761u + frame * 40503u + static_cast<std::uint32_t>(v0));
     std::normal_distribution<double> gauss(0, 1);
-    for (int v = v0; v < v1; ++v)
-      for (int u = 0; u < img.width; ++u) {
+    for (int v = (v0 + step_ - 1) / step_ * step_; v < v1; v += step_)
+      for (int u = 0; u < img.width; u += step_) {
         const std::size_t i = static_cast<std::size_t>(v) * img.width + u;
         const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
         const double t = trace_depth_voxels(c, origin, d, range_.far);

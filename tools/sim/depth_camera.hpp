@@ -52,7 +52,12 @@ struct DepthImage {
 
 class DepthCamera {
  public:
-  DepthCamera(const gen::Config& c, DepthNoise noise = {});
+  // pixel_step k >= 1: measure only the pixels whose row and column are
+  // multiples of k; the others are kTooClose (no information), so the beam
+  // integrator skips them. A k x k coarser depth camera with the same field
+  // of view, k^2 times cheaper to render and integrate; the coverage metric
+  // renders on its own and does not see it.
+  DepthCamera(const gen::Config& c, DepthNoise noise = {}, int pixel_step = 1);
   // One image of the world (its Clearance: build it once per world; the
   // WorldGrid overload builds one per call).
   [[nodiscard]] DepthImage render(const Clearance& w, const CameraPose& pose, unsigned threads = 2,
@@ -62,12 +67,14 @@ class DepthCamera {
   [[nodiscard]] const gen::CameraModel& model() const { return model_; }
   // The depth range in voxel units (the one near-plane rule, gen::DepthRange).
   [[nodiscard]] const gen::DepthRange& range() const { return range_; }
+  [[nodiscard]] int pixel_step() const { return step_; }
 
  private:
   gen::CameraModel model_;
   gen::DepthRange range_;
   double far_m_;  // metres, for the noisy depth
   DepthNoise noise_;
+  int step_;
 };
 
 // Depth of the first occupied voxel along a ray, or 0 when there is none

@@ -192,6 +192,11 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_option("--office-seed", a.office_seed, "procedural office seed (without --load)")->capture_default_str();
   run->add_option("--steps", a.ro.steps, "most moves to fly")->capture_default_str();
   run->add_flag("--noise", a.ro.noise, "Kinect-like depth noise");
+  run->add_option("--depth-step", a.ro.depth_step,
+                  "the depth camera measures every K-th pixel row and column (1: all; 2: a quarter of the beams, about 3x "
+                  "faster runs; the coverage metric is unaffected)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
   run->add_option("--threads", a.ro.threads,
                   table ? "threads for the upper bound (and for rendering with --jobs 1; more jobs render on one thread each)"
                         : "threads for rendering and the upper bound")
@@ -520,6 +525,7 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
         << "- Config: " << a.config_path << " (signature " << sig << ")\n"
         << "- Seeds: " << spec.first_seed << " to " << spec.first_seed + spec.runs - 1
         << (a.ro.noise ? "; Kinect-like depth noise on" : "; exact depth")
+        << (a.ro.depth_step > 1 ? ", measured on every " + std::to_string(a.ro.depth_step) + "-th pixel row and column" : std::string())
         << (spec.seedless.empty() || spec.runs == 1 ? std::string()
                                   : ", so " + join(spec.seedless, " and ") +
                                         ", which draw no random numbers, give the same run for every seed: they are flown once, "

@@ -107,7 +107,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   DepthNoise noise;
   noise.enabled = o.noise;
   noise.seed = o.seed;
-  const DepthCamera camera(config, noise);
+  const DepthCamera camera(config, noise, o.depth_step);
   const Clearance clearance(truth);
   BeamIntegrator integ(camera.model(), BeamModel::from_config(config));
   VoxelMap map(truth.voxel_size_um(), map_limits(config));
@@ -120,6 +120,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   rep.world_fingerprint = truth.fingerprint();
   rep.pilot = pilot.name();
   rep.seed = o.seed;
+  rep.depth_step = o.depth_step;
   rep.config_signature = gen::config_signature(config);
   rep.stop_reason = "step limit";
   VoxelKey pos = truth.start;
@@ -208,7 +209,7 @@ std::string to_json(const RunReport& r) {
   char fp[32];
   std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(r.world_fingerprint));
   o << "{\"world\":" << tools::json_str(r.world) << ",\"world_fingerprint\":\"" << fp << "\",\"pilot\":"
-    << tools::json_str(r.pilot) << ",\"seed\":" << r.seed << ",\"config_signature\":\"" << sig << "\",\"states\":"
+    << tools::json_str(r.pilot) << ",\"seed\":" << r.seed << ",\"depth_pixel_step\":" << r.depth_step << ",\"config_signature\":\"" << sig << "\",\"states\":"
     << r.steps.size() << ",\"exposed_faces\":" << r.exposed_faces << ",\"observed_faces\":" << r.observed_faces
     << ",\"observed_percent\":" << r.observed_percent << ",\"known_free_percent\":" << r.known_free_percent
     << ",\"reachable_states\":" << or_null(r.reachable_states) << ",\"observable_faces\":" << or_null(r.observable_faces)

@@ -29,6 +29,9 @@ struct RunOptions {
   std::size_t steps = 200;  // most moves flown (a planner usually stops by itself before)
   std::uint32_t seed = 1;
   bool noise = false;
+  // The depth camera measures every this-many-th pixel row and column
+  // (DepthCamera's pixel_step; 1: every pixel). The metric is unaffected.
+  int depth_step = 1;
   unsigned threads = 2;
   // Every this many states (0: never), write the depth image and a slice of
   // the map at the MAV's height as PNGs into `snapshot_dir`.
@@ -63,6 +66,7 @@ struct RunReport {
   std::uint64_t world_fingerprint = 0;  // WorldGrid::fingerprint()
   std::uint64_t config_signature = 0;
   std::uint32_t seed = 0;
+  int depth_step = 1;             // RunOptions::depth_step of the run
   std::size_t exposed_faces = 0, observed_faces = 0;
   double observed_percent = 0;
   double known_free_percent = 0;  // reachable free truth voxels the map knows as free
