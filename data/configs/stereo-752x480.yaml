@@ -42,3 +42,5 @@ planner:                      # excov-sim's planner (not table geometry: not in 
   seed: 1                     # sampling seed
   finish_samples: 200         # after exploration, coverage goals from this many sampled states a replan (0: stop, as the paper)
   finish_min_faces: 50        # ... until no sampled state sees this many unobserved good faces
+  far_goals: true             # coverage: after exploration, fly to states that see unknown space from afar (false: the paper)
+  far_min_gain: 50            # ... that see more than this many unknown voxels

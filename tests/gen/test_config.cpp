@@ -197,6 +197,10 @@ TEST(Config, PlannerDefaults) {
   EXPECT_DOUBLE_EQ(p.replan_fraction, 0.5);
   EXPECT_EQ(p.min_gain, 0);
   EXPECT_EQ(p.seed, 1u);
+  EXPECT_EQ(p.finish_samples, 200);
+  EXPECT_EQ(p.finish_min_faces, 50);
+  EXPECT_TRUE(p.far_goals);
+  EXPECT_EQ(p.far_min_gain, 50);
   for (const std::string& f : shipped_configs()) {  // they spell out the defaults
     const auto s = excov::gen::load_config(f).planner;
     EXPECT_DOUBLE_EQ(s.lambda_per_s, p.lambda_per_s) << f;
@@ -207,13 +211,18 @@ TEST(Config, PlannerDefaults) {
     EXPECT_DOUBLE_EQ(s.replan_fraction, p.replan_fraction) << f;
     EXPECT_EQ(s.min_gain, p.min_gain) << f;
     EXPECT_EQ(s.seed, p.seed) << f;
+    EXPECT_EQ(s.finish_samples, p.finish_samples) << f;
+    EXPECT_EQ(s.finish_min_faces, p.finish_min_faces) << f;
+    EXPECT_EQ(s.far_goals, p.far_goals) << f;
+    EXPECT_EQ(s.far_min_gain, p.far_min_gain) << f;
   }
 }
 
 TEST(Config, PlannerValues) {
   const auto p = parse_config(std::string(excov::test::kTinyYaml) +
                                   "planner:\n  lambda: 0.1\n  kappa: 2\n  samples: 1000\n  solver: cbc\n"
-                                  "  time_limit_s: 0.5\n  replan_fraction: 1\n  min_gain: 7\n  seed: 4294967295\n",
+                                  "  time_limit_s: 0.5\n  replan_fraction: 1\n  min_gain: 7\n  seed: 4294967295\n"
+                                  "  finish_samples: 0\n  finish_min_faces: 1\n  far_goals: false\n  far_min_gain: 0\n",
                               "cam.yaml")
                      .planner;
   EXPECT_DOUBLE_EQ(p.lambda_per_s, 0.1);
@@ -224,6 +233,10 @@ TEST(Config, PlannerValues) {
   EXPECT_DOUBLE_EQ(p.replan_fraction, 1);
   EXPECT_EQ(p.min_gain, 7);
   EXPECT_EQ(p.seed, 4294967295u);
+  EXPECT_EQ(p.finish_samples, 0);
+  EXPECT_EQ(p.finish_min_faces, 1);
+  EXPECT_FALSE(p.far_goals);
+  EXPECT_EQ(p.far_min_gain, 0);
   // The closed ends of the ranges, and a partial section keeps the other defaults.
   const auto q = parse_config(std::string(excov::test::kTinyYaml) +
                                   "planner:\n  lambda: 0\n  kappa: 1\n  samples: 1\n  replan_fraction: 0\n  seed: 0\n",
@@ -256,6 +269,8 @@ TEST(Config, PlannerOutOfRange) {
   expect_error(base + "seed: -1\n", {"planner.seed", "[0, 4294967295]", "'-1'"});
   expect_error(base + "seed: 4294967296\n", {"planner.seed", "[0, 4294967295]", "'4294967296'"});
   expect_error(base + "seed: 1.5\n", {"planner.seed", "whole number", "'1.5'"});
+  expect_error(base + "far_min_gain: -1\n", {"planner.far_min_gain", ">= 0", "'-1'"});
+  expect_error(base + "far_goals: sometimes\n", {"planner.far_goals", "true or false", "'sometimes'"});
   expect_error(base + "lamda: 0.1\n", {"planner.lamda", "unknown field 'lamda'"});
   expect_error(std::string(excov::test::kTinyYaml) + "planner: 3\n", {"'planner'", "a map", "'3'"});
 }
@@ -266,7 +281,7 @@ TEST(Config, PlannerIsNotInTheSignatureOrProvenance) {
   const auto a = excov::test::tiny_config();
   const auto b = parse_config(std::string(excov::test::kTinyYaml) +
                                   "planner:\n  lambda: 0.1\n  kappa: 3\n  samples: 7\n  solver: cbc\n"
-                                  "  time_limit_s: 9\n  replan_fraction: 0.2\n  min_gain: 5\n  seed: 42\n",
+                                  "  time_limit_s: 9\n  replan_fraction: 0.2\n  min_gain: 5\n  seed: 42\n  far_goals: false\n  far_min_gain: 9\n",
                               "cam.yaml");
   ASSERT_EQ(b.planner.samples, 7);  // the section did parse
   EXPECT_EQ(excov::gen::config_to_yaml(a), excov::gen::config_to_yaml(b));

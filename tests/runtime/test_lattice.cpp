@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/goal_selection.hpp"
 #include "excov/runtime/lattice.hpp"
 #include "excov/runtime/lattice_search.hpp"
@@ -233,7 +234,7 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
   const KeyBox volume{{-10, -10, -2}, {10, 10, 3}};
   excov::SearchScratch sc;
   excov::QueryScratch qs(t);
-  std::size_t lazy_queries = 0, full_queries = 0, found = 0;
+  std::size_t lazy_queries[2] = {0, 0}, full_queries[2] = {0, 0}, found[2] = {0, 0};  // [far, frontier]
   for (const std::uint32_t seed : excov::test::sweep_seeds(30)) {
     // Explored near the start, unknown further out.
     VoxelMap m(t.voxel_size_um());
@@ -244,31 +245,42 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
         for (int x = -10; x <= 10; ++x)
           if (std::max(std::abs(x), std::abs(y)) <= r) m.set_label({x, y, z}, rng() % 20 == 0 && std::abs(x) + std::abs(y) > 3 ? Label::kOccupied : Label::kFree);
     const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
-    excov::GoalOptions o;
-    o.lambda_per_s = 0.1 + 0.1 * (seed % 7);
-    const FreeSpace<VoxelMap> space{m, volume, lat, true, a.position};
-    const auto lazy = excov::select_goal(space, a, o, sc, qs);
-    const auto full = excov::select_goal_exhaustive(space, a, o, sc, qs);
-    ASSERT_EQ(lazy.goal.has_value(), full.goal.has_value()) << "seed " << seed;
-    if (lazy.goal) {
-      EXPECT_EQ(*lazy.goal, *full.goal) << "seed " << seed;
-      EXPECT_EQ(lazy.utility, full.utility);
-      EXPECT_EQ(lazy.gain, full.gain);
-      EXPECT_EQ(lazy.cost_ms, full.cost_ms);
-      // The chosen goal is a candidate: near a frontier voxel.
-      std::vector<std::uint8_t> cells;
-      EXPECT_TRUE(excov::near_frontier(m, lazy.goal->position, excov::candidate_reach(lat), volume, cells));
-      ++found;
+    // The paper's frontier candidates, then every reachable state (the
+    // planner's far goals, with a gain threshold).
+    for (const bool frontier_candidates : {true, false}) {
+      excov::GoalOptions o;
+      o.lambda_per_s = 0.1 + 0.1 * (seed % 7);
+      o.frontier_candidates = frontier_candidates;
+      if (!frontier_candidates) o.min_gain = seed % 3 * 20;
+      const FreeSpace<VoxelMap> space{m, volume, lat, true, a.position};
+      const auto lazy = excov::select_goal(space, a, o, sc, qs);
+      const auto full = excov::select_goal_exhaustive(space, a, o, sc, qs);
+      ASSERT_EQ(lazy.goal.has_value(), full.goal.has_value()) << "seed " << seed << (frontier_candidates ? "" : ", far");
+      if (lazy.goal) {
+        EXPECT_EQ(*lazy.goal, *full.goal) << "seed " << seed << (frontier_candidates ? "" : ", far");
+        EXPECT_EQ(lazy.utility, full.utility);
+        EXPECT_EQ(lazy.gain, full.gain);
+        EXPECT_EQ(lazy.cost_ms, full.cost_ms);
+        EXPECT_GT(lazy.gain, o.min_gain);
+        // The chosen goal is a candidate: near a frontier voxel.
+        std::vector<std::uint8_t> cells;
+        if (frontier_candidates) EXPECT_TRUE(excov::near_frontier(m, lazy.goal->position, excov::candidate_reach(lat), volume, cells));
+        ++found[frontier_candidates];
+      }
+      EXPECT_LE(lazy.gain_queries, full.gain_queries);
+      lazy_queries[frontier_candidates] += lazy.gain_queries;
+      full_queries[frontier_candidates] += full.gain_queries;
     }
-    EXPECT_LE(lazy.gain_queries, full.gain_queries);
-    lazy_queries += lazy.gain_queries;
-    full_queries += full.gain_queries;
   }
-  EXPECT_GE(found * 30, 25u * excov::test::sweep(30));  // at least 25 of 30 maps have a goal (pro rata for a reduced sweep)
-  EXPECT_LT(lazy_queries, full_queries);  // lazy evaluation saves queries
-  RecordProperty("lazy_gain_queries", static_cast<int>(lazy_queries));
-  RecordProperty("exhaustive_gain_queries", static_cast<int>(full_queries));
-  std::printf("I(s) queries: lazy %zu, exhaustive %zu over %u maps\n", lazy_queries, full_queries, excov::test::sweep(30));
+  // At least 25 of 30 maps have a goal (pro rata for a reduced sweep), either way.
+  EXPECT_GE(found[1] * 30, 25u * excov::test::sweep(30));
+  EXPECT_GE(found[0] * 30, 25u * excov::test::sweep(30));
+  EXPECT_LT(lazy_queries[1], full_queries[1]);  // lazy evaluation saves queries
+  EXPECT_LT(lazy_queries[0], full_queries[0]);
+  RecordProperty("lazy_gain_queries", static_cast<int>(lazy_queries[1]));
+  RecordProperty("exhaustive_gain_queries", static_cast<int>(full_queries[1]));
+  std::printf("I(s) queries over %u maps: lazy %zu, exhaustive %zu; far goals: lazy %zu, exhaustive %zu\n", excov::test::sweep(30),
+              lazy_queries[1], full_queries[1], lazy_queries[0], full_queries[0]);
 }
 
 TEST(GoalSelection, FinishingGoalIsTheBestSampledCoverageAndReusesTheU1Search) {
@@ -348,6 +360,98 @@ TEST(GoalSelection, FinishingGoalIsTheBestSampledCoverageAndReusesTheU1Search) {
     }
   }
   EXPECT_EQ(goals, seeds.size());  // every map has faces to see: the comparison is not of empty choices
+}
+
+TEST(GoalSelection, FarGoalsSeeUnknownSpaceThroughAGapTheBodyDoesNotPass) {
+  // A known room closed by occupied walls but for a tunnel of one voxel
+  // through its +x wall, three voxels long; beyond it, unknown space inside
+  // the flight volume. The tunnel's last voxel is the only frontier voxel,
+  // and no position the body fits in is within candidate_reach of it: the
+  // paper's candidates are none. Every reachable state as a candidate (far
+  // goals) finds the states that look down the tunnel: the choice is the
+  // brute-force argmax of I(s) exp(-lambda l) over the naive fixed point's
+  // states (ties: lower cost, then key order), and a threshold above the
+  // best gain leaves no goal.
+  const auto& lat = fx().lattice;
+  const auto& t = fx().tables;
+  const std::int32_t reach = excov::candidate_reach(lat);
+  const KeyBox volume{{-8, -8, -4}, {14, 8, 4}};
+  VoxelMap m(t.voxel_size_um());
+  for (int z = -4; z <= 4; ++z)
+    for (int y = -8; y <= 8; ++y)
+      for (int x = -8; x <= 6; ++x) {
+        const bool room = x >= -5 && x <= 3 && std::abs(y) <= 5 && std::abs(z) <= 2;
+        const bool tunnel = x >= 4 && y == 0 && z == 0;
+        m.set_label({x, y, z}, room || tunnel ? Label::kFree : Label::kOccupied);
+      }
+  // x >= 7 stays unknown.
+  const LatticeState a{{-2, 0, 0}, YawBin(4)};
+  const FreeSpace<VoxelMap> space{m, volume, lat, true, a.position};
+  excov::SearchScratch sc;
+  excov::QueryScratch qs(t);
+  excov::GoalOptions o;
+  o.lambda_per_s = 0.2;
+  const auto ref = fixed_point(m, volume, a);
+  // No reachable position is near the frontier voxel (6, 0, 0).
+  std::int32_t nearest = 1 << 30;
+  for (const auto& [s, c] : ref) nearest = std::min(nearest, std::max({6 - s.position.x, std::abs(s.position.y), std::abs(s.position.z)}));
+  ASSERT_GT(nearest, reach);
+  const auto paper = excov::select_goal(space, a, o, sc, qs);
+  EXPECT_FALSE(paper.goal);
+  EXPECT_EQ(paper.candidates_seen, 0u);
+  o.frontier_candidates = false;
+  const auto far = excov::select_goal(space, a, o, sc, qs);
+  std::optional<LatticeState> best;
+  double best_u = 0;
+  std::uint64_t best_cost = 0;
+  std::uint32_t best_gain = 0, max_gain = 0;
+  std::size_t seeing = 0;
+  for (const auto& [s, c] : ref) {  // key order
+    if (s == a) continue;
+    const auto g = excov::information_gain(m, t, s, qs);
+    if (!g || g.value() == 0) continue;
+    ++seeing;
+    max_gain = std::max(max_gain, g.value());
+    const double u = g.value() * std::exp(-o.lambda_per_s * static_cast<double>(c) / 1000.0);
+    if (!best || u > best_u || (u == best_u && c < best_cost)) best = s, best_u = u, best_cost = c, best_gain = g.value();
+  }
+  ASSERT_TRUE(best);  // some state looks down the tunnel
+  ASSERT_TRUE(far.goal);
+  EXPECT_EQ(*far.goal, *best);
+  EXPECT_EQ(far.utility, best_u);
+  EXPECT_EQ(far.gain, best_gain);
+  EXPECT_EQ(far.cost_ms, best_cost);
+  std::printf("far goals: %zu of %zu reachable states see unknown space, the best %u voxels\n", seeing, ref.size(), max_gain);
+  o.min_gain = max_gain;  // a goal needs more than the best there is
+  const auto none = excov::select_goal(space, a, o, sc, qs);
+  EXPECT_FALSE(none.goal);
+  EXPECT_TRUE(none.search_complete);
+  EXPECT_EQ(none.states_settled, ref.size());
+  // The coverage planner: without far goals it stops at once; with them it
+  // flies toward the same goal (its caches change no choice), and the
+  // replan says so.
+  excov::PlannerOptions po;
+  po.goal.lambda_per_s = o.lambda_per_s;
+  po.path = excov::PathRule::kCoverage;
+  po.volume = volume;
+  po.finish_samples = 0;
+  po.far_min_gain = 0;
+  po.far_goals = false;
+  excov::ExplorationPlanner without(lat, po);
+  EXPECT_FALSE(without.next(m, a));
+  EXPECT_EQ(without.stop_reason(), "no reachable candidate goal has I(s) > 0");
+  po.far_goals = true;
+  excov::ExplorationPlanner with(lat, po);
+  ASSERT_TRUE(with.next(m, a));
+  ASSERT_TRUE(with.goal());
+  EXPECT_EQ(*with.goal(), *best);
+  const std::string solver = with.timings().back().solver;
+  EXPECT_EQ(solver.substr(solver.size() - 6), " (far)");
+  EXPECT_GT(with.timings().back().far_ms, 0);
+  po.far_min_gain = max_gain;
+  excov::ExplorationPlanner above(lat, po);
+  EXPECT_FALSE(above.next(m, a));
+  EXPECT_EQ(above.stop_reason(), "no reachable candidate goal has I(s) > 0, no reachable state has I(s) > " + std::to_string(max_gain));
 }
 
 TEST(GoalSelection, NothingLeftToExploreStops) {

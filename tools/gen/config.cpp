@@ -345,7 +345,7 @@ Config parse_config(const std::string& text, const std::string& origin) {
   // planner (optional; excov-sim's planner, not table geometry)
   if (const auto pl = r.get(root, "", "planner", false); pl.IsDefined()) {
     r.check_map(pl, "planner", {"lambda", "kappa", "samples", "solver", "time_limit_s", "replan_fraction", "min_gain", "seed",
-                                "finish_samples", "finish_min_faces"});
+                                "finish_samples", "finish_min_faces", "far_goals", "far_min_gain"});
     auto& p = c.planner;
     if (const auto n = r.get(pl, "planner", "lambda", false); n.IsDefined()) {
       p.lambda_per_s = r.number(n, "planner.lambda");
@@ -381,6 +381,12 @@ Config parse_config(const std::string& text, const std::string& origin) {
     if (const auto n = r.get(pl, "planner", "finish_min_faces", false); n.IsDefined()) {
       p.finish_min_faces = r.integer(n, "planner.finish_min_faces");
       if (p.finish_min_faces < 1) r.fail(n, "planner.finish_min_faces", "a face count >= 1", show(n));
+    }
+    if (const auto n = r.get(pl, "planner", "far_goals", false); n.IsDefined())
+      p.far_goals = r.boolean(n, "planner.far_goals");
+    if (const auto n = r.get(pl, "planner", "far_min_gain", false); n.IsDefined()) {
+      p.far_min_gain = r.integer(n, "planner.far_min_gain");
+      if (p.far_min_gain < 0) r.fail(n, "planner.far_min_gain", "a voxel count >= 0", show(n));
     }
     if (const auto n = r.get(pl, "planner", "min_gain", false); n.IsDefined()) {
       p.min_gain = r.integer(n, "planner.min_gain");

@@ -73,6 +73,12 @@ struct PlannerConfig {
   // sees `finish_min_faces`. 0 samples: stop when exploration is done (the paper).
   int finish_samples = 200;          // [0, 100000]
   int finish_min_faces = 50;         // >= 1
+  // Far goals, the coverage planner's phase between exploration and
+  // finishing (our extension): once no frontier candidate has I(s) >
+  // min_gain, any reachable state that sees more than `far_min_gain`
+  // unknown voxels is a goal. false: the paper's candidates only.
+  bool far_goals = true;
+  int far_min_gain = 50;             // >= 0
 };
 
 struct Config {

@@ -118,7 +118,7 @@ struct RunArgs {
   std::vector<double> start, box;
   std::uint32_t office_seed = 1;
   bool no_bound = false, quiet = false, no_gain_cache = false, no_edge_cache = false, no_gain_bound = false,
-       no_frontier_cache = false;
+       no_frontier_cache = false, no_far_goals = false;
   std::string bound_cache, solver = "heuristic", instances_dir;
   excov::PlannerOptions planner;
   double time_limit_s = 3;
@@ -182,6 +182,9 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_option("--finish-samples", a.planner.finish_samples,
                   "coverage: once exploration is done, go on to states that see unobserved good faces, drawing this many "
                   "reachable states a replan; 0: stop when exploration is done, as the paper (planner.finish_samples)");
+  run->add_flag("--no-far-goals", a.no_far_goals,
+                "coverage: once no frontier candidate has I(s) > 0, do not fly to states that see unknown space from afar "
+                "(planner.far_goals false: the paper's candidates only)");
   if (!table) run->add_option("--save-instances", a.instances_dir,
                   "write each orienteering instance the coverage planner solves into this folder (for bench_orienteering)");
   run->add_option("--picture-replan", a.trace_replan,
@@ -265,6 +268,8 @@ void apply_planner_config(RunArgs& a, const excov::gen::PlannerConfig& pc) {
   a.planner.goal.min_gain = static_cast<std::uint32_t>(pc.min_gain);
   if (!given("--finish-samples")) a.planner.finish_samples = static_cast<std::uint32_t>(pc.finish_samples);
   a.planner.finish_min_faces = static_cast<std::uint32_t>(pc.finish_min_faces);
+  a.planner.far_goals = pc.far_goals && !a.no_far_goals;
+  a.planner.far_min_gain = static_cast<std::uint32_t>(pc.far_min_gain);
 }
 
 // Everything a run needs, built once: `explore` flies one pilot from it,
@@ -525,7 +530,7 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
         << "- Config: " << a.config_path << " (signature " << sig << ")\n"
         << "- Seeds: " << spec.first_seed << " to " << spec.first_seed + spec.runs - 1
         << (a.ro.noise ? "; Kinect-like depth noise on" : "; exact depth")
-        << (a.ro.depth_step > 1 ? ", measured on every " + std::to_string(a.ro.depth_step) + "-th pixel row and column" : std::string())
+        << (a.ro.depth_step > 1 ? ", measured at one pixel in " + std::to_string(a.ro.depth_step) + " x " + std::to_string(a.ro.depth_step) + " (--depth-step " + std::to_string(a.ro.depth_step) + ")" : std::string())
         << (spec.seedless.empty() || spec.runs == 1 ? std::string()
                                   : ", so " + join(spec.seedless, " and ") +
                                         ", which draw no random numbers, give the same run for every seed: they are flown once, "

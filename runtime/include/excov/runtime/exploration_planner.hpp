@@ -6,12 +6,14 @@
 //  - when a remaining step's swath is no longer known free,
 //  - when the goal's I(s) has dropped below a fraction of its value at
 //    selection (the map learned what was to be seen there).
-// It stops when no reachable candidate has I(s) above the threshold, and
-// says why. States it has looked from are no candidates again, so an
+// It stops when no reachable candidate has I(s) above the threshold (and,
+// for the coverage path, when neither a far goal nor a finishing goal is
+// left: PlannerOptions), and says why. States it has looked from are no candidates again, so an
 // exploration of a finite space always ends. It reads only the map the MAV builds, never any ground truth.
 // Standard library only: it runs on the flight computer.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -44,6 +46,15 @@ struct PlannerOptions {
   // good faces. finish_samples = 0 turns it off (the paper's rule).
   std::uint32_t finish_samples = 200;
   std::uint32_t finish_min_faces = 50;
+  // Far goals (PathRule::kCoverage only; our extension of the paper): once
+  // no frontier candidate has I(s) > min_gain, and before finishing, every
+  // reachable state is a candidate, by the same U1 over the same search
+  // order, when it sees more than far_min_gain unknown voxels. They are the
+  // states that see unknown space from afar: through a doorway or a gap the
+  // body does not pass, or a hole in a scan, next to which no reachable
+  // state stands. Off: the paper's candidates only.
+  bool far_goals = true;
+  std::uint32_t far_min_gain = 50;
   // Keep I(s) between replans (gain_cache.hpp), dropping the values a scan
   // may have changed. Exact when every change of the map is a scan passed to
   // observe() (or a region passed to map_changed()); the choices are the
@@ -77,8 +88,9 @@ struct ReplanTrace {
 // shortest path).
 struct ReplanTiming {
   double goal_ms = 0, sampling_ms = 0, weights_ms = 0, costs_ms = 0, solve_ms = 0, total_ms = 0;
-  // The part of goal_ms spent choosing a finishing goal (after U1 found none).
-  double finish_ms = 0;
+  // The parts of goal_ms spent choosing a far goal (after U1 over the
+  // frontier candidates found none) and a finishing goal (after that).
+  double far_ms = 0, finish_ms = 0;
   std::string solver;  // "shortest", "heuristic" or the second solver's name
   // The U1 selection's work: states settled, candidates reached, I(s)
   // evaluated, taken from the cache, and ruled out by the bound.
@@ -132,9 +144,25 @@ class ExplorationPlanner {
     timing.gain_lookups = g.gain_lookups;
     timing.gain_skipped = g.gain_skipped;
     finishing_ = false;
+    bool far = false;
+    if (!g.goal && options_.path == PathRule::kCoverage && options_.far_goals) {
+      const auto t1 = std::chrono::steady_clock::now();
+      GoalOptions fo = go;
+      fo.frontier_candidates = false;
+      fo.min_gain = std::max(go.min_gain, options_.far_min_gain);
+      g = select_goal(space, state, fo, search_, queries_);  // no goal: its search ran whole, as U1's did
+      far = g.goal.has_value();
+      timing.settled += g.states_settled;
+      timing.candidates += g.candidates_seen;
+      timing.gain_queries += g.gain_queries;
+      timing.gain_lookups += g.gain_lookups;
+      timing.gain_skipped += g.gain_skipped;
+      timing.far_ms = detail::ms_since(t1);
+    }
     if (!g.goal && options_.path == PathRule::kCoverage && options_.finish_samples) {
       const auto t1 = std::chrono::steady_clock::now();
-      // U1 found no goal, so its search ran whole (GoalChoice::search_complete): sample from it.
+      // U1 (and the far goals') found no goal, so its search ran whole
+      // (GoalChoice::search_complete): sample from it.
       g = select_coverage_goal_among(space, go, options_.finish_samples, options_.finish_min_faces,
                                      options_.coverage.seed + 0x5EED + replans_, search_, queries_);
       finishing_ = g.goal.has_value();
@@ -151,6 +179,8 @@ class ExplorationPlanner {
       timing.total_ms = detail::ms_since(t0);
       timings_.push_back(timing);
       stop_reason_ = "no reachable candidate goal has I(s) > " + std::to_string(options_.goal.min_gain);
+      if (options_.path == PathRule::kCoverage && options_.far_goals)
+        stop_reason_ += ", no reachable state has I(s) > " + std::to_string(std::max(options_.goal.min_gain, options_.far_min_gain));
       if (options_.path == PathRule::kCoverage && options_.finish_samples)
         stop_reason_ += ", and no sampled reachable state sees " + std::to_string(options_.finish_min_faces) +
                         " unobserved good faces";
@@ -172,6 +202,7 @@ class ExplorationPlanner {
     } else {
       path_ = search_.path(*g.goal);
     }
+    if (far) timing.solver += " (far)";
     if (finishing_) timing.solver += " (finishing)";
     timing.total_ms = detail::ms_since(t0);
     timings_.push_back(timing);

@@ -11,7 +11,9 @@
 // position's by more than (body half extent + lattice spacing) voxels
 // (`candidate_reach`). The current state a itself is no candidate: the MAV
 // has just looked from there; nor, optionally, is any state it has looked
-// from before (GoalOptions::looked_from).
+// from before (GoalOptions::looked_from). With GoalOptions::frontier_candidates
+// off, every other reachable state is a candidate (far goals: states that
+// see unknown space from afar, through a gap the body does not pass).
 //
 // The lazy evaluation visits states in Dijkstra order from a and stops as
 // soon as max|V_psi| * exp(-lambda * l) falls below the best U1 found: no
@@ -77,6 +79,9 @@ struct GoalOptions {
   // When set, the candidate test reads frontier voxels from here instead of
   // the map (the same answers); the owner keeps it exact like `gains`. Optional.
   FrontierIndex* frontier = nullptr;
+  // Candidates must be near a frontier voxel (the paper). Off: every
+  // reachable state but a is one (ExplorationPlanner's far goals).
+  bool frontier_candidates = true;
 };
 
 struct GoalChoice {
@@ -155,12 +160,14 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     const double discount = std::exp(-o.lambda_per_s * static_cast<double>(n.cost) / 1000.0);
     if (lazy && best.goal && max_gain * discount < best.utility) return best.search_complete = false;
     if (n.parent == SearchNode::kNoParent) return true;  // a: the MAV has just looked from there
-    if (!last_pos || *last_pos != n.state.position) {
-      last_pos = n.state.position;
-      last_near = o.frontier ? o.frontier->near(space.map, n.state.position, reach, space.volume)
-                             : near_frontier(space.map, n.state.position, reach, space.volume, cells);
+    if (o.frontier_candidates) {
+      if (!last_pos || *last_pos != n.state.position) {
+        last_pos = n.state.position;
+        last_near = o.frontier ? o.frontier->near(space.map, n.state.position, reach, space.volume)
+                               : near_frontier(space.map, n.state.position, reach, space.volume, cells);
+      }
+      if (!last_near) return true;
     }
-    if (!last_near) return true;
     // After the frontier test, which rules out most states for less than a hash lookup.
     if (o.looked_from && o.looked_from->count(n.state)) return true;
     ++best.candidates_seen;
