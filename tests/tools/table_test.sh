@@ -8,8 +8,8 @@
 # than frontier in every run, frontier and gain (no random numbers, exact
 # depth) are flown once instead of once per seed, results.csv has a row per planner with the
 # figures of the runs' run.csv, the report and pictures exist; then the
-# table is resumed (every run kept, the same results.csv), and one deleted
-# run is run again. The report is then checked in headless Chromium by
+# table is resumed (every run kept, the same results.csv), refused with
+# other settings, and one deleted run is run again. The report is then checked in headless Chromium by
 # html_report_test.sh when that is available.
 # Usage: table_test.sh EXCOV_SIM REFERENCE_TABLE OUT_DIR [HTML_TEST FIXTURE THREE_DIR]
 set -u
@@ -64,6 +64,12 @@ grep -q "kept 6 finished runs" "$OUT.stderr2"; check "resume keeps all 6 runs" 0
 # Columns 1-12 (figures of the runs); 13-16 are times, which vary.
 same_figures() { cmp -s <(cut -d, -f1-12 "$OUT/results.csv") <(cut -d, -f1-12 "$OUT.first.csv"); }
 cmp -s "$OUT/results.csv" "$OUT.first.csv"; check "resumed results.csv is the same, times included (no run was redone)" 0 $?
+# Resumed with other settings: refused before any run, naming the file and the setting.
+"$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --depth-step 2 --out "$OUT" > /dev/null 2> "$OUT.stderr4"
+check "resumed with another depth step: invalid input" 4 $?
+grep -q "table-settings.txt): they had 'depth: exact, pixel step 1', this table has 'depth: exact, pixel step 2'" "$OUT.stderr4"
+check "the refusal names the file and the setting that differs" 0 $?
+cmp -s "$OUT/results.csv" "$OUT.first.csv"; check "a refused table leaves results.csv alone" 0 $?
 # A run deleted, one left half-written: only that one runs again.
 rm -rf "$OUT/runs/nbv-2"
 mkdir -p "$OUT/runs/nbv-2.partial" && echo junk > "$OUT/runs/nbv-2.partial/run.csv"

@@ -40,6 +40,36 @@ std::vector<TableJob> table_jobs(const TableSpec& spec) {
 
 std::string job_dir(const TableSpec& spec, const TableJob& job) { return spec.out_dir + "/runs/" + job.name(); }
 
+void check_table_settings(const TableSpec& spec, const std::string& settings) {
+  const std::string file = spec.out_dir + "/table-settings.txt";
+  bool runs = false;
+  if (fs::is_directory(spec.out_dir + "/runs"))
+    for (const auto& e : fs::directory_iterator(spec.out_dir + "/runs"))
+      runs = runs || (e.is_directory() && e.path().extension() != ".partial");
+  if (!fs::exists(file)) {
+    if (runs)
+      throw std::invalid_argument(file + " is missing, but " + spec.out_dir +
+                                  "/runs holds finished runs (of an older excov-sim?): give another --out or remove " +
+                                  spec.out_dir + "/runs");
+    tools::write_file(file, settings);
+    return;
+  }
+  const std::string kept = read_text_file(file);
+  if (kept == settings) return;
+  std::istringstream a(kept), b(settings);
+  std::string la, lb;
+  for (;;) {
+    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+    if (!ga && !gb) break;
+    if (!ga) la = "(nothing)";
+    if (!gb) lb = "(nothing)";
+    if (la != lb || !ga || !gb) break;
+  }
+  throw std::invalid_argument(spec.out_dir + " holds runs made with other settings (" + file + "): they had '" + la +
+                              "', this table has '" + lb + "': give another --out, or remove " + spec.out_dir +
+                              " to start it anew");
+}
+
 std::size_t run_table_jobs(const TableSpec& spec, const std::function<int(const TableJob&, const std::string&)>& run_one,
                            const std::function<void(const TableJob&, std::size_t, std::size_t)>& done) {
   const auto jobs = table_jobs(spec);

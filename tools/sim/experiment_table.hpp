@@ -45,6 +45,15 @@ std::vector<TableJob> table_jobs(const TableSpec& spec);
 // DIR/runs/NAME: the finished run's folder.
 std::string job_dir(const TableSpec& spec, const TableJob& job);
 
+// What a table's runs depend on, one "name: value" per line (world, config,
+// flight volume, depth, planner options, commit: the caller writes them).
+// DIR/table-settings.txt keeps the settings of the runs in DIR/runs: the
+// first call writes it; a later call with other settings, or a DIR with
+// runs and no settings file, throws std::invalid_argument naming the file
+// and the first line that differs, before any run starts, so a resumed
+// table never mixes runs of different settings or binaries.
+void check_table_settings(const TableSpec& spec, const std::string& settings);
+
 // Runs every job whose folder does not exist yet, each in a child process
 // (fork: the parent's world, tables and bound are shared, not rebuilt) that
 // calls `run_one(job, dir)` with its output folder and its stdout and

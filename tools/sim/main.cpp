@@ -478,6 +478,26 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   spec.first_seed = a.ro.seed;
   for (const auto& p : spec.planners)
     if (!excov::sim::seed_changes_run(p, a.ro.noise)) spec.seedless.push_back(p);
+  {
+    // What the runs depend on (not --jobs or --threads, which change only
+    // the times): a resumed table keeps runs only of the same settings.
+    std::filesystem::create_directories(spec.out_dir);
+    const auto& p = a.planner;
+    char fp[32], sig[32];
+    std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(s.world.fingerprint()));
+    std::snprintf(sig, sizeof sig, "%016llx", static_cast<unsigned long long>(excov::gen::config_signature(s.cfg)));
+    std::ostringstream k;
+    k << "world: " << s.world.name << " " << fp << ", start voxel " << s.world.start.x << " " << s.world.start.y << " "
+      << s.world.start.z << "\nflight volume: " << s.volume.min.x << " " << s.volume.min.y << " " << s.volume.min.z << " to "
+      << s.volume.max.x << " " << s.volume.max.y << " " << s.volume.max.z << "\nconfig signature: " << sig
+      << "\ndepth: " << (a.ro.noise ? "noisy" : "exact") << ", pixel step " << a.ro.depth_step << "\nfirst seed: " << a.ro.seed
+      << "\nstep limit: " << a.ro.steps << "\nupper bound: " << (a.no_bound ? "no" : "yes") << "\nplanner: lambda "
+      << p.goal.lambda_per_s << ", min_gain " << p.goal.min_gain << ", replan fraction " << p.replan_gain_fraction << ", kappa "
+      << p.coverage.kappa << ", samples " << p.coverage.samples << ", solver " << a.solver << " (time limit " << a.time_limit_s
+      << " s), finish " << p.finish_samples << " / " << p.finish_min_faces << ", far goals " << (p.far_goals ? "on" : "off")
+      << " / " << p.far_min_gain << "\ncommit: " << source_commit() << "\n";
+    excov::sim::check_table_settings(spec, k.str());
+  }
   std::filesystem::create_directories(spec.out_dir + "/runs");
   // The upper bound once, on every thread, before the runs share it.
   const std::string bound_cache = a.bound_cache.empty() ? spec.out_dir + "/bound.cache" : a.bound_cache;
