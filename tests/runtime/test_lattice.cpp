@@ -264,7 +264,9 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
         EXPECT_GT(lazy.gain, o.min_gain);
         // The chosen goal is a candidate: near a frontier voxel.
         std::vector<std::uint8_t> cells;
-        if (frontier_candidates) EXPECT_TRUE(excov::near_frontier(m, lazy.goal->position, excov::candidate_reach(lat), volume, cells));
+        if (frontier_candidates) {
+          EXPECT_TRUE(excov::near_frontier(m, lazy.goal->position, excov::candidate_reach(lat), volume, cells));
+        }
         ++found[frontier_candidates];
       }
       EXPECT_LE(lazy.gain_queries, full.gain_queries);

@@ -56,17 +56,18 @@ void check_table_settings(const TableSpec& spec, const std::string& settings) {
   }
   const std::string kept = read_text_file(file);
   if (kept == settings) return;
-  std::istringstream a(kept), b(settings);
-  std::string la, lb;
-  for (;;) {
-    const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
-    if (!ga && !gb) break;
-    if (!ga) la = "(nothing)";
-    if (!gb) lb = "(nothing)";
-    if (la != lb || !ga || !gb) break;
-  }
-  throw std::invalid_argument(spec.out_dir + " holds runs made with other settings (" + file + "): they had '" + la +
-                              "', this table has '" + lb + "': give another --out, or remove " + spec.out_dir +
+  auto lines = [](const std::string& text) {
+    std::vector<std::string> v;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+  };
+  const auto was = lines(kept), now = lines(settings);
+  std::size_t i = 0;
+  while (i < was.size() && i < now.size() && was[i] == now[i]) ++i;
+  auto line = [i](const std::vector<std::string>& v) { return i < v.size() ? v[i] : std::string("(nothing)"); };
+  throw std::invalid_argument(spec.out_dir + " holds runs made with other settings (" + file + "): they had '" + line(was) +
+                              "', this table has '" + line(now) + "': give another --out, or remove " + spec.out_dir +
                               " to start it anew");
 }
 

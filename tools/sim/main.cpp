@@ -478,14 +478,15 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   spec.first_seed = a.ro.seed;
   for (const auto& p : spec.planners)
     if (!excov::sim::seed_changes_run(p, a.ro.noise)) spec.seedless.push_back(p);
+  // The world's fingerprint and the config's signature, for the settings and the report.
+  char fp[32], sig[32];
+  std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(s.world.fingerprint()));
+  std::snprintf(sig, sizeof sig, "%016llx", static_cast<unsigned long long>(excov::gen::config_signature(s.cfg)));
   {
     // What the runs depend on (not --jobs or --threads, which change only
     // the times): a resumed table keeps runs only of the same settings.
     std::filesystem::create_directories(spec.out_dir);
     const auto& p = a.planner;
-    char fp[32], sig[32];
-    std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(s.world.fingerprint()));
-    std::snprintf(sig, sizeof sig, "%016llx", static_cast<unsigned long long>(excov::gen::config_signature(s.cfg)));
     std::ostringstream k;
     k << "world: " << s.world.name << " " << fp << ", start voxel " << s.world.start.x << " " << s.world.start.y << " "
       << s.world.start.z << "\nflight volume: " << s.volume.min.x << " " << s.volume.min.y << " " << s.volume.min.z << " to "
@@ -540,10 +541,6 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   const auto table = excov::sim::results_table(results);
   excov::tools::write_file(spec.out_dir + "/results.csv", excov::sim::to_csv(table));
   const auto pictures = excov::sim::write_table_pictures(spec, results);
-  char sig[32];
-  std::snprintf(sig, sizeof sig, "%016llx", static_cast<unsigned long long>(excov::gen::config_signature(s.cfg)));
-  char fp[32];
-  std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(s.world.fingerprint()));
   std::ostringstream about;
   about << "- World: " << s.world.name << " (fingerprint " << fp << "), start voxel (" << s.world.start.x << ", " << s.world.start.y
         << ", " << s.world.start.z << ")\n"

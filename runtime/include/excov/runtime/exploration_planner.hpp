@@ -138,25 +138,17 @@ class ExplorationPlanner {
     }
     GoalChoice g = select_goal(space, state, go, search_, queries_);
     ReplanTiming timing;
-    timing.settled = g.states_settled;
-    timing.candidates = g.candidates_seen;
-    timing.gain_queries = g.gain_queries;
-    timing.gain_lookups = g.gain_lookups;
-    timing.gain_skipped = g.gain_skipped;
+    add_selection_work(timing, g);
     finishing_ = false;
     bool far = false;
     if (!g.goal && options_.path == PathRule::kCoverage && options_.far_goals) {
       const auto t1 = std::chrono::steady_clock::now();
       GoalOptions fo = go;
       fo.frontier_candidates = false;
-      fo.min_gain = std::max(go.min_gain, options_.far_min_gain);
+      fo.min_gain = far_min_gain();
       g = select_goal(space, state, fo, search_, queries_);  // no goal: its search ran whole, as U1's did
       far = g.goal.has_value();
-      timing.settled += g.states_settled;
-      timing.candidates += g.candidates_seen;
-      timing.gain_queries += g.gain_queries;
-      timing.gain_lookups += g.gain_lookups;
-      timing.gain_skipped += g.gain_skipped;
+      add_selection_work(timing, g);
       timing.far_ms = detail::ms_since(t1);
     }
     if (!g.goal && options_.path == PathRule::kCoverage && options_.finish_samples) {
@@ -180,7 +172,7 @@ class ExplorationPlanner {
       timings_.push_back(timing);
       stop_reason_ = "no reachable candidate goal has I(s) > " + std::to_string(options_.goal.min_gain);
       if (options_.path == PathRule::kCoverage && options_.far_goals)
-        stop_reason_ += ", no reachable state has I(s) > " + std::to_string(std::max(options_.goal.min_gain, options_.far_min_gain));
+        stop_reason_ += ", no reachable state has I(s) > " + std::to_string(far_min_gain());
       if (options_.path == PathRule::kCoverage && options_.finish_samples)
         stop_reason_ += ", and no sampled reachable state sees " + std::to_string(options_.finish_min_faces) +
                         " unobserved good faces";
@@ -247,6 +239,16 @@ class ExplorationPlanner {
     std::size_t n = 0;
     for (const ReplanTiming& t : timings_) n += t.*count;
     return n;
+  }
+  // A far goal must beat both thresholds.
+  [[nodiscard]] std::uint32_t far_min_gain() const { return std::max(options_.goal.min_gain, options_.far_min_gain); }
+  // A goal selection's work, added to the replan's (U1's, then the far goals').
+  static void add_selection_work(ReplanTiming& t, const GoalChoice& g) {
+    t.settled += g.states_settled;
+    t.candidates += g.candidates_seen;
+    t.gain_queries += g.gain_queries;
+    t.gain_lookups += g.gain_lookups;
+    t.gain_skipped += g.gain_skipped;
   }
   template <OccupancyMap M>
   bool needs_replan(const FreeSpace<M>& space, LatticeState state) {
