@@ -256,6 +256,13 @@ TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
       ASSERT_EQ(cached.usable(s, p), want) << "round " << round << ", query " << q;
       ++checked;
       usable += want;
+      // All moves at once (what the searches ask) give the same answers.
+      const LatticeState u = pool[rng() % pool.size()];
+      std::vector<excov::PrimitiveId> all_cached, all_plain;
+      cached.for_each_usable(u, [&](excov::PrimitiveId m) { all_cached.push_back(m); });
+      for (std::uint32_t m = lat.moves_from(u.yaw).first.value(); m < lat.moves_from(u.yaw).second.value(); ++m)
+        if (plain.usable(u, excov::PrimitiveId(m))) all_plain.push_back(excov::PrimitiveId(m));
+      ASSERT_EQ(all_cached, all_plain) << "round " << round << ", query " << q;
     }
     // Between rounds the map changes in a few places, as a scan would.
     for (int k = 0; k < 200; ++k) m.set_label({coord(area, 0), coord(area, 1), coord(area, 2)}, random_label());

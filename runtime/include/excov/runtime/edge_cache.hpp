@@ -5,16 +5,25 @@
 // by voxel every replan. Like GainCache, entries are dropped where the map's
 // labels changed; the body exemption at the MAV's position (FreeSpace) is
 // never cached: states near it are checked afresh. Standard library only.
+//
+// Layout, because a late search asks it about 60,000 states a replan and
+// every scan invalidates it: one entry per state holding a bit per move of
+// its yaw (known, usable), found by one probe of an open-addressing table
+// (a search asks for all moves of a state at once: for_each_usable), and
+// listed per 16^3 block of its position, so an invalidation visits only the
+// entries near the changed boxes. Dropping an entry clears its bits; the
+// slot stays, so the memory is bounded by the states ever asked about.
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <cstdlib>
 #include <span>
 #include <unordered_map>
 #include <vector>
 
-#include "excov/runtime/detail/erase_meeting.hpp"
+#include "excov/runtime/detail/block_id.hpp"
 #include "excov/runtime/detail/hashed_bytes.hpp"
 #include "excov/runtime/lattice.hpp"
 
@@ -36,6 +45,7 @@ class EdgeCache {
           swath = std::max({swath, std::abs(int{v.dx}), std::abs(int{v.dy}), std::abs(int{v.dz})});
         }
       boxes_[y] = box;
+      reach_ = y == 0 ? box : reach_.hull(box);
     }
     exempt_reach_ = body + swath + 1;
   }
@@ -44,47 +54,139 @@ class EdgeCache {
   // when known there.
   template <class Space>
   bool usable(const Space& space, LatticeState s, PrimitiveId p) {
-    if (!enabled_ || (space.exempt && near(s.position, space.exempt_position))) return space.usable_uncached(s, p);
+    if (bypass(space, s)) return space.usable_uncached(s, p);
     const std::uint32_t bit = 1u << (p.value() - lattice_->moves_from(s.yaw).first.value());
-    Entry& e = entries_[s];
+    Entry& e = entry(s);
     if (!(e.known & bit)) {
+      if (!e.known) ++live_;
       e.known |= bit;
       if (space.usable_uncached(s, p)) e.usable |= bit;
     }
     return (e.usable & bit) != 0;
   }
 
+  // f(p) for each move p from s that `space` may use, in id order: what
+  // usable() answers for each, with one lookup.
+  template <class Space, class F>
+  void for_each_usable(const Space& space, LatticeState s, F&& f) {
+    const auto [first, last] = lattice_->moves_from(s.yaw);
+    if (bypass(space, s)) {
+      for (std::uint32_t p = first.value(); p < last.value(); ++p)
+        if (space.usable_uncached(s, PrimitiveId(p))) f(PrimitiveId(p));
+      return;
+    }
+    const std::uint32_t count = last.value() - first.value();
+    const std::uint32_t all = count == 32 ? ~0u : (1u << count) - 1u;
+    Entry& e = entry(s);
+    if (e.known != all) {
+      if (!e.known) ++live_;
+      for (std::uint32_t i = 0; i < count; ++i)
+        if (!(e.known >> i & 1u) && space.usable_uncached(s, PrimitiveId(first.value() + i))) e.usable |= 1u << i;
+      e.known = all;
+    }
+    for (std::uint32_t m = e.usable; m; m &= m - 1) f(PrimitiveId(first.value() + static_cast<std::uint32_t>(std::countr_zero(m))));
+  }
+
   // The map's labels may have changed inside these boxes.
   void invalidate(std::span<const KeyBox> changed) {
-    detail::erase_meeting(entries_, changed, [&](LatticeState st) {
-      const KeyBox& b = boxes_[st.yaw.value()];
-      return KeyBox{st.position + b.min, st.position + b.max};
-    });
+    for (const KeyBox& c : changed) {
+      // A state's swath box meets c only when its position lies here.
+      const KeyBox at{c.min - reach_.max, c.max - reach_.min};
+      const VoxelKey lo = block_of(at.min), hi = block_of(at.max);
+      const std::uint64_t n = std::uint64_t(hi.x - lo.x + 1) * std::uint64_t(hi.y - lo.y + 1) * std::uint64_t(hi.z - lo.z + 1);
+      auto drop_meeting = [&](const std::vector<std::uint32_t>& list) {
+        for (const std::uint32_t i : list) {
+          Entry& e = entries_[i];
+          if (!e.known) continue;
+          const KeyBox& b = boxes_[e.state.yaw.value()];
+          if (!KeyBox{e.state.position + b.min, e.state.position + b.max}.meets(c)) continue;
+          e.known = e.usable = 0;
+          --live_;
+        }
+      };
+      if (n > by_block_.size()) {  // a large region: walk the stored blocks instead
+        const KeyBox bb{lo, hi};
+        for (const auto& [id, list] : by_block_)
+          if (bb.contains(detail::unpack_block(id))) drop_meeting(list);
+      } else {
+        for (std::int32_t z = lo.z; z <= hi.z; ++z)
+          for (std::int32_t y = lo.y; y <= hi.y; ++y)
+            for (std::int32_t x = lo.x; x <= hi.x; ++x)
+              if (const auto it = by_block_.find(detail::pack_block({x, y, z})); it != by_block_.end()) drop_meeting(it->second);
+      }
+    }
   }
-  void clear() { entries_.clear(); }
+  void clear() {
+    entries_.clear();
+    slots_.clear();
+    by_block_.clear();
+    live_ = 0;
+  }
 
-  [[nodiscard]] std::size_t size() const { return entries_.size(); }
+  // States with something cached.
+  [[nodiscard]] std::size_t size() const { return live_; }
   [[nodiscard]] std::size_t bytes() const {
-    return detail::hashed_bytes(entries_, sizeof(LatticeState) + sizeof(Entry));
+    std::size_t n = entries_.capacity() * sizeof(Entry) + slots_.capacity() * sizeof(std::uint32_t) +
+                    detail::hashed_bytes(by_block_, sizeof(std::uint64_t) + sizeof(std::vector<std::uint32_t>));
+    for (const auto& [id, list] : by_block_) n += list.capacity() * sizeof(std::uint32_t);
+    return n;
   }
 
  private:
   struct Entry {
+    LatticeState state;
     std::uint32_t known = 0, usable = 0;  // per move of the state's yaw
   };
+  static constexpr std::uint32_t kEmpty = ~0u;
+  static constexpr std::int32_t kBlockShift = 4;  // 16^3 voxels a block
+
+  template <class Space>
+  [[nodiscard]] bool bypass(const Space& space, LatticeState s) const {
+    return !enabled_ || (space.exempt && near(s.position, space.exempt_position));
+  }
   [[nodiscard]] bool near(VoxelKey a, VoxelKey b) const {
     return std::abs(a.x - b.x) <= exempt_reach_ && std::abs(a.y - b.y) <= exempt_reach_ && std::abs(a.z - b.z) <= exempt_reach_;
   }
+  static VoxelKey block_of(VoxelKey k) { return {k.x >> kBlockShift, k.y >> kBlockShift, k.z >> kBlockShift}; }
+  [[nodiscard]] std::size_t slot_of(LatticeState s) const { return std::hash<LatticeState>{}(s) & (slots_.size() - 1); }
+
+  // The entry of s, added (nothing known) if new.
+  Entry& entry(LatticeState s) {
+    if (2 * (entries_.size() + 1) > slots_.size()) grow();
+    std::size_t i = slot_of(s);
+    for (; slots_[i] != kEmpty; i = (i + 1) & (slots_.size() - 1))
+      if (entries_[slots_[i]].state == s) return entries_[slots_[i]];
+    slots_[i] = static_cast<std::uint32_t>(entries_.size());
+    by_block_[detail::pack_block(block_of(s.position))].push_back(slots_[i]);
+    return entries_.emplace_back(Entry{s});
+  }
+  void grow() {
+    slots_.assign(std::max<std::size_t>(1u << 12, slots_.size() * 2), kEmpty);
+    for (std::uint32_t n = 0; n < entries_.size(); ++n) {
+      std::size_t i = slot_of(entries_[n].state);
+      while (slots_[i] != kEmpty) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = n;
+    }
+  }
+
   const Lattice* lattice_;
   std::vector<KeyBox> boxes_;  // per yaw: the box of its moves' swath offsets
+  KeyBox reach_{};             // their hull over every yaw
   std::int32_t exempt_reach_ = 0;
   bool enabled_ = true;
-  std::unordered_map<LatticeState, Entry> entries_;
+  std::vector<Entry> entries_;  // in order of first use; never removed
+  std::vector<std::uint32_t> slots_;  // open addressing into entries_
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> by_block_;  // entries per block of their position
+  std::size_t live_ = 0;  // entries with some bit known
 };
 
 template <class Space>
 bool cached_usable(EdgeCache& cache, const Space& space, LatticeState s, PrimitiveId p) {
   return cache.usable(space, s, p);
+}
+template <class Space, class F>
+void cached_for_each_usable(EdgeCache& cache, const Space& space, LatticeState s, F&& f) {
+  cache.for_each_usable(space, s, f);
 }
 
 }  // namespace excov

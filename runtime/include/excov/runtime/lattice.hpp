@@ -73,6 +73,8 @@ class EdgeCache;
 // Defined in edge_cache.hpp (FreeSpace::usable through a cache).
 template <class Space>
 bool cached_usable(EdgeCache& cache, const Space& space, LatticeState s, PrimitiveId p);
+template <class Space, class F>
+void cached_for_each_usable(EdgeCache& cache, const Space& space, LatticeState s, F&& f);
 
 template <OccupancyMap M>
 struct FreeSpace {
@@ -97,6 +99,15 @@ struct FreeSpace {
   // Edge p from s: its end in the volume and every swath voxel free.
   [[nodiscard]] bool usable(LatticeState s, PrimitiveId p) const {
     return edges ? cached_usable(*edges, *this, s, p) : usable_uncached(s, p);
+  }
+  // f(p) for each usable move p from s, in id order (one cache lookup for
+  // all of them: what the searches ask).
+  template <class F>
+  void for_each_usable(LatticeState s, F&& f) const {
+    if (edges) return cached_for_each_usable(*edges, *this, s, f);
+    const auto [first, last] = lattice.moves_from(s.yaw);
+    for (std::uint32_t p = first.value(); p < last.value(); ++p)
+      if (usable_uncached(s, PrimitiveId(p))) f(PrimitiveId(p));
   }
   [[nodiscard]] bool usable_uncached(LatticeState s, PrimitiveId p) const {
     const LatticeState t = lattice.apply(s, p);

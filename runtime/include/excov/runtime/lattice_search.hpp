@@ -169,11 +169,7 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
       std::push_heap(sc.heap_.begin(), sc.heap_.end());
     };
     if (!backward) {
-      const auto [first, last] = lat.moves_from(s.yaw);
-      for (std::uint32_t i = first.value(); i < last.value(); ++i) {
-        const PrimitiveId p(i);
-        if (space.usable(s, p)) relax(lat.apply(s, p), p, cost + lat.primitive(p).cost_ms);
-      }
+      space.for_each_usable(s, [&](PrimitiveId p) { relax(lat.apply(s, p), p, cost + lat.primitive(p).cost_ms); });
     } else {
       for (const PrimitiveId p : lat.moves_into(s.yaw)) {
         const LatticeState from = lat.unapply(s, p);

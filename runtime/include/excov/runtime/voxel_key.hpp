@@ -18,6 +18,7 @@ struct VoxelKey {
 };
 
 constexpr VoxelKey operator+(VoxelKey k, VoxelKey d) { return {k.x + d.x, k.y + d.y, k.z + d.z}; }
+constexpr VoxelKey operator-(VoxelKey k, VoxelKey d) { return {k.x - d.x, k.y - d.y, k.z - d.z}; }
 
 // Inclusive integer box of keys.
 struct KeyBox {
