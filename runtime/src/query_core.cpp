@@ -22,37 +22,62 @@ inline unsigned popcount64(std::uint64_t x) {
 }
 }  // namespace
 
-std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state) {
+namespace {
+// Zero bytes of state[0, n), eight at a time (SWAR: no SIMD registers in
+// this file): a byte of t has its high bit clear exactly when the byte of x is zero.
+std::uint32_t count_zero_bytes(const std::uint8_t* state, std::uint32_t n) {
+  std::uint32_t zeros = 0, v = 0;
+  constexpr std::uint64_t k7f = 0x7F7F7F7F7F7F7F7Full, k80 = 0x8080808080808080ull;
+  for (; v + 8 <= n; v += 8) {
+    std::uint64_t x;
+    std::memcpy(&x, state + v, 8);
+    const std::uint64_t t = ((x & k7f) + k7f) | x;
+    zeros += popcount64(~t & k80);
+  }
+  for (; v < n; ++v) zeros += state[v] == 0;
+  return zeros;
+}
+}  // namespace
+
+std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state, std::uint32_t floor) {
   const auto& f = *yaw.frustum;
   const std::uint32_t n = static_cast<std::uint32_t>(f.voxels.records.size());
   const std::uint32_t* idx = yaw.dense_index.data();
   const format::VoxelRecord* vox = f.voxels.records.data();
   const std::uint32_t* occ = f.occlusion.records.data();
   // state[v]: bit 0 occluded, bits 1-2 label, bit 3 an occluder (never
-  // counted). One pass over the gathered cells in frustum order: record each
-  // label and, for an occupied voxel, mark O(v) (only occupied voxels
-  // occlude; the map is mostly free and unknown). The 20-byte voxel records
-  // are read for occupied voxels only.
+  // counted); a voxel counts exactly when its state is 0 (unknown, label 0).
+  // Only occupied voxels occlude (the map is mostly free and unknown), and
+  // the 20-byte voxel records are read for occupied voxels only.
   std::memcpy(state, yaw.initial_state.data(), n);
-  for (std::uint32_t v = 0; v < n; ++v) {
-    const std::uint8_t c = cells[idx[v]] & kLabelMask;
-    state[v] = static_cast<std::uint8_t>(state[v] | (c << 1));
-    if (c != kOccupied) continue;
+  if (floor == 0) {
+    // The exact count: one pass recording each label and, for an occupied
+    // voxel, marking O(v); then the states still 0.
+    for (std::uint32_t v = 0; v < n; ++v) {
+      const std::uint8_t c = cells[idx[v]] & kLabelMask;
+      state[v] = static_cast<std::uint8_t>(state[v] | (c << 1));
+      if (c != kOccupied) continue;
+      const std::uint32_t begin = v == 0 ? 0 : vox[v - 1].occluded_end, end = vox[v].occluded_end;
+      for (std::uint32_t k = begin; k < end; ++k) state[occ[k]] |= 1u;
+    }
+    return count_zero_bytes(state, n);
+  }
+  // Above a floor: the labels first and what counts before any occlusion;
+  // then each occupied voxel marks O(v), uncounting what it hides. The count
+  // only falls, so once it is at most `floor` it bounds the answer and the
+  // remaining occupied voxels need not be read.
+  for (std::uint32_t v = 0; v < n; ++v) state[v] = static_cast<std::uint8_t>(state[v] | ((cells[idx[v]] & kLabelMask) << 1));
+  std::uint32_t gain = count_zero_bytes(state, n);
+  constexpr std::uint8_t kOccupiedState = kOccupied << 1;
+  for (std::uint32_t v = 0; v < n && gain > floor; ++v) {
+    if ((state[v] & (kLabelMask << 1)) != kOccupiedState) continue;
     const std::uint32_t begin = v == 0 ? 0 : vox[v - 1].occluded_end, end = vox[v].occluded_end;
-    for (std::uint32_t k = begin; k < end; ++k) state[occ[k]] |= 1u;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      std::uint8_t& h = state[occ[k]];
+      gain -= h == 0;
+      h |= 1u;
+    }
   }
-  // Unknown (label 0), not occluded, not an occluder: state exactly 0. Counted eight bytes
-  // at a time (SWAR: no SIMD registers in this file): a byte of t has its
-  // high bit clear exactly when the byte of x is zero.
-  std::uint32_t gain = 0, v = 0;
-  constexpr std::uint64_t k7f = 0x7F7F7F7F7F7F7F7Full, k80 = 0x8080808080808080ull;
-  for (; v + 8 <= n; v += 8) {
-    std::uint64_t x;
-    std::memcpy(&x, state + v, 8);
-    const std::uint64_t t = ((x & k7f) + k7f) | x;
-    gain += popcount64(~t & k80);
-  }
-  for (; v < n; ++v) gain += state[v] == 0;
   return gain;
 }
 

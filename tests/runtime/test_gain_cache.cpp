@@ -118,7 +118,9 @@ TEST(GainCache, InvalidateDropsExactlyTheStatesWhoseFrustumCellsMeetTheRegion) {
       for (int z = -2; z <= 2; z += 2)
         for (std::uint16_t k = 0; k < t.yaw_count(); ++k) {
           const LatticeState s{{x, y, z}, YawBin(k)};
-          c.store(s, static_cast<std::uint32_t>(all.size()));
+          // Values and upper bounds alike (goal selection stores both).
+          if (all.size() % 3 == 0) c.store_at_most(s, static_cast<std::uint32_t>(all.size()));
+          else c.store(s, static_cast<std::uint32_t>(all.size()));
           all.push_back(s);
         }
   c.invalidate(region);
@@ -126,8 +128,14 @@ TEST(GainCache, InvalidateDropsExactlyTheStatesWhoseFrustumCellsMeetTheRegion) {
   for (std::size_t i = 0; i < all.size(); ++i) {
     const bool meets = frustum_cell_meets(all[i], region);
     dropped += meets;
-    if (meets) EXPECT_FALSE(c.find(all[i]).has_value()) << i;
-    else EXPECT_EQ(c.find(all[i]), std::optional<std::uint32_t>(static_cast<std::uint32_t>(i))) << i;
+    const auto known = c.find(all[i]);
+    if (meets) {
+      EXPECT_FALSE(known.has_value()) << i;
+    } else {
+      ASSERT_TRUE(known.has_value()) << i;
+      EXPECT_EQ(known->value, i) << i;
+      EXPECT_EQ(known->exact, i % 3 != 0) << i;
+    }
   }
   EXPECT_GT(dropped, 0u);
   EXPECT_LT(dropped, all.size());

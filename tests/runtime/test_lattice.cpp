@@ -234,7 +234,7 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
   const KeyBox volume{{-10, -10, -2}, {10, 10, 3}};
   excov::SearchScratch sc;
   excov::QueryScratch qs(t);
-  std::size_t lazy_queries[2] = {0, 0}, full_queries[2] = {0, 0}, found[2] = {0, 0};  // [far, frontier]
+  std::size_t lazy_queries[2] = {0, 0}, full_queries[2] = {0, 0}, found[2] = {0, 0}, floored[2] = {0, 0};  // [far, frontier]
   for (const std::uint32_t seed : excov::test::sweep_seeds(30)) {
     // Explored near the start, unknown further out.
     VoxelMap m(t.voxel_size_um());
@@ -270,6 +270,8 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
         ++found[frontier_candidates];
       }
       EXPECT_LE(lazy.gain_queries, full.gain_queries);
+      EXPECT_EQ(full.gain_floored, 0u) << "the reference evaluates every I(s) to the end";
+      floored[frontier_candidates] += lazy.gain_floored;
       lazy_queries[frontier_candidates] += lazy.gain_queries;
       full_queries[frontier_candidates] += full.gain_queries;
     }
@@ -279,10 +281,13 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
   EXPECT_GE(found[0] * 30, 25u * excov::test::sweep(30));
   EXPECT_LT(lazy_queries[1], full_queries[1]);  // lazy evaluation saves queries
   EXPECT_LT(lazy_queries[0], full_queries[0]);
+  // Some of the lazy evaluations stop at their floor (and still choose alike).
+  EXPECT_GT(floored[1] + floored[0], 0u);
   RecordProperty("lazy_gain_queries", static_cast<int>(lazy_queries[1]));
   RecordProperty("exhaustive_gain_queries", static_cast<int>(full_queries[1]));
-  std::printf("I(s) queries over %u maps: lazy %zu, exhaustive %zu; far goals: lazy %zu, exhaustive %zu\n", excov::test::sweep(30),
-              lazy_queries[1], full_queries[1], lazy_queries[0], full_queries[0]);
+  std::printf("I(s) queries over %u maps: lazy %zu (%zu stopped at their floor), exhaustive %zu; far goals: lazy %zu (%zu), "
+              "exhaustive %zu\n",
+              excov::test::sweep(30), lazy_queries[1], floored[1], full_queries[1], lazy_queries[0], floored[0], full_queries[0]);
 }
 
 TEST(GoalSelection, FinishingGoalIsTheBestSampledCoverageAndReusesTheU1Search) {

@@ -339,6 +339,37 @@ TEST(Queries, InformationGainMatchesRayMarchingOnRandomMaps) {
   RecordProperty("touch_only_cases", static_cast<int>(touches));
 }
 
+// The floored walk (goal selection's): above the floor the exact I(s), at or
+// below it an upper bound on I(s) that is itself at most the floor.
+TEST(Queries, InformationGainAboveAFloorIsExactAboveItAndABoundBelow) {
+  const auto& t = fx().tables;
+  excov::QueryScratch scratch(t);
+  std::uint32_t seed = 100, exact = 0, bounded = 0, strict = 0;
+  for (double occ : {0.0, 0.01, 0.05, 0.15})
+    for (double unk : {0.2, 0.6, 0.95})
+      for (std::uint16_t yaw : {0, 1, 2, 5, 11}) {
+        const LatticeState s{{static_cast<int>(seed % 7) - 3, -static_cast<int>(seed % 5), 1}, YawBin(yaw)};
+        const VoxelMap map = random_map(seed++, s, occ, unk, 0.0);
+        const std::uint32_t gain = excov::information_gain(map, t, s, scratch).value();
+        for (std::uint32_t floor : {0u, 1u, gain / 2, gain == 0 ? 0u : gain - 1, gain, gain + 1, 3 * gain + 7, 1u << 30}) {
+          const std::uint32_t r = excov::information_gain_above(map, t, s, floor, scratch).value();
+          if (r > floor) {
+            EXPECT_EQ(r, gain) << "floor " << floor << ", occ " << occ << " unknown " << unk << " yaw " << yaw;
+            ++exact;
+          } else {
+            EXPECT_GE(r, gain) << "floor " << floor << ", occ " << occ << " unknown " << unk << " yaw " << yaw;
+            ++bounded;
+            strict += r > gain;  // the walk stopped early
+          }
+          if (floor < gain) {
+            EXPECT_EQ(r, gain) << "a floor below I(s) changes nothing";
+          }
+        }
+      }
+  std::printf("%u exact answers, %u bounds, %u of them above I(s) (the walk stopped early)\n", exact, bounded, strict);
+  EXPECT_GT(strict, 0u) << "some walk stops before its last occupied voxel";
+}
+
 TEST(Queries, CoverageMatchesLiteralAlg2ExactlyAndZBufferClosely) {
   const auto& t = fx().tables;
   excov::QueryScratch scratch(t);

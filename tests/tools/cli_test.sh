@@ -105,7 +105,7 @@ if [ -n "$SIM" ]; then
   head -1 "$T/inst/instance-00000.op" | grep -q '^excov-orienteering 1$'; check "saved instance format" 0 $?
   contains "coverage report: solvers" "$T/cov/report.json" '"solvers":{"heuristic":'
   contains "coverage report: plan parts" "$T/cov/report.json" '"plan_parts_ms":{"goal":{"median":'
-  head -1 "$T/cov/replans.csv" | grep -q '^replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step,finish_ms,settled,candidates,gain_queries,gain_lookups,gain_skipped,far_ms$'; check "replans.csv header" 0 $?
+  head -1 "$T/cov/replans.csv" | grep -q '^replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step,finish_ms,settled,candidates,gain_queries,gain_lookups,gain_skipped,far_ms,gain_floored$'; check "replans.csv header" 0 $?
   for f in path candidates coverage-path; do
     head -c 8 "$T/cov/$f.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "picture $f.png" 0 $?
   done

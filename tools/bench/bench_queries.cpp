@@ -278,6 +278,15 @@ void sweep(benchmark::State& st, Query query) {
   st.counters["gain_avg"] = double(sum) / double(st.iterations());
 }
 void BM_InformationGain(benchmark::State& st) { sweep(st, information_gain<VoxelMap>); }
+// Goal selection's floored walk: the argument is the floor (a candidate that
+// cannot beat it need not be counted to the end).
+void BM_InformationGainAbove(benchmark::State& st) {
+  const auto floor = static_cast<std::uint32_t>(st.range(0));
+  sweep(st, [floor](const VoxelMap& m, const Tables& t, LatticeState s, QueryScratch& q) {
+    return information_gain_above(m, t, s, floor, q);
+  });
+}
+BENCHMARK(BM_InformationGainAbove)->Arg(50)->Arg(500)->Arg(3000)->Unit(benchmark::kMicrosecond);
 void BM_CoverageGain(benchmark::State& st) { sweep(st, coverage_gain<VoxelMap>); }
 // One state over and over: the table's part stays in cache (best case).
 template <class Query>

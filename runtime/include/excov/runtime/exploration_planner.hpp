@@ -93,8 +93,9 @@ struct ReplanTiming {
   double far_ms = 0, finish_ms = 0;
   std::string solver;  // "shortest", "heuristic" or the second solver's name
   // The U1 selection's work: states settled, candidates reached, I(s)
-  // evaluated, taken from the cache, and ruled out by the bound.
-  std::size_t settled = 0, candidates = 0, gain_queries = 0, gain_lookups = 0, gain_skipped = 0;
+  // evaluated, taken from the cache, and ruled out by the bound; and of
+  // those evaluated, how many stopped at their floor (information_gain_above).
+  std::size_t settled = 0, candidates = 0, gain_queries = 0, gain_lookups = 0, gain_skipped = 0, gain_floored = 0;
 };
 
 class ExplorationPlanner {
@@ -249,6 +250,7 @@ class ExplorationPlanner {
     t.gain_queries += g.gain_queries;
     t.gain_lookups += g.gain_lookups;
     t.gain_skipped += g.gain_skipped;
+    t.gain_floored += g.gain_floored;
   }
   template <OccupancyMap M>
   bool needs_replan(const FreeSpace<M>& space, LatticeState state) {

@@ -7,6 +7,8 @@
 // rest are reused. Goal selection re-evaluates most
 // candidates each replan while the MAV's scans change the map only near it,
 // so most of its I(s) calls (the planner's largest cost) become lookups.
+// An entry is I(s) itself or an upper bound on it (a floored evaluation
+// that stopped early); both depend on the same labels.
 // Standard library only.
 #pragma once
 
@@ -28,12 +30,20 @@ class GainCache {
  public:
   explicit GainCache(const Tables& tables) : tables_(&tables), footprints_(tables) {}
 
-  [[nodiscard]] std::optional<std::uint32_t> find(LatticeState s) const {
+  // What is known of I(s): its value, or (exact false) an upper bound, as
+  // information_gain_above answers at or below its floor.
+  struct Known {
+    std::uint32_t value;
+    bool exact;
+  };
+  [[nodiscard]] std::optional<Known> find(LatticeState s) const {
     const auto it = gains_.find(s);
     if (it == gains_.end()) return std::nullopt;
-    return it->second;
+    return Known{it->second & ~kAtMost, (it->second & kAtMost) == 0};
   }
-  void store(LatticeState s, std::uint32_t gain) { gains_[s] = gain; }
+  void store(LatticeState s, std::uint32_t gain) { gains_[s] = gain & ~kAtMost; }
+  // I(s) <= bound.
+  void store_at_most(LatticeState s, std::uint32_t bound) { gains_[s] = (bound & ~kAtMost) | kAtMost; }
 
   // The map's labels may have changed inside `changed`: drop every entry
   // whose frustum may hold a voxel of one of its boxes (one pass over the
@@ -56,6 +66,7 @@ class GainCache {
   }
 
  private:
+  static constexpr std::uint32_t kAtMost = 1u << 31;  // above any frustum's voxel count
   const Tables* tables_;
   FrustumFootprints footprints_;
   std::unordered_map<LatticeState, std::uint32_t> gains_;

@@ -22,7 +22,9 @@
 // evaluation choose the same goal. With a GainBound (gain_bound.hpp), the
 // lazy evaluation also skips each candidate whose bound B(s) >= I(s) cannot
 // beat the best U1 found (or is no more than min_gain): the same choice
-// again, with fewer I(s) calls.
+// again, with fewer I(s) calls. The I(s) it does evaluate stop early where
+// they cannot win (information_gain_above with that floor); the cache keeps
+// such an answer as an upper bound.
 #pragma once
 
 #include <algorithm>
@@ -53,9 +55,10 @@ struct CandidateScore {
   std::uint32_t gain = 0;    // I(s)
   std::uint64_t cost_ms = 0; // l_min(a, s)
   double utility = 0;        // U1(s)
-  // Not evaluated: GoalOptions::bound ruled it out. `gain` then holds the
-  // bound B(s) >= I(s), and `utility` B(s) exp(-lambda l), which could not
-  // beat the best candidate at that point.
+  // Not evaluated to the end: an upper bound on I(s) (GoalOptions::bound's
+  // B(s), a cached bound, or a floored evaluation that stopped early) ruled
+  // it out. `gain` then holds that bound, and `utility` bound * exp(-lambda l),
+  // which could not beat the best candidate at that point.
   bool bounded = false;
 };
 
@@ -92,6 +95,7 @@ struct GoalChoice {
   std::size_t gain_queries = 0;      // I(s) evaluations made
   std::size_t gain_lookups = 0;      // I(s) values taken from GoalOptions::gains instead
   std::size_t gain_skipped = 0;      // candidates GoalOptions::bound ruled out unevaluated
+  std::size_t gain_floored = 0;      // of gain_queries, those that stopped at their floor (could not win)
   std::size_t candidates_seen = 0;   // candidate states the search reached
   std::size_t states_settled = 0;
   // The search was never stopped early: the SearchScratch holds every state
@@ -141,6 +145,20 @@ bool frustum_in_range(const M& map, const Tables& t, LatticeState s) {
   return range.contains(s.position + b.min) && range.contains(s.position + b.max);
 }
 
+// The largest I a candidate at `discount` may have and still not be chosen:
+// min_gain, and for U1 every I with I * discount <= the best U1 so far (a
+// later candidate must beat it strictly). Exact in floating point, since
+// x -> x * discount is monotone.
+inline std::uint32_t floor_to_beat(const GoalOptions& o, const GoalChoice& best, double discount) {
+  if (o.rule != GoalRule::kUtility || !best.goal) return o.min_gain;
+  constexpr std::uint32_t kAll = ~0u;
+  if (!(discount > 0) || best.utility / discount >= 4e9) return kAll;
+  auto t = static_cast<std::uint32_t>(best.utility / discount);
+  while (t > 0 && t * discount > best.utility) --t;
+  while (t < kAll && (t + 1.0) * discount <= best.utility) ++t;
+  return std::max(t, o.min_gain);
+}
+
 // One pass of goal selection; `lazy` stops at the bound.
 template <OccupancyMap M>
 GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
@@ -171,23 +189,44 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     // After the frontier test, which rules out most states for less than a hash lookup.
     if (o.looked_from && o.looked_from->count(n.state)) return true;
     ++best.candidates_seen;
-    const std::optional<std::uint32_t> cached = o.gains ? o.gains->find(n.state) : std::nullopt;
-    if (!cached && lazy && o.bound && frustum_in_range(space.map, t, n.state)) {
-      // B >= I, and x -> x * discount is monotone in floating point too: a
-      // candidate whose bound loses, loses.
-      const std::uint32_t b = o.bound->upper_bound(space.map, n.state);
-      if (b <= o.min_gain || (o.rule == GoalRule::kUtility && best.goal && b * discount <= best.utility)) {
+    // What the cache knows: I(s), or (a floored evaluation of an earlier
+    // replan) an upper bound on it.
+    const std::optional<GainCache::Known> cached = o.gains ? o.gains->find(n.state) : std::nullopt;
+    const bool known = cached && cached->exact;
+    // In lazy order, a candidate whose I(s) is at most `floor` cannot win.
+    const std::uint32_t floor = lazy ? floor_to_beat(o, best, discount) : 0;
+    if (!known && lazy) {
+      std::optional<std::uint32_t> bound;
+      if (cached) bound = cached->value;
+      if ((!bound || *bound > floor) && o.bound && frustum_in_range(space.map, t, n.state))
+        bound = std::min(bound.value_or(~0u), o.bound->upper_bound(space.map, n.state));
+      if (bound && *bound <= floor) {
         ++best.gain_skipped;
-        if (o.trace) o.trace->push_back({n.state, b, n.cost, b * discount, true});
+        if (o.trace) o.trace->push_back({n.state, *bound, n.cost, *bound * discount, true});
         return true;
       }
     }
-    const Result<std::uint32_t> gain = cached ? Result<std::uint32_t>(*cached) : information_gain(space.map, t, n.state, query_scratch);
-    if (cached) {
+    // A state whose cached bound no longer suffices is evaluated to the end:
+    // its exact I(s) is then a lookup at every later replan until the map
+    // changes there (floored again, it could be evaluated once per replan).
+    const std::uint32_t walk_floor = cached ? 0 : floor;
+    const Result<std::uint32_t> gain =
+        known ? Result<std::uint32_t>(cached->value) : information_gain_above(space.map, t, n.state, walk_floor, query_scratch);
+    // Above the floor (or 0) the answer is I(s); else only I(s) <= it.
+    const bool exact = known || (gain && (gain.value() > walk_floor || gain.value() == 0));
+    if (known) {
       ++best.gain_lookups;
     } else {
       ++best.gain_queries;
-      if (o.gains && gain) o.gains->store(n.state, gain.value());
+      if (o.gains && gain) {
+        if (exact) o.gains->store(n.state, gain.value());
+        else o.gains->store_at_most(n.state, gain.value());
+      }
+    }
+    if (gain && !exact) {  // a bound that cannot win
+      ++best.gain_floored;
+      if (o.trace) o.trace->push_back({n.state, gain.value(), n.cost, gain.value() * discount, true});
+      return true;
     }
     if (o.trace && gain) o.trace->push_back({n.state, gain.value(), n.cost, gain.value() * discount});
     if (!gain || gain.value() <= o.min_gain) return true;

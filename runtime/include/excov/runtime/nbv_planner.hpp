@@ -242,9 +242,9 @@ inline void NbvPlanner::reset(LatticeState root) {
 template <OccupancyMap M>
 std::uint32_t NbvPlanner::gain_of(const M& map, LatticeState t) {
   if (options_.caches) {
-    if (const auto cached = caches_.gains.find(t)) {
+    if (const auto cached = caches_.gains.find(t); cached && cached->exact) {
       ++gain_lookups_;
-      return *cached;
+      return cached->value;
     }
   }
   ++gain_queries_;

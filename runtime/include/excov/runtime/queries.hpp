@@ -1,5 +1,6 @@
 // The on-board queries of the paper, integer-only and allocation-free:
 //   information_gain  I(s)    Alg. 1: unknown, unoccluded voxels in the frustum
+//   information_gain_above    I(s) where only a value above a floor matters
 //   coverage_gain     C(s|S)  Alg. 2: good, not yet observed, visible faces
 //   mark_observed             C(s|S), and records those faces as observed
 // Thread-safe over one shared `Tables`: each thread brings its own scratch.
@@ -52,7 +53,7 @@ class QueryScratch {
   template <class M>
   friend Result<std::uint32_t> coverage_query(const M&, const Tables&, LatticeState, QueryScratch&, bool);
   template <OccupancyMap M>
-  friend Result<std::uint32_t> information_gain(const M&, const Tables&, LatticeState, QueryScratch&);
+  friend Result<std::uint32_t> information_gain_above(const M&, const Tables&, LatticeState, std::uint32_t, QueryScratch&);
   template <OccupancyMap M>
   friend Result<std::uint32_t> mark_observed(M&, const Tables&, LatticeState, QueryScratch&);
 
@@ -85,12 +86,22 @@ Result<const std::uint8_t*> gather_frustum(const M& map, const Tables& t, Lattic
   return static_cast<const std::uint8_t*>(cells);
 }
 
+// I(s) where it matters that it exceeds `floor` (goal selection: a candidate
+// at or below the floor cannot win): a result r > floor is I(s) exactly; a
+// result r <= floor says only I(s) <= r, and costs less the sooner the
+// occupied voxels near the camera hide what is unknown behind them.
+template <OccupancyMap M>
+Result<std::uint32_t> information_gain_above(const M& map, const Tables& t, LatticeState s, std::uint32_t floor,
+                                             QueryScratch& scratch) {
+  auto cells = gather_frustum(map, t, s, scratch);
+  if (!cells) return cells.error();
+  return detail::information_gain_core(t.yaw(s.yaw), cells.value(), scratch.occluded_.data(), floor);
+}
+
 // I(s): Alg. 1.
 template <OccupancyMap M>
 Result<std::uint32_t> information_gain(const M& map, const Tables& t, LatticeState s, QueryScratch& scratch) {
-  auto cells = gather_frustum(map, t, s, scratch);
-  if (!cells) return cells.error();
-  return detail::information_gain_core(t.yaw(s.yaw), cells.value(), scratch.occluded_.data());
+  return information_gain_above(map, t, s, 0, scratch);
 }
 
 template <class M>

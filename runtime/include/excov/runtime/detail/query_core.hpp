@@ -11,8 +11,10 @@
 namespace excov::detail {
 
 // Alg. 1: unknown voxels of the frustum not in O(v) of any occupied v.
-// `state` has room for one byte per frustum voxel.
-std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state);
+// `state` has room for one byte per frustum voxel. With a floor, a count
+// above it is exact, and a count at or below it is only an upper bound
+// (the walk stops there): floor 0 gives the exact count always.
+std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state, std::uint32_t floor);
 
 struct CoverageBuffers {
   std::uint64_t* rows;        // height * words_per_row bits
