@@ -332,6 +332,7 @@ TEST(ExplorationPlanner, ReplansWhenTheGoalIsReachedThePathIsBlockedOrTheGoalGai
     ASSERT_TRUE(blocked_at) << "the path stays next to the MAV";
     const VoxelKey blocked = *blocked_at;
     m.set_label(blocked, Label::kOccupied);
+    planner.map_changed({blocked, blocked});  // the caches' contract: every change is reported
     const auto before = planner.replans();
     step = planner.next(std::as_const(m), s);
     EXPECT_EQ(planner.replans(), before + 1);
@@ -346,6 +347,7 @@ TEST(ExplorationPlanner, ReplansWhenTheGoalIsReachedThePathIsBlockedOrTheGoalGai
     }
     // The goal's I(s) drops: everything it would see becomes known.
     m.set_label(blocked, Label::kFree);
+    planner.map_changed({blocked, blocked});
     step = planner.next(std::as_const(m), s);  // replans (the path changed back)
     ASSERT_TRUE(step);
     const auto g = *planner.goal();
@@ -355,6 +357,7 @@ TEST(ExplorationPlanner, ReplansWhenTheGoalIsReachedThePathIsBlockedOrTheGoalGai
       const VoxelKey k = g.position + excov::rotated_offset(vr, y.quarter_turns);
       if (m.label(k) == Label::kUnknown) m.set_label(k, Label::kFree);
     }
+    planner.map_changed({g.position + y.box.min, g.position + y.box.max});
     (void)planner.next(std::as_const(m), s);
     EXPECT_EQ(planner.replans(), n + 1);
     EXPECT_NE(planner.goal(), std::optional<LatticeState>(g));
