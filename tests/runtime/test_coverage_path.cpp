@@ -158,6 +158,12 @@ TEST(BudgetRegion, IsTheEllipseOfTheFullSearches) {
       EXPECT_EQ(region.to_end(n), rb);
     }
     EXPECT_EQ(inside, region.size());
+    // Node ids follow the full forward search's settled order.
+    std::uint32_t next = 0;
+    for (const auto i : order)
+      if (const auto n = region.find(full_f.node(i).state); n != excov::BudgetRegion::kNone) {
+        EXPECT_EQ(n, next++);
+      }
     // Its shortest paths from a equal the full search's within the budget.
     std::vector<std::uint64_t> dist;
     std::vector<std::uint32_t> parent;

@@ -4,6 +4,7 @@
 // maps of the tiny table.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <random>
 #include <set>
@@ -22,6 +23,7 @@ using excov::KeyBox;
 using excov::Label;
 using excov::LatticeState;
 using excov::PrimitiveId;
+using excov::SearchNode;
 using excov::VoxelKey;
 using excov::VoxelMap;
 using excov::YawBin;
@@ -166,6 +168,75 @@ TEST(Lattice, PathsReplayAndBackwardAndAStarAgreeWithDijkstra) {
   // A cost bound stops the search there.
   excov::dijkstra(space, a, 500, fwd);
   for (std::uint32_t i : fwd.settled_order()) EXPECT_LE(fwd.node(i).cost, 500u);
+}
+
+// dijkstra_toward and backward_toward (the budget region's searches) against
+// the full searches: every state they keep has its full cost and comes in the
+// full search's settled order, and they keep exactly the states whose cost
+// plus the straight-line time to the other end is within the budget (to 1 ms,
+// the bound's rounding), computed here in double.
+TEST(Lattice, SearchesTowardASecondStateKeepTheBudgetsStatesExactlyAndInOrder) {
+  const auto& lat = fx().lattice;
+  const KeyBox volume{{-6, -6, -1}, {6, 6, 2}};
+  const VoxelMap m = random_map(77, {{-9, -9, -4}, {9, 9, 5}}, 0.93, 0.03);
+  const LatticeState a{{0, 0, 0}, YawBin(1)};
+  const FreeSpace<VoxelMap> space{m, volume, lat, true, a.position};
+  excov::SearchScratch full_f, full_b, f, b;
+  excov::dijkstra(space, a, excov::kUnreachable - 1, full_f);
+  ASSERT_GT(full_f.settled_order().size(), 100u);
+  const double per_voxel_ms = lat.voxel_size_um() / lat.max_speed_um_per_ms();
+  auto straight_ms = [&](VoxelKey p, VoxelKey q) {
+    const double dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
+    return std::sqrt(dx * dx + dy * dy + dz * dz) * per_voxel_ms;
+  };
+  std::size_t pruned_states = 0;  // states within the budget the bound ruled out
+  // Checks `pruned` against `full` for the far end `other` within `budget`.
+  auto check = [&](const excov::SearchScratch& full, const excov::SearchScratch& pruned, LatticeState other,
+                   std::uint64_t budget) {
+    std::map<LatticeState, std::size_t> rank;
+    for (const auto i : full.settled_order()) rank.emplace(full.node(i).state, rank.size());
+    std::size_t last = 0, kept = 0, within = 0;
+    for (const auto i : pruned.settled_order()) {
+      const LatticeState s = pruned.node(i).state;
+      ASSERT_TRUE(rank.count(s));
+      EXPECT_TRUE(kept == 0 || rank[s] > last) << "out of the full search's order";
+      last = rank[s];
+      EXPECT_EQ(pruned.node(i).cost, full.cost(s));
+      EXPECT_LE(static_cast<double>(pruned.node(i).cost) + straight_ms(s.position, other.position), budget + 1.0);
+      ++kept;
+    }
+    for (const auto i : full.settled_order()) {
+      const SearchNode& n = full.node(i);
+      if (n.cost > budget) continue;
+      ++within;
+      if (static_cast<double>(n.cost) + straight_ms(n.state.position, other.position) + 1.0 <= budget) {
+        EXPECT_NE(pruned.cost(n.state), excov::kUnreachable) << "a state the budget allows was pruned";
+      }
+    }
+    pruned_states += within - kept;
+  };
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 12; ++trial) {
+    const LatticeState goal = full_f.node(full_f.settled_order()[1 + rng() % (full_f.settled_order().size() - 1)]).state;
+    const std::uint64_t l = full_f.cost(goal), budget = l * (2 + trial % 3) / 2;  // 1, 1.5 and 2 times l
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    excov::dijkstra_toward(space, a, goal, budget, f);
+    check(full_f, f, goal, budget);
+    EXPECT_EQ(f.cost(goal), l);
+    excov::backward(space, goal, excov::kUnreachable - 1, full_b);
+    excov::backward_toward(space, goal, a, budget, b);
+    check(full_b, b, a, budget);
+    EXPECT_EQ(b.cost(a), l);
+    // The ellipse l(a, s) + l(s, goal) <= budget lies in both.
+    for (const auto i : full_f.settled_order()) {
+      const LatticeState s = full_f.node(i).state;
+      if (full_b.cost(s) != excov::kUnreachable && full_f.cost(s) + full_b.cost(s) <= budget) {
+        EXPECT_EQ(f.cost(s), full_f.cost(s));
+        EXPECT_EQ(b.cost(s), full_b.cost(s));
+      }
+    }
+  }
+  EXPECT_GT(pruned_states, 0u) << "the straight-line bound never pruned: the test shows nothing";
 }
 
 TEST(Lattice, UnknownBlocksAndTheStartBodyIsFree) {

@@ -84,9 +84,11 @@ void BudgetRegion::build(const FreeSpace<M>& space, LatticeState a, LatticeState
   first_.clear(), source_.clear(), target_.clear(), cost_.clear(), via_.clear();
   end_ = kNone;
   budget_ = budget_ms;
-  dijkstra(space, a, budget_ms, fwd);
+  // Both searches stay inside the ellipse's straight-line hull instead of
+  // filling two balls of radius B (docs/benchmarks.md has the saving).
+  dijkstra_toward(space, a, b, budget_ms, fwd);
   if (fwd.cost(b) > budget_ms) return;
-  backward(space, b, budget_ms, bwd);
+  backward_toward(space, b, a, budget_ms, bwd);
   for (const std::uint32_t i : fwd.settled_order()) {
     const SearchNode& n = fwd.node(i);
     const std::uint64_t back = bwd.cost(n.state);

@@ -6,6 +6,11 @@
 //   backward        the same on reversed edges: l(s, goal) for every s
 //   astar           from a state to one goal, with the admissible heuristic
 //                   distance / the fastest move's speed
+//   dijkstra_toward and backward_toward
+//                   dijkstra and backward within a budget for a path that
+//                   goes on to (comes from) a second state: states from
+//                   which even the straight line to it exceeds the budget
+//                   are never expanded (the budget region's ellipse)
 // Ties are broken by the state's key order, so every search is
 // deterministic. The caller owns the SearchScratch (like QueryScratch): after
 // it has grown to the size of a search, a search allocates nothing.
@@ -73,7 +78,7 @@ class SearchScratch {
  private:
   template <OccupancyMap M, class Visit>
   friend void search(const FreeSpace<M>&, LatticeState, bool, std::uint64_t, SearchScratch&, Visit&&,
-                     std::optional<LatticeState>);
+                     std::optional<LatticeState>, std::optional<LatticeState>);
 
   struct Slot {
     std::uint32_t node = 0, stamp = 0;
@@ -129,19 +134,26 @@ class SearchScratch {
 };
 
 // The one search loop behind dijkstra, backward and astar. `visit(node)`
-// is called for each settled state in order; returning false stops.
+// is called for each settled state in order; returning false stops. With
+// `toward`, a state t reached at cost c is dropped when c + straight(t,
+// toward) > max_cost. The straight-line bound is consistent (no move is
+// faster than the fastest primitive), so every state kept has its exact
+// cost and is settled in the same order as without the pruning.
 template <OccupancyMap M, class Visit>
 void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::uint64_t max_cost, SearchScratch& sc,
-            Visit&& visit, std::optional<LatticeState> goal) {
+            Visit&& visit, std::optional<LatticeState> goal, std::optional<LatticeState> toward) {
   sc.reset(backward);
   const Lattice& lat = space.lattice;
   if (!space.volume.contains(source.position) || source.yaw.value() >= lat.yaw_count()) return;
   const double vmax = lat.max_speed_um_per_ms(), s_um = lat.voxel_size_um();
-  auto h = [&](LatticeState s) -> std::uint64_t {
-    if (!goal) return 0;
-    const double dx = s.position.x - goal->position.x, dy = s.position.y - goal->position.y, dz = s.position.z - goal->position.z;
+  // A lower bound on the cost between two states: their distance at the
+  // fastest primitive's speed, rounded down (and a hair below, against
+  // rounding in the square root).
+  auto straight = [&](VoxelKey p, VoxelKey q) -> std::uint64_t {
+    const double dx = p.x - q.x, dy = p.y - q.y, dz = p.z - q.z;
     return static_cast<std::uint64_t>(std::floor(std::sqrt(dx * dx + dy * dy + dz * dz) * s_um / vmax * (1 - 1e-12)));
   };
+  auto h = [&](LatticeState s) -> std::uint64_t { return goal ? straight(s.position, goal->position) : 0; };
   const std::uint32_t n0 = sc.node_of(source);
   sc.nodes_[n0].cost = 0;
   sc.heap_.push_back({h(source), source, n0});
@@ -158,7 +170,7 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
     if (!visit(static_cast<const SearchNode&>(n))) return;
     if (goal && s == *goal) return;
     auto relax = [&](LatticeState t, PrimitiveId p, std::uint64_t c) {
-      if (c > max_cost) return;
+      if (c > max_cost || (toward && c + straight(t.position, toward->position) > max_cost)) return;
       const std::uint32_t m = sc.node_of(t);  // may grow nodes_: no references held across it
       SearchNode& tn = sc.nodes_[m];
       if (tn.settled || c >= tn.cost) return;
@@ -182,17 +194,33 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
 // Every state reachable from `source` within `max_cost`; `visit` as above.
 template <OccupancyMap M, class Visit>
 void dijkstra(const FreeSpace<M>& space, LatticeState source, std::uint64_t max_cost, SearchScratch& scratch, Visit&& visit) {
-  search(space, source, false, max_cost, scratch, visit, std::nullopt);
+  search(space, source, false, max_cost, scratch, visit, std::nullopt, std::nullopt);
 }
 template <OccupancyMap M>
 void dijkstra(const FreeSpace<M>& space, LatticeState source, std::uint64_t max_cost, SearchScratch& scratch) {
-  search(space, source, false, max_cost, scratch, [](const SearchNode&) { return true; }, std::nullopt);
+  search(space, source, false, max_cost, scratch, [](const SearchNode&) { return true; }, std::nullopt, std::nullopt);
 }
 
 // l(s, goal) for every s within `max_cost` of the goal (reversed edges).
 template <OccupancyMap M>
 void backward(const FreeSpace<M>& space, LatticeState goal, std::uint64_t max_cost, SearchScratch& scratch) {
-  search(space, goal, true, max_cost, scratch, [](const SearchNode&) { return true; }, std::nullopt);
+  search(space, goal, true, max_cost, scratch, [](const SearchNode&) { return true; }, std::nullopt, std::nullopt);
+}
+
+// dijkstra from `source` over the states s a path on to `toward` within
+// `budget` could pass: l(source, s) exact for every s with
+// l(source, s) + straight(s, toward) <= budget, in the same settled order.
+template <OccupancyMap M>
+void dijkstra_toward(const FreeSpace<M>& space, LatticeState source, LatticeState toward, std::uint64_t budget,
+                     SearchScratch& scratch) {
+  search(space, source, false, budget, scratch, [](const SearchNode&) { return true; }, std::nullopt, toward);
+}
+// backward from `goal` the same way: l(s, goal) exact for every s with
+// straight(from, s) + l(s, goal) <= budget.
+template <OccupancyMap M>
+void backward_toward(const FreeSpace<M>& space, LatticeState goal, LatticeState from, std::uint64_t budget,
+                     SearchScratch& scratch) {
+  search(space, goal, true, budget, scratch, [](const SearchNode&) { return true; }, std::nullopt, from);
 }
 
 // The cost of a cheapest path from `source` to `goal`, or kUnreachable;
@@ -200,7 +228,7 @@ void backward(const FreeSpace<M>& space, LatticeState goal, std::uint64_t max_co
 template <OccupancyMap M>
 std::uint64_t astar(const FreeSpace<M>& space, LatticeState source, LatticeState goal, SearchScratch& scratch,
                     std::uint64_t max_cost = kUnreachable - 1) {
-  search(space, source, false, max_cost, scratch, [](const SearchNode&) { return true; }, goal);
+  search(space, source, false, max_cost, scratch, [](const SearchNode&) { return true; }, goal, std::nullopt);
   return scratch.cost(goal);
 }
 
