@@ -60,7 +60,7 @@ void VoxelMap::set_label(VoxelKey k, Label l) {
   if (!kKeyRange.contains(k)) return;
   Block* b = get_or_add(k);
   std::uint8_t& s = b->state[local(k)];
-  if ((s & 3u) != static_cast<unsigned>(l)) note_label_change(b, k);
+  if ((s & 3u) != static_cast<unsigned>(l)) note_label_change(b, k, (s & 3u) == static_cast<unsigned>(Label::kFree));
   s = static_cast<std::uint8_t>((s & ~3u) | static_cast<unsigned>(l));
   b->log_odds[local(k)] = l == Label::kOccupied ? limits_.max : l == Label::kFree ? limits_.min : 0;
 }
@@ -72,27 +72,31 @@ void VoxelMap::integrate(VoxelKey k, std::int16_t delta) {
   const int v = std::clamp<int>(b->log_odds[i] + delta, limits_.min, limits_.max);
   b->log_odds[i] = static_cast<std::int16_t>(v);
   const Label l = v > 0 ? Label::kOccupied : Label::kFree;
-  if ((b->state[i] & 3u) != static_cast<unsigned>(l)) note_label_change(b, k);
+  if ((b->state[i] & 3u) != static_cast<unsigned>(l))
+    note_label_change(b, k, (b->state[i] & 3u) == static_cast<unsigned>(Label::kFree));
   b->state[i] = static_cast<std::uint8_t>((b->state[i] & ~3u) | static_cast<unsigned>(l));
 }
 
-void VoxelMap::note_label_change(Block* b, VoxelKey k) {
-  if (b->label_changed) return;
-  b->label_changed = true;
+void VoxelMap::note_label_change(Block* b, VoxelKey k, bool was_free) {
+  if (was_free) b->label_changed |= kLeftFree;
+  if (b->label_changed & kListed) return;
+  b->label_changed |= kListed;
   label_changes_.push_back(k);
 }
 
-std::vector<KeyBox> VoxelMap::take_label_changes() {
-  std::vector<KeyBox> boxes;
-  boxes.reserve(label_changes_.size());
+LabelChanges VoxelMap::take_label_changes() {
+  LabelChanges out;
+  out.changed.reserve(label_changes_.size());
   for (const VoxelKey k : label_changes_) {
     Block* b = get_or_add(k);
-    b->label_changed = false;
     const VoxelKey lo{k.x & ~(kBlockEdge - 1), k.y & ~(kBlockEdge - 1), k.z & ~(kBlockEdge - 1)};
-    boxes.push_back({lo, lo + VoxelKey{kBlockEdge - 1, kBlockEdge - 1, kBlockEdge - 1}});
+    const KeyBox box{lo, lo + VoxelKey{kBlockEdge - 1, kBlockEdge - 1, kBlockEdge - 1}};
+    out.changed.push_back(box);
+    if (b->label_changed & kLeftFree) out.left_free.push_back(box);
+    b->label_changed = 0;
   }
   label_changes_.clear();
-  return boxes;
+  return out;
 }
 
 void VoxelMap::mark_faces_observed(VoxelKey k, std::uint8_t faces) {

@@ -83,7 +83,7 @@ TEST(FrontierIndex, NearIsTheDirectTestAcrossMapChanges) {
         for (const VoxelKey v : changed) index.invalidate(KeyBox{v, v});
         (void)m.take_label_changes();
       } else {
-        index.invalidate(m.take_label_changes());
+        index.invalidate(m.take_label_changes().changed);
       }
       kept += index.blocks();
       dropped += before - index.blocks();

@@ -121,7 +121,7 @@ TEST(GainBound, InvalidatedBlocksAreRecountedAndOnlyThose) {
   std::size_t stale = 0;
   for (int round = 0; round < 5; ++round) {
     randomise(m, rng, 1500);
-    const std::vector<KeyBox> changed = m.take_label_changes();
+    const std::vector<KeyBox> changed = m.take_label_changes().changed;
     ASSERT_FALSE(changed.empty());
     const std::size_t kept = b.blocks();
     b.invalidate(changed);

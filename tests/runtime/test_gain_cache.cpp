@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -206,26 +207,36 @@ TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
 
 TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
   excov::VoxelMap m(100000);
-  EXPECT_TRUE(m.take_label_changes().empty());
+  EXPECT_TRUE(m.take_label_changes().changed.empty());
   m.set_label({1, 2, 3}, excov::Label::kFree);      // block (0, 0, 0)
   m.set_label({15, 0, 0}, excov::Label::kOccupied);  // the same block
   m.integrate({-1, 0, 0}, -100);                     // block (-1, 0, 0): unknown -> free
   m.mark_faces_observed({40, 0, 0}, 1);              // faces are no labels
-  auto boxes = m.take_label_changes();
-  ASSERT_EQ(boxes.size(), 2u);
+  auto c = m.take_label_changes();
+  ASSERT_EQ(c.changed.size(), 2u);
   const KeyBox b0{{0, 0, 0}, {15, 15, 15}}, b1{{-16, 0, 0}, {-1, 15, 15}};
-  EXPECT_EQ(boxes[0].min, b0.min);
-  EXPECT_EQ(boxes[0].max, b0.max);
-  EXPECT_EQ(boxes[1].min, b1.min);
-  EXPECT_EQ(boxes[1].max, b1.max);
-  EXPECT_TRUE(m.take_label_changes().empty()) << "taken once";
+  EXPECT_EQ(c.changed[0].min, b0.min);
+  EXPECT_EQ(c.changed[0].max, b0.max);
+  EXPECT_EQ(c.changed[1].min, b1.min);
+  EXPECT_EQ(c.changed[1].max, b1.max);
+  EXPECT_TRUE(c.left_free.empty()) << "no voxel was free before";
+  EXPECT_TRUE(m.take_label_changes().changed.empty()) << "taken once";
   m.set_label({1, 2, 3}, excov::Label::kFree);  // no change of label
   m.integrate({-1, 0, 0}, -100);               // free stays free
-  EXPECT_TRUE(m.take_label_changes().empty());
+  EXPECT_TRUE(m.take_label_changes().changed.empty());
   m.integrate({-1, 0, 0}, 2000);  // free -> occupied
-  boxes = m.take_label_changes();
-  ASSERT_EQ(boxes.size(), 1u);
-  EXPECT_EQ(boxes[0].min, b1.min);
+  m.set_label({15, 0, 0}, excov::Label::kFree);  // occupied -> free: changed, nothing left free
+  c = m.take_label_changes();
+  ASSERT_EQ(c.changed.size(), 2u);
+  EXPECT_EQ(c.changed[0].min, b1.min);
+  EXPECT_EQ(c.changed[1].min, b0.min);
+  ASSERT_EQ(c.left_free.size(), 1u);
+  EXPECT_EQ(c.left_free[0].min, b1.min);
+  m.set_label({15, 0, 0}, excov::Label::kUnknown);  // free -> unknown leaves free too
+  c = m.take_label_changes();
+  ASSERT_EQ(c.left_free.size(), 1u);
+  EXPECT_EQ(c.left_free[0].min, b0.min);
+  EXPECT_TRUE(m.take_label_changes().left_free.empty()) << "taken once";
 }
 
 TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
@@ -252,7 +263,7 @@ TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
   std::vector<LatticeState> pool;
   for (int i = 0; i < 300; ++i)
     pool.push_back({{coord(volume, 0), coord(volume, 1), coord(volume, 2)}, YawBin(static_cast<std::uint16_t>(rng() % fx().tables.yaw_count()))});
-  std::size_t checked = 0, usable = 0, kept = 0, dropped = 0;
+  std::size_t checked = 0, usable = 0, kept = 0, dropped = 0, kept_beyond_full_drop = 0;
   for (int round = 0; round < 20; ++round) {
     const VoxelKey mav{coord(volume, 0), coord(volume, 1), coord(volume, 2)};
     const excov::FreeSpace<excov::VoxelMap> cached{m, volume, lat, true, mav, &cache}, plain{m, volume, lat, true, mav};
@@ -272,17 +283,37 @@ TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
         if (plain.usable(u, excov::PrimitiveId(m))) all_plain.push_back(excov::PrimitiveId(m));
       ASSERT_EQ(all_cached, all_plain) << "round " << round << ", query " << q;
     }
-    // Between rounds the map changes in a few places, as a scan would.
-    for (int k = 0; k < 200; ++k) m.set_label({coord(area, 0), coord(area, 1), coord(area, 2)}, random_label());
+    // Between rounds the map changes in a few places, as a scan would: any
+    // way in even rounds, and in odd rounds only by unknown or occupied
+    // voxels becoming free (most of a scan), where the cache keeps what it
+    // knew usable and must learn which unusable edges opened.
+    const bool freeing = round % 2 == 1;
+    for (int k = 0; k < 200; ++k) {
+      const VoxelKey v{coord(area, 0), coord(area, 1), coord(area, 2)};
+      if (!freeing) m.set_label(v, random_label());
+      else if (m.label(v) != excov::Label::kFree) m.set_label(v, excov::Label::kFree);
+    }
     const std::size_t before = cache.size();
-    cache.invalidate(m.take_label_changes());
+    const excov::LabelChanges changes = m.take_label_changes();
+    EXPECT_EQ(freeing, changes.left_free.empty()) << "round " << round;
+    if (freeing) {  // what dropping everything near the changes would keep, for comparison
+      EdgeCache full = cache;
+      full.invalidate(std::span<const KeyBox>(changes.changed));
+      cache.invalidate(changes);
+      ASSERT_GE(cache.size(), full.size());
+      kept_beyond_full_drop += cache.size() - full.size();
+    } else {
+      cache.invalidate(changes);
+    }
     kept += cache.size();
     dropped += before - cache.size();
   }
-  std::printf("%zu edge checks, %zu usable; over the rounds %zu cache entries kept and %zu dropped by map changes\n", checked, usable,
-              kept, dropped);
+  std::printf("%zu edge checks, %zu usable; over the rounds %zu cache entries kept and %zu dropped by map changes, %zu kept "
+              "by the freeing rounds that a full drop would forget\n",
+              checked, usable, kept, dropped, kept_beyond_full_drop);
   EXPECT_GT(kept, 0u);
   EXPECT_GT(dropped, 0u);
+  EXPECT_GT(kept_beyond_full_drop, 0u) << "the freeing rounds kept usable edges a full drop forgets (checked by the next round)";
   EXPECT_GT(usable, checked / 20) << "the maps leave some edges usable";
   EXPECT_LT(usable, checked) << "and some not";
   EXPECT_GT(cache.size(), 0u);

@@ -3,8 +3,11 @@
 // fixed per planner), so a search late in an exploration, which settles
 // most of the known free space, would otherwise check the same swaths voxel
 // by voxel every replan. Like GainCache, entries are dropped where the map's
-// labels changed; the body exemption at the MAV's position (FreeSpace) is
-// never cached: states near it are checked afresh. Standard library only.
+// labels changed, but by what changed: where no free voxel stopped being
+// free (most of a scan: unknown becomes free or occupied), a usable edge
+// stays usable and only the unusable ones are checked again. The body
+// exemption at the MAV's position (FreeSpace) is never cached: states near
+// it are checked afresh. Standard library only.
 //
 // Layout, because a late search asks it about 60,000 states a replan and
 // every scan invalidates it: one entry per state holding a bit per move of
@@ -87,34 +90,13 @@ class EdgeCache {
     for (std::uint32_t m = e.usable; m; m &= m - 1) f(PrimitiveId(first.value() + static_cast<std::uint32_t>(std::countr_zero(m))));
   }
 
-  // The map's labels may have changed inside these boxes.
-  void invalidate(std::span<const KeyBox> changed) {
-    for (const KeyBox& c : changed) {
-      // A state's swath box meets c only when its position lies here.
-      const KeyBox at{c.min - reach_.max, c.max - reach_.min};
-      const VoxelKey lo = block_of(at.min), hi = block_of(at.max);
-      const std::uint64_t n = std::uint64_t(hi.x - lo.x + 1) * std::uint64_t(hi.y - lo.y + 1) * std::uint64_t(hi.z - lo.z + 1);
-      auto drop_meeting = [&](const std::vector<std::uint32_t>& list) {
-        for (const std::uint32_t i : list) {
-          Entry& e = entries_[i];
-          if (!e.known) continue;
-          const KeyBox& b = boxes_[e.state.yaw.value()];
-          if (!KeyBox{e.state.position + b.min, e.state.position + b.max}.meets(c)) continue;
-          e.known = e.usable = 0;
-          --live_;
-        }
-      };
-      if (n > by_block_.size()) {  // a large region: walk the stored blocks instead
-        const KeyBox bb{lo, hi};
-        for (const auto& [id, list] : by_block_)
-          if (bb.contains(detail::unpack_block(id))) drop_meeting(list);
-      } else {
-        for (std::int32_t z = lo.z; z <= hi.z; ++z)
-          for (std::int32_t y = lo.y; y <= hi.y; ++y)
-            for (std::int32_t x = lo.x; x <= hi.x; ++x)
-              if (const auto it = by_block_.find(detail::pack_block({x, y, z})); it != by_block_.end()) drop_meeting(it->second);
-      }
-    }
+  // The map's labels may have changed inside these boxes, any way.
+  void invalidate(std::span<const KeyBox> changed) { drop(changed, false); }
+  // What a LabelChangeTrackingMap reports: near a voxel that left free,
+  // every answer goes; near other changes, only the unusable ones.
+  void invalidate(const LabelChanges& c) {
+    drop(c.left_free, false);
+    drop(c.changed, true);
   }
   void clear() {
     entries_.clear();
@@ -133,6 +115,38 @@ class EdgeCache {
   }
 
  private:
+  // Forgets what the entries whose swath box meets a changed box know:
+  // everything, or with `keep_usable` only their unusable moves.
+  void drop(std::span<const KeyBox> changed, bool keep_usable) {
+    for (const KeyBox& c : changed) {
+      // A state's swath box meets c only when its position lies here.
+      const KeyBox at{c.min - reach_.max, c.max - reach_.min};
+      const VoxelKey lo = block_of(at.min), hi = block_of(at.max);
+      const std::uint64_t n = std::uint64_t(hi.x - lo.x + 1) * std::uint64_t(hi.y - lo.y + 1) * std::uint64_t(hi.z - lo.z + 1);
+      auto drop_meeting = [&](const std::vector<std::uint32_t>& list) {
+        for (const std::uint32_t i : list) {
+          Entry& e = entries_[i];
+          if (!e.known) continue;
+          const KeyBox& b = boxes_[e.state.yaw.value()];
+          if (!KeyBox{e.state.position + b.min, e.state.position + b.max}.meets(c)) continue;
+          e.known = keep_usable ? e.usable : 0;
+          e.usable = e.known;
+          if (!e.known) --live_;
+        }
+      };
+      if (n > by_block_.size()) {  // a large region: walk the stored blocks instead
+        const KeyBox bb{lo, hi};
+        for (const auto& [id, list] : by_block_)
+          if (bb.contains(detail::unpack_block(id))) drop_meeting(list);
+      } else {
+        for (std::int32_t z = lo.z; z <= hi.z; ++z)
+          for (std::int32_t y = lo.y; y <= hi.y; ++y)
+            for (std::int32_t x = lo.x; x <= hi.x; ++x)
+              if (const auto it = by_block_.find(detail::pack_block({x, y, z})); it != by_block_.end()) drop_meeting(it->second);
+      }
+    }
+  }
+
   struct Entry {
     LatticeState state;
     std::uint32_t known = 0, usable = 0;  // per move of the state's yaw

@@ -42,13 +42,22 @@ concept OccupancyMap = requires(const M& m, M& w, VoxelKey k, std::uint8_t faces
 template <class M>
 concept GatheringMap = OccupancyMap<M> && requires(const M& m, const KeyBox& b, std::uint8_t* out) { m.gather(b, out); };
 
-// A map that says where its labels changed (VoxelMap does): boxes covering
-// every voxel whose label changed since the last call. Caches of values
-// computed from labels use it (gain_cache.hpp); others fall back to a bound
-// on what a scan can reach.
+// Where a map's labels changed since it was last asked: boxes covering every
+// voxel whose label changed, and, a subset of them, boxes covering every
+// voxel that was free and no longer is. Outside the second kind every free
+// voxel is still free, so an edge whose swath was free stays usable there
+// (edge_cache.hpp); exploration mostly turns unknown into free or occupied.
+struct LabelChanges {
+  std::vector<KeyBox> changed;
+  std::vector<KeyBox> left_free;
+};
+
+// A map that says where its labels changed (VoxelMap does), and forgets it
+// when asked. Caches of values computed from labels use it (gain_cache.hpp);
+// others fall back to a bound on what a scan can reach.
 template <class M>
 concept LabelChangeTrackingMap = OccupancyMap<M> && requires(M& w) {
-  { w.take_label_changes() } -> std::convertible_to<std::vector<KeyBox>>;
+  { w.take_label_changes() } -> std::convertible_to<LabelChanges>;
 };
 
 // A map that hands out a cursor: label() that keeps what it looked up last,

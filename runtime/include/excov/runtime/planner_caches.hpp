@@ -34,8 +34,11 @@ class PlannerCaches {
   template <OccupancyMap M>
   void map_observed(M& map, LatticeState state) {
     if constexpr (LabelChangeTrackingMap<M>) {
-      const std::vector<KeyBox> changed = map.take_label_changes();
-      invalidate(changed);
+      const LabelChanges c = map.take_label_changes();
+      gains.invalidate(c.changed);
+      bounds.invalidate(c.changed);
+      edges.invalidate(c);  // keeps usable edges where no free voxel left free
+      frontier.invalidate(c.changed);
     } else {
       const VoxelKey r{scan_reach_, scan_reach_, scan_reach_};
       map_changed({state.position + VoxelKey{-r.x, -r.y, -r.z}, state.position + r});
