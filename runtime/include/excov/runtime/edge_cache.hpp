@@ -162,7 +162,7 @@ class EdgeCache {
     return std::abs(a.x - b.x) <= exempt_reach_ && std::abs(a.y - b.y) <= exempt_reach_ && std::abs(a.z - b.z) <= exempt_reach_;
   }
   static VoxelKey block_of(VoxelKey k) { return {k.x >> kBlockShift, k.y >> kBlockShift, k.z >> kBlockShift}; }
-  [[nodiscard]] std::size_t slot_of(LatticeState s) const { return std::hash<LatticeState>{}(s) & (slots_.size() - 1); }
+  [[nodiscard]] std::size_t slot_of(LatticeState s) const { return detail::local_slot(s, slots_.size() - 1); }
 
   // The entry of s, added (nothing known) if new.
   Entry& entry(LatticeState s) {

@@ -15,6 +15,7 @@
 
 #include "excov/format/records.hpp"
 #include "excov/format/strong_id.hpp"
+#include "excov/runtime/detail/split_mix.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "excov/runtime/occupancy_map.hpp"
 #include "excov/runtime/tables.hpp"
@@ -143,6 +144,27 @@ struct std::hash<excov::LatticeState> {
     return std::hash<excov::VoxelKey>{}(s.position) * 31u + s.yaw.value();
   }
 };
+
+namespace excov::detail {
+// The home slot of a state in a power-of-two open-addressing table of
+// `mask` + 1 >= 1024 slots (the searches' and the edge cache's), chosen so
+// that nearby states share memory: the states of one 4^3-voxel cube and 16
+// yaws fall within 1,024 slots from a mixed base for the cube (not aligned,
+// so the cubes' patterns interleave instead of colliding). A search asks
+// for the neighbours of what it just asked, so its probes stay in a few
+// pages. A hash that mixes the whole state probes 4x less and is slower:
+// over the statue's millions of states each probe then misses the cache
+// (docs/benchmarks.md).
+inline std::size_t local_slot(const LatticeState& s, std::size_t mask) {
+  const VoxelKey k = s.position;
+  const std::uint32_t y = s.yaw.value();
+  const std::uint64_t cube = mix64(static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.x >> 2)) * 0x9E3779B97F4A7C15ull +
+                                   static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.y >> 2)) * 0xC2B2AE3D27D4EB4Full +
+                                   static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.z >> 2)) * 0x165667B19E3779F9ull + (y >> 4));
+  const std::uint64_t local = (k.x & 3) | (k.y & 3) << 2 | (k.z & 3) << 4 | (y & 15u) << 6;
+  return static_cast<std::size_t>((cube + local) & mask);
+}
+}  // namespace excov::detail
 
 // FreeSpace's optional cache: defined after the lattice it reads, so every
 // user of FreeSpace sees cached_usable's definition.

@@ -91,7 +91,7 @@ class SearchScratch {
     bool operator<(const HeapItem& o) const { return key != o.key ? key > o.key : state > o.state; }
   };
 
-  [[nodiscard]] std::size_t slot_of(LatticeState s) const { return std::hash<LatticeState>{}(s) & (slots_.size() - 1); }
+  [[nodiscard]] std::size_t slot_of(LatticeState s) const { return detail::local_slot(s, slots_.size() - 1); }
   void reset(bool backward) {
     backward_ = backward;
     nodes_.clear();

@@ -10,14 +10,16 @@
 
 namespace excov::detail {
 
+// splitmix64's finalizer: every input bit reaches every output bit.
+constexpr std::uint64_t mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 struct SplitMix64 {
   std::uint64_t s;
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
+  std::uint64_t next() { return mix64(s += 0x9E3779B97F4A7C15ull); }
   // [0, n), n > 0; the modulo bias (< n / 2^64) does not matter here.
   std::uint64_t below(std::uint64_t n) { return next() % n; }
   // [0, 1) with 53 random bits.
