@@ -299,11 +299,11 @@ TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
     if (freeing) {  // what dropping everything near the changes would keep, for comparison
       EdgeCache full = cache;
       full.invalidate(std::span<const KeyBox>(changes.changed));
-      cache.invalidate(changes);
+      cache.invalidate(changes.changed, changes.left_free);
       ASSERT_GE(cache.size(), full.size());
       kept_beyond_full_drop += cache.size() - full.size();
     } else {
-      cache.invalidate(changes);
+      cache.invalidate(changes.changed, changes.left_free);
     }
     kept += cache.size();
     dropped += before - cache.size();

@@ -92,11 +92,11 @@ class EdgeCache {
 
   // The map's labels may have changed inside these boxes, any way.
   void invalidate(std::span<const KeyBox> changed) { drop(changed, false); }
-  // What a LabelChangeTrackingMap reports: near a voxel that left free,
-  // every answer goes; near other changes, only the unusable ones.
-  void invalidate(const LabelChanges& c) {
-    drop(c.left_free, false);
-    drop(c.changed, true);
+  // What a LabelChangeTrackingMap reports (LabelChanges): near a voxel that
+  // left free, every answer goes; near other changes, only the unusable ones.
+  void invalidate(std::span<const KeyBox> changed, std::span<const KeyBox> left_free) {
+    drop(left_free, false);
+    drop(changed, true);
   }
   void clear() {
     entries_.clear();

@@ -35,17 +35,17 @@ class PlannerCaches {
   void map_observed(M& map, LatticeState state) {
     if constexpr (LabelChangeTrackingMap<M>) {
       const LabelChanges c = map.take_label_changes();
-      gains.invalidate(c.changed);
-      bounds.invalidate(c.changed);
-      edges.invalidate(c);  // keeps usable edges where no free voxel left free
-      frontier.invalidate(c.changed);
+      invalidate(c.changed, c.left_free);
     } else {
       const VoxelKey r{scan_reach_, scan_reach_, scan_reach_};
       map_changed({state.position + VoxelKey{-r.x, -r.y, -r.z}, state.position + r});
     }
   }
   // The map's labels may have changed inside `box`.
-  void map_changed(const KeyBox& box) { invalidate(std::span<const KeyBox>(&box, 1)); }
+  void map_changed(const KeyBox& box) {
+    const std::span<const KeyBox> changed(&box, 1);
+    invalidate(changed, changed);  // any change: free voxels may have left free too
+  }
 
   [[nodiscard]] std::size_t bytes() const { return gains.bytes() + bounds.bytes() + edges.bytes() + frontier.bytes(); }
 
@@ -55,10 +55,12 @@ class PlannerCaches {
   FrontierIndex frontier;
 
  private:
-  void invalidate(std::span<const KeyBox> changed) {
+  // `left_free`: where a free voxel may have stopped being free (a subset of
+  // `changed`); only the edge cache tells the two apart.
+  void invalidate(std::span<const KeyBox> changed, std::span<const KeyBox> left_free) {
     gains.invalidate(changed);
     bounds.invalidate(changed);
-    edges.invalidate(changed);
+    edges.invalidate(changed, left_free);
     frontier.invalidate(changed);
   }
 
