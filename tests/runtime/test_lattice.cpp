@@ -170,6 +170,45 @@ TEST(Lattice, PathsReplayAndBackwardAndAStarAgreeWithDijkstra) {
   for (std::uint32_t i : fwd.settled_order()) EXPECT_LE(fwd.node(i).cost, 500u);
 }
 
+// A scratch tells its searches apart by a 16-bit stamp in each slot, and
+// clears the slots when the stamp wraps: across the wrap, what a search
+// 65,536 searches earlier left must not read as reached, and a full search
+// must answer as in a fresh scratch.
+TEST(Lattice, ScratchReusedPastItsStampWrapForgetsEarlierSearches) {
+  const auto& lat = fx().lattice;
+  const KeyBox volume{{-6, -6, -1}, {6, 6, 2}};
+  const VoxelMap m = random_map(1, {{-9, -9, -4}, {9, 9, 5}}, 1.0, 0.0);  // all free
+  const FreeSpace<VoxelMap> space{m, volume, lat};
+  const LatticeState a{{0, 0, 0}, YawBin(0)}, b{{2, 0, 0}, YawBin(3)};
+  excov::SearchScratch sc, fresh;
+  excov::dijkstra(space, a, excov::kUnreachable - 1, sc);
+  std::vector<LatticeState> reached;
+  for (std::uint32_t i : sc.settled_order())
+    if (sc.node(i).state != b) reached.push_back(sc.node(i).state);
+  ASSERT_GT(reached.size(), 1000u);
+  // Searches of b alone (cost bound 0), past the wrap of the stamp.
+  std::size_t checked = 0;
+  for (std::uint32_t k = 1; k <= 65536 + 8; ++k) {
+    excov::dijkstra(space, b, 0, sc);
+    if (k < 65536 - 8) continue;
+    ASSERT_EQ(sc.expanded(), 1u);
+    EXPECT_EQ(sc.cost(b), 0u);
+    for (const LatticeState& s : reached) ASSERT_EQ(sc.find(s), nullptr) << "search " << k;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 17u);
+  excov::dijkstra(space, b, excov::kUnreachable - 1, sc);
+  excov::dijkstra(space, b, excov::kUnreachable - 1, fresh);
+  ASSERT_EQ(sc.settled_order().size(), fresh.settled_order().size());
+  for (std::size_t k = 0; k < fresh.settled_order().size(); ++k) {
+    const SearchNode& x = sc.node(sc.settled_order()[k]);
+    const SearchNode& y = fresh.node(fresh.settled_order()[k]);
+    ASSERT_EQ(x.state, y.state);
+    EXPECT_EQ(x.cost, y.cost);
+    EXPECT_EQ(sc.cost(y.state), y.cost);
+  }
+}
+
 // dijkstra_toward and backward_toward (the budget region's searches) against
 // the full searches: every state they keep has its full cost and comes in the
 // full search's settled order, and they keep exactly the states whose cost

@@ -108,7 +108,7 @@ class EdgeCache {
   // States with something cached.
   [[nodiscard]] std::size_t size() const { return live_; }
   [[nodiscard]] std::size_t bytes() const {
-    std::size_t n = entries_.capacity() * sizeof(Entry) + slots_.capacity() * sizeof(std::uint32_t) +
+    std::size_t n = entries_.capacity() * sizeof(Entry) + slots_.capacity() * sizeof(Slot) +
                     detail::hashed_bytes(by_block_, sizeof(std::uint64_t) + sizeof(std::vector<std::uint32_t>));
     for (const auto& [id, list] : by_block_) n += list.capacity() * sizeof(std::uint32_t);
     return n;
@@ -152,6 +152,10 @@ class EdgeCache {
     std::uint32_t known = 0, usable = 0;  // per move of the state's yaw
   };
   static constexpr std::uint32_t kEmpty = ~0u;
+  struct Slot {
+    std::uint32_t entry = kEmpty;
+    std::uint16_t tag = 0;  // detail::slot_tag of entries_[entry].state
+  };
   static constexpr std::int32_t kBlockShift = 4;  // 16^3 voxels a block
 
   template <class Space>
@@ -167,19 +171,20 @@ class EdgeCache {
   // The entry of s, added (nothing known) if new.
   Entry& entry(LatticeState s) {
     if (2 * (entries_.size() + 1) > slots_.size()) grow();
+    const std::uint16_t tag = detail::slot_tag(s);
     std::size_t i = slot_of(s);
-    for (; slots_[i] != kEmpty; i = (i + 1) & (slots_.size() - 1))
-      if (entries_[slots_[i]].state == s) return entries_[slots_[i]];
-    slots_[i] = static_cast<std::uint32_t>(entries_.size());
-    by_block_[detail::pack_block(block_of(s.position))].push_back(slots_[i]);
+    for (; slots_[i].entry != kEmpty; i = (i + 1) & (slots_.size() - 1))
+      if (slots_[i].tag == tag && entries_[slots_[i].entry].state == s) return entries_[slots_[i].entry];
+    slots_[i] = {static_cast<std::uint32_t>(entries_.size()), tag};
+    by_block_[detail::pack_block(block_of(s.position))].push_back(slots_[i].entry);
     return entries_.emplace_back(Entry{s});
   }
   void grow() {
-    slots_.assign(std::max<std::size_t>(1u << 12, slots_.size() * 2), kEmpty);
+    slots_.assign(std::max<std::size_t>(1u << 12, slots_.size() * 2), Slot{});
     for (std::uint32_t n = 0; n < entries_.size(); ++n) {
       std::size_t i = slot_of(entries_[n].state);
-      while (slots_[i] != kEmpty) i = (i + 1) & (slots_.size() - 1);
-      slots_[i] = n;
+      while (slots_[i].entry != kEmpty) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = {n, detail::slot_tag(entries_[n].state)};
     }
   }
 
@@ -189,7 +194,7 @@ class EdgeCache {
   std::int32_t exempt_reach_ = 0;
   bool enabled_ = true;
   std::vector<Entry> entries_;  // in order of first use; never removed
-  std::vector<std::uint32_t> slots_;  // open addressing into entries_
+  std::vector<Slot> slots_;  // open addressing into entries_
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> by_block_;  // entries per block of their position
   std::size_t live_ = 0;  // entries with some bit known
 };

@@ -164,6 +164,18 @@ inline std::size_t local_slot(const LatticeState& s, std::size_t mask) {
   const std::uint64_t local = (k.x & 3) | (k.y & 3) << 2 | (k.z & 3) << 4 | (y & 15u) << 6;
   return static_cast<std::size_t>((cube + local) & mask);
 }
+// A 16-bit fingerprint of a state, kept in those tables' slots beside the
+// index: a probe compares it first and reads the state itself (in another
+// array, so another cache miss) only when it matches. The states a probe
+// passes are mostly other states of the same region, and the tag tells
+// them apart: its low 10 bits are local_slot's place within the cube, the
+// high 6 the cube's position modulo 4.
+inline std::uint16_t slot_tag(const LatticeState& s) {
+  const VoxelKey k = s.position;
+  const std::uint32_t local = (k.x & 3) | (k.y & 3) << 2 | (k.z & 3) << 4 | (s.yaw.value() & 15u) << 6;
+  const std::uint32_t cube = (k.x >> 2 & 3) | (k.y >> 2 & 3) << 2 | (k.z >> 2 & 3) << 4;
+  return static_cast<std::uint16_t>(local | cube << 10);
+}
 }  // namespace excov::detail
 
 // FreeSpace's optional cache: defined after the lattice it reads, so every

@@ -45,10 +45,11 @@ class SearchScratch {
   // The node of `s` in the last search, or nullptr when it was never reached.
   [[nodiscard]] const SearchNode* find(LatticeState s) const {
     if (slots_.empty()) return nullptr;
+    const std::uint16_t tag = detail::slot_tag(s);
     for (std::size_t i = slot_of(s);; i = (i + 1) & (slots_.size() - 1)) {
       const Slot& sl = slots_[i];
       if (sl.stamp != stamp_) return nullptr;
-      if (nodes_[sl.node].state == s) return &nodes_[sl.node];
+      if (sl.tag == tag && nodes_[sl.node].state == s) return &nodes_[sl.node];
     }
   }
   [[nodiscard]] std::uint64_t cost(LatticeState s) const {
@@ -81,7 +82,9 @@ class SearchScratch {
                      std::optional<LatticeState>, std::optional<LatticeState>);
 
   struct Slot {
-    std::uint32_t node = 0, stamp = 0;
+    std::uint32_t node = 0;
+    std::uint16_t stamp = 0;  // the search that wrote it (older: empty)
+    std::uint16_t tag = 0;    // detail::slot_tag of nodes_[node].state
   };
   struct HeapItem {
     std::uint64_t key;  // cost + heuristic
@@ -106,13 +109,14 @@ class SearchScratch {
   // The node of s, created unreached if new.
   std::uint32_t node_of(LatticeState s) {
     if (2 * (nodes_.size() + 1) > slots_.size()) grow();
+    const std::uint16_t tag = detail::slot_tag(s);
     std::size_t i = slot_of(s);
     for (;; i = (i + 1) & (slots_.size() - 1)) {
       Slot& sl = slots_[i];
       if (sl.stamp != stamp_) break;
-      if (nodes_[sl.node].state == s) return sl.node;
+      if (sl.tag == tag && nodes_[sl.node].state == s) return sl.node;
     }
-    slots_[i] = {static_cast<std::uint32_t>(nodes_.size()), stamp_};
+    slots_[i] = {static_cast<std::uint32_t>(nodes_.size()), stamp_, tag};
     nodes_.push_back({s});
     return slots_[i].node;
   }
@@ -121,7 +125,7 @@ class SearchScratch {
     for (std::uint32_t n = 0; n < nodes_.size(); ++n) {
       std::size_t i = slot_of(nodes_[n].state);
       while (slots_[i].stamp == stamp_) i = (i + 1) & (slots_.size() - 1);
-      slots_[i] = {n, stamp_};
+      slots_[i] = {n, stamp_, detail::slot_tag(nodes_[n].state)};
     }
   }
 
@@ -129,7 +133,7 @@ class SearchScratch {
   std::vector<SearchNode> nodes_;
   std::vector<HeapItem> heap_;
   std::vector<std::uint32_t> order_;
-  std::uint32_t stamp_ = 0;
+  std::uint16_t stamp_ = 0;
   bool backward_ = false;
 };
 
