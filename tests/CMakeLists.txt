@@ -76,6 +76,7 @@ excov_table_test(test_coverage_path runtime/test_coverage_path.cpp)
 excov_table_test(test_nbv_planner runtime/test_nbv_planner.cpp)
 excov_table_test(test_gain_cache runtime/test_gain_cache.cpp)
 excov_table_test(test_gain_bound runtime/test_gain_bound.cpp)
+excov_table_test(test_gain_view runtime/test_gain_view.cpp)
 excov_runtime_test(test_frontier_index runtime/test_frontier_index.cpp)
 
 # "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
@@ -141,7 +142,7 @@ if(EXCOV_SANITIZE)
   # The runtime (queries, lattice, planner) under ASan + UBSan, and under TSan.
   excov_sanitized_test(test_runtime_asan "-fsanitize=address,undefined;-fno-sanitize-recover=all"
                        runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp runtime/test_orienteering.cpp runtime/test_coverage_path.cpp
-                       runtime/test_nbv_planner.cpp runtime/test_gain_cache.cpp runtime/test_gain_bound.cpp
+                       runtime/test_nbv_planner.cpp runtime/test_gain_cache.cpp runtime/test_gain_bound.cpp runtime/test_gain_view.cpp
                        runtime/test_frontier_index.cpp)
   excov_sanitized_test(test_concurrency_tsan "-fsanitize=thread" runtime/test_concurrency.cpp)
 endif()

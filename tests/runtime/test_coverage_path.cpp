@@ -314,21 +314,37 @@ TEST(ExplorationPlanner, ReplansWhenTheGoalIsReachedThePathIsBlockedOrTheGoalGai
     const auto goal = *planner.goal();
     auto path = planner.path();
     ASSERT_GE(path.size(), 2u);
-    // Flying on: no replan while nothing changes.
     s = lat.apply(s, *step);
-    step = planner.next(std::as_const(m), s);
-    ASSERT_TRUE(step);
-    EXPECT_EQ(planner.replans(), 1u);
-    EXPECT_EQ(*step, path[1]);
+    {
+      // Flying on: no replan while nothing changes. Asked of a twin on its
+      // own map, the same choices, so that this planner still has path[1]
+      // ahead of it.
+      VoxelMap m2 = room(3, 6);
+      excov::ExplorationPlanner twin(lat, po);
+      LatticeState t{{0, 0, 0}, YawBin(0)};
+      twin.observe(m2, t);
+      const auto first = twin.next(std::as_const(m2), t);
+      ASSERT_TRUE(first);
+      EXPECT_EQ(twin.path(), path);
+      t = lat.apply(t, *first);
+      const auto second = twin.next(std::as_const(m2), t);
+      ASSERT_TRUE(second);
+      EXPECT_EQ(twin.replans(), 1u);
+      EXPECT_EQ(*second, path[1]);
+    }
     // A step ahead is no longer known free: replan, around it. The voxel
-    // blocked: on a later step's swath, away from the body where it stands.
-    const std::int32_t reach = excov::candidate_reach(lat);
+    // blocked: on the swath of a step not flown yet, outside the body where
+    // the MAV stands (which counts as free).
+    auto in_body = [&](VoxelKey k) {
+      return std::any_of(lat.body().begin(), lat.body().end(),
+                         [&](const auto& b) { return s.position + VoxelKey{b.dx, b.dy, b.dz} == k; });
+    };
     std::optional<VoxelKey> blocked_at;
     LatticeState q0 = s;
     for (std::size_t i = 1; i < path.size() && !blocked_at; ++i) {
       for (const auto& v : lat.swath(path[i])) {
         const VoxelKey k = q0.position + VoxelKey{v.dx, v.dy, v.dz};
-        if (std::max({std::abs(k.x - s.position.x), std::abs(k.y - s.position.y), std::abs(k.z - s.position.z)}) > reach) {
+        if (!in_body(k)) {
           blocked_at = k;
           break;
         }

@@ -523,9 +523,10 @@ TEST(GoalSelection, FarGoalsSeeUnknownSpaceThroughAGapTheBodyDoesNotPass) {
   std::uint64_t best_cost = 0;
   std::uint32_t best_gain = 0, max_gain = 0;
   std::size_t seeing = 0;
+  const excov::GainView<VoxelMap> in_volume{m, volume};  // I(s) counts unknown space inside the volume only
   for (const auto& [s, c] : ref) {  // key order
     if (s == a) continue;
-    const auto g = excov::information_gain(m, t, s, qs);
+    const auto g = excov::information_gain(in_volume, t, s, qs);
     if (!g || g.value() == 0) continue;
     ++seeing;
     max_gain = std::max(max_gain, g.value());
@@ -569,6 +570,22 @@ TEST(GoalSelection, FarGoalsSeeUnknownSpaceThroughAGapTheBodyDoesNotPass) {
   excov::ExplorationPlanner above(lat, po);
   EXPECT_FALSE(above.next(m, a));
   EXPECT_EQ(above.stop_reason(), "no reachable candidate goal has I(s) > 0, no reachable state has I(s) > " + std::to_string(max_gain));
+  // Unknown space outside the flight volume is nothing to learn: with the
+  // volume ending at the tunnel's mouth, the states that look down the
+  // tunnel see only unknown voxels outside it (the map itself still calls
+  // them unknown), so there is no far goal and the planner stops.
+  const KeyBox to_mouth{volume.min, {6, volume.max.y, volume.max.z}};
+  ASSERT_GT(excov::information_gain(m, t, *best, qs).value(), 0u);
+  EXPECT_EQ(excov::information_gain(excov::GainView<VoxelMap>{m, to_mouth}, t, *best, qs).value(), 0u);
+  o.min_gain = 0;
+  const auto outside = excov::select_goal(FreeSpace<VoxelMap>{m, to_mouth, lat, true, a.position}, a, o, sc, qs);
+  EXPECT_FALSE(outside.goal);
+  EXPECT_EQ(outside.states_settled, ref.size());  // the same reachable states: the volume cut only unknown space
+  po.volume = to_mouth;
+  po.far_min_gain = 0;
+  excov::ExplorationPlanner inside(lat, po);
+  EXPECT_FALSE(inside.next(m, a));
+  EXPECT_EQ(inside.stop_reason(), "no reachable candidate goal has I(s) > 0, no reachable state has I(s) > 0");
 }
 
 TEST(GoalSelection, NothingLeftToExploreStops) {

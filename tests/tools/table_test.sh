@@ -37,7 +37,14 @@ for p in frontier gain coverage nbv; do
     case "$row" in *'"step limit"') echo "FAIL: $p-$s stopped at the step limit"; fails=$((fails + 1)) ;; *) echo "ok: $p-$s ended by itself" ;; esac
     check "$p-$s: observed faces outside the bound" 0 "$(grep -o '"observed_outside_bound":[0-9]*' "$d/report.json" | cut -d: -f2)"
     far=$(awk -F, 'NR > 1 && $2 > 60 { n++ } END { print n + 0 }' "$d/steps.csv")
-    if [ "$far" -gt 0 ]; then echo "ok: $p-$s reached the east room"; else echo "FAIL: $p-$s never reached x > 6 m"; fails=$((fails + 1)); fi
+    if [ "$far" -gt 0 ]; then echo "ok: $p-$s reached the east room"
+    elif [ "$p" = nbv ]; then
+      # nbv may know the east room from the west one, through the door, and
+      # stop without flying there: exploration is its only aim
+      # (docs/runtime.md, "nbv"). It must then say its tree saw nothing more.
+      case "$row" in *'no branch of the tree'*) echo "ok: $p-$s stopped in the west room: its tree saw nothing more" ;;
+        *) echo "FAIL: $p-$s never reached x > 6 m and gave no tree stop reason"; fails=$((fails + 1)) ;; esac
+    else echo "FAIL: $p-$s never reached x > 6 m"; fails=$((fails + 1)); fi
   done
 done
 for s in 1 2; do

@@ -262,7 +262,7 @@ class ExplorationPlanner {
     }
     // The goal's value now: I(s), or C(s|S) for a finishing goal.
     const auto gain = finishing_ ? coverage_gain(space.map, lattice_.tables(), *goal_, queries_)
-                                 : information_gain(space.map, lattice_.tables(), *goal_, queries_);
+                                 : information_gain(GainView<M>{space.map, space.volume}, lattice_.tables(), *goal_, queries_);
     return !gain || gain.value() <= options_.goal.min_gain ||
            static_cast<double>(gain.value()) < options_.replan_gain_fraction * static_cast<double>(goal_gain_);
   }

@@ -14,6 +14,8 @@
 // kept per 16^3 block of the map, counted when first needed and dropped
 // where the map may have changed (`invalidate`, the contract of GainCache).
 // Counts never read stale: a block is recounted after its invalidation.
+// Ask it always of the same map (the planners: GainView of theirs, with
+// the flight volume).
 // Standard library only.
 #pragma once
 

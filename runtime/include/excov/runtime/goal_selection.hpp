@@ -39,6 +39,7 @@
 #include "excov/runtime/frontier_index.hpp"
 #include "excov/runtime/gain_bound.hpp"
 #include "excov/runtime/gain_cache.hpp"
+#include "excov/runtime/gain_view.hpp"
 #include "excov/runtime/lattice_search.hpp"
 #include "excov/runtime/queries.hpp"
 
@@ -166,6 +167,8 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
   GoalChoice best;
   const Tables& t = space.lattice.tables();
   const double max_gain = t.max_frustum_voxels();
+  // I(s) and its bounds count only unknown space inside the flight volume.
+  const GainView<M> view{space.map, space.volume};
   const std::int32_t reach = candidate_reach(space.lattice);
   std::vector<std::uint8_t> cells;
   // The last position tested for frontier voxels (the yaws of one position
@@ -198,8 +201,8 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     if (!known && lazy) {
       std::optional<std::uint32_t> bound;
       if (cached) bound = cached->value;
-      if ((!bound || *bound > floor) && o.bound && frustum_in_range(space.map, t, n.state))
-        bound = std::min(bound.value_or(~0u), o.bound->upper_bound(space.map, n.state));
+      if ((!bound || *bound > floor) && o.bound && frustum_in_range(view, t, n.state))
+        bound = std::min(bound.value_or(~0u), o.bound->upper_bound(view, n.state));
       if (bound && *bound <= floor) {
         ++best.gain_skipped;
         if (o.trace) o.trace->push_back({n.state, *bound, n.cost, *bound * discount, true});
@@ -211,7 +214,7 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     // changes there (floored again, it could be evaluated once per replan).
     const std::uint32_t walk_floor = cached ? 0 : floor;
     const Result<std::uint32_t> gain =
-        known ? Result<std::uint32_t>(cached->value) : information_gain_above(space.map, t, n.state, walk_floor, query_scratch);
+        known ? Result<std::uint32_t>(cached->value) : information_gain_above(view, t, n.state, walk_floor, query_scratch);
     // Above the floor (or 0) the answer is I(s); else only I(s) <= it.
     const bool exact = known || (gain && (gain.value() > walk_floor || gain.value() == 0));
     if (known) {

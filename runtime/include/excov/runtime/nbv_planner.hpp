@@ -164,7 +164,7 @@ class NbvPlanner {
     tried_[static_cast<std::size_t>(node) * moves_per_yaw_ + k] = 1;
     --untried_[node];
   }
-  // I(t) for a new node, through the caches when on.
+  // I(t) for a new node (through GainView: inside the flight volume), through the caches when on.
   template <OccupancyMap M>
   std::uint32_t gain_of(const M& map, LatticeState t);
   // Tries edge `p` (move k of its yaw) from `node`; true when it joined.
@@ -263,7 +263,7 @@ bool NbvPlanner::try_edge(const FreeSpace<M>& space, std::uint32_t node, std::ui
   const LatticeState t = lattice_.apply(s, p);
   if (find(t) != NbvNode::kNoParent) return false;
   NbvNode n{t, node, p, tree_[node].cost_ms + lattice_.primitive(p).cost_ms};
-  n.gain = looked_.count(t) ? 0 : gain_of(space.map, t);
+  n.gain = looked_.count(t) ? 0 : gain_of(GainView<M>{space.map, space.volume}, t);
   n.score = tree_[node].score + n.gain * std::exp(-options_.lambda_per_s * static_cast<double>(n.cost_ms) / 1000.0);
   const auto id = static_cast<std::uint32_t>(tree_.size());
   tree_.push_back(n);

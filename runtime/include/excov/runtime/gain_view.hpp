@@ -1,0 +1,75 @@
+// The map as the planners' I(s) reads it within a flight volume: unknown
+// voxels outside the volume read as free, so I(s) counts only unknown space
+// the MAV may explore. Occupied voxels outside still hide what is behind
+// them, and faces are untouched (C(s|S) through the view equals C(s|S)).
+//
+// Why: a state near the volume's edge looking out sees unknown air beyond
+// it, which no pilot may enter and no frontier leads to. Counted, it draws
+// the U1 goals to the volume's edges and keeps far goals alive long after
+// the inside is explored (the statue, docs/results.md). Only gain queries
+// and their bounds read through the view; swath checks read the map itself
+// (an unknown voxel outside the volume still blocks a move).
+//
+// A read-only OccupancyMap (and GatheringMap) adapter; writing faces through
+// it does not compile. Standard library only.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+
+#include "excov/runtime/occupancy_map.hpp"
+#include "excov/runtime/voxel_key.hpp"
+
+namespace excov {
+
+template <OccupancyMap M>
+class GainView {
+ public:
+  GainView(const M& map, const KeyBox& volume) : map_(map), volume_(volume) {}
+
+  [[nodiscard]] std::uint32_t voxel_size_um() const { return map_.voxel_size_um(); }
+  [[nodiscard]] KeyBox key_range() const { return map_.key_range(); }
+  [[nodiscard]] Label label(VoxelKey k) const {
+    const Label l = map_.label(k);
+    return l == Label::kUnknown && !volume_.contains(k) ? Label::kFree : l;
+  }
+  [[nodiscard]] std::uint8_t observed_faces(VoxelKey k) const { return map_.observed_faces(k); }
+  // Declared for the concept only: the view is for reading.
+  template <class Never = void>
+  void mark_faces_observed(VoxelKey, std::uint8_t) {
+    static_assert(!sizeof(Never*), "GainView is read-only: mark faces on the map itself");
+  }
+
+  // The map's gather, then the unknown cells outside the volume turned free
+  // (a pass over the part of `box` outside it, none when it lies inside).
+  void gather(const KeyBox& box, std::uint8_t* out) const {
+    gather_cells(map_, box, out);
+    if (volume_.contains(box.min) && volume_.contains(box.max)) return;
+    const std::int32_t sx = box.max.x - box.min.x + 1;
+    // Per row, the x range inside the volume (empty when the row's y or z is out).
+    const std::int32_t in_x0 = std::max(box.min.x, volume_.min.x) - box.min.x;
+    const std::int32_t in_x1 = std::min(box.max.x, volume_.max.x) - box.min.x;  // inclusive; < in_x0 when none
+    std::uint8_t* row = out;
+    for (std::int32_t z = box.min.z; z <= box.max.z; ++z)
+      for (std::int32_t y = box.min.y; y <= box.max.y; ++y, row += sx) {
+        const bool row_in = z >= volume_.min.z && z <= volume_.max.z && y >= volume_.min.y && y <= volume_.max.y;
+        for (std::int32_t x = 0; x < sx; ++x) {
+          if (row_in && x >= in_x0 && x <= in_x1) {
+            x = in_x1;  // skip the inside run
+            continue;
+          }
+          if (static_cast<Label>(row[x] & 3u) == Label::kUnknown)
+            row[x] = static_cast<std::uint8_t>((row[x] & ~3u) | static_cast<unsigned>(Label::kFree));
+        }
+      }
+  }
+
+  [[nodiscard]] const M& map() const { return map_; }
+  [[nodiscard]] const KeyBox& volume() const { return volume_; }
+
+ private:
+  const M& map_;
+  KeyBox volume_;
+};
+
+}  // namespace excov
