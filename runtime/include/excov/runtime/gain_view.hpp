@@ -46,26 +46,25 @@ class GainView {
     gather_cells(map_, box, out);
     if (volume_.contains(box.min) && volume_.contains(box.max)) return;
     const std::int32_t sx = box.max.x - box.min.x + 1;
-    // Per row, the x range inside the volume (empty when the row's y or z is out).
-    const std::int32_t in_x0 = std::max(box.min.x, volume_.min.x) - box.min.x;
-    const std::int32_t in_x1 = std::min(box.max.x, volume_.max.x) - box.min.x;  // inclusive; < in_x0 when none
+    // Per row, the x range [in0, in1) inside the volume (empty when none).
+    const std::int32_t in0 = std::clamp(volume_.min.x - box.min.x, 0, sx);
+    const std::int32_t in1 = std::clamp(volume_.max.x - box.min.x + 1, in0, sx);
+    auto free_unknown = [](std::uint8_t* c, std::uint8_t* end) {
+      for (; c < end; ++c)
+        if (static_cast<Label>(*c & 3u) == Label::kUnknown)
+          *c = static_cast<std::uint8_t>((*c & ~3u) | static_cast<unsigned>(Label::kFree));
+    };
     std::uint8_t* row = out;
     for (std::int32_t z = box.min.z; z <= box.max.z; ++z)
       for (std::int32_t y = box.min.y; y <= box.max.y; ++y, row += sx) {
-        const bool row_in = z >= volume_.min.z && z <= volume_.max.z && y >= volume_.min.y && y <= volume_.max.y;
-        for (std::int32_t x = 0; x < sx; ++x) {
-          if (row_in && x >= in_x0 && x <= in_x1) {
-            x = in_x1;  // skip the inside run
-            continue;
-          }
-          if (static_cast<Label>(row[x] & 3u) == Label::kUnknown)
-            row[x] = static_cast<std::uint8_t>((row[x] & ~3u) | static_cast<unsigned>(Label::kFree));
+        if (z < volume_.min.z || z > volume_.max.z || y < volume_.min.y || y > volume_.max.y) {
+          free_unknown(row, row + sx);
+        } else {
+          free_unknown(row, row + in0);
+          free_unknown(row + in1, row + sx);
         }
       }
   }
-
-  [[nodiscard]] const M& map() const { return map_; }
-  [[nodiscard]] const KeyBox& volume() const { return volume_; }
 
  private:
   const M& map_;

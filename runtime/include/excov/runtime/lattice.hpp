@@ -146,6 +146,12 @@ struct std::hash<excov::LatticeState> {
 };
 
 namespace excov::detail {
+// A state's place among the 1,024 slots of its cube and yaw group (the low
+// two bits of each coordinate, the low four of the yaw).
+inline std::uint32_t local_index(const LatticeState& s) {
+  const VoxelKey k = s.position;
+  return (k.x & 3) | (k.y & 3) << 2 | (k.z & 3) << 4 | (s.yaw.value() & 15u) << 6;
+}
 // The home slot of a state in a power-of-two open-addressing table of
 // `mask` + 1 >= 1024 slots (the searches' and the edge cache's), chosen so
 // that nearby states share memory: the states of one 4^3-voxel cube and 16
@@ -161,8 +167,7 @@ inline std::size_t local_slot(const LatticeState& s, std::size_t mask) {
   const std::uint64_t cube = mix64(static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.x >> 2)) * 0x9E3779B97F4A7C15ull +
                                    static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.y >> 2)) * 0xC2B2AE3D27D4EB4Full +
                                    static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.z >> 2)) * 0x165667B19E3779F9ull + (y >> 4));
-  const std::uint64_t local = (k.x & 3) | (k.y & 3) << 2 | (k.z & 3) << 4 | (y & 15u) << 6;
-  return static_cast<std::size_t>((cube + local) & mask);
+  return static_cast<std::size_t>((cube + local_index(s)) & mask);
 }
 // A 16-bit fingerprint of a state, kept in those tables' slots beside the
 // index: a probe compares it first and reads the state itself (in another
@@ -172,9 +177,8 @@ inline std::size_t local_slot(const LatticeState& s, std::size_t mask) {
 // high 6 the cube's position modulo 4.
 inline std::uint16_t slot_tag(const LatticeState& s) {
   const VoxelKey k = s.position;
-  const std::uint32_t local = (k.x & 3) | (k.y & 3) << 2 | (k.z & 3) << 4 | (s.yaw.value() & 15u) << 6;
   const std::uint32_t cube = (k.x >> 2 & 3) | (k.y >> 2 & 3) << 2 | (k.z >> 2 & 3) << 4;
-  return static_cast<std::uint16_t>(local | cube << 10);
+  return static_cast<std::uint16_t>(local_index(s) | cube << 10);
 }
 }  // namespace excov::detail
 
