@@ -37,38 +37,62 @@ std::uint32_t count_zero_bytes(const std::uint8_t* state, std::uint32_t n) {
   for (; v < n; ++v) zeros += state[v] == 0;
   return zeros;
 }
+
+// Bytes of state[0, n) that are exactly an occupied, uncounted-free state
+// (label bits 1-2 = 2, so bit 2 set and bit 1 clear), eight at a time.
+std::uint32_t count_occupied(const std::uint8_t* state, std::uint32_t n) {
+  std::uint32_t count = 0, v = 0;
+  constexpr std::uint64_t k01 = 0x0101010101010101ull;
+  for (; v + 8 <= n; v += 8) {
+    std::uint64_t x;
+    std::memcpy(&x, state + v, 8);
+    count += popcount64((x >> 2) & ~(x >> 1) & k01);
+  }
+  for (; v < n; ++v) count += (state[v] & (kLabelMask << 1)) == (kOccupied << 1);
+  return count;
+}
 }  // namespace
 
-std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state, std::uint32_t floor) {
+std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state, std::uint32_t floor,
+                                    OcclusionPass pass) {
   const auto& f = *yaw.frustum;
   const std::uint32_t n = static_cast<std::uint32_t>(f.voxels.records.size());
   const std::uint32_t* idx = yaw.dense_index.data();
   const format::VoxelRecord* vox = f.voxels.records.data();
   const std::uint32_t* occ = f.occlusion.records.data();
+  const std::uint32_t* hider_end = yaw.hiders_end.data();
+  const std::uint32_t* hiders = yaw.hiders.data();
   // state[v]: bit 0 occluded, bits 1-2 label, bit 3 an occluder (never
   // counted); a voxel counts exactly when its state is 0 (unknown, label 0).
   // Only occupied voxels occlude (the map is mostly free and unknown), and
   // the 20-byte voxel records are read for occupied voxels only.
+  constexpr std::uint8_t kOccupiedState = kOccupied << 1;
   std::memcpy(state, yaw.initial_state.data(), n);
-  if (floor == 0) {
-    // The exact count: one pass recording each label and, for an occupied
-    // voxel, marking O(v); then the states still 0.
-    for (std::uint32_t v = 0; v < n; ++v) {
-      const std::uint8_t c = cells[idx[v]] & kLabelMask;
-      state[v] = static_cast<std::uint8_t>(state[v] | (c << 1));
-      if (c != kOccupied) continue;
-      const std::uint32_t begin = v == 0 ? 0 : vox[v - 1].occluded_end, end = vox[v].occluded_end;
-      for (std::uint32_t k = begin; k < end; ++k) state[occ[k]] |= 1u;
-    }
-    return count_zero_bytes(state, n);
-  }
-  // Above a floor: the labels first and what counts before any occlusion;
-  // then each occupied voxel marks O(v), uncounting what it hides. The count
-  // only falls, so once it is at most `floor` it bounds the answer and the
-  // remaining occupied voxels need not be read.
+  // The labels: a voxel counts exactly when its state is then 0.
   for (std::uint32_t v = 0; v < n; ++v) state[v] = static_cast<std::uint8_t>(state[v] | ((cells[idx[v]] & kLabelMask) << 1));
   std::uint32_t gain = count_zero_bytes(state, n);
-  constexpr std::uint8_t kOccupiedState = kOccupied << 1;
+  if (gain <= floor || gain == 0) return gain;
+  // The lists either pass would read, estimated by the voxels that read
+  // them (a list has pairs / voxels entries on average either way): the
+  // counted unknown voxels backward, the occupied ones forward.
+  const bool backward = pass == OcclusionPass::kBackward || (pass == OcclusionPass::kCheaper && gain < count_occupied(state, n));
+  if (backward) {
+    // Each counted unknown u, farthest first (the likeliest hidden), is
+    // uncounted when a hider is occupied; hiders nearest u first (the
+    // surface just in front of it, for the inside of a wall). The count only
+    // falls, so once it is at most `floor` it bounds the answer.
+    for (std::uint32_t u = n; u-- > 0 && gain > floor;) {
+      if (state[u] != 0) continue;
+      for (std::uint32_t k = hider_end[u]; k-- > (u == 0 ? 0 : hider_end[u - 1]);)
+        if ((state[hiders[k]] & (kLabelMask << 1)) == kOccupiedState) {
+          --gain;
+          break;
+        }
+    }
+    return gain;
+  }
+  // Forward: each occupied voxel, nearest first, marks O(v), uncounting
+  // what it hides.
   for (std::uint32_t v = 0; v < n && gain > floor; ++v) {
     if ((state[v] & (kLabelMask << 1)) != kOccupiedState) continue;
     const std::uint32_t begin = v == 0 ? 0 : vox[v - 1].occluded_end, end = vox[v].occluded_end;

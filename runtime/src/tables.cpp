@@ -28,6 +28,18 @@ Result<Tables> Tables::finish(Tables t, std::span<const std::byte> bytes, const 
     auto& init = t.initial_state_.emplace_back(f.voxels.records.size(), std::uint8_t{0});
     for (std::size_t v = 0; v < init.size(); ++v)
       if (f.is_occluder(v)) init[v] = YawFrame::kUncounted;
+    // H(u) from the verified O(v) lists (every index < voxel_count): count,
+    // then fill in ascending v.
+    const std::size_t n = f.voxels.records.size();
+    auto& end = t.hiders_end_.emplace_back(n, 0u);
+    for (const auto u : f.occlusion.records) ++end[u];
+    std::uint32_t total = 0;
+    for (auto& e : end) e = total += e;
+    auto& hiders = t.hiders_.emplace_back(total);
+    std::vector<std::uint32_t> next(n);
+    for (std::size_t u = 1; u < n; ++u) next[u] = end[u - 1];
+    for (std::uint32_t v = 0; v < n; ++v)
+      for (const auto u : f.occluded_by(v)) hiders[next[u]++] = v;
   }
   for (const auto& y : t.view_.yaws()) {
     YawFrame fr{};
@@ -58,7 +70,10 @@ Result<Tables> Tables::finish(Tables t, std::span<const std::byte> bytes, const 
   // Tables is moved, so the spans stay valid.
   for (std::size_t i = 0; i < t.frames_.size(); ++i) {
     t.frames_[i].dense_index = t.dense_index_[i];
-    t.frames_[i].initial_state = t.initial_state_[t.view_.yaws()[i].frustum];
+    const std::size_t f = t.view_.yaws()[i].frustum;
+    t.frames_[i].initial_state = t.initial_state_[f];
+    t.frames_[i].hiders_end = t.hiders_end_[f];
+    t.frames_[i].hiders = t.hiders_[f];
   }
   return t;
 }
@@ -67,6 +82,8 @@ std::size_t Tables::derived_bytes() const {
   std::size_t n = frames_.capacity() * sizeof(YawFrame);
   for (const auto& v : dense_index_) n += v.capacity() * sizeof(std::uint32_t);
   for (const auto& v : initial_state_) n += v.capacity();
+  for (const auto& v : hiders_end_) n += v.capacity() * sizeof(std::uint32_t);
+  for (const auto& v : hiders_) n += v.capacity() * sizeof(std::uint32_t);
   return n;
 }
 

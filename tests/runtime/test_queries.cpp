@@ -12,6 +12,7 @@
 #include <random>
 #include <set>
 
+#include "excov/runtime/detail/query_core.hpp"
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/tables.hpp"
 #include "excov/runtime/voxel_map.hpp"
@@ -368,6 +369,69 @@ TEST(Queries, InformationGainAboveAFloorIsExactAboveItAndABoundBelow) {
       }
   std::printf("%u exact answers, %u bounds, %u of them above I(s) (the walk stopped early)\n", exact, bounded, strict);
   EXPECT_GT(strict, 0u) << "some walk stops before its last occupied voxel";
+}
+
+// H(u), derived at open, is O(v) reversed: the same (v, u) pairs, each
+// list ascending.
+TEST(Queries, HiderListsAreTheOcclusionListsReversed) {
+  const auto& t = fx().tables;
+  for (std::uint16_t yaw = 0; yaw < t.yaw_count(); ++yaw) {
+    const auto& y = t.yaw(YawBin(yaw));
+    const auto& f = *y.frustum;
+    const auto n = static_cast<std::uint32_t>(f.voxels.records.size());
+    std::set<std::pair<std::uint32_t, std::uint32_t>> forward, backward;  // (v, u): v hides u
+    for (std::uint32_t v = 0; v < n; ++v)
+      for (const auto u : f.occluded_by(v)) forward.insert({v, u});
+    ASSERT_EQ(y.hiders_end.size(), n);
+    for (std::uint32_t u = 0; u < n; ++u)
+      for (std::uint32_t k = y.hiders_begin(u); k < y.hiders_end[u]; ++k) {
+        if (k > y.hiders_begin(u)) {
+          EXPECT_LT(y.hiders[k - 1], y.hiders[k]) << "H(" << u << ") ascending";
+        }
+        backward.insert({y.hiders[k], u});
+      }
+    EXPECT_EQ(y.hiders.size(), f.occlusion.records.size());
+    EXPECT_EQ(forward, backward) << "yaw " << yaw;
+    EXPECT_GT(forward.size(), 100u);
+  }
+}
+
+// The two ways of applying occlusion (the paper's forward marking, and each
+// unknown voxel asking its hiders) give the ray marcher's I(s), with a
+// floor the same contract, on maps from nearly all unknown to nearly all
+// known (where goal selection's kCheaper goes backward).
+TEST(Queries, ForwardAndBackwardOcclusionPassesBothGiveI) {
+  using excov::detail::OcclusionPass;
+  const auto& t = fx().tables;
+  excov::QueryScratch scratch(t);
+  std::vector<std::uint8_t> state(t.max_voxel_records());
+  std::uint32_t seed = 500, nonzero = 0;
+  for (double occ : {0.02, 0.15, 0.4})
+    for (double unk : {0.03, 0.3, 0.9})
+      for (std::uint16_t yaw : {0, 3, 7, 12}) {
+        const LatticeState s{{static_cast<int>(seed % 7) - 3, -static_cast<int>(seed % 5), 1}, YawBin(yaw)};
+        const VoxelMap map = random_map(seed++, s, occ, unk, 0.0);
+        const std::uint32_t ref = information_gain_by_ray_marching(map, t, s).gain;
+        const std::uint8_t* cells = excov::gather_frustum(map, t, s, scratch).value();
+        nonzero += ref > 0;
+        for (const auto pass : {OcclusionPass::kForward, OcclusionPass::kBackward, OcclusionPass::kCheaper}) {
+          const auto name = pass == OcclusionPass::kForward ? "forward" : pass == OcclusionPass::kBackward ? "backward" : "cheaper";
+          EXPECT_EQ(excov::detail::information_gain_core(t.yaw(s.yaw), cells, state.data(), 0, pass), ref)
+              << name << ", occ " << occ << " unknown " << unk << " yaw " << yaw;
+          for (std::uint32_t floor : {1u, ref / 2, ref == 0 ? 0u : ref - 1, ref, ref + 3}) {
+            const std::uint32_t r = excov::detail::information_gain_core(t.yaw(s.yaw), cells, state.data(), floor, pass);
+            if (r > floor) {
+              EXPECT_EQ(r, ref) << name << " floor " << floor;
+            } else {
+              EXPECT_GE(r, ref) << name << " floor " << floor;
+            }
+            if (floor < ref) {
+              EXPECT_EQ(r, ref) << name << " floor " << floor << " below I(s)";
+            }
+          }
+        }
+      }
+  EXPECT_GT(nonzero, 20u);
 }
 
 TEST(Queries, CoverageMatchesLiteralAlg2ExactlyAndZBufferClosely) {

@@ -37,6 +37,15 @@ struct YawFrame {
   // occluders (they hide, but I(s) never counts them), else 0.
   std::span<const std::uint8_t> initial_state;
   static constexpr std::uint8_t kUncounted = 8;
+  // The occlusion lists reversed: H(u) = { v : u in O(v) }, the voxels that
+  // hide u when occupied, ascending, at [hiders_begin(u), hiders_end[u]) of
+  // `hiders` (CSR). Late in an exploration a frustum holds few unknown
+  // voxels and many occupied ones, and I(s) asks of each unknown voxel
+  // whether one of its hiders is occupied rather than marking what every
+  // occupied voxel hides.
+  std::span<const std::uint32_t> hiders_end;
+  std::span<const std::uint32_t> hiders;
+  [[nodiscard]] std::uint32_t hiders_begin(std::uint32_t u) const { return u == 0 ? 0 : hiders_end[u - 1]; }
   [[nodiscard]] std::size_t box_volume() const { return std::size_t(size_x) * size_y * size_z; }
 };
 
@@ -66,7 +75,7 @@ class Tables {
   // Largest gathered box over all yaws, in voxels (scratch sizing).
   [[nodiscard]] std::size_t max_box_volume() const { return max_box_; }
   // Heap bytes the runtime derived from the file at open (the dense
-  // indices, the initial Alg. 1 states).
+  // indices, the initial Alg. 1 states, the hider lists).
   [[nodiscard]] std::size_t derived_bytes() const;
 
  private:
@@ -78,6 +87,7 @@ class Tables {
   std::vector<YawFrame> frames_;
   std::vector<std::vector<std::uint32_t>> dense_index_;
   std::vector<std::vector<std::uint8_t>> initial_state_;  // per stored frustum
+  std::vector<std::vector<std::uint32_t>> hiders_end_, hiders_;  // per stored frustum
   std::string name_;
   std::size_t max_box_ = 0;
 };

@@ -10,11 +10,20 @@
 
 namespace excov::detail {
 
+// How Alg. 1 applies occlusion: forward, each occupied v marks its O(v)
+// (the paper's); backward, each unknown u looks for an occupied voxel among
+// its hiders H(u) (YawFrame::hiders). The same count; kCheaper goes
+// backward when the frustum holds fewer counted unknown voxels than
+// occupied ones (a list has the same length on average either way), which
+// is late in an exploration.
+enum class OcclusionPass { kCheaper, kForward, kBackward };
+
 // Alg. 1: unknown voxels of the frustum not in O(v) of any occupied v.
 // `state` has room for one byte per frustum voxel. With a floor, a count
 // above it is exact, and a count at or below it is only an upper bound
 // (the walk stops there): floor 0 gives the exact count always.
-std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state, std::uint32_t floor);
+std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state, std::uint32_t floor,
+                                    OcclusionPass pass = OcclusionPass::kCheaper);
 
 struct CoverageBuffers {
   std::uint64_t* rows;        // height * words_per_row bits
