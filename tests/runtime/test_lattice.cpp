@@ -306,6 +306,42 @@ TEST(Lattice, UnknownBlocksAndTheStartBodyIsFree) {
   EXPECT_TRUE(moved);
 }
 
+// The planners exempt the body only where it holds a voxel not known free
+// (so that the edge cache need not bypass the states around the MAV): where
+// it is all free, the exemption changes no edge's answer.
+TEST(Lattice, TheExemptionOfABodyStandingInFreeSpaceChangesNothing) {
+  const auto& lat = fx().lattice;
+  std::size_t edges = 0, differ = 0;
+  for (std::uint32_t seed = 1; seed <= 3; ++seed) {
+    const KeyBox box{{-14, -14, -4}, {14, 14, 4}};
+    VoxelMap m = random_map(seed, box, 0.9, 0.05);
+    const VoxelKey p{0, 0, 0};
+    for (const auto& b : lat.body()) m.set_label(p + VoxelKey{b.dx, b.dy, b.dz}, Label::kFree);
+    ASSERT_FALSE(excov::body_needs_exemption(m, lat, p));
+    const FreeSpace<VoxelMap> exempt{m, box, lat, true, p}, plain{m, box, lat, false, p};
+    for (int x = -6; x <= 6; x += 2)
+      for (int y = -6; y <= 6; y += 2)
+        for (int z = -2; z <= 2; z += 2)
+          for (std::uint16_t yaw = 0; yaw < lat.yaw_count(); ++yaw) {
+            const LatticeState s{{x, y, z}, YawBin(yaw)};
+            const auto [first, last] = lat.moves_from(s.yaw);
+            for (std::uint32_t q = first.value(); q < last.value(); ++q, ++edges)
+              EXPECT_EQ(exempt.usable(s, PrimitiveId(q)), plain.usable(s, PrimitiveId(q)));
+          }
+    // One body voxel unknown: now the exemption matters, and it opens moves.
+    m.set_label(p + VoxelKey{lat.body()[0].dx, lat.body()[0].dy, lat.body()[0].dz}, Label::kUnknown);
+    EXPECT_TRUE(excov::body_needs_exemption(m, lat, p));
+    const FreeSpace<VoxelMap> exempt2{m, box, lat, true, p}, plain2{m, box, lat, false, p};
+    for (std::uint16_t yaw = 0; yaw < lat.yaw_count(); ++yaw) {
+      const auto [first, last] = lat.moves_from(YawBin(yaw));
+      for (std::uint32_t q = first.value(); q < last.value(); ++q)
+        differ += exempt2.usable({p, YawBin(yaw)}, PrimitiveId(q)) != plain2.usable({p, YawBin(yaw)}, PrimitiveId(q));
+    }
+  }
+  EXPECT_GT(edges, 10000u);
+  EXPECT_GT(differ, 0u) << "an unknown body voxel should block some move the exemption opens";
+}
+
 TEST(Lattice, UsableThroughTheMapsCursorEqualsLabelByLabel) {
   // VoxelMap is a CursorMap, so FreeSpace reads swaths through its cursor;
   // PlainMap has labels only: both must agree on every edge, with the start

@@ -7,7 +7,9 @@
 // free (most of a scan: unknown becomes free or occupied), a usable edge
 // stays usable and only the unusable ones are checked again. The body
 // exemption at the MAV's position (FreeSpace) is never cached: states near
-// it are checked afresh. Standard library only.
+// it are checked afresh. The planners set it only when it changes an answer
+// (body_needs_exemption), which is rare: the MAV stands in known free space.
+// Standard library only.
 //
 // Layout, because a late search asks it about 60,000 states a replan and
 // every scan invalidates it: one entry per state holding a bit per move of

@@ -127,6 +127,18 @@ struct FreeSpace {
   }
 };
 
+// Whether the exemption at p changes any answer of a FreeSpace: some voxel
+// of the body there is not known free. Usually the MAV stands in known free
+// space (it flew there through swaths known free), and then a FreeSpace
+// built with `exempt` = this answers the same without the exemption, and
+// the edge cache need not bypass the states around p.
+template <OccupancyMap M>
+bool body_needs_exemption(const M& map, const Lattice& lattice, VoxelKey p) {
+  for (const auto& b : lattice.body())
+    if (map.label(p + VoxelKey{b.dx, b.dy, b.dz}) != Label::kFree) return true;
+  return false;
+}
+
 }  // namespace excov
 
 // Hashes for the strong types, so they can key unordered containers.
