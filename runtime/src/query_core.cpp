@@ -38,8 +38,8 @@ std::uint32_t count_zero_bytes(const std::uint8_t* state, std::uint32_t n) {
   return zeros;
 }
 
-// Bytes of state[0, n) that are exactly an occupied, uncounted-free state
-// (label bits 1-2 = 2, so bit 2 set and bit 1 clear), eight at a time.
+// Bytes of state[0, n) labelled occupied (bits 1-2 = 2: bit 2 set, bit 1
+// clear), occluders included, eight at a time.
 std::uint32_t count_occupied(const std::uint8_t* state, std::uint32_t n) {
   std::uint32_t count = 0, v = 0;
   constexpr std::uint64_t k01 = 0x0101010101010101ull;
@@ -83,7 +83,8 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
     // falls, so once it is at most `floor` it bounds the answer.
     for (std::uint32_t u = n; u-- > 0 && gain > floor;) {
       if (state[u] != 0) continue;
-      for (std::uint32_t k = hider_end[u]; k-- > (u == 0 ? 0 : hider_end[u - 1]);)
+      const std::uint32_t begin = yaw.hiders_begin(u);
+      for (std::uint32_t k = hider_end[u]; k-- > begin;)
         if ((state[hiders[k]] & (kLabelMask << 1)) == kOccupiedState) {
           --gain;
           break;

@@ -121,7 +121,8 @@ class ExplorationPlanner {
   // exploration is over (stop_reason() says why).
   template <OccupancyMap M>
   std::optional<PrimitiveId> next(const M& map, LatticeState state) {
-    const FreeSpace<M> space{map, options_.volume, lattice_, body_needs_exemption(map, lattice_, state.position), state.position, options_.cache_edges ? &caches_.edges : nullptr};
+    const FreeSpace<M> space{map, options_.volume, lattice_, body_needs_exemption(map, lattice_, state.position), state.position,
+                             options_.cache_edges ? &caches_.edges : nullptr};
     looked_.insert(state);  // the caller has just scanned from here
     if (!needs_replan(space, state)) return path_[step_++];
     const auto t0 = std::chrono::steady_clock::now();

@@ -306,7 +306,8 @@ bool NbvPlanner::grow_once(const FreeSpace<M>& space, detail::SplitMix64& rng) {
 template <OccupancyMap M>
 std::optional<PrimitiveId> NbvPlanner::next(const M& map, LatticeState state) {
   const auto t0 = std::chrono::steady_clock::now();
-  const FreeSpace<M> space{map, options_.volume, lattice_, body_needs_exemption(map, lattice_, state.position), state.position, options_.caches ? &caches_.edges : nullptr};
+  const FreeSpace<M> space{map, options_.volume, lattice_, body_needs_exemption(map, lattice_, state.position), state.position,
+                           options_.caches ? &caches_.edges : nullptr};
   detail::SplitMix64 rng{options_.seed + replans_};
   ++replans_;
   looked_.insert(state);  // the caller has just scanned from here
