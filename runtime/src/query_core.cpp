@@ -48,7 +48,7 @@ std::uint32_t count_occupied(const std::uint8_t* state, std::uint32_t n) {
     std::memcpy(&x, state + v, 8);
     count += popcount64((x >> 2) & ~(x >> 1) & k01);
   }
-  for (; v < n; ++v) count += (state[v] & (kLabelMask << 1)) == (kOccupied << 1);
+  for (; v < n; ++v) count += occupied(state[v] >> 1);
   return count;
 }
 }  // namespace
@@ -66,7 +66,6 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
   // counted); a voxel counts exactly when its state is 0 (unknown, label 0).
   // Only occupied voxels occlude (the map is mostly free and unknown), and
   // the 20-byte voxel records are read for occupied voxels only.
-  constexpr std::uint8_t kOccupiedState = kOccupied << 1;
   std::memcpy(state, yaw.initial_state.data(), n);
   // The labels: a voxel counts exactly when its state is then 0.
   for (std::uint32_t v = 0; v < n; ++v) state[v] = static_cast<std::uint8_t>(state[v] | ((cells[idx[v]] & kLabelMask) << 1));
@@ -85,7 +84,7 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
       if (state[u] != 0) continue;
       const std::uint32_t begin = yaw.hiders_begin(u);
       for (std::uint32_t k = hider_end[u]; k-- > begin;)
-        if ((state[hiders[k]] & (kLabelMask << 1)) == kOccupiedState) {
+        if (occupied(state[hiders[k]] >> 1)) {
           --gain;
           break;
         }
@@ -95,9 +94,9 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
   // Forward: each occupied voxel, nearest first, marks O(v), uncounting
   // what it hides.
   for (std::uint32_t v = 0; v < n && gain > floor; ++v) {
-    if ((state[v] & (kLabelMask << 1)) != kOccupiedState) continue;
-    const std::uint32_t begin = v == 0 ? 0 : vox[v - 1].occluded_end, end = vox[v].occluded_end;
-    for (std::uint32_t k = begin; k < end; ++k) {
+    if (!occupied(state[v] >> 1)) continue;
+    const std::uint32_t end = vox[v].occluded_end;
+    for (std::uint32_t k = f.occluded_begin(v); k < end; ++k) {
       std::uint8_t& h = state[occ[k]];
       gain -= h == 0;
       h |= 1u;
