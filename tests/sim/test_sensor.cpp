@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -264,11 +265,11 @@ TEST(BeamIntegrator, FreeInFrontOccupiedAtTheWallUntouchedBehind) {
   excov::sim::BeamIntegrator integ(cam.model(), {});
   EXPECT_GT(integ.integrate(map, img, pose), 1000u);
   // Along the optical axis (y = 10, z = 10): camera at x = 1.15 m, wall face
-  // at 3.0 m, sigma 0.05 m. Voxel 29 spans [2.9, 3.0]: its far end is within
-  // sigma of the return -> occupied; voxel 30 spans [3.0, 3.1], starts within
-  // sigma -> occupied; voxel 31 starts 0.1 > sigma behind -> untouched.
-  for (int x = 12; x <= 28; ++x) EXPECT_EQ(map.label({x, 10, 10}), excov::Label::kFree) << x;
-  EXPECT_EQ(map.label({29, 10, 10}), excov::Label::kOccupied);
+  // at 3.0 m, sigma 0.05 m. Voxel 29 spans [2.9, 3.0]: the beam leaves it at
+  // the return -> free (it is the free cell in front of the wall); voxel 30
+  // spans [3.0, 3.1] and holds the return -> occupied; voxel 31 starts 0.1 >
+  // sigma behind -> untouched.
+  for (int x = 12; x <= 29; ++x) EXPECT_EQ(map.label({x, 10, 10}), excov::Label::kFree) << x;
   EXPECT_EQ(map.label({30, 10, 10}), excov::Label::kOccupied);
   EXPECT_EQ(map.label({31, 10, 10}), excov::Label::kUnknown);
   // A view with no returns clears free space to the 4 m range and no further.
@@ -282,6 +283,120 @@ TEST(BeamIntegrator, FreeInFrontOccupiedAtTheWallUntouchedBehind) {
   const auto near_pose = excov::sim::lattice_camera_pose(c, {27, 10, 10}, 0);
   EXPECT_EQ(excov::sim::BeamIntegrator(cam.model(), {}).integrate(close, cam.render(w, near_pose), near_pose), 0u);
   EXPECT_EQ(close.label({40, 10, 10}), excov::Label::kUnknown);
+}
+
+namespace {
+// A closed room 8 x 6 x 3 m whose walls, floor and ceiling are 3 voxels thick,
+// optionally with three blocks (3 or more voxels thick) in it.
+WorldGrid thick_room(bool blocks) {
+  WorldGrid w(100000, {0, 0, 0}, 80, 60, 30);
+  w.fill({0, 0, 0}, {79, 59, 29});
+  w.fill({3, 3, 3}, {76, 56, 26}, false);
+  if (blocks) {
+    w.fill({20, 20, 3}, {24, 40, 12});  // a long low block
+    w.fill({50, 10, 3}, {55, 14, 26});  // a pillar
+    w.fill({35, 45, 15}, {60, 50, 18});  // a shelf in mid-air
+  }
+  w.start = {10, 10, 10};
+  return w;
+}
+
+// The map of 24 exact depth images of `w` from random free voxels, every
+// third tilted and off the voxel centre (fast path; the reference must agree).
+excov::VoxelMap map_of_random_views(const WorldGrid& w) {
+  const auto c = reference_config();
+  const excov::sim::DepthCamera cam(c);
+  const auto model = excov::sim::BeamModel::from_config(c);
+  excov::sim::BeamIntegrator fast(cam.model(), model), reference(cam.model(), model);
+  excov::VoxelMap map(100000), ref(100000);
+  std::mt19937 rng(5);
+  for (int i = 0; i < 24;) {
+    const VoxelKey k{3 + static_cast<int>(rng() % 74), 3 + static_cast<int>(rng() % 54), 4 + static_cast<int>(rng() % 22)};
+    if (w.occupied(k)) continue;
+    auto p = excov::sim::lattice_camera_pose(c, k, rng() % 16);
+    if (i % 3 == 2) {
+      p.R_wc = p.R_wc * Eigen::AngleAxisd(0.4 - 0.05 * i, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+               Eigen::AngleAxisd(0.25, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      p.centre += Eigen::Vector3d(0.031, -0.017, 0.023);
+    }
+    const auto img = cam.render(w, p);
+    fast.integrate(map, img, p);
+    reference.integrate_reference(ref, img, p);
+    ++i;
+  }
+  for (int z = 0; z < 30; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 80; ++x) EXPECT_EQ(map.log_odds({x, y, z}), ref.log_odds({x, y, z})) << x << "," << y << "," << z;
+  return map;
+}
+
+const VoxelKey kFaceSteps[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+}  // namespace
+
+TEST(BeamIntegrator, ExactDepthInARoomMarksNoFreeVoxelOccupied) {
+  // From exact depth a return lies on the surface: every cell in front of it
+  // is free, and the occupied band (sigma = 0.05 m, half a voxel of depth, at
+  // most 0.62 voxel along a beam of this camera) stays inside walls 3 voxels
+  // thick, since from inside a box no beam can leave the solid again. So
+  // every voxel the map calls occupied is occupied in the truth. (With the
+  // paper's band reaching sigma in front of the return too, 10,288 free
+  // voxels here came out occupied: the layer in front of the walls.)
+  const auto w = thick_room(false);
+  const auto map = map_of_random_views(w);
+  std::size_t occupied = 0, free_on_surface = 0;
+  for (int z = 0; z < 30; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 80; ++x) {
+        const VoxelKey k{x, y, z};
+        if (map.label(k) == excov::Label::kOccupied) {
+          ++occupied;
+          EXPECT_TRUE(w.occupied(k)) << "free voxel " << x << "," << y << "," << z << " mapped occupied";
+        }
+        bool touches = false;
+        for (const VoxelKey d : kFaceSteps) touches = touches || w.occupied(k + d);
+        free_on_surface += !w.occupied(k) && touches && map.label(k) == excov::Label::kFree;
+      }
+  // What the views covered (not a bound on the model: that the test saw walls
+  // and the free layer in front of them at all).
+  EXPECT_GT(occupied, 5000u);
+  EXPECT_GT(free_on_surface, 5000u);
+}
+
+TEST(BeamIntegrator, ExactDepthMarksFreeVoxelsOccupiedOnlyBehindAConvexEdge) {
+  // The same room with blocks in it. A beam that clips a block's convex edge
+  // can leave the block again within sigma of its return; the band behind the
+  // return (kept for noisy returns) then marks the free cells it enters
+  // there. The band is at most 0.62 voxel long, so every wrongly occupied
+  // cell v touches (face, edge or corner) a block voxel u on a convex edge:
+  // u has free neighbours in two perpendicular directions. Nothing else may
+  // be wrong, in particular no cell in front of a flat face. (Measured: 226 such cells
+  // here; with the paper's band in front of the return too, 10,653 wrong cells,
+  // 9,766 of them breaking this rule.)
+  const auto w = thick_room(true);
+  const auto map = map_of_random_views(w);
+  std::size_t occupied = 0, behind_edges = 0;
+  for (int z = 0; z < 30; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 80; ++x) {
+        const VoxelKey v{x, y, z};
+        if (map.label(v) != excov::Label::kOccupied) continue;
+        ++occupied;
+        if (w.occupied(v)) continue;
+        bool explained = false;
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const VoxelKey u = v + VoxelKey{dx, dy, dz};
+              if (!w.occupied(u)) continue;
+              for (const VoxelKey e : kFaceSteps)
+                for (const VoxelKey f : kFaceSteps)
+                  if (e.x * f.x + e.y * f.y + e.z * f.z == 0 && !w.occupied(u + e) && !w.occupied(u + f)) explained = true;
+            }
+        behind_edges += explained;
+        EXPECT_TRUE(explained) << "free voxel " << x << "," << y << "," << z << " mapped occupied, not behind a convex edge";
+      }
+  EXPECT_GT(occupied, 5000u);     // what the views covered
+  EXPECT_GT(behind_edges, 0u);    // and the case this test is about occurs
 }
 
 TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
@@ -354,19 +469,22 @@ TEST(BeamIntegrator, ModelComesFromTheConfig) {
   c.sensor.p_occupied = 0.9;  // 256 ln 9 = 562.5 -> 562 (ln 9 = 2.19722, x 256 = 562.49)
   c.sensor.sigma = 0.2;
   EXPECT_EQ(excov::sim::BeamModel::from_config(c).l_occ, 562);
-  // A wider sigma makes more of the beam occupied. On the wall at depth 1.85
-  // (see FreeInFrontOccupiedAtTheWallUntouchedBehind), voxel k spans depths
-  // [0.1 k - 1.15, 0.1 k - 1.05]. With sigma 0.2: voxel 26 [1.45, 1.55] is left
-  // before 1.65 -> free; 28 [1.65, 1.75] -> occupied (free with sigma 0.05);
-  // 31 [1.95, 2.05] starts before 2.05 -> occupied (untouched with 0.05);
-  // 33 [2.15, 2.25] -> untouched. (27 and 32 sit on the boundaries.)
+  // A wider sigma makes more of the beam behind the return occupied, and
+  // nothing in front of it. On the wall at depth 1.85 (see
+  // FreeInFrontOccupiedAtTheWallUntouchedBehind), voxel k spans depths
+  // [0.1 k - 1.15, 0.1 k - 1.05]. With sigma 0.2: voxels 26 [1.45, 1.55] and
+  // 29 [1.75, 1.85] are left at or before the return -> free; 30 [1.85, 1.95]
+  // holds it -> occupied; 31 [1.95, 2.05] starts before 1.85 + 0.2 ->
+  // occupied (untouched with 0.05); 33 [2.15, 2.25] -> untouched. (32 sits
+  // on the boundary.)
   const excov::sim::DepthCamera cam(c);
   const auto w = wall_world();
   const auto pose = excov::sim::lattice_camera_pose(c, {10, 10, 10}, 0);
   excov::VoxelMap map(100000);
   excov::sim::BeamIntegrator(cam.model(), excov::sim::BeamModel::from_config(c)).integrate(map, cam.render(w, pose), pose);
   EXPECT_EQ(map.label({26, 10, 10}), excov::Label::kFree);
-  EXPECT_EQ(map.label({28, 10, 10}), excov::Label::kOccupied);
+  EXPECT_EQ(map.label({29, 10, 10}), excov::Label::kFree);
+  EXPECT_EQ(map.label({30, 10, 10}), excov::Label::kOccupied);
   EXPECT_EQ(map.label({31, 10, 10}), excov::Label::kOccupied);
   EXPECT_EQ(map.label({33, 10, 10}), excov::Label::kUnknown);
 }

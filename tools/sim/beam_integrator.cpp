@@ -23,6 +23,11 @@ VoxelMap::LogOddsLimits map_limits(const gen::Config& c) {
 }
 
 namespace {
+// Where a beam's free part ends: at its return, within the depth image's
+// float rounding (a return on a cell boundary may come back up to 2^-24 z
+// short of it, and the cell in front must not be taken for the surface).
+inline double free_until(double z) { return z + 1e-6 * (1 + z); }
+
 // What both paths share: the camera and the model in voxel units, and the
 // dense cube of marks the beams can reach, (2R+1)^3 cells centred on the
 // camera's voxel, x fastest.
@@ -80,7 +85,7 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
       for (;;) {
         const double t_out = std::min({t_next[0], t_next[1], t_next[2]});
         // The voxel spans depths [t_in, t_out] along this beam.
-        const std::uint8_t m = (z > 0 && t_out > z - sig) ? (t_in < z + sig ? 2 : 0) : 1;
+        const std::uint8_t m = (z > 0 && t_out > free_until(z)) ? (t_in < z + sig ? 2 : 0) : 1;
         if (m) {
           std::uint8_t& mc = marks_[static_cast<std::size_t>(cell)];
           if (mc == 0) touched_.push_back(static_cast<std::uint32_t>(cell));
@@ -105,8 +110,8 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
 
 // The fast path. Same traversal and the same tie rule as the reference, so
 // the same cells (the test compares maps); less work per step:
-//  - a beam's two zones are two loops, free cells (left at or before
-//    z - sigma; for a miss, every cell short of the range) and then occupied
+//  - a beam's two zones are two loops, free cells (left at or before the
+//    return z; for a miss, every cell short of the range) and then occupied
 //    cells (up to the one left at or after z + sigma), so no per-cell
 //    decision;
 //  - marks are bits OR-ed in (1 free, 2 occupied: occupied wins, as in the
@@ -160,7 +165,7 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
         marks[cell] |= 1;
         continue;
       }
-      const double z = zi / s, free_end = z - sig, occ_end = z + sig;
+      const double z = zi / s, free_end = free_until(z), occ_end = z + sig;
       for (; t_out <= free_end; advance()) marks[cell] |= 1;
       for (; t_out < occ_end; advance()) marks[cell] |= 2;
       marks[cell] |= 2;

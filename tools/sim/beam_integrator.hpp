@@ -1,8 +1,12 @@
 // Integrates a depth image into the runtime's VoxelMap with the paper's
 // beam-based inverse sensor model. Along each pixel's beam (exact voxel
-// traversal): voxels wholly at least sigma in front of the measured depth ->
-// free (log-odds += l_free); voxels within sigma of it -> occupied (+= l_occ);
-// at least sigma behind -> untouched. A pixel without a return (kNoReturn)
+// traversal): voxels the beam leaves at or before the measured depth ->
+// free (log-odds += l_free); the voxel holding the return and those the beam
+// enters less than sigma behind it -> occupied (+= l_occ); the rest ->
+// untouched. (The paper's band reaches sigma in front of the return too; on
+// cells larger than sigma that marks the free cell in front of every
+// surface occupied, since the beam leaves it exactly at the return:
+// docs/sim.md, "The sensor model".) A pixel without a return (kNoReturn)
 // clears free space up to the range; a pixel too close to measure
 // (kTooClose) tells nothing and is skipped. Every voxel is updated at most once per image
 // (occupied wins over free), as a beam-per-pixel model would otherwise count
