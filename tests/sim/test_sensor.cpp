@@ -303,9 +303,11 @@ WorldGrid thick_room(bool blocks) {
 
 // The map of 24 exact depth images of `w` from random free voxels, every
 // third tilted and off the voxel centre (fast path; the reference must agree).
-excov::VoxelMap map_of_random_views(const WorldGrid& w) {
+excov::VoxelMap map_of_random_views(const WorldGrid& w, bool noisy = false) {
   const auto c = reference_config();
-  const excov::sim::DepthCamera cam(c);
+  excov::sim::DepthNoise noise;
+  noise.enabled = noisy;
+  const excov::sim::DepthCamera cam(c, noise);
   const auto model = excov::sim::BeamModel::from_config(c);
   excov::sim::BeamIntegrator fast(cam.model(), model), reference(cam.model(), model);
   excov::VoxelMap map(100000), ref(100000);
@@ -319,7 +321,7 @@ excov::VoxelMap map_of_random_views(const WorldGrid& w) {
                Eigen::AngleAxisd(0.25, Eigen::Vector3d::UnitY()).toRotationMatrix();
       p.centre += Eigen::Vector3d(0.031, -0.017, 0.023);
     }
-    const auto img = cam.render(w, p);
+    const auto img = cam.render(w, p, 1, static_cast<std::uint32_t>(i));
     fast.integrate(map, img, p);
     reference.integrate_reference(ref, img, p);
     ++i;
@@ -487,4 +489,27 @@ TEST(BeamIntegrator, ModelComesFromTheConfig) {
   EXPECT_EQ(map.label({30, 10, 10}), excov::Label::kOccupied);
   EXPECT_EQ(map.label({31, 10, 10}), excov::Label::kOccupied);
   EXPECT_EQ(map.label({33, 10, 10}), excov::Label::kUnknown);
+}
+
+TEST(BeamIntegrator, NoisyDepthMarksNoOccupiedVoxelFree) {
+  // With Kinect-like noise a return on a grid-aligned surface lands in front
+  // of it half the time, in the free cell there, which is then marked
+  // occupied for that image: the map thickens again (measured here: 10,575
+  // of the 23,156 occupied voxels are free in the truth; 12,344 with the
+  // paper's band in front of the return too). What must hold for a planner
+  // that flies through known free space is the other way: no occupied voxel
+  // of the truth mapped free (measured: none, with either rule).
+  const auto w = thick_room(true);
+  const auto map = map_of_random_views(w, true);
+  std::size_t occupied = 0;
+  for (int z = 0; z < 30; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 80; ++x) {
+        const VoxelKey k{x, y, z};
+        occupied += map.label(k) == excov::Label::kOccupied;
+        if (w.occupied(k)) {
+          EXPECT_NE(map.label(k), excov::Label::kFree) << "occupied voxel " << x << "," << y << "," << z << " mapped free";
+        }
+      }
+  EXPECT_GT(occupied, 5000u);  // what the views covered
 }
