@@ -16,6 +16,7 @@
 #include "config.hpp"
 #include "support/reference_config.hpp"
 #include "depth_camera.hpp"
+#include "flown_space.hpp"
 #include "office_world.hpp"
 #include "support/tiny_table.hpp"
 
@@ -512,4 +513,34 @@ TEST(BeamIntegrator, NoisyDepthMarksNoOccupiedVoxelFree) {
         }
       }
   EXPECT_GT(occupied, 5000u);  // what the views covered
+}
+
+TEST(FlownSpace, TheSweptVoxelsStayFreeThroughTwoWrongOccupiedImages) {
+  // The swath the MAV flew is set free at the clamp's floor: from -512, one
+  // or two occupied updates (+217 each) leave it free (-295, -78), a third
+  // makes it occupied (+139). Voxels outside the swath are untouched.
+  const auto c = reference_config();
+  const auto model = excov::sim::BeamModel::from_config(c);
+  excov::VoxelMap map(100000, excov::sim::map_limits(c));
+  const std::vector<excov::format::VoxelOffset> swept{{0, 0, 0, 0}, {1, 0, 0, 0}, {1, 1, -1, 0}};
+  const VoxelKey at{5, 6, 7};
+  for (const auto& v : swept) map.integrate(at + VoxelKey{v.dx, v.dy, v.dz}, model.l_occ);  // a wrong occupied mark
+  map.integrate({9, 9, 9}, model.l_occ);
+  (void)map.take_label_changes();
+  excov::sim::carve_flown(map, swept, at);
+  const auto changed = map.take_label_changes();
+  EXPECT_FALSE(changed.changed.empty());  // the caches hear of it, as of any label change
+  for (const auto& v : swept) {
+    const VoxelKey k = at + VoxelKey{v.dx, v.dy, v.dz};
+    EXPECT_EQ(map.label(k), excov::Label::kFree);
+    EXPECT_EQ(map.log_odds(k), -512);
+  }
+  EXPECT_EQ(map.label({9, 9, 9}), excov::Label::kOccupied);
+  const VoxelKey k = at + VoxelKey{1, 1, -1};
+  map.integrate(k, model.l_occ);
+  map.integrate(k, model.l_occ);
+  EXPECT_EQ(map.label(k), excov::Label::kFree);
+  EXPECT_EQ(map.log_odds(k), -78);
+  map.integrate(k, model.l_occ);
+  EXPECT_EQ(map.label(k), excov::Label::kOccupied);
 }

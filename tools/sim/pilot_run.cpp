@@ -18,6 +18,7 @@
 #include "camera_model.hpp"
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
+#include "flown_space.hpp"
 #include "json_string.hpp"
 #include "report_file.hpp"
 #include "provenance.hpp"
@@ -126,6 +127,9 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   VoxelKey pos = truth.start;
   int yaw = 0;
   double path = 0;
+  // What the body swept to get here (at the start: the body standing there).
+  std::span<const format::VoxelOffset> swept = lattice.lattice().body();
+  VoxelKey swept_from = pos;
   for (std::size_t step = 0; step <= o.steps; ++step) {
     const CameraPose pose = lattice_camera_pose(config, pos, static_cast<std::size_t>(yaw));
     auto t0 = std::chrono::steady_clock::now();
@@ -133,6 +137,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
     const double t_render = ms_since(t0);
     t0 = std::chrono::steady_clock::now();
     integ.integrate(map, img, pose, o.threads);
+    carve_flown(map, swept, swept_from);
     const double t_int = ms_since(t0);
     t0 = std::chrono::steady_clock::now();
     metric.observe(pose);
@@ -159,6 +164,8 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
     if (p.start_yaw != yaw) throw std::logic_error("pilot " + pilot.name() + " chose a move that starts at another yaw");
     // Executing it: the truth check (a planner trusts its map; the truth decides).
     if (!lattice.swath_free(pos, *next)) ++rep.collisions;
+    swept = lattice.lattice().swath(*next);
+    swept_from = pos;
     pos = pos + VoxelKey{p.dx, p.dy, p.dz};
     yaw = p.end_yaw;
     path += p.length_um / 1e6;
