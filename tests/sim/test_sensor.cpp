@@ -302,6 +302,14 @@ WorldGrid thick_room(bool blocks) {
   return w;
 }
 
+// f(k) for every voxel k of w's grid.
+template <class F>
+void for_each_voxel(const WorldGrid& w, F f) {
+  for (int z = w.min().z; z <= w.max().z; ++z)
+    for (int y = w.min().y; y <= w.max().y; ++y)
+      for (int x = w.min().x; x <= w.max().x; ++x) f(VoxelKey{x, y, z});
+}
+
 // The map of 24 exact depth images of `w` from random free voxels, every
 // third tilted and off the voxel centre (fast path; the reference must agree).
 excov::VoxelMap map_of_random_views(const WorldGrid& w, bool noisy = false) {
@@ -327,9 +335,7 @@ excov::VoxelMap map_of_random_views(const WorldGrid& w, bool noisy = false) {
     reference.integrate_reference(ref, img, p);
     ++i;
   }
-  for (int z = 0; z < 30; ++z)
-    for (int y = 0; y < 60; ++y)
-      for (int x = 0; x < 80; ++x) EXPECT_EQ(map.log_odds({x, y, z}), ref.log_odds({x, y, z})) << x << "," << y << "," << z;
+  for_each_voxel(w, [&](VoxelKey k) { EXPECT_EQ(map.log_odds(k), ref.log_odds(k)) << k.x << "," << k.y << "," << k.z; });
   return map;
 }
 
@@ -347,18 +353,15 @@ TEST(BeamIntegrator, ExactDepthInARoomMarksNoFreeVoxelOccupied) {
   const auto w = thick_room(false);
   const auto map = map_of_random_views(w);
   std::size_t occupied = 0, free_on_surface = 0;
-  for (int z = 0; z < 30; ++z)
-    for (int y = 0; y < 60; ++y)
-      for (int x = 0; x < 80; ++x) {
-        const VoxelKey k{x, y, z};
-        if (map.label(k) == excov::Label::kOccupied) {
-          ++occupied;
-          EXPECT_TRUE(w.occupied(k)) << "free voxel " << x << "," << y << "," << z << " mapped occupied";
-        }
-        bool touches = false;
-        for (const VoxelKey d : kFaceSteps) touches = touches || w.occupied(k + d);
-        free_on_surface += !w.occupied(k) && touches && map.label(k) == excov::Label::kFree;
-      }
+  for_each_voxel(w, [&](VoxelKey k) {
+    if (map.label(k) == excov::Label::kOccupied) {
+      ++occupied;
+      EXPECT_TRUE(w.occupied(k)) << "free voxel " << k.x << "," << k.y << "," << k.z << " mapped occupied";
+    }
+    bool touches = false;
+    for (const VoxelKey d : kFaceSteps) touches = touches || w.occupied(k + d);
+    free_on_surface += !w.occupied(k) && touches && map.label(k) == excov::Label::kFree;
+  });
   // What the views covered (not a bound on the model: that the test saw walls
   // and the free layer in front of them at all).
   EXPECT_GT(occupied, 5000u);
@@ -377,27 +380,28 @@ TEST(BeamIntegrator, ExactDepthMarksFreeVoxelsOccupiedOnlyBehindAConvexEdge) {
   // 9,766 of them breaking this rule.)
   const auto w = thick_room(true);
   const auto map = map_of_random_views(w);
+  // u on a convex edge: free neighbours in two perpendicular directions.
+  auto on_convex_edge = [&](VoxelKey u) {
+    for (const VoxelKey e : kFaceSteps)
+      for (const VoxelKey f : kFaceSteps)
+        if (e.x * f.x + e.y * f.y + e.z * f.z == 0 && !w.occupied(u + e) && !w.occupied(u + f)) return true;
+    return false;
+  };
   std::size_t occupied = 0, behind_edges = 0;
-  for (int z = 0; z < 30; ++z)
-    for (int y = 0; y < 60; ++y)
-      for (int x = 0; x < 80; ++x) {
-        const VoxelKey v{x, y, z};
-        if (map.label(v) != excov::Label::kOccupied) continue;
-        ++occupied;
-        if (w.occupied(v)) continue;
-        bool explained = false;
-        for (int dz = -1; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              const VoxelKey u = v + VoxelKey{dx, dy, dz};
-              if (!w.occupied(u)) continue;
-              for (const VoxelKey e : kFaceSteps)
-                for (const VoxelKey f : kFaceSteps)
-                  if (e.x * f.x + e.y * f.y + e.z * f.z == 0 && !w.occupied(u + e) && !w.occupied(u + f)) explained = true;
-            }
-        behind_edges += explained;
-        EXPECT_TRUE(explained) << "free voxel " << x << "," << y << "," << z << " mapped occupied, not behind a convex edge";
-      }
+  for_each_voxel(w, [&](VoxelKey v) {
+    if (map.label(v) != excov::Label::kOccupied) return;
+    ++occupied;
+    if (w.occupied(v)) return;
+    bool explained = false;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const VoxelKey u = v + VoxelKey{dx, dy, dz};
+          explained = explained || (w.occupied(u) && on_convex_edge(u));
+        }
+    behind_edges += explained;
+    EXPECT_TRUE(explained) << "free voxel " << v.x << "," << v.y << "," << v.z << " mapped occupied, not behind a convex edge";
+  });
   EXPECT_GT(occupied, 5000u);     // what the views covered
   EXPECT_GT(behind_edges, 0u);    // and the case this test is about occurs
 }
@@ -503,15 +507,12 @@ TEST(BeamIntegrator, NoisyDepthMarksNoOccupiedVoxelFree) {
   const auto w = thick_room(true);
   const auto map = map_of_random_views(w, true);
   std::size_t occupied = 0;
-  for (int z = 0; z < 30; ++z)
-    for (int y = 0; y < 60; ++y)
-      for (int x = 0; x < 80; ++x) {
-        const VoxelKey k{x, y, z};
-        occupied += map.label(k) == excov::Label::kOccupied;
-        if (w.occupied(k)) {
-          EXPECT_NE(map.label(k), excov::Label::kFree) << "occupied voxel " << x << "," << y << "," << z << " mapped free";
-        }
-      }
+  for_each_voxel(w, [&](VoxelKey k) {
+    occupied += map.label(k) == excov::Label::kOccupied;
+    if (w.occupied(k)) {
+      EXPECT_NE(map.label(k), excov::Label::kFree) << "occupied voxel " << k.x << "," << k.y << "," << k.z << " mapped free";
+    }
+  });
   EXPECT_GT(occupied, 5000u);  // what the views covered
 }
 
