@@ -1,10 +1,9 @@
 # For cluttered scans (the FR-079 corridor in ../shared/data/environments/
 # narrows to gaps of about 0.7 m): the reference configuration with a
 # smaller MAV, a cylinder of radius 0.2 m instead of 0.3 m. At 0.1 m voxels
-# the reference body fills 7 voxels across, as wide as such a gap, and the
-# beam model marks the voxel in front of a surface occupied when the return
-# lies within sigma of it, so the mapped gap is a voxel narrower than the
-# body; this body fills 5. See docs/results.md ("The FR-079 corridor scan").
+# the reference body fills 7 voxels across, as wide as such a gap, so a
+# single wrongly mapped voxel closes it; this body fills 5. See
+# docs/results.md ("The FR-079 corridor scan").
 name: compact
 camera:
   width: 640
@@ -35,7 +34,7 @@ coverage:
   theta_max_deg: 70
   min_pixels: 16
 sensor_model:                 # the simulator's beam model (not used by the tables)
-  sigma: 0.05                 # m
+  sigma: 0                    # m: least band behind a return; the band also follows --noise (docs/sim.md)
   p_occupied: 0.7
   p_free: 0.4
   clamp: [0.1192, 0.971]

@@ -33,7 +33,7 @@ coverage:
   theta_max_deg: 70
   min_pixels: 16
 sensor_model:                 # the simulator's beam model (not used by the tables)
-  sigma: 0.1                  # m: two voxels, as 0.05 m is half a voxel of the reference
+  sigma: 0                    # m: least band behind a return; the band also follows --noise (docs/sim.md)
   p_occupied: 0.7
   p_free: 0.4
   clamp: [0.1192, 0.971]

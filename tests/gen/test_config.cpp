@@ -156,7 +156,7 @@ TEST(Config, DecimalRatioIsCorrectlyRounded) {
 
 TEST(Config, SensorModelDefaultsAndValues) {
   const auto d = excov::test::tiny_config();  // no sensor_model section: the defaults
-  EXPECT_DOUBLE_EQ(d.sensor.sigma, 0.05);
+  EXPECT_DOUBLE_EQ(d.sensor.sigma, 0.0);
   EXPECT_DOUBLE_EQ(d.sensor.p_occupied, 0.7);
   EXPECT_DOUBLE_EQ(d.sensor.p_free, 0.4);
   EXPECT_DOUBLE_EQ(d.sensor.clamp_min, 0.1192);
@@ -177,8 +177,8 @@ TEST(Config, SensorModelDefaultsAndValues) {
 
 TEST(Config, SensorModelOutOfRange) {
   const std::string base = excov::test::kTinyYaml;
-  expect_error(base + "sensor_model:\n  sigma: 0\n", {"sensor_model.sigma", "(0, far", "'0'"});
-  expect_error(base + "sensor_model:\n  sigma: 2\n", {"sensor_model.sigma", "(0, far", "'2'"});
+  expect_error(base + "sensor_model:\n  sigma: -0.01\n", {"sensor_model.sigma", "[0, far", "'-0.01'"});
+  expect_error(base + "sensor_model:\n  sigma: 2\n", {"sensor_model.sigma", "[0, far", "'2'"});
   expect_error(base + "sensor_model:\n  p_occupied: 0.5\n", {"sensor_model.p_occupied", "(0.5, 1)", "'0.5'"});
   expect_error(base + "sensor_model:\n  p_free: 0.5\n", {"sensor_model.p_free", "(0, 0.5)", "'0.5'"});
   expect_error(base + "sensor_model:\n  clamp: [0.6, 0.9]\n", {"sensor_model.clamp", "0 < min < 0.5 < max < 1"});

@@ -266,10 +266,10 @@ TEST(BeamIntegrator, FreeInFrontOccupiedAtTheWallUntouchedBehind) {
   excov::sim::BeamIntegrator integ(cam.model(), {});
   EXPECT_GT(integ.integrate(map, img, pose), 1000u);
   // Along the optical axis (y = 10, z = 10): camera at x = 1.15 m, wall face
-  // at 3.0 m, sigma 0.05 m. Voxel 29 spans [2.9, 3.0]: the beam leaves it at
-  // the return -> free (it is the free cell in front of the wall); voxel 30
-  // spans [3.0, 3.1] and holds the return -> occupied; voxel 31 starts 0.1 >
-  // sigma behind -> untouched.
+  // at 3.0 m, exact depth, band 0. Voxel 29 spans [2.9, 3.0]: the beam leaves
+  // it at the return -> free (it is the free cell in front of the wall);
+  // voxel 30 spans [3.0, 3.1] and holds the return -> occupied (the return on
+  // its boundary: the band 0 still marks it); voxel 31 is behind -> untouched.
   for (int x = 12; x <= 29; ++x) EXPECT_EQ(map.label({x, 10, 10}), excov::Label::kFree) << x;
   EXPECT_EQ(map.label({30, 10, 10}), excov::Label::kOccupied);
   EXPECT_EQ(map.label({31, 10, 10}), excov::Label::kUnknown);
@@ -310,14 +310,22 @@ void for_each_voxel(const WorldGrid& w, F f) {
       for (int x = w.min().x; x <= w.max().x; ++x) f(VoxelKey{x, y, z});
 }
 
-// The map of 24 exact depth images of `w` from random free voxels, every
-// third tilted and off the voxel centre (fast path; the reference must agree).
-excov::VoxelMap map_of_random_views(const WorldGrid& w, bool noisy = false) {
-  const auto c = reference_config();
+struct Views {
+  bool noisy = false;           // the camera adds its depth noise
+  bool band_knows_noise = true; // the beam model's band follows it (as in pilot_run)
+  double sigma = 0;             // the band's least depth (the reference config's)
+};
+
+// The map of 24 depth images of `w` from random free voxels, every third
+// tilted and off the voxel centre (fast path; the reference must agree).
+excov::VoxelMap map_of_random_views(const WorldGrid& w, Views v = {}) {
+  auto c = reference_config();
+  EXPECT_DOUBLE_EQ(c.sensor.sigma, 0.0);  // what Views{} stands for
+  c.sensor.sigma = v.sigma;
   excov::sim::DepthNoise noise;
-  noise.enabled = noisy;
+  noise.enabled = v.noisy;
   const excov::sim::DepthCamera cam(c, noise);
-  const auto model = excov::sim::BeamModel::from_config(c);
+  const auto model = excov::sim::BeamModel::from_config(c, v.band_knows_noise ? noise : excov::sim::DepthNoise{});
   excov::sim::BeamIntegrator fast(cam.model(), model), reference(cam.model(), model);
   excov::VoxelMap map(100000), ref(100000);
   std::mt19937 rng(5);
@@ -344,34 +352,39 @@ const VoxelKey kFaceSteps[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0
 
 TEST(BeamIntegrator, ExactDepthInARoomMarksNoFreeVoxelOccupied) {
   // From exact depth a return lies on the surface: every cell in front of it
-  // is free, and the occupied band (sigma = 0.05 m, half a voxel of depth, at
-  // most 0.62 voxel along a beam of this camera) stays inside walls 3 voxels
-  // thick, since from inside a box no beam can leave the solid again. So
-  // every voxel the map calls occupied is occupied in the truth. (With the
-  // paper's band reaching sigma in front of the return too, 10,288 free
-  // voxels here came out occupied: the layer in front of the walls.)
-  const auto w = thick_room(false);
-  const auto map = map_of_random_views(w);
-  std::size_t occupied = 0, free_on_surface = 0;
-  for_each_voxel(w, [&](VoxelKey k) {
-    if (map.label(k) == excov::Label::kOccupied) {
-      ++occupied;
-      EXPECT_TRUE(w.occupied(k)) << "free voxel " << k.x << "," << k.y << "," << k.z << " mapped occupied";
-    }
-    bool touches = false;
-    for (const VoxelKey d : kFaceSteps) touches = touches || w.occupied(k + d);
-    free_on_surface += !w.occupied(k) && touches && map.label(k) == excov::Label::kFree;
-  });
-  // What the views covered (not a bound on the model: that the test saw walls
-  // and the free layer in front of them at all).
-  EXPECT_GT(occupied, 5000u);
-  EXPECT_GT(free_on_surface, 5000u);
+  // is free, and the occupied band stays inside walls 3 voxels thick: the
+  // reference's band 0 marks only the return's voxel, and a fixed band of
+  // 0.05 m (half a voxel of depth, at most 0.62 voxel along a beam of this
+  // camera) cannot leave the solid again from inside a box. So every voxel
+  // the map calls occupied is occupied in the truth. (With the paper's band
+  // reaching sigma = 0.05 m in front of the return too, 10,288 free voxels
+  // here came out occupied: the layer in front of the walls.)
+  for (const double sigma : {0.0, 0.05}) {
+    SCOPED_TRACE(sigma);
+    const auto w = thick_room(false);
+    const auto map = map_of_random_views(w, {.sigma = sigma});
+    std::size_t occupied = 0, free_on_surface = 0;
+    for_each_voxel(w, [&](VoxelKey k) {
+      if (map.label(k) == excov::Label::kOccupied) {
+        ++occupied;
+        EXPECT_TRUE(w.occupied(k)) << "free voxel " << k.x << "," << k.y << "," << k.z << " mapped occupied";
+      }
+      bool touches = false;
+      for (const VoxelKey d : kFaceSteps) touches = touches || w.occupied(k + d);
+      free_on_surface += !w.occupied(k) && touches && map.label(k) == excov::Label::kFree;
+    });
+    // What the views covered (not a bound on the model: that the test saw walls
+    // and the free layer in front of them at all).
+    EXPECT_GT(occupied, 5000u);
+    EXPECT_GT(free_on_surface, 5000u);
+  }
 }
 
-TEST(BeamIntegrator, ExactDepthMarksFreeVoxelsOccupiedOnlyBehindAConvexEdge) {
-  // The same room with blocks in it. A beam that clips a block's convex edge
-  // can leave the block again within sigma of its return; the band behind the
-  // return (kept for noisy returns) then marks the free cells it enters
+TEST(BeamIntegrator, AFixedBandMarksFreeVoxelsOccupiedOnlyBehindAConvexEdge) {
+  // The same room with blocks in it, and a fixed band of sigma = 0.05 m
+  // behind every return (the sensor model before the band followed the
+  // noise). A beam that clips a block's convex edge can leave the block again
+  // within sigma of its return; the band then marks the free cells it enters
   // there. The band is at most 0.62 voxel long, so every wrongly occupied
   // cell v touches (face, edge or corner) a block voxel u on a convex edge:
   // u has free neighbours in two perpendicular directions. Nothing else may
@@ -379,7 +392,7 @@ TEST(BeamIntegrator, ExactDepthMarksFreeVoxelsOccupiedOnlyBehindAConvexEdge) {
   // here; with the paper's band in front of the return too, 10,653 wrong cells,
   // 9,766 of them breaking this rule.)
   const auto w = thick_room(true);
-  const auto map = map_of_random_views(w);
+  const auto map = map_of_random_views(w, {.sigma = 0.05});
   // u on a convex edge: free neighbours in two perpendicular directions.
   auto on_convex_edge = [&](VoxelKey u) {
     for (const VoxelKey e : kFaceSteps)
@@ -404,6 +417,22 @@ TEST(BeamIntegrator, ExactDepthMarksFreeVoxelsOccupiedOnlyBehindAConvexEdge) {
   });
   EXPECT_GT(occupied, 5000u);     // what the views covered
   EXPECT_GT(behind_edges, 0u);    // and the case this test is about occurs
+}
+
+TEST(BeamIntegrator, ExactDepthWithTheReferenceBandMarksNoFreeVoxelOccupiedEvenAtConvexEdges) {
+  // The room with blocks again, with the reference config's band: sigma 0
+  // and no noise, so a beam marks only the voxel holding its return, which
+  // exact depth puts on the surface. No free voxel may be mapped occupied,
+  // behind a convex edge or anywhere (the case above: 226 with 0.05 m).
+  const auto w = thick_room(true);
+  const auto map = map_of_random_views(w);
+  std::size_t occupied = 0;
+  for_each_voxel(w, [&](VoxelKey k) {
+    if (map.label(k) != excov::Label::kOccupied) return;
+    ++occupied;
+    EXPECT_TRUE(w.occupied(k)) << "free voxel " << k.x << "," << k.y << "," << k.z << " mapped occupied";
+  });
+  EXPECT_GT(occupied, 5000u);  // what the views covered
 }
 
 TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
@@ -439,13 +468,20 @@ TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
     poses.push_back(p);
   }
   excov::VoxelMap fast(100000), ref(100000), fast2(100000);
-  excov::sim::BeamIntegrator a(cam.model(), {}), b(cam.model(), {}), a2(cam.model(), {});
+  // Exact images through the reference config's model (band 0: the return's
+  // voxel only), noisy ones through the model whose band follows the noise.
+  const auto exact_model = excov::sim::BeamModel::from_config(c), noisy_model = excov::sim::BeamModel::from_config(c, noisy);
+  excov::sim::BeamIntegrator a(cam.model(), exact_model), b(cam.model(), exact_model), a2(cam.model(), exact_model);
+  excov::sim::BeamIntegrator na(cam.model(), noisy_model), nb(cam.model(), noisy_model), na2(cam.model(), noisy_model);
   std::size_t updates = 0;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const auto img = (i % 2 ? ncam : cam).render(w, poses[i], 2, static_cast<std::uint32_t>(i));
-    const std::size_t ua = a.integrate(fast, img, poses[i]), ub = b.integrate_reference(ref, img, poses[i]);
+    auto& fa = i % 2 ? na : a;
+    auto& fb = i % 2 ? nb : b;
+    auto& fa2 = i % 2 ? na2 : a2;
+    const std::size_t ua = fa.integrate(fast, img, poses[i]), ub = fb.integrate_reference(ref, img, poses[i]);
     ASSERT_EQ(ua, ub) << "pose " << i;
-    ASSERT_EQ(a2.integrate(fast2, img, poses[i], 2), ub) << "pose " << i << ", 2 threads";
+    ASSERT_EQ(fa2.integrate(fast2, img, poses[i], 2), ub) << "pose " << i << ", 2 threads";
     updates += ua;
   }
   EXPECT_GT(updates, 40u * 5000);
@@ -466,7 +502,22 @@ TEST(BeamIntegrator, ModelComesFromTheConfig) {
   // 256 ln(0.1192/0.8808) = -512.0, 256 ln(0.971/0.029) = 898.8.
   auto c = reference_config();
   const auto m = excov::sim::BeamModel::from_config(c);
-  EXPECT_DOUBLE_EQ(m.sigma, 0.05);
+  EXPECT_DOUBLE_EQ(m.sigma, 0.0);
+  EXPECT_DOUBLE_EQ(m.band(1.85), 0.0);  // exact depth: the return's voxel only
+  EXPECT_DOUBLE_EQ(m.front(1.85), 0.0);
+  // With the camera's noise, 3 sigma_noise(z) = 3 (0.0012 + 0.0019 (z - 0.4)^2):
+  // at 1.85 m, 3 (0.0012 + 0.0019 x 2.1025) = 0.01558425; at 4 m,
+  // 3 (0.0012 + 0.0019 x 12.96) = 0.077472. sigma is the band's floor only.
+  excov::sim::DepthNoise noise;
+  noise.enabled = true;
+  auto noisy = excov::sim::BeamModel::from_config(c, noise);
+  EXPECT_NEAR(noisy.front(1.85), 0.01558425, 1e-12);
+  EXPECT_NEAR(noisy.band(1.85), 0.01558425, 1e-12);
+  EXPECT_NEAR(noisy.band(4.0), 0.077472, 1e-12);
+  noisy.sigma = 0.02;
+  EXPECT_DOUBLE_EQ(noisy.band(1.85), 0.02);
+  EXPECT_NEAR(noisy.front(1.85), 0.01558425, 1e-12);
+  EXPECT_NEAR(noisy.band(4.0), 0.077472, 1e-12);
   EXPECT_EQ(m.l_occ, 217);
   EXPECT_EQ(m.l_free, -104);
   EXPECT_DOUBLE_EQ(m.max_range, 4.0);
@@ -499,21 +550,29 @@ TEST(BeamIntegrator, ModelComesFromTheConfig) {
 TEST(BeamIntegrator, NoisyDepthMarksNoOccupiedVoxelFree) {
   // With Kinect-like noise a return on a grid-aligned surface lands in front
   // of it half the time, in the free cell there, which is then marked
-  // occupied for that image: the map thickens again (measured here: 10,575
-  // of the 23,156 occupied voxels are free in the truth; 12,344 with the
-  // paper's band in front of the return too). What must hold for a planner
-  // that flies through known free space is the other way: no occupied voxel
-  // of the truth mapped free (measured: none, with either rule).
+  // occupied for that image: the map thickens again (measured here: 10,580
+  // of the 24,455 occupied voxels are free in the truth; 10,575 of 23,156
+  // with a fixed band of 0.05 m). What must hold for a planner that flies
+  // through known free space is the other way: no occupied voxel of the
+  // truth mapped free. A beam that clips a surface voxel and comes back long
+  // would mark it free; the band that follows the noise leaves the cells
+  // within 3 sigma_noise(z) in front of the return untouched, so it does not.
+  // A model blind to the noise (band 0, every cell left before the return
+  // free) maps such voxels free (measured: 27), which is the case this test
+  // is about.
   const auto w = thick_room(true);
-  const auto map = map_of_random_views(w, true);
-  std::size_t occupied = 0;
-  for_each_voxel(w, [&](VoxelKey k) {
-    occupied += map.label(k) == excov::Label::kOccupied;
-    if (w.occupied(k)) {
-      EXPECT_NE(map.label(k), excov::Label::kFree) << "occupied voxel " << k.x << "," << k.y << "," << k.z << " mapped free";
-    }
-  });
+  auto wrongly_free = [&](const excov::VoxelMap& map, std::size_t* occupied) {
+    std::size_t n = 0;
+    for_each_voxel(w, [&](VoxelKey k) {
+      *occupied += map.label(k) == excov::Label::kOccupied;
+      n += w.occupied(k) && map.label(k) == excov::Label::kFree;
+    });
+    return n;
+  };
+  std::size_t occupied = 0, blind_occupied = 0;
+  EXPECT_EQ(wrongly_free(map_of_random_views(w, {.noisy = true}), &occupied), 0u);
   EXPECT_GT(occupied, 5000u);  // what the views covered
+  EXPECT_GT(wrongly_free(map_of_random_views(w, {.noisy = true, .band_knows_noise = false}), &blind_occupied), 0u);
 }
 
 TEST(FlownSpace, TheSweptVoxelsStayFreeThroughTwoWrongOccupiedImages) {

@@ -38,12 +38,15 @@ for p in frontier gain coverage nbv; do
     check "$p-$s: observed faces outside the bound" 0 "$(grep -o '"observed_outside_bound":[0-9]*' "$d/report.json" | cut -d: -f2)"
     far=$(awk -F, 'NR > 1 && $2 > 60 { n++ } END { print n + 0 }' "$d/steps.csv")
     if [ "$far" -gt 0 ]; then echo "ok: $p-$s reached the east room"
-    elif [ "$p" = nbv ]; then
-      # nbv may know the east room from the west one, through the door, and
-      # stop without flying there: exploration is its only aim
-      # (docs/runtime.md, "nbv"). It must then say its tree saw nothing more.
-      case "$row" in *'no branch of the tree'*) echo "ok: $p-$s stopped in the west room: its tree saw nothing more" ;;
-        *) echo "FAIL: $p-$s never reached x > 6 m and gave no tree stop reason"; fails=$((fails + 1)) ;; esac
+    elif [ "$p" = nbv ] || [ "$p" = gain ]; then
+      # nbv and gain may know the east room from the west one, through the
+      # door, and stop without flying there: exploration is their only aim
+      # (docs/runtime.md, "nbv"; the paper's stop rule for gain). Each must
+      # then say it saw nothing more to explore.
+      case "$p:$row" in
+        nbv:*'no branch of the tree'*) echo "ok: $p-$s stopped in the west room: its tree saw nothing more" ;;
+        gain:*'"no reachable candidate goal has I(s) > 0"') echo "ok: $p-$s stopped in the west room: no candidate has I(s) > 0" ;;
+        *) echo "FAIL: $p-$s never reached x > 6 m and gave no exploration stop reason"; fails=$((fails + 1)) ;; esac
     else echo "FAIL: $p-$s never reached x > 6 m"; fails=$((fails + 1)); fi
   done
 done

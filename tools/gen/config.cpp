@@ -321,8 +321,8 @@ Config parse_config(const std::string& text, const std::string& origin) {
     r.check_map(sm, "sensor_model", {"sigma", "p_occupied", "p_free", "clamp"});
     if (const auto n = r.get(sm, "sensor_model", "sigma", false); n.IsDefined()) {
       c.sensor.sigma = r.number(n, "sensor_model.sigma");
-      if (!(c.sensor.sigma > 0 && c.sensor.sigma < c.camera.depth_far))
-        r.fail(n, "sensor_model.sigma", "a distance in (0, far of camera.depth_range) metres", show(n));
+      if (!(c.sensor.sigma >= 0 && c.sensor.sigma < c.camera.depth_far))
+        r.fail(n, "sensor_model.sigma", "a distance in [0, far of camera.depth_range) metres", show(n));
     }
     if (const auto n = r.get(sm, "sensor_model", "p_occupied", false); n.IsDefined()) {
       c.sensor.p_occupied = r.number(n, "sensor_model.p_occupied");

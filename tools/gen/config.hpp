@@ -48,7 +48,7 @@ struct YawConfig {
 // The beam-based inverse sensor model of the simulator's mapping (the
 // paper's section III): not used by the tables, only by excov-sim.
 struct SensorModelConfig {
-  double sigma = 0.05;       // m: within sigma of a return -> occupied; at least sigma in front -> free
+  double sigma = 0;          // m: the least band behind a return marked occupied (the band also follows the depth noise)
   double p_occupied = 0.7;   // update probability of an occupied voxel, in (0.5, 1)
   double p_free = 0.4;       // and of a free one, in (0, 0.5)
   double clamp_min = 0.1192, clamp_max = 0.971;  // probability clamping, as OctoMap's defaults

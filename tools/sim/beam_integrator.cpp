@@ -9,8 +9,9 @@ namespace excov::sim {
 
 std::int16_t log_odds_256(double p) { return static_cast<std::int16_t>(std::lround(256.0 * std::log(p / (1 - p)))); }
 
-BeamModel BeamModel::from_config(const gen::Config& c) {
+BeamModel BeamModel::from_config(const gen::Config& c, const DepthNoise& noise) {
   BeamModel m;
+  m.noise = noise;
   m.sigma = c.sensor.sigma;
   m.l_occ = log_odds_256(c.sensor.p_occupied);
   m.l_free = log_odds_256(c.sensor.p_free);
@@ -33,8 +34,8 @@ inline double free_until(double z) { return z + 1e-6 * (1 + z); }
 // camera's voxel, x fastest.
 struct MarkCube {
   MarkCube(const VoxelMap& map, const CameraPose& pose, const BeamModel& m)
-      : s(map.voxel_size_um() / 1e6), o(pose.centre / s), sig(m.sigma / s), range(m.max_range / s),
-        R(static_cast<int>(std::ceil(range + sig)) + 2), n(2 * R + 1),
+      : s(map.voxel_size_um() / 1e6), o(pose.centre / s), range(m.max_range / s),
+        R(static_cast<int>(std::ceil(range + m.band(m.max_range) / s)) + 2), n(2 * R + 1),
         c{static_cast<int>(std::floor(o.x())), static_cast<int>(std::floor(o.y())), static_cast<int>(std::floor(o.z()))},
         cxyz{c.x, c.y, c.z}, stride{1, n, std::int64_t{n} * n},
         camera_cell((static_cast<std::int64_t>(R) * n + R) * n + R) {}
@@ -45,7 +46,7 @@ struct MarkCube {
   }
   double s;                  // voxel size, metres
   Eigen::Vector3d o;         // camera centre, voxel units
-  double sig, range;         // voxel units
+  double range;              // voxel units
   int R, n;
   VoxelKey c;                // the camera's voxel: the cube's centre cell
   int cxyz[3];               // the same, by axis
@@ -57,7 +58,7 @@ struct MarkCube {
 std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage& img, const CameraPose& pose) {
   const MarkCube cube(map, pose, model_);
   const Eigen::Vector3d& o = cube.o;
-  const double sig = cube.sig, range = cube.range, s = cube.s;
+  const double range = cube.range, s = cube.s;
   // Dense marks over the cube the beams can reach: 1 free, 2 occupied.
   // Marks stay zero between images: only the touched cells are reset at the end.
   if (marks_.size() != cube.cells()) marks_.assign(cube.cells(), 0);
@@ -69,7 +70,8 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
       if (img.depth[i] == kTooClose) continue;  // no information along this beam
       const bool miss = std::isinf(img.depth[i]);
       const double z = miss ? 0 : img.depth[i] / s;  // 0 below: a miss clears to the range
-      const double t_end = miss ? range : z + sig;
+      const double fe = free_until(z), occ_end = miss ? 0 : z + model_.band(img.depth[i]) / s;
+      const double free_end = miss ? 0 : free_until(z - model_.front(img.depth[i]) / s);
       const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
       // Traversal with an incremental cell index into the marks cube and
       // accumulated crossings (fast); crossings within 1e-9 of each other
@@ -84,14 +86,16 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
       double t_in = 0;
       for (;;) {
         const double t_out = std::min({t_next[0], t_next[1], t_next[2]});
-        // The voxel spans depths [t_in, t_out] along this beam.
-        const std::uint8_t m = (z > 0 && t_out > free_until(z)) ? (t_in < z + sig ? 2 : 0) : 1;
+        // The voxel spans depths [t_in, t_out] along this beam. Past the
+        // free part: the return's voxel (entered at or before it) and those
+        // entered less than the band behind it.
+        const std::uint8_t m = miss || t_out <= free_end ? 1 : t_out <= fe ? 0 : t_in <= fe || t_in < occ_end ? 2 : 0;
         if (m) {
           std::uint8_t& mc = marks_[static_cast<std::size_t>(cell)];
           if (mc == 0) touched_.push_back(static_cast<std::uint32_t>(cell));
           if (m > mc) mc = m;
         }
-        if (t_out >= t_end) break;
+        if (miss ? t_out >= range : t_out > fe && t_out >= occ_end) break;
         t_in = t_out;
         const double tie = t_out + 1e-9 * (1 + t_out);
         for (int a = 0; a < 3; ++a)
@@ -110,10 +114,10 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
 
 // The fast path. Same traversal and the same tie rule as the reference, so
 // the same cells (the test compares maps); less work per step:
-//  - a beam's two zones are two loops, free cells (left at or before the
-//    return z; for a miss, every cell short of the range) and then occupied
-//    cells (up to the one left at or after z + sigma), so no per-cell
-//    decision;
+//  - a beam's zones are loops, free cells (left at or before z - front;
+//    for a miss, every cell short of the range), untouched ones (left before
+//    the return) and then occupied cells (up to the one left at or after
+//    z + band), so no per-cell decision;
 //  - marks are bits OR-ed in (1 free, 2 occupied: occupied wins, as in the
 //    reference), with no "first touch" branch: the touched cells are found
 //    afterwards by one scan of the cube, 8 bytes at a time.
@@ -124,7 +128,7 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
 std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, const CameraPose& pose, unsigned threads) {
   const MarkCube cube(map, pose, model_);
   const Eigen::Vector3d& o = cube.o;
-  const double s = cube.s, sig = cube.sig, range = cube.range;
+  const double s = cube.s, range = cube.range;
   // Padded to whole 8-byte words for the scan; zero between images. With two
   // threads, each marks its half of the beams in its own cube (no sharing),
   // and the scan ORs the two.
@@ -165,8 +169,10 @@ std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, cons
         marks[cell] |= 1;
         continue;
       }
-      const double z = zi / s, free_end = free_until(z), occ_end = z + sig;
+      const double z = zi / s, free_end = free_until(z - model_.front(zi) / s), return_end = free_until(z),
+                   occ_end = z + model_.band(zi) / s;
       for (; t_out <= free_end; advance()) marks[cell] |= 1;
+      for (; t_out <= return_end; advance()) {}  // close in front of a noisy return: untouched
       for (; t_out < occ_end; advance()) marks[cell] |= 2;
       marks[cell] |= 2;
     }

@@ -2,10 +2,15 @@
 // beam-based inverse sensor model. Along each pixel's beam (exact voxel
 // traversal): voxels the beam leaves at or before the measured depth ->
 // free (log-odds += l_free); the voxel holding the return and those the beam
-// enters less than sigma behind it -> occupied (+= l_occ); the rest ->
-// untouched. (The paper's band reaches sigma in front of the return too; on
-// cells larger than sigma that marks the free cell in front of every
-// surface occupied, since the beam leaves it exactly at the return:
+// enters less than band(z) behind it -> occupied (+= l_occ); the rest ->
+// untouched. The band follows the depth noise: max(sigma, 3 sigma_noise(z)),
+// so exact depth (the reference, sigma 0) marks only the return's voxel;
+// with noise, the cells left less than 3 sigma_noise(z) before the return
+// are untouched rather than free.
+// (The paper's band reaches sigma in front of the return too; on cells
+// larger than sigma that marks the free cell in front of every surface
+// occupied, since the beam leaves it exactly at the return; a fixed band
+// behind it marks the free cells beyond a convex edge a beam clips:
 // docs/sim.md, "The sensor model".) A pixel without a return (kNoReturn)
 // clears free space up to the range; a pixel too close to measure
 // (kTooClose) tells nothing and is skipped. Every voxel is updated at most once per image
@@ -23,13 +28,26 @@
 namespace excov::sim {
 
 struct BeamModel {
-  double sigma = 0.05;           // metres
+  double sigma = 0;              // metres: the band's least depth behind a return
   std::int16_t l_occ = 217;      // log-odds * 256 of p_occupied = 0.7
   std::int16_t l_free = -104;    // log-odds * 256 of p_free = 0.4
   double max_range = 4.0;        // beams without a return clear up to here
+  DepthNoise noise;              // the depth camera's noise (enabled or not)
+  static constexpr double kNoiseSigmas = 3;  // a short return reaches back to its surface 99.7 % of the time
 
-  // From the config's sensor_model section and depth range.
-  static BeamModel from_config(const gen::Config& c);
+  // How far in front of a return at depth z (metres) the beam marks nothing:
+  // 3 sigma_noise(z), 0 when the noise is off. A cell left that close to a
+  // noisy return may hold the surface itself (the return came back long).
+  [[nodiscard]] double front(double z) const { return noise.enabled ? kNoiseSigmas * noise.sigma(z) : 0; }
+  // How far behind it the beam marks occupied: max(sigma, front(z)).
+  [[nodiscard]] double band(double z) const {
+    const double n = front(z);
+    return n > sigma ? n : sigma;
+  }
+
+  // From the config's sensor_model section and depth range, and the noise
+  // the depth camera adds (the band must know it).
+  static BeamModel from_config(const gen::Config& c, const DepthNoise& noise = {});
 };
 
 // log-odds * 256 of probability p, rounded (the VoxelMap's unit).

@@ -187,7 +187,7 @@ DepthImage DepthCamera::render(const Clearance& c, const CameraPose& pose, unsig
           continue;
         }
         double z = t * s;
-        if (noise_.enabled) z += gauss(rng) * (noise_.a + noise_.b * (z - noise_.c) * (z - noise_.c));
+        if (noise_.enabled) z += gauss(rng) * noise_.sigma(z);
         img.depth[i] = z <= far_m_ ? static_cast<float>(z) : kNoReturn;
       }
   };

@@ -39,6 +39,8 @@ struct DepthNoise {
   // sigma(z) = a + b (z - c)^2 metres (Nguyen et al. 2012 for a Kinect).
   double a = 0.0012, b = 0.0019, c = 0.4;
   std::uint32_t seed = 1;
+  // The standard deviation at depth z (metres), whether enabled or not.
+  [[nodiscard]] double sigma(double z) const { return a + b * (z - c) * (z - c); }
 };
 
 inline constexpr float kNoReturn = __builtin_inff();

@@ -12,9 +12,9 @@ namespace excov::sim {
 struct OfficeParams {
   double length_m = 20, width_m = 15, height_m = 3;
   // 1.2 m: the reference body (0.6 m) on the 0.2 m lattice passes a door
-  // only where the map knows enough of it free, and the beam model's sigma
-  // band marks the voxel in front of each door frame occupied (docs/sim.md,
-  // "What a planner needs to pass"); 0.9 m doors leave most rooms unentered.
+  // only where the map knows enough of it free (docs/sim.md, "What a planner
+  // needs to pass"); 0.9 m doors left most rooms unentered, measured with an
+  // older sensor model that marked the voxel in front of each frame occupied.
   double door_width_m = 1.2;
   std::uint32_t voxel_size_um = 100000;
   std::uint32_t seed = 1;
