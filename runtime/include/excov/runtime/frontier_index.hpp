@@ -117,7 +117,6 @@ class FrontierIndex {
     auto label = [&](std::int32_t x, std::int32_t y, std::int32_t z) {  // local coordinates, -1..16
       return static_cast<Label>(cells_[(static_cast<std::size_t>(z + 1) * kCells + (y + 1)) * kCells + (x + 1)] & 3u);
     };
-    constexpr std::int32_t step[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
     std::vector<std::uint16_t> s(static_cast<std::size_t>(kSide) * kSide * kSide, 0);
     bool any = false;
     for (std::int32_t z = 0; z < kEdge; ++z)
@@ -125,7 +124,7 @@ class FrontierIndex {
         for (std::int32_t x = 0; x < kEdge; ++x) {
           bool frontier = false;
           if (label(x, y, z) == Label::kFree && volume_->contains(o + VoxelKey{x, y, z}))
-            for (const auto& d : step)
+            for (const auto& d : kFaceSteps)
               if (label(x + d[0], y + d[1], z + d[2]) == Label::kUnknown && volume_->contains(o + VoxelKey{x + d[0], y + d[1], z + d[2]})) {
                 frontier = true;
                 break;

@@ -124,12 +124,11 @@ bool near_frontier(const M& map, VoxelKey p, std::int32_t reach, const KeyBox& v
   auto label = [&](std::int32_t x, std::int32_t y, std::int32_t z) {
     return static_cast<Label>(cells[(static_cast<std::size_t>(z + r) * n + (y + r)) * n + (x + r)] & 3u);
   };
-  constexpr std::int32_t step[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
   for (std::int32_t z = -reach; z <= reach; ++z)
     for (std::int32_t y = -reach; y <= reach; ++y)
       for (std::int32_t x = -reach; x <= reach; ++x) {
         if (label(x, y, z) != Label::kFree || !volume.contains(p + VoxelKey{x, y, z})) continue;
-        for (const auto& d : step)
+        for (const auto& d : kFaceSteps)
           if (label(x + d[0], y + d[1], z + d[2]) == Label::kUnknown && volume.contains(p + VoxelKey{x + d[0], y + d[1], z + d[2]}))
             return true;
       }
