@@ -288,6 +288,23 @@ TEST_F(ObservableBoundTest, FileRoundTripAndDamage) {
   EXPECT_EQ(excov::sim::load_bound(path).volume_key, excov::sim::ObservableBound::volume_key_of(lower));
   (void)excov::sim::observable_bound(low, *config_, om2, 2, path, {}, &reused);
   EXPECT_TRUE(reused);
+  // The sensor model is not part of the key (the bound does not map), the
+  // coverage rules are.
+  {
+    excov::gen::Config mapped = *config_;
+    mapped.sensor.sigma = 0.05;
+    mapped.sensor.p_occupied = 0.9;
+    EXPECT_NE(excov::gen::config_signature(mapped), excov::gen::config_signature(*config_));
+    EXPECT_EQ(excov::sim::bound_signature(mapped), excov::sim::bound_signature(*config_));
+    (void)excov::sim::observable_bound(low, mapped, om2, 2, path, {}, &reused);
+    EXPECT_TRUE(reused);
+    excov::gen::Config stricter = *config_;
+    stricter.theta_max_deg = 60;
+    const CoverageMetric om3(other, stricter);
+    (void)excov::sim::observable_bound(low, stricter, om3, 2, path, {}, &reused);
+    EXPECT_FALSE(reused);
+    EXPECT_EQ(excov::sim::load_bound(path).config_signature, excov::sim::bound_signature(stricter));
+  }
   // Nor one written by an older excov-sim (version 2: its metric counted
   // faces behind walls nearer than the near plane): a cache miss, not an error.
   {

@@ -17,12 +17,18 @@
 
 namespace excov::sim {
 
+std::uint64_t bound_signature(const gen::Config& config) {
+  gen::Config c = config;
+  c.sensor = {};
+  return gen::config_signature(c);
+}
+
 ObservableBound compute_observable_bound(const WorldGrid& truth, const gen::Config& config, const CoverageMetric& metric,
                                          const std::vector<LatticeState>& states, unsigned threads,
                                          const BoundProgress& progress) {
   ObservableBound b;
   b.world_fingerprint = truth.fingerprint();
-  b.config_signature = gen::config_signature(config);
+  b.config_signature = bound_signature(config);
   b.start_key = ObservableBound::start_key_of(states.empty() ? truth.start : states.front().position);
   b.states = states.size();
   b.exposed_faces = metric.exposed_count();
@@ -60,7 +66,7 @@ ObservableBound observable_bound(const TruthLattice& lattice, const gen::Config&
     } catch (const StaleBoundFile&) {
       b.world_fingerprint = ~truth.fingerprint();  // another version's: recompute and replace it
     }
-    if (b.world_fingerprint == truth.fingerprint() && b.config_signature == gen::config_signature(config) &&
+    if (b.world_fingerprint == truth.fingerprint() && b.config_signature == bound_signature(config) &&
         b.start_key == ObservableBound::start_key_of(truth.start) && b.volume_key == volume_key &&
         b.exposed_faces == metric.exposed_count()) {
       if (reused) *reused = true;

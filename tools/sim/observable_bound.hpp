@@ -21,9 +21,15 @@
 
 namespace excov::sim {
 
+// The config's signature without its sensor_model section (the canonical
+// config's FNV-1a 64 with the sensor model at its defaults): the bound
+// depends on the camera, the body, the lattice and the coverage rules, not
+// on how the MAV maps, so tuning the sensor model keeps a cached bound.
+std::uint64_t bound_signature(const gen::Config& config);
+
 struct ObservableBound {
   std::uint64_t world_fingerprint = 0;  // WorldGrid::fingerprint()
-  std::uint64_t config_signature = 0;   // fnv1a64 of the canonical config
+  std::uint64_t config_signature = 0;   // bound_signature(config): what of the config the bound depends on
   std::uint64_t start_key = 0;          // start_key(first state's position): the start decides what is reachable
   std::uint64_t volume_key = 0;         // volume_key_of(flight volume): so does the flight volume
   std::size_t states = 0;               // reachable lattice states rendered
