@@ -142,6 +142,9 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_option("--config", a.config_path, "camera + MAV config")->capture_default_str()->check(CLI::ExistingFile);
   run->add_option("--load", a.load,
                   "world file (.bt, .ot, .pcd, .ply, .stl, .obj), or a procedural world: office (the default) or two-rooms");
+  // --world as in `table` (the same option: a user who just ran a table
+  // reruns one of its runs with the same words).
+  run->add_option("--world", a.load, "world file (as --load), or a procedural world: office (the default) or two-rooms");
   add_load_options(run, a.lo, a.start);
   run->add_option("--box", a.box,
                   "flight volume, metres (xmin ymin zmin xmax ymax zmax; after the --load transform): states outside are "
@@ -153,7 +156,6 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
       "receding-horizon tree, not in the paper)";
   const auto planner_names = CLI::IsMember({"random", "frontier", "gain", "coverage", "nbv"});
   if (table) {
-    run->add_option("--world", a.load, "world file (as --load), or a procedural world: office (the default) or two-rooms");
     run->add_option("--planners", table->planners, "comma-separated planners, a row each: " + planners_help)
         ->delimiter(',')
         ->capture_default_str()
