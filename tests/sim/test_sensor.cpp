@@ -347,7 +347,6 @@ excov::VoxelMap map_of_random_views(const WorldGrid& w, Views v = {}) {
   return map;
 }
 
-const VoxelKey kFaceSteps[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
 }  // namespace
 
 TEST(BeamIntegrator, ExactDepthInARoomMarksNoFreeVoxelOccupied) {
@@ -370,7 +369,7 @@ TEST(BeamIntegrator, ExactDepthInARoomMarksNoFreeVoxelOccupied) {
         EXPECT_TRUE(w.occupied(k)) << "free voxel " << k.x << "," << k.y << "," << k.z << " mapped occupied";
       }
       bool touches = false;
-      for (const VoxelKey d : kFaceSteps) touches = touches || w.occupied(k + d);
+      for (const VoxelKey d : excov::kFaceSteps) touches = touches || w.occupied(k + d);
       free_on_surface += !w.occupied(k) && touches && map.label(k) == excov::Label::kFree;
     });
     // What the views covered (not a bound on the model: that the test saw walls
@@ -395,8 +394,8 @@ TEST(BeamIntegrator, AFixedBandMarksFreeVoxelsOccupiedOnlyBehindAConvexEdge) {
   const auto map = map_of_random_views(w, {.sigma = 0.05});
   // u on a convex edge: free neighbours in two perpendicular directions.
   auto on_convex_edge = [&](VoxelKey u) {
-    for (const VoxelKey e : kFaceSteps)
-      for (const VoxelKey f : kFaceSteps)
+    for (const VoxelKey e : excov::kFaceSteps)
+      for (const VoxelKey f : excov::kFaceSteps)
         if (e.x * f.x + e.y * f.y + e.z * f.z == 0 && !w.occupied(u + e) && !w.occupied(u + f)) return true;
     return false;
   };
@@ -561,18 +560,17 @@ TEST(BeamIntegrator, NoisyDepthMarksNoOccupiedVoxelFree) {
   // free) maps such voxels free (measured: 27), which is the case this test
   // is about.
   const auto w = thick_room(true);
-  auto wrongly_free = [&](const excov::VoxelMap& map, std::size_t* occupied) {
+  auto wrongly_free = [&](const excov::VoxelMap& map) {
     std::size_t n = 0;
-    for_each_voxel(w, [&](VoxelKey k) {
-      *occupied += map.label(k) == excov::Label::kOccupied;
-      n += w.occupied(k) && map.label(k) == excov::Label::kFree;
-    });
+    for_each_voxel(w, [&](VoxelKey k) { n += w.occupied(k) && map.label(k) == excov::Label::kFree; });
     return n;
   };
-  std::size_t occupied = 0, blind_occupied = 0;
-  EXPECT_EQ(wrongly_free(map_of_random_views(w, {.noisy = true}), &occupied), 0u);
+  const auto map = map_of_random_views(w, {.noisy = true});
+  EXPECT_EQ(wrongly_free(map), 0u);
+  std::size_t occupied = 0;
+  for_each_voxel(w, [&](VoxelKey k) { occupied += map.label(k) == excov::Label::kOccupied; });
   EXPECT_GT(occupied, 5000u);  // what the views covered
-  EXPECT_GT(wrongly_free(map_of_random_views(w, {.noisy = true, .band_knows_noise = false}), &blind_occupied), 0u);
+  EXPECT_GT(wrongly_free(map_of_random_views(w, {.noisy = true, .band_knows_noise = false})), 0u);
 }
 
 TEST(FlownSpace, TheSweptVoxelsStayFreeThroughTwoWrongOccupiedImages) {

@@ -70,8 +70,9 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
       if (img.depth[i] == kTooClose) continue;  // no information along this beam
       const bool miss = std::isinf(img.depth[i]);
       const double z = miss ? 0 : img.depth[i] / s;  // 0 below: a miss clears to the range
-      const double fe = free_until(z), occ_end = miss ? 0 : z + model_.band(img.depth[i]) / s;
-      const double free_end = miss ? 0 : free_until(z - model_.front(img.depth[i]) / s);
+      // Depths along the beam (voxel units), as in the fast path.
+      const double free_end = miss ? 0 : free_until(z - model_.front(img.depth[i]) / s), return_end = free_until(z),
+                   occ_end = miss ? 0 : z + model_.band(img.depth[i]) / s;
       const Eigen::Vector3d d = pose.R_wc * Eigen::Vector3d(rays[i].x(), rays[i].y(), 1.0);
       // Traversal with an incremental cell index into the marks cube and
       // accumulated crossings (fast); crossings within 1e-9 of each other
@@ -86,16 +87,20 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
       double t_in = 0;
       for (;;) {
         const double t_out = std::min({t_next[0], t_next[1], t_next[2]});
-        // The voxel spans depths [t_in, t_out] along this beam. Past the
-        // free part: the return's voxel (entered at or before it) and those
-        // entered less than the band behind it.
-        const std::uint8_t m = miss || t_out <= free_end ? 1 : t_out <= fe ? 0 : t_in <= fe || t_in < occ_end ? 2 : 0;
+        // The voxel spans depths [t_in, t_out] along this beam: free when
+        // left by free_end; untouched when left after that but before the
+        // return; occupied when it holds the return (entered by return_end)
+        // or is entered less than the band behind it.
+        const std::uint8_t m = miss || t_out <= free_end               ? 1
+                               : t_out <= return_end                   ? 0
+                               : t_in <= return_end || t_in < occ_end ? 2
+                                                                       : 0;
         if (m) {
           std::uint8_t& mc = marks_[static_cast<std::size_t>(cell)];
           if (mc == 0) touched_.push_back(static_cast<std::uint32_t>(cell));
           if (m > mc) mc = m;
         }
-        if (miss ? t_out >= range : t_out > fe && t_out >= occ_end) break;
+        if (miss ? t_out >= range : t_out > return_end && t_out >= occ_end) break;
         t_in = t_out;
         const double tie = t_out + 1e-9 * (1 + t_out);
         for (int a = 0; a < 3; ++a)

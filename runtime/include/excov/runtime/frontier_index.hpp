@@ -125,7 +125,7 @@ class FrontierIndex {
           bool frontier = false;
           if (label(x, y, z) == Label::kFree && volume_->contains(o + VoxelKey{x, y, z}))
             for (const auto& d : kFaceSteps)
-              if (label(x + d[0], y + d[1], z + d[2]) == Label::kUnknown && volume_->contains(o + VoxelKey{x + d[0], y + d[1], z + d[2]})) {
+              if (label(x + d.x, y + d.y, z + d.z) == Label::kUnknown && volume_->contains(o + VoxelKey{x, y, z} + d)) {
                 frontier = true;
                 break;
               }

@@ -129,7 +129,7 @@ bool near_frontier(const M& map, VoxelKey p, std::int32_t reach, const KeyBox& v
       for (std::int32_t x = -reach; x <= reach; ++x) {
         if (label(x, y, z) != Label::kFree || !volume.contains(p + VoxelKey{x, y, z})) continue;
         for (const auto& d : kFaceSteps)
-          if (label(x + d[0], y + d[1], z + d[2]) == Label::kUnknown && volume.contains(p + VoxelKey{x + d[0], y + d[1], z + d[2]}))
+          if (label(x + d.x, y + d.y, z + d.z) == Label::kUnknown && volume.contains(p + VoxelKey{x, y, z} + d))
             return true;
       }
   return false;

@@ -30,7 +30,7 @@ enum class Label : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
 constexpr std::uint8_t face_bit(format::FaceDir d) { return static_cast<std::uint8_t>(1u << static_cast<unsigned>(d)); }
 inline constexpr std::uint8_t kAllFaces = 0x3F;
 // The step to the face neighbour across face d, in FaceDir order.
-inline constexpr std::int32_t kFaceSteps[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+inline constexpr VoxelKey kFaceSteps[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
 
 template <class M>
 concept OccupancyMap = requires(const M& m, M& w, VoxelKey k, std::uint8_t faces) {
