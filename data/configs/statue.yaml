@@ -1,8 +1,11 @@
 # For tall outdoor structures (the christmore.pcd statue in
 # ../shared/data/environments/, 37 m tall): the reference camera with a
-# longer depth range (0.5-8 m, a stereo or outdoor ToF sensor), 0.2 m
+# longer depth range (0.5-8 m, a stereo or outdoor ToF sensor), 0.4 m
 # voxels, and vertical moves, so the MAV climbs around the structure
-# instead of flying at one height. See docs/results.md for the command.
+# instead of flying at one height. 0.4 m, not 0.2 m: at 0.2 m the 14 x 41 x
+# 40 m flight volume holds about 6 million lattice states and one coverage
+# run did not end in 104 minutes; at 0.4 m it ends in about 4 (8 times fewer
+# positions, 8 times fewer voxels a frustum). See docs/results.md.
 name: statue
 camera:
   width: 640
@@ -14,10 +17,10 @@ camera:
   depth_range: [0.5, 8.0]     # metres along the optical axis
   coverage_range: 8.0         # faces count only nearer than this
 camera_to_body:
-  translation: [0.2, 0.0, 0.0]    # 0.2 m ahead of the body centre (one voxel)
+  translation: [0.2, 0.0, 0.0]    # 0.2 m ahead of the body centre
   rotation_rpy_deg: [0, 0, 0]     # looking straight ahead
-voxel_size: 0.2
-lattice_spacing: 0.4
+voxel_size: 0.4
+lattice_spacing: 0.8
 yaws:
   count: 16
 body:
