@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <random>
@@ -144,7 +145,7 @@ TEST(GainBound, LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries) {
   excov::SearchScratch ss;
   excov::QueryScratch qs(t);
   std::mt19937 rng(5);
-  std::size_t with_bound = 0, without = 0, skipped = 0, goals = 0;
+  std::size_t with_bound = 0, without = 0, skipped = 0, goals = 0, reach_best = 0, walked_best = 0;
   for (int map_no = 0; map_no < 6; ++map_no) {
     excov::VoxelMap m(t.voxel_size_um());
     // Mostly known free space with unknown pockets, so that both the goals
@@ -178,14 +179,38 @@ TEST(GainBound, LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries) {
       ASSERT_EQ(pruned.utility, all.utility) << "map " << map_no;
       ASSERT_EQ(pruned.goal, lazy.goal) << "map " << map_no;
       ASSERT_EQ(pruned.gain_queries + pruned.gain_skipped, lazy.gain_queries) << "map " << map_no;
+      if (rule == excov::GoalRule::kUtility && all.goal) {
+        // The walks go in the order of bound * discount: every candidate
+        // walked had a bound that could reach the chosen U1. Counted by
+        // hand over the exhaustive pass's candidates, with a fresh bound.
+        std::vector<excov::CandidateScore> every;
+        excov::GoalOptions traced = o;
+        traced.bound = nullptr;
+        traced.trace = &every;
+        (void)excov::select_goal_exhaustive(space, a, traced, ss, qs);
+        excov::GainBound fresh(t);
+        const excov::GainView<excov::VoxelMap> view{m, volume};
+        std::size_t could = 0;
+        for (const auto& c : every) {
+          const double discount = std::exp(-o.lambda_per_s * static_cast<double>(c.cost_ms) / 1000.0);
+          const double b = excov::detail::frustum_in_range(view, t, c.state)
+                               ? std::min<double>(fresh.upper_bound(view, c.state), t.max_frustum_voxels())
+                               : t.max_frustum_voxels();
+          could += b * discount >= all.utility;
+        }
+        EXPECT_LE(pruned.gain_queries, could) << "map " << map_no;
+        reach_best += could;
+        walked_best += pruned.gain_queries;
+      }
       with_bound += pruned.gain_queries;
       without += lazy.gain_queries;
       skipped += pruned.gain_skipped;
       goals += all.goal.has_value();
     }
   }
-  std::printf("I(s) queries: %zu with the bound (%zu skipped), %zu without, over 6 maps and 2 rules (%zu goals)\n",
-              with_bound, skipped, without, goals);
+  std::printf("I(s) queries: %zu with the bound (%zu skipped), %zu without, over 6 maps and 2 rules (%zu goals); U1: %zu "
+              "walked, %zu candidates whose bound reaches the chosen U1\n",
+              with_bound, skipped, without, goals, walked_best, reach_best);
   EXPECT_GT(goals, 6u);
   EXPECT_LT(with_bound, without);
 }

@@ -19,12 +19,14 @@
 // soon as max|V_psi| * exp(-lambda * l) falls below the best U1 found: no
 // later state can beat it, since I(s) <= max|V_psi|. Ties go to the state
 // settled first (lower cost, then key order), so the lazy and the exhaustive
-// evaluation choose the same goal. With a GainBound (gain_bound.hpp), the
-// lazy evaluation also skips each candidate whose bound B(s) >= I(s) cannot
-// beat the best U1 found (or is no more than min_gain): the same choice
-// again, with fewer I(s) calls. The I(s) it does evaluate stop early where
-// they cannot win (information_gain_above with that floor); the cache keeps
-// such an answer as an upper bound.
+// evaluation choose the same goal. With a GainBound (gain_bound.hpp) or
+// cached bounds, a candidate whose bound B(s) >= I(s) cannot beat the best
+// U1 found (or is no more than min_gain) is skipped, and the others are
+// walked in the order of bound * exp(-lambda l), each once no unsettled
+// state could rank above it (detail::select_goal): the same choice again,
+// with fewer I(s) calls. The I(s) it does evaluate stop early where they
+// cannot win (information_gain_above with that floor); the cache keeps such
+// an answer as an upper bound.
 #pragma once
 
 #include <algorithm>
@@ -147,19 +149,34 @@ bool frustum_in_range(const M& map, const Tables& t, LatticeState s) {
 
 // The largest I a candidate at `discount` may have and still not be chosen:
 // min_gain, and for U1 every I with I * discount <= the best U1 so far (a
-// later candidate must beat it strictly). Exact in floating point, since
-// x -> x * discount is monotone.
-inline std::uint32_t floor_to_beat(const GoalOptions& o, const GoalChoice& best, double discount) {
+// candidate settled after the best must beat it strictly; with `tie_wins`,
+// one settled before it wins a tie, so only I * discount < best is ruled
+// out). Exact in floating point, since x -> x * discount is monotone.
+inline std::uint32_t floor_to_beat(const GoalOptions& o, const GoalChoice& best, double discount, bool tie_wins = false) {
   if (o.rule != GoalRule::kUtility || !best.goal) return o.min_gain;
   constexpr std::uint32_t kAll = ~0u;
   if (!(discount > 0) || best.utility / discount >= 4e9) return kAll;
+  const auto loses = [&](double i) { return tie_wins ? i * discount < best.utility : i * discount <= best.utility; };
   auto t = static_cast<std::uint32_t>(best.utility / discount);
-  while (t > 0 && t * discount > best.utility) --t;
-  while (t < kAll && (t + 1.0) * discount <= best.utility) ++t;
+  while (t > 0 && !loses(t)) --t;
+  while (t < kAll && loses(t + 1.0)) ++t;
+  if (!loses(t)) return o.min_gain;  // t = 0 and even I = 0 would tie a best U1 of 0 (an underflowed discount)
   return std::max(t, o.min_gain);
 }
 
 // One pass of goal selection; `lazy` stops at the bound.
+//
+// The lazy U1 pass defers what it cannot settle cheaply. A candidate whose
+// I(s) the cache knows counts at once; one with an upper bound (the
+// cache's, or GainBound's B(s)) that cannot beat the best so far is
+// skipped; the others wait in a queue by bound * exp(-lambda l), and the
+// queue's top is evaluated once no state still unsettled could have a
+// higher one (max|V_psi| exp(-lambda l) at the search's front is no more
+// than it). So the I(s) walks go in the order of what they could be worth,
+// the best U1 rises early, and a candidate whose bound falls below it is
+// never walked: the same choice as evaluating in settle order (ties to the
+// candidate settled first), with at most the same walks. Without a bound a
+// candidate's is max|V_psi| and the order is the settle order.
 template <OccupancyMap M>
 GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
                        QueryScratch& query_scratch, bool lazy) {
@@ -175,10 +192,76 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
   std::optional<VoxelKey> last_pos;
   bool last_near = false;
   best.search_complete = true;
+  // Settle order of the best so far (ties go to the lower).
+  std::uint32_t best_order = 0, order = 0;
+  const auto offer = [&](LatticeState s, std::uint32_t gain, std::uint64_t cost, double u, std::uint32_t at) {
+    if (gain <= o.min_gain) return;
+    if (!best.goal || u > best.utility || (u == best.utility && at < best_order)) {
+      best.goal = s;
+      best.utility = u;
+      best.gain = gain;
+      best.cost_ms = cost;
+      best_order = at;
+    }
+  };
+  // A candidate waiting for its walk: `key` = its bound * discount.
+  struct Deferred {
+    double key, discount;
+    std::uint64_t cost;
+    LatticeState state;
+    std::uint32_t order;
+    std::optional<std::uint32_t> bound;  // I(s) <= bound
+    bool cached_bound;                   // the cache had a bound: walk to the end
+    bool operator<(const Deferred& b) const { return key != b.key ? key < b.key : order > b.order; }
+  };
+  std::vector<Deferred> queue;  // a max-heap
+  const bool defer = lazy && o.rule == GoalRule::kUtility;
+  // Walks candidate d (settled at d.order): floored where it cannot win.
+  const auto evaluate = [&](const Deferred& d) {
+    const std::uint32_t floor = lazy ? floor_to_beat(o, best, d.discount, d.order < best_order) : 0;
+    if (lazy && d.bound && *d.bound <= floor) {  // its bound cannot win now
+      ++best.gain_skipped;
+      if (o.trace) o.trace->push_back({d.state, *d.bound, d.cost, *d.bound * d.discount, true});
+      return;
+    }
+    // A state whose cached bound no longer suffices is evaluated to the end:
+    // its exact I(s) is then a lookup at every later replan until the map
+    // changes there (floored again, it could be evaluated once per replan).
+    const std::uint32_t walk_floor = d.cached_bound ? 0 : floor;
+    const Result<std::uint32_t> gain = information_gain_above(view, t, d.state, walk_floor, query_scratch);
+    // Above the floor (or 0) the answer is I(s); else only I(s) <= it.
+    const bool exact = gain && (gain.value() > walk_floor || gain.value() == 0);
+    ++best.gain_queries;
+    if (o.gains && gain) {
+      if (exact) o.gains->store(d.state, gain.value());
+      else o.gains->store_at_most(d.state, gain.value());
+    }
+    if (gain && !exact) {  // a bound that cannot win
+      ++best.gain_floored;
+      if (o.trace) o.trace->push_back({d.state, gain.value(), d.cost, gain.value() * d.discount, true});
+      return;
+    }
+    if (!gain) return;
+    if (o.trace) o.trace->push_back({d.state, gain.value(), d.cost, gain.value() * d.discount});
+    offer(d.state, gain.value(), d.cost, gain.value() * d.discount, d.order);
+  };
+  // Walks every waiting candidate that no unsettled state can outrank.
+  const auto drain = [&](double front) {
+    while (!queue.empty() && queue.front().key >= front) {
+      std::pop_heap(queue.begin(), queue.end());
+      const Deferred d = queue.back();
+      queue.pop_back();
+      evaluate(d);
+    }
+  };
+  bool nearest_found = false;
   dijkstra(space, a, o.max_cost_ms, search_scratch, [&](const SearchNode& n) {
     ++best.states_settled;
     const double discount = std::exp(-o.lambda_per_s * static_cast<double>(n.cost) / 1000.0);
-    if (lazy && best.goal && max_gain * discount < best.utility) return best.search_complete = false;
+    if (lazy) {
+      drain(max_gain * discount);
+      if (best.goal && max_gain * discount < best.utility) return best.search_complete = false;
+    }
     if (n.parent == SearchNode::kNoParent) return true;  // a: the MAV has just looked from there
     if (o.frontier_candidates) {
       if (!last_pos || *last_pos != n.state.position) {
@@ -191,57 +274,44 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     // After the frontier test, which rules out most states for less than a hash lookup.
     if (o.looked_from && o.looked_from->count(n.state)) return true;
     ++best.candidates_seen;
+    const std::uint32_t at = order++;
     // What the cache knows: I(s), or (a floored evaluation of an earlier
     // replan) an upper bound on it.
     const std::optional<GainCache::Known> cached = o.gains ? o.gains->find(n.state) : std::nullopt;
-    const bool known = cached && cached->exact;
-    // In lazy order, a candidate whose I(s) is at most `floor` cannot win.
-    const std::uint32_t floor = lazy ? floor_to_beat(o, best, discount) : 0;
-    if (!known && lazy) {
-      std::optional<std::uint32_t> bound;
-      if (cached) bound = cached->value;
-      if ((!bound || *bound > floor) && o.bound && frustum_in_range(view, t, n.state))
-        bound = std::min(bound.value_or(~0u), o.bound->upper_bound(view, n.state));
-      if (bound && *bound <= floor) {
-        ++best.gain_skipped;
-        if (o.trace) o.trace->push_back({n.state, *bound, n.cost, *bound * discount, true});
-        return true;
-      }
-    }
-    // A state whose cached bound no longer suffices is evaluated to the end:
-    // its exact I(s) is then a lookup at every later replan until the map
-    // changes there (floored again, it could be evaluated once per replan).
-    const std::uint32_t walk_floor = cached ? 0 : floor;
-    const Result<std::uint32_t> gain =
-        known ? Result<std::uint32_t>(cached->value) : information_gain_above(view, t, n.state, walk_floor, query_scratch);
-    // Above the floor (or 0) the answer is I(s); else only I(s) <= it.
-    const bool exact = known || (gain && (gain.value() > walk_floor || gain.value() == 0));
-    if (known) {
+    if (cached && cached->exact) {
       ++best.gain_lookups;
+      if (o.trace) o.trace->push_back({n.state, cached->value, n.cost, cached->value * discount});
+      offer(n.state, cached->value, n.cost, cached->value * discount, at);
     } else {
-      ++best.gain_queries;
-      if (o.gains && gain) {
-        if (exact) o.gains->store(n.state, gain.value());
-        else o.gains->store_at_most(n.state, gain.value());
+      // Every candidate settled so far came first: this one must beat the best strictly.
+      const std::uint32_t floor = lazy ? floor_to_beat(o, best, discount) : 0;
+      std::optional<std::uint32_t> bound;
+      if (lazy) {
+        if (cached) bound = cached->value;
+        if ((!bound || *bound > floor) && o.bound && frustum_in_range(view, t, n.state))
+          bound = std::min(bound.value_or(~0u), o.bound->upper_bound(view, n.state));
+        if (bound && *bound <= floor) {
+          ++best.gain_skipped;
+          if (o.trace) o.trace->push_back({n.state, *bound, n.cost, *bound * discount, true});
+          return true;
+        }
       }
-    }
-    if (gain && !exact) {  // a bound that cannot win
-      ++best.gain_floored;
-      if (o.trace) o.trace->push_back({n.state, gain.value(), n.cost, gain.value() * discount, true});
-      return true;
-    }
-    if (o.trace && gain) o.trace->push_back({n.state, gain.value(), n.cost, gain.value() * discount});
-    if (!gain || gain.value() <= o.min_gain) return true;
-    const double u = gain.value() * discount;
-    if (!best.goal || u > best.utility) {
-      best.goal = n.state;
-      best.utility = u;
-      best.gain = gain.value();
-      best.cost_ms = n.cost;
+      const double key = (bound ? std::min<double>(*bound, max_gain) : max_gain) * discount;
+      const Deferred d{key, discount, n.cost, n.state, at, bound, cached.has_value()};
+      if (defer) {
+        queue.push_back(d);
+        std::push_heap(queue.begin(), queue.end());
+        drain(max_gain * discount);
+      } else {
+        evaluate(d);
+      }
     }
     // The nearest: the first one found.
-    return best.search_complete = o.rule != GoalRule::kNearest;
+    if (o.rule == GoalRule::kNearest && best.goal) nearest_found = true;
+    return best.search_complete = !nearest_found;
   });
+  // The search is over: whatever still waits could only win now by its bound.
+  drain(-1.0);
   return best;
 }
 }  // namespace detail
