@@ -50,6 +50,7 @@ planner:                      # excov-sim's planner (not table geometry: not in 
   min_gain: 0                 # stop when no candidate goal has I(s) > min_gain
   seed: 1                     # sampling seed
   finish_samples: 200         # after exploration, coverage goals from this many sampled states a replan (0: stop, as the paper)
-  finish_min_faces: 50        # ... until no sampled state sees this many unobserved good faces
+  finish_min_faces: 3         # ... until no sampled state sees this many unobserved good faces (3 faces of 0.4 m: the
+                              # 0.5 m2 of the reference's 50 faces of 0.1 m; with 50, runs ended at 89-93 % of the observable faces)
   far_goals: true             # coverage: after exploration, fly to states that see unknown space from afar (false: the paper)
   far_min_gain: 50            # ... that see more than this many unknown voxels
