@@ -60,7 +60,7 @@ void VoxelMap::set_label(VoxelKey k, Label l) {
   if (!kKeyRange.contains(k)) return;
   Block* b = get_or_add(k);
   std::uint8_t& s = b->state[local(k)];
-  if ((s & 3u) != static_cast<unsigned>(l)) note_label_change(b, k, (s & 3u) == static_cast<unsigned>(Label::kFree));
+  if ((s & 3u) != static_cast<unsigned>(l)) note_label_change(b, k, s & 3u, static_cast<unsigned>(l));
   s = static_cast<std::uint8_t>((s & ~3u) | static_cast<unsigned>(l));
   b->log_odds[local(k)] = l == Label::kOccupied ? limits_.max : l == Label::kFree ? limits_.min : 0;
 }
@@ -72,13 +72,14 @@ void VoxelMap::integrate(VoxelKey k, std::int16_t delta) {
   const int v = std::clamp<int>(b->log_odds[i] + delta, limits_.min, limits_.max);
   b->log_odds[i] = static_cast<std::int16_t>(v);
   const Label l = v > 0 ? Label::kOccupied : Label::kFree;
-  if ((b->state[i] & 3u) != static_cast<unsigned>(l))
-    note_label_change(b, k, (b->state[i] & 3u) == static_cast<unsigned>(Label::kFree));
+  if ((b->state[i] & 3u) != static_cast<unsigned>(l)) note_label_change(b, k, b->state[i] & 3u, static_cast<unsigned>(l));
   b->state[i] = static_cast<std::uint8_t>((b->state[i] & ~3u) | static_cast<unsigned>(l));
 }
 
-void VoxelMap::note_label_change(Block* b, VoxelKey k, bool was_free) {
-  if (was_free) b->label_changed |= kLeftFree;
+void VoxelMap::note_label_change(Block* b, VoxelKey k, unsigned from, unsigned to) {
+  if (from == static_cast<unsigned>(Label::kFree)) b->label_changed |= kLeftFree;
+  if (from == static_cast<unsigned>(Label::kOccupied) || to == static_cast<unsigned>(Label::kUnknown))
+    b->label_changed |= kOpened;
   if (b->label_changed & kListed) return;
   b->label_changed |= kListed;
   label_changes_.push_back(k);
@@ -93,6 +94,7 @@ LabelChanges VoxelMap::take_label_changes() {
     const KeyBox box{lo, lo + VoxelKey{kBlockEdge - 1, kBlockEdge - 1, kBlockEdge - 1}};
     out.changed.push_back(box);
     if (b->label_changed & kLeftFree) out.left_free.push_back(box);
+    if (b->label_changed & kOpened) out.opened.push_back(box);
     b->label_changed = 0;
   }
   label_changes_.clear();

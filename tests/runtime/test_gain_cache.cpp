@@ -6,7 +6,8 @@
 //    out here from the frustum's voxel records, and never misses a box that
 //    holds a frustum voxel, over random boxes and every yaw;
 //  - invalidate() drops exactly the entries whose frustum cells meet the
-//    region, over every state of a grid and yaw;
+//    region, over every state of a grid and yaw, and keeps them as upper
+//    bounds where the map changed only in ways that cannot raise I(s);
 //  - an ExplorationPlanner with the caches makes the same moves, goals and
 //    replans as one without it, over whole exploration loops of a long
 //    corridor (each planner rule), while evaluating fewer I(s): the cache changes
@@ -232,11 +233,96 @@ TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
   EXPECT_EQ(c.changed[1].min, b0.min);
   ASSERT_EQ(c.left_free.size(), 1u);
   EXPECT_EQ(c.left_free[0].min, b1.min);
-  m.set_label({15, 0, 0}, excov::Label::kUnknown);  // free -> unknown leaves free too
+  ASSERT_EQ(c.opened.size(), 1u) << "only the occupied voxel set free opens";
+  EXPECT_EQ(c.opened[0].min, b0.min);
+  m.set_label({15, 0, 0}, excov::Label::kUnknown);  // free -> unknown leaves free too, and opens
   c = m.take_label_changes();
   ASSERT_EQ(c.left_free.size(), 1u);
   EXPECT_EQ(c.left_free[0].min, b0.min);
+  ASSERT_EQ(c.opened.size(), 1u);
+  EXPECT_EQ(c.opened[0].min, b0.min);
   EXPECT_TRUE(m.take_label_changes().left_free.empty()) << "taken once";
+  m.integrate({-1, 0, 0}, -4000);  // occupied -> free by integration opens too
+  c = m.take_label_changes();
+  ASSERT_EQ(c.opened.size(), 1u);
+  EXPECT_EQ(c.opened[0].min, b1.min);
+  EXPECT_TRUE(m.take_label_changes().opened.empty()) << "taken once";
+}
+
+// I(s) can rise only where a voxel stopped being occupied or became unknown
+// (LabelChanges::opened): elsewhere the cache keeps what it knew as an upper
+// bound. Checked against information_gain over random maps and changes: an
+// exact entry is I(s), a bound is at least I(s). Changes of only the
+// lowering kinds (unknown to known, free to occupied) keep entries as
+// bounds; other changes drop them where they opened, and a cache told that
+// nothing opened would then hold bounds below I(s) (the test sees it).
+TEST(GainCache, AChangeThatCannotRaiseIKeepsTheEntryAsABound) {
+  const auto& t = fx().tables;
+  std::mt19937 rng(11);
+  excov::VoxelMap m(t.voxel_size_um());
+  const KeyBox area{{-40, -40, -6}, {40, 40, 6}};
+  auto coord = [&](int lo, int hi) { return lo + static_cast<int>(rng() % static_cast<unsigned>(hi - lo + 1)); };
+  // Each round changes voxels near one place, as a scan does, so that
+  // entries elsewhere stay exact.
+  VoxelKey near{0, 0, 0};
+  auto random_voxel = [&] { return near + VoxelKey{coord(-6, 6), coord(-6, 6), coord(-4, 4)}; };
+  for (int z = area.min.z; z <= area.max.z; ++z)
+    for (int y = area.min.y; y <= area.max.y; ++y)
+      for (int x = area.min.x; x <= area.max.x; ++x) {
+        const auto r = rng() % 100;
+        if (r < 60) m.set_label({x, y, z}, r < 6 ? excov::Label::kOccupied : excov::Label::kFree);
+      }
+  (void)m.take_label_changes();
+  std::vector<LatticeState> pool;
+  for (int i = 0; i < 400; ++i)
+    pool.push_back({{coord(-32, 32), coord(-32, 32), coord(-2, 2)}, YawBin(static_cast<std::uint16_t>(rng() % t.yaw_count()))});
+  excov::QueryScratch qs(t);
+  auto gain = [&](LatticeState s) { return excov::information_gain(m, t, s, qs).value(); };
+  GainCache cache(t), unaware(t);
+  std::size_t exact_checked = 0, bounds_checked = 0, kept_as_bound = 0, lower_than_gain = 0;
+  for (int round = 0; round < 24; ++round) {
+    for (const auto& s : pool) {
+      const auto known = cache.find(s);
+      if (!known || !known->exact) cache.store(s, gain(s));
+      if (!unaware.find(s)) unaware.store(s, gain(s));
+    }
+    const bool lowering = round % 2 == 0;
+    near = {coord(-30, 30), coord(-30, 30), 0};
+    for (int k = 0; k < 150; ++k) {
+      const VoxelKey v = random_voxel();
+      const excov::Label now = m.label(v);
+      if (lowering) {  // unknown -> free or occupied, free -> occupied
+        if (now == excov::Label::kUnknown) m.set_label(v, rng() % 4 == 0 ? excov::Label::kOccupied : excov::Label::kFree);
+        else if (now == excov::Label::kFree && rng() % 4 == 0) m.set_label(v, excov::Label::kOccupied);
+      } else {
+        m.set_label(v, static_cast<excov::Label>(rng() % 3));
+      }
+    }
+    const excov::LabelChanges c = m.take_label_changes();
+    EXPECT_EQ(lowering, c.opened.empty()) << "round " << round;
+    cache.invalidate(c.changed, c.opened);
+    unaware.invalidate(c.changed, {});
+    for (const auto& s : pool) {
+      const std::uint32_t want = gain(s);
+      if (const auto known = cache.find(s)) {
+        if (known->exact) {
+          ASSERT_EQ(known->value, want) << "round " << round;
+          ++exact_checked;
+        } else {
+          ASSERT_GE(known->value, want) << "round " << round;
+          ++bounds_checked;
+          kept_as_bound += lowering;
+        }
+      }
+      if (const auto known = unaware.find(s)) lower_than_gain += known->value < want;
+    }
+  }
+  std::printf("%zu exact entries and %zu bounds checked against I(s) (%zu kept as bounds by changes that cannot raise it); "
+              "a cache told nothing opened held %zu bounds below I(s)\n",
+              exact_checked, bounds_checked, kept_as_bound, lower_than_gain);
+  EXPECT_GT(exact_checked, 0u);
+  EXPECT_GT(kept_as_bound, 0u);
+  EXPECT_GT(lower_than_gain, 0u) << "the opened blocks matter: without them some bound falls below I(s)";
 }
 
 TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {

@@ -2,9 +2,10 @@
 // state's frustum voxels, so a cached value stays exact until one of those
 // labels changes. The owner says where the map may have changed
 // (`invalidate`: a VoxelMap lists the blocks whose labels changed), and
-// every entry whose frustum may hold a voxel of that region is dropped
-// (its box meets it, and so does a cell of its FrustumFootprints); the
-// rest are reused. Goal selection re-evaluates most
+// every entry whose frustum may hold a voxel of that region (its box meets
+// it, and so does a cell of its FrustumFootprints) becomes an upper bound
+// on I(s), or is dropped where a change may have raised I(s); the rest are
+// reused. Goal selection re-evaluates most
 // candidates each replan while the MAV's scans change the map only near it,
 // so most of its I(s) calls (the planner's largest cost) become lookups.
 // An entry is I(s) itself or an upper bound on it (a floored evaluation
@@ -45,18 +46,27 @@ class GainCache {
   // I(s) <= bound.
   void store_at_most(LatticeState s, std::uint32_t bound) { gains_[s] = (bound & ~kAtMost) | kAtMost; }
 
-  // The map's labels may have changed inside `changed`: drop every entry
-  // whose frustum may hold a voxel of one of its boxes (one pass over the
-  // entries).
-  void invalidate(std::span<const KeyBox> changed) {
-    detail::erase_meeting(
-        gains_, changed,
-        [&](LatticeState st) {
-          const KeyBox& b = tables_->yaw(st.yaw).box;
-          return KeyBox{st.position + b.min, st.position + b.max};
-        },
-        [&](LatticeState st, const KeyBox& c) { return footprints_.may_meet(st, c); });
+  // The map's labels may have changed inside `changed`, and inside `opened`
+  // (a subset) a voxel may also have stopped being occupied or become
+  // unknown (LabelChanges). An entry whose frustum may hold a voxel of
+  // `opened` is dropped; one that meets only `changed` is kept as an upper
+  // bound: there voxels only turned known or occupied, which counts fewer
+  // unknown voxels and hides more, so I(s) can only have fallen. One pass
+  // over the entries for each.
+  void invalidate(std::span<const KeyBox> changed, std::span<const KeyBox> opened) {
+    const auto box_of = [&](LatticeState st) {
+      const KeyBox& b = tables_->yaw(st.yaw).box;
+      return KeyBox{st.position + b.min, st.position + b.max};
+    };
+    const auto reads = [&](LatticeState st, const KeyBox& c) { return footprints_.may_meet(st, c); };
+    detail::erase_meeting(gains_, opened, box_of, reads);
+    detail::visit_meeting(gains_, changed, box_of, reads, [](auto& entry) {
+      entry.second |= kAtMost;
+      return false;
+    });
   }
+  // Any change inside `changed`: every entry that may read it is dropped.
+  void invalidate(std::span<const KeyBox> changed) { invalidate(changed, changed); }
   void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
   void clear() { gains_.clear(); }
 

@@ -51,11 +51,17 @@ concept GatheringMap = OccupancyMap<M> && requires(const M& m, const KeyBox& b, 
 // (edge_cache.hpp); exploration mostly turns unknown into free or occupied.
 struct LabelChanges {
   std::vector<KeyBox> changed;
-  std::vector<KeyBox> left_free;
+  std::vector<KeyBox> left_free;  // of `changed`: where a free voxel stopped being free
+  // Of `changed`: where a voxel stopped being occupied or became unknown.
+  // Only there can a count of unknown voxels that occupied ones hide, such
+  // as I(s), rise; elsewhere a change (unknown to known, free to occupied)
+  // only lowers it.
+  std::vector<KeyBox> opened;
 };
 
 // A map that says where its labels changed (VoxelMap does), and forgets it
-// when asked. Caches of values computed from labels use it (gain_cache.hpp);
+// when asked; it fills all three lists of LabelChanges (an empty `opened`
+// tells the I(s) cache to keep its entries there as bounds). Caches of values computed from labels use it (gain_cache.hpp);
 // others fall back to a bound on what a scan can reach.
 template <class M>
 concept LabelChangeTrackingMap = OccupancyMap<M> && requires(M& w) {

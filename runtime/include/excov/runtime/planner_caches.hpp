@@ -35,7 +35,7 @@ class PlannerCaches {
   void map_observed(M& map, LatticeState state) {
     if constexpr (LabelChangeTrackingMap<M>) {
       const LabelChanges c = map.take_label_changes();
-      invalidate(c.changed, c.left_free);
+      invalidate(c.changed, c.left_free, c.opened);
     } else {
       const VoxelKey r{scan_reach_, scan_reach_, scan_reach_};
       map_changed({state.position + VoxelKey{-r.x, -r.y, -r.z}, state.position + r});
@@ -44,7 +44,7 @@ class PlannerCaches {
   // The map's labels may have changed inside `box`.
   void map_changed(const KeyBox& box) {
     const std::span<const KeyBox> changed(&box, 1);
-    invalidate(changed, changed);  // any change: free voxels may have left free too
+    invalidate(changed, changed, changed);  // any change: free voxels may have left free, occupied ones too
   }
 
   [[nodiscard]] std::size_t bytes() const { return gains.bytes() + bounds.bytes() + edges.bytes() + frontier.bytes(); }
@@ -55,10 +55,12 @@ class PlannerCaches {
   FrontierIndex frontier;
 
  private:
-  // `left_free`: where a free voxel may have stopped being free (a subset of
-  // `changed`); only the edge cache tells the two apart.
-  void invalidate(std::span<const KeyBox> changed, std::span<const KeyBox> left_free) {
-    gains.invalidate(changed);
+  // `left_free`: where a free voxel may have stopped being free, `opened`:
+  // where an occupied one may have stopped being occupied or a voxel become
+  // unknown (subsets of `changed`); the edge cache tells the first apart,
+  // the I(s) cache the second.
+  void invalidate(std::span<const KeyBox> changed, std::span<const KeyBox> left_free, std::span<const KeyBox> opened) {
+    gains.invalidate(changed, opened);
     bounds.invalidate(changed);
     edges.invalidate(changed, left_free);
     frontier.invalidate(changed);

@@ -72,7 +72,8 @@ class VoxelMap {
   void clear_observed_faces();
 
   // The blocks (as key boxes, each once) where some voxel's label changed
-  // since the last call, and those where some voxel stopped being free, and
+  // since the last call, those where some voxel stopped being free, and
+  // those where some voxel stopped being occupied or became unknown, and
   // forgets them: what a cache of values computed from labels must drop
   // (gain_cache.hpp, edge_cache.hpp). One consumer per map.
   LabelChanges take_label_changes();
@@ -83,7 +84,7 @@ class VoxelMap {
   struct Block {
     std::int16_t log_odds[kBlockVoxels];
     std::uint8_t state[kBlockVoxels];  // bits 0-1 Label, bits 2-7 observed faces
-    std::uint8_t label_changed;        // since the last take_label_changes(): kListed, kLeftFree
+    std::uint8_t label_changed;        // since the last take_label_changes(): kListed, kLeftFree, kOpened
   };
 
   // Dense copy of a box (see GatheringMap): block by block, 16-byte runs.
@@ -95,8 +96,8 @@ class VoxelMap {
   [[nodiscard]] const Block* find(VoxelKey k) const;
   [[nodiscard]] const Block* find_block(std::uint64_t id) const;
   Block* get_or_add(VoxelKey k);
-  static constexpr std::uint8_t kListed = 1, kLeftFree = 2;
-  void note_label_change(Block* b, VoxelKey k, bool was_free);
+  static constexpr std::uint8_t kListed = 1, kLeftFree = 2, kOpened = 4;
+  void note_label_change(Block* b, VoxelKey k, unsigned from, unsigned to);
 
   std::uint32_t voxel_um_;
   LogOddsLimits limits_;

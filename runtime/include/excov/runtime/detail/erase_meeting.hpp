@@ -1,6 +1,6 @@
 // What both replan caches (gain_cache.hpp, edge_cache.hpp) do when the map
-// changed: one pass over their entries, dropping each whose box (what the
-// cached value read) meets a changed box. A hull of the changed boxes
+// changed: one pass over their entries, dropping (or otherwise updating)
+// each whose box (what the cached value read) meets a changed box. A hull of the changed boxes
 // rejects most entries with one test.
 #pragma once
 
@@ -15,8 +15,10 @@ namespace excov::detail {
 // `box_of(key)`: a box holding the keys the entry's value depends on;
 // `reads(key, box)`: whether the entry may depend on a key of `box`, asked
 // only when box_of(key) meets it (a finer test, as FrustumFootprints).
-template <class Map, class BoxOf, class Reads>
-void erase_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, Reads reads) {
+// `act(entry)` is called for each entry that meets a changed box, and says
+// whether to erase it.
+template <class Map, class BoxOf, class Reads, class Act>
+void visit_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, Reads reads, Act act) {
   if (changed.empty() || entries.empty()) return;
   KeyBox hull = changed.front();
   for (const KeyBox& c : changed) hull = hull.hull(c);
@@ -24,8 +26,12 @@ void erase_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, 
     const KeyBox f = box_of(it->first);
     const bool meets = f.meets(hull) && std::any_of(changed.begin(), changed.end(),
                                                     [&](const KeyBox& c) { return f.meets(c) && reads(it->first, c); });
-    it = meets ? entries.erase(it) : std::next(it);
+    it = meets && act(*it) ? entries.erase(it) : std::next(it);
   }
+}
+template <class Map, class BoxOf, class Reads>
+void erase_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, Reads reads) {
+  visit_meeting(entries, changed, box_of, reads, [](const auto&) { return true; });
 }
 // The same when an entry may depend on every key of its box.
 template <class Map, class BoxOf>
