@@ -203,6 +203,15 @@ TEST(Config, PlannerDefaults) {
   EXPECT_EQ(p.far_min_gain, 50);
   for (const std::string& f : shipped_configs()) {  // they spell out the defaults
     const auto s = excov::gen::load_config(f).planner;
+    // The one exception, named: the statue's finishing threshold is the
+    // reference's 50 faces of 0.1 m as faces of its 0.4 m voxels (the same
+    // 0.5 m2 of surface, docs/config.md).
+    if (f.ends_with("/statue.yaml")) {
+      EXPECT_EQ(s.finish_min_faces, 3) << f;
+      EXPECT_DOUBLE_EQ(excov::gen::load_config(f).voxel_size, 0.4) << f;
+    } else {
+      EXPECT_EQ(s.finish_min_faces, p.finish_min_faces) << f;
+    }
     EXPECT_DOUBLE_EQ(s.lambda_per_s, p.lambda_per_s) << f;
     EXPECT_DOUBLE_EQ(s.kappa, p.kappa) << f;
     EXPECT_EQ(s.samples, p.samples) << f;
@@ -212,7 +221,6 @@ TEST(Config, PlannerDefaults) {
     EXPECT_EQ(s.min_gain, p.min_gain) << f;
     EXPECT_EQ(s.seed, p.seed) << f;
     EXPECT_EQ(s.finish_samples, p.finish_samples) << f;
-    EXPECT_EQ(s.finish_min_faces, p.finish_min_faces) << f;
     EXPECT_EQ(s.far_goals, p.far_goals) << f;
     EXPECT_EQ(s.far_min_gain, p.far_min_gain) << f;
   }
