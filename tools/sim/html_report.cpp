@@ -383,8 +383,12 @@ view.prepend(renderer.domElement);
 const controls = new OrbitControls(camera, renderer.domElement);
 // Fits the box lo..hi in the view: moves the camera along its direction
 // until the corners' projections span 85 % of the view.
+// A world taller than half its width (a statue, a tower) is seen from
+// lower down, so that its sides and not its floor fill the view.
+const tall = hi[2] - lo[2] > 0.5 * Math.max(hi[0] - lo[0], hi[1] - lo[1]);
 function home(top) {
-  const dir = (top ? new THREE.Vector3(0, -0.001, 1) : new THREE.Vector3(-0.3, -0.75, 1.25)).normalize();
+  const oblique = tall ? new THREE.Vector3(-0.3, -0.9, 0.45) : new THREE.Vector3(-0.3, -0.75, 1.25);
+  const dir = (top ? new THREE.Vector3(0, -0.001, 1) : oblique).normalize();
   const corners = [];
   for (let k = 0; k < 8; k++) corners.push(new THREE.Vector3(k & 1 ? hi[0] : lo[0], k & 2 ? hi[1] : lo[1], k & 4 ? hi[2] : lo[2]));
   let dist = span / Math.sin(THREE.MathUtils.degToRad(camera.fov / 2));
