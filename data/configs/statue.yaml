@@ -4,7 +4,7 @@
 # voxels, and vertical moves, so the MAV climbs around the structure
 # instead of flying at one height. 0.4 m, not 0.2 m: at 0.2 m the 14 x 41 x
 # 40 m flight volume holds about 6 million lattice states and one coverage
-# run did not end in 104 minutes; at 0.4 m it ends in about 4 (8 times fewer
+# run did not end in 104 minutes; at 0.4 m it ends in 8-9 (8 times fewer
 # positions, 8 times fewer voxels a frustum). See docs/results.md.
 name: statue
 camera:
