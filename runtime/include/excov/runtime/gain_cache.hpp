@@ -52,15 +52,15 @@ class GainCache {
   // `opened` is dropped; one that meets only `changed` is kept as an upper
   // bound: there voxels only turned known or occupied, which counts fewer
   // unknown voxels and hides more, so I(s) can only have fallen. One pass
-  // over the entries for each.
+  // over the entries; `opened` is tested only for those meeting `changed`.
   void invalidate(std::span<const KeyBox> changed, std::span<const KeyBox> opened) {
     const auto box_of = [&](LatticeState st) {
       const KeyBox& b = tables_->yaw(st.yaw).box;
       return KeyBox{st.position + b.min, st.position + b.max};
     };
     const auto reads = [&](LatticeState st, const KeyBox& c) { return footprints_.may_meet(st, c); };
-    detail::erase_meeting(gains_, opened, box_of, reads);
-    detail::visit_meeting(gains_, changed, box_of, reads, [](auto& entry) {
+    detail::visit_meeting(gains_, changed, box_of, reads, [&](auto& entry) {
+      if (detail::reads_any(entry.first, box_of(entry.first), opened, reads)) return true;  // drop
       entry.second |= kAtMost;
       return false;
     });

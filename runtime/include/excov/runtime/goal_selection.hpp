@@ -175,8 +175,11 @@ inline std::uint32_t floor_to_beat(const GoalOptions& o, const GoalChoice& best,
 // than it). So the I(s) walks go in the order of what they could be worth,
 // the best U1 rises early, and a candidate whose bound falls below it is
 // never walked: the same choice as evaluating in settle order (ties to the
-// candidate settled first), with at most the same walks. Without a bound a
-// candidate's is max|V_psi| and the order is the settle order.
+// candidate settled first), and every walk has a bound that reaches the
+// chosen U1 (not always fewer walks than settle order: a candidate settled
+// early with a low bound may be skipped there by a best it has not met yet
+// here). Without a bound a candidate's is max|V_psi| and the order is the
+// settle order.
 template <OccupancyMap M>
 GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
                        QueryScratch& query_scratch, bool lazy) {
@@ -216,14 +219,15 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
   };
   std::vector<Deferred> queue;  // a max-heap
   const bool defer = lazy && o.rule == GoalRule::kUtility;
+  // A candidate ruled out unwalked by its bound.
+  const auto skip = [&](LatticeState s, std::uint32_t bound, std::uint64_t cost, double discount) {
+    ++best.gain_skipped;
+    if (o.trace) o.trace->push_back({s, bound, cost, bound * discount, true});
+  };
   // Walks candidate d (settled at d.order): floored where it cannot win.
   const auto evaluate = [&](const Deferred& d) {
     const std::uint32_t floor = lazy ? floor_to_beat(o, best, d.discount, d.order < best_order) : 0;
-    if (lazy && d.bound && *d.bound <= floor) {  // its bound cannot win now
-      ++best.gain_skipped;
-      if (o.trace) o.trace->push_back({d.state, *d.bound, d.cost, *d.bound * d.discount, true});
-      return;
-    }
+    if (lazy && d.bound && *d.bound <= floor) return skip(d.state, *d.bound, d.cost, d.discount);  // cannot win now
     // A state whose cached bound no longer suffices is evaluated to the end:
     // its exact I(s) is then a lookup at every later replan until the map
     // changes there (floored again, it could be evaluated once per replan).
@@ -291,8 +295,7 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
         if ((!bound || *bound > floor) && o.bound && frustum_in_range(view, t, n.state))
           bound = std::min(bound.value_or(~0u), o.bound->upper_bound(view, n.state));
         if (bound && *bound <= floor) {
-          ++best.gain_skipped;
-          if (o.trace) o.trace->push_back({n.state, *bound, n.cost, *bound * discount, true});
+          skip(n.state, *bound, n.cost, discount);
           return true;
         }
       }

@@ -61,8 +61,9 @@ struct LabelChanges {
 
 // A map that says where its labels changed (VoxelMap does), and forgets it
 // when asked; it fills all three lists of LabelChanges (an empty `opened`
-// tells the I(s) cache to keep its entries there as bounds). Caches of values computed from labels use it (gain_cache.hpp);
-// others fall back to a bound on what a scan can reach.
+// tells the I(s) cache to keep its entries there as bounds). Caches of
+// values computed from labels use it (gain_cache.hpp); others fall back to
+// a bound on what a scan can reach.
 template <class M>
 concept LabelChangeTrackingMap = OccupancyMap<M> && requires(M& w) {
   { w.take_label_changes() } -> std::convertible_to<LabelChanges>;

@@ -1,7 +1,7 @@
 // What both replan caches (gain_cache.hpp, edge_cache.hpp) do when the map
 // changed: one pass over their entries, dropping (or otherwise updating)
-// each whose box (what the cached value read) meets a changed box. A hull of the changed boxes
-// rejects most entries with one test.
+// each whose box (what the cached value read) meets a changed box. A hull
+// of the changed boxes rejects most entries with one test.
 #pragma once
 
 #include <algorithm>
@@ -17,6 +17,12 @@ namespace excov::detail {
 // only when box_of(key) meets it (a finer test, as FrustumFootprints).
 // `act(entry)` is called for each entry that meets a changed box, and says
 // whether to erase it.
+// Whether entry `key`, whose value depends on keys of `f` = box_of(key), may
+// depend on a key of one of `boxes`.
+template <class Key, class Reads>
+bool reads_any(const Key& key, const KeyBox& f, std::span<const KeyBox> boxes, Reads reads) {
+  return std::any_of(boxes.begin(), boxes.end(), [&](const KeyBox& c) { return f.meets(c) && reads(key, c); });
+}
 template <class Map, class BoxOf, class Reads, class Act>
 void visit_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, Reads reads, Act act) {
   if (changed.empty() || entries.empty()) return;
@@ -24,8 +30,7 @@ void visit_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, 
   for (const KeyBox& c : changed) hull = hull.hull(c);
   for (auto it = entries.begin(); it != entries.end();) {
     const KeyBox f = box_of(it->first);
-    const bool meets = f.meets(hull) && std::any_of(changed.begin(), changed.end(),
-                                                    [&](const KeyBox& c) { return f.meets(c) && reads(it->first, c); });
+    const bool meets = f.meets(hull) && reads_any(it->first, f, changed, reads);
     it = meets && act(*it) ? entries.erase(it) : std::next(it);
   }
 }
