@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 
 namespace excov {
 
@@ -127,10 +128,25 @@ void VoxelMap::gather(const KeyBox& box, std::uint8_t* out) const {
         const std::int32_t y0 = std::max(box.min.y, by << kBlockBits), y1 = std::min(box.max.y, (by << kBlockBits) + m);
         const std::int32_t z0 = std::max(box.min.z, bz << kBlockBits), z1 = std::min(box.max.z, (bz << kBlockBits) + m);
         const auto run = static_cast<std::size_t>(x1 - x0 + 1);
-        for (std::int32_t z = z0; z <= z1; ++z)
-          for (std::int32_t y = y0; y <= y1; ++y)
-            std::memcpy(out + ((z - box.min.z) * sy + (y - box.min.y)) * sx + (x0 - box.min.x),
-                        &b.state[((z & m) << (2 * kBlockBits)) | ((y & m) << kBlockBits) | (x0 & m)], run);
+        auto row = [&](std::int32_t y, std::int32_t z) {
+          return std::pair{out + ((z - box.min.z) * sy + (y - box.min.y)) * sx + (x0 - box.min.x),
+                           &b.state[((z & m) << (2 * kBlockBits)) | ((y & m) << kBlockBits) | (x0 & m)]};
+        };
+        // A whole block row is a fixed-size copy the compiler inlines (a
+        // call per 16 bytes was most of a gather's time).
+        if (run == kBlockEdge) {
+          for (std::int32_t z = z0; z <= z1; ++z)
+            for (std::int32_t y = y0; y <= y1; ++y) {
+              const auto [to, from] = row(y, z);
+              std::memcpy(to, from, kBlockEdge);
+            }
+        } else {
+          for (std::int32_t z = z0; z <= z1; ++z)
+            for (std::int32_t y = y0; y <= y1; ++y) {
+              const auto [to, from] = row(y, z);
+              std::memcpy(to, from, run);
+            }
+        }
       }
 }
 

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 #include "excov/runtime/occupancy_map.hpp"
 #include "excov/runtime/voxel_key.hpp"
@@ -49,10 +50,19 @@ class GainView {
     // Per row, the x range [in0, in1) inside the volume (empty when none).
     const std::int32_t in0 = std::clamp(volume_.min.x - box.min.x, 0, sx);
     const std::int32_t in1 = std::clamp(volume_.max.x - box.min.x + 1, in0, sx);
+    // Eight bytes at a time (most of such a box is outside): a byte whose
+    // label bits are both clear (unknown, 0) gets label 1 (free).
+    static_assert(static_cast<unsigned>(Label::kUnknown) == 0 && static_cast<unsigned>(Label::kFree) == 1);
     auto free_unknown = [](std::uint8_t* c, std::uint8_t* end) {
+      constexpr std::uint64_t k01 = 0x0101010101010101ull;
+      for (; c + 8 <= end; c += 8) {
+        std::uint64_t x;
+        std::memcpy(&x, c, 8);
+        x |= ~(x | (x >> 1)) & k01;
+        std::memcpy(c, &x, 8);
+      }
       for (; c < end; ++c)
-        if (static_cast<Label>(*c & 3u) == Label::kUnknown)
-          *c = static_cast<std::uint8_t>((*c & ~3u) | static_cast<unsigned>(Label::kFree));
+        if ((*c & 3u) == 0) *c = static_cast<std::uint8_t>(*c | 1u);
     };
     std::uint8_t* row = out;
     for (std::int32_t z = box.min.z; z <= box.max.z; ++z)
