@@ -6,6 +6,8 @@
 
 namespace excov {
 
+static_assert(VoxelMap::kBlockEdge == 16, "a block is 64 cells of 4^3: one bit each in opened_cells");
+
 VoxelMap::VoxelMap(std::uint32_t voxel_size_um) : VoxelMap(voxel_size_um, LogOddsLimits{}) {}
 VoxelMap::VoxelMap(std::uint32_t voxel_size_um, LogOddsLimits limits) : voxel_um_(voxel_size_um), limits_(limits) {}
 
@@ -79,8 +81,11 @@ void VoxelMap::integrate(VoxelKey k, std::int16_t delta) {
 
 void VoxelMap::note_label_change(Block* b, VoxelKey k, unsigned from, unsigned to) {
   if (from == static_cast<unsigned>(Label::kFree)) b->label_changed |= kLeftFree;
-  if (from == static_cast<unsigned>(Label::kOccupied) || to == static_cast<unsigned>(Label::kUnknown))
+  if (from == static_cast<unsigned>(Label::kOccupied) || to == static_cast<unsigned>(Label::kUnknown)) {
     b->label_changed |= kOpened;
+    const int m = kBlockEdge - 1;
+    b->opened_cells |= std::uint64_t{1} << ((((k.z & m) >> 2) * 4 + ((k.y & m) >> 2)) * 4 + ((k.x & m) >> 2));
+  }
   if (b->label_changed & kListed) return;
   b->label_changed |= kListed;
   label_changes_.push_back(k);
@@ -95,8 +100,26 @@ LabelChanges VoxelMap::take_label_changes() {
     const KeyBox box{lo, lo + VoxelKey{kBlockEdge - 1, kBlockEdge - 1, kBlockEdge - 1}};
     out.changed.push_back(box);
     if (b->label_changed & kLeftFree) out.left_free.push_back(box);
-    if (b->label_changed & kOpened) out.opened.push_back(box);
+    if (b->label_changed & kOpened) {
+      // Per row of four cells along x, each run of opened cells as one box.
+      for (int cz = 0; cz < 4; ++cz)
+        for (int cy = 0; cy < 4; ++cy) {
+          const unsigned row = static_cast<unsigned>(b->opened_cells >> ((cz * 4 + cy) * 4)) & 15u;
+          for (int cx = 0; cx < 4;) {
+            if (!(row >> cx & 1u)) {
+              ++cx;
+              continue;
+            }
+            int end = cx;
+            while (end < 4 && (row >> end & 1u)) ++end;
+            const VoxelKey c0 = lo + VoxelKey{4 * cx, 4 * cy, 4 * cz};
+            out.opened.push_back({c0, c0 + VoxelKey{4 * (end - cx) - 1, 3, 3}});
+            cx = end;
+          }
+        }
+    }
     b->label_changed = 0;
+    b->opened_cells = 0;
   }
   label_changes_.clear();
   return out;

@@ -233,20 +233,43 @@ TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
   EXPECT_EQ(c.changed[1].min, b0.min);
   ASSERT_EQ(c.left_free.size(), 1u);
   EXPECT_EQ(c.left_free[0].min, b1.min);
+  // Opened is listed per 4^3 cell: the cell of (15, 0, 0) in b0.
+  const KeyBox cell15{{12, 0, 0}, {15, 3, 3}};
   ASSERT_EQ(c.opened.size(), 1u) << "only the occupied voxel set free opens";
-  EXPECT_EQ(c.opened[0].min, b0.min);
+  EXPECT_EQ(c.opened[0].min, cell15.min);
+  EXPECT_EQ(c.opened[0].max, cell15.max);
   m.set_label({15, 0, 0}, excov::Label::kUnknown);  // free -> unknown leaves free too, and opens
   c = m.take_label_changes();
   ASSERT_EQ(c.left_free.size(), 1u);
   EXPECT_EQ(c.left_free[0].min, b0.min);
   ASSERT_EQ(c.opened.size(), 1u);
-  EXPECT_EQ(c.opened[0].min, b0.min);
+  EXPECT_EQ(c.opened[0].min, cell15.min);
+  EXPECT_EQ(c.opened[0].max, cell15.max);
   EXPECT_TRUE(m.take_label_changes().left_free.empty()) << "taken once";
   m.integrate({-1, 0, 0}, -4000);  // occupied -> free by integration opens too
   c = m.take_label_changes();
   ASSERT_EQ(c.opened.size(), 1u);
-  EXPECT_EQ(c.opened[0].min, b1.min);
+  EXPECT_EQ(c.opened[0].min, (VoxelKey{-4, 0, 0}));
+  EXPECT_EQ(c.opened[0].max, (VoxelKey{-1, 3, 3}));
   EXPECT_TRUE(m.take_label_changes().opened.empty()) << "taken once";
+  // Several cells of one block: a run along x is one box, other rows and
+  // gaps make their own; every voxel set unknown is inside one of them.
+  const std::vector<VoxelKey> opened{{0, 0, 0}, {5, 1, 2}, {6, 3, 3}, {13, 2, 1}, {9, 9, 9}, {2, 14, 15}};
+  for (const VoxelKey& k : opened) m.set_label(k, excov::Label::kOccupied);
+  EXPECT_TRUE(m.take_label_changes().opened.empty()) << "unknown or free to occupied opens nothing";
+  for (const VoxelKey& k : opened) m.set_label(k, excov::Label::kUnknown);
+  c = m.take_label_changes();
+  ASSERT_EQ(c.opened.size(), 4u);
+  const std::vector<KeyBox> want{{{0, 0, 0}, {7, 3, 3}},       // cells x 0 and 1: one run
+                                 {{12, 0, 0}, {15, 3, 3}},     // x cell 3 of the same row, after a gap
+                                 {{8, 8, 8}, {11, 11, 11}},    // another row
+                                 {{0, 12, 12}, {3, 15, 15}}};  // and another
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(c.opened[i].min, want[i].min) << i;
+    EXPECT_EQ(c.opened[i].max, want[i].max) << i;
+  }
+  for (const VoxelKey& k : opened)
+    EXPECT_TRUE(std::any_of(c.opened.begin(), c.opened.end(), [&](const KeyBox& b) { return b.contains(k); }));
 }
 
 // I(s) can rise only where a voxel stopped being occupied or became unknown

@@ -52,7 +52,8 @@ concept GatheringMap = OccupancyMap<M> && requires(const M& m, const KeyBox& b, 
 struct LabelChanges {
   std::vector<KeyBox> changed;
   std::vector<KeyBox> left_free;  // of `changed`: where a free voxel stopped being free
-  // Of `changed`: where a voxel stopped being occupied or became unknown.
+  // Within `changed`: where a voxel stopped being occupied or became unknown
+  // (VoxelMap lists 4^3 cells here, not blocks).
   // Only there can a count of unknown voxels that occupied ones hide, such
   // as I(s), rise; elsewhere a change (unknown to known, free to occupied)
   // only lowers it.

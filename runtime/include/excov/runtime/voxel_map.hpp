@@ -73,9 +73,12 @@ class VoxelMap {
 
   // The blocks (as key boxes, each once) where some voxel's label changed
   // since the last call, those where some voxel stopped being free, and
-  // those where some voxel stopped being occupied or became unknown, and
-  // forgets them: what a cache of values computed from labels must drop
-  // (gain_cache.hpp, edge_cache.hpp). One consumer per map.
+  // the 4^3 cells (runs of them along x, as boxes) where some voxel stopped
+  // being occupied or became unknown, and forgets them: what a cache of
+  // values computed from labels must drop (gain_cache.hpp, edge_cache.hpp).
+  // The opened list is finer because the I(s) cache drops an entry there
+  // (a re-walk) instead of keeping it as a bound, and a scan opens a few
+  // voxels of many blocks (surfaces seen at a new angle). One consumer per map.
   LabelChanges take_label_changes();
 
   [[nodiscard]] std::size_t block_count() const { return blocks_.size(); }
@@ -85,6 +88,7 @@ class VoxelMap {
     std::int16_t log_odds[kBlockVoxels];
     std::uint8_t state[kBlockVoxels];  // bits 0-1 Label, bits 2-7 observed faces
     std::uint8_t label_changed;        // since the last take_label_changes(): kListed, kLeftFree, kOpened
+    std::uint64_t opened_cells;        // with kOpened: which 4^3 cells opened (bit (z * 4 + y) * 4 + x)
   };
 
   // Dense copy of a box (see GatheringMap): block by block, 16-byte runs.
