@@ -6,7 +6,7 @@
 # its render time (steps.csv: the same rendering in every run of a world,
 # so a gauge of how fast the core was meanwhile). Side by side on two cores
 # one binary's goal selection ranged over 28.7-47.9 s with the other
-# tenants' load; its goal/render ratio over 0.56-0.62 in four runs, so a
+# tenants' load; its goal/render ratio over 0.557-0.619 in six runs, so a
 # difference under 10 % needs several rounds (docs/benchmarks.md). Also says whether
 # both builds flew the same path (steps.csv, columns 1-7): a change meant
 # to be only faster must.
