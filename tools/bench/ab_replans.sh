@@ -16,8 +16,10 @@
 # e.g. tools/bench/ab_replans.sh /tmp/old build /tmp/ab 2 --table out/reference.excov \
 #        --bound-cache out/office.bound --depth-step 2 --threads 1 --seed 1
 set -eu
+usage() { sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; }
+case "${1:-}" in -h | --help) usage; exit 0 ;; esac
 if [ $# -lt 4 ]; then
-  sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'
+  usage >&2
   exit 2
 fi
 A=$1 B=$2 OUT=$3 ROUNDS=$4
