@@ -1,8 +1,9 @@
 #include "excov/runtime/voxel_map.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
-#include <utility>
+#include <type_traits>
 
 namespace excov {
 
@@ -101,21 +102,14 @@ LabelChanges VoxelMap::take_label_changes() {
     out.changed.push_back(box);
     if (b->label_changed & kLeftFree) out.left_free.push_back(box);
     if (b->label_changed & kOpened) {
-      // Per row of four cells along x, each run of opened cells as one box.
-      for (int cz = 0; cz < 4; ++cz)
-        for (int cy = 0; cy < 4; ++cy) {
-          const unsigned row = static_cast<unsigned>(b->opened_cells >> ((cz * 4 + cy) * 4)) & 15u;
-          for (int cx = 0; cx < 4;) {
-            if (!(row >> cx & 1u)) {
-              ++cx;
-              continue;
-            }
-            int end = cx;
-            while (end < 4 && (row >> end & 1u)) ++end;
-            const VoxelKey c0 = lo + VoxelKey{4 * cx, 4 * cy, 4 * cz};
-            out.opened.push_back({c0, c0 + VoxelKey{4 * (end - cx) - 1, 3, 3}});
-            cx = end;
-          }
+      // Per row of four cells along x (4 bits of the mask), each run of
+      // opened cells as one box.
+      for (int r = 0; r < 16; ++r)
+        for (unsigned row = static_cast<unsigned>(b->opened_cells >> (4 * r)) & 15u; row;) {
+          const int cx = std::countr_zero(row), n = std::countr_one(row >> cx);
+          const VoxelKey c0 = lo + VoxelKey{4 * cx, 4 * (r & 3), 4 * (r >> 2)};
+          out.opened.push_back({c0, c0 + VoxelKey{4 * n - 1, 3, 3}});
+          row &= ~(((1u << n) - 1u) << cx);
         }
     }
     b->label_changed = 0;
@@ -150,26 +144,19 @@ void VoxelMap::gather(const KeyBox& box, std::uint8_t* out) const {
         const std::int32_t x0 = std::max(box.min.x, bx << kBlockBits), x1 = std::min(box.max.x, (bx << kBlockBits) + m);
         const std::int32_t y0 = std::max(box.min.y, by << kBlockBits), y1 = std::min(box.max.y, (by << kBlockBits) + m);
         const std::int32_t z0 = std::max(box.min.z, bz << kBlockBits), z1 = std::min(box.max.z, (bz << kBlockBits) + m);
-        const auto run = static_cast<std::size_t>(x1 - x0 + 1);
-        auto row = [&](std::int32_t y, std::int32_t z) {
-          return std::pair{out + ((z - box.min.z) * sy + (y - box.min.y)) * sx + (x0 - box.min.x),
-                           &b.state[((z & m) << (2 * kBlockBits)) | ((y & m) << kBlockBits) | (x0 & m)]};
+        const auto copy_rows = [&](auto run) {
+          for (std::int32_t z = z0; z <= z1; ++z)
+            for (std::int32_t y = y0; y <= y1; ++y)
+              std::memcpy(out + ((z - box.min.z) * sy + (y - box.min.y)) * sx + (x0 - box.min.x),
+                          &b.state[((z & m) << (2 * kBlockBits)) | ((y & m) << kBlockBits) | (x0 & m)], run);
         };
-        // A whole block row is a fixed-size copy the compiler inlines (a
-        // call per 16 bytes was most of a gather's time).
-        if (run == kBlockEdge) {
-          for (std::int32_t z = z0; z <= z1; ++z)
-            for (std::int32_t y = y0; y <= y1; ++y) {
-              const auto [to, from] = row(y, z);
-              std::memcpy(to, from, kBlockEdge);
-            }
-        } else {
-          for (std::int32_t z = z0; z <= z1; ++z)
-            for (std::int32_t y = y0; y <= y1; ++y) {
-              const auto [to, from] = row(y, z);
-              std::memcpy(to, from, run);
-            }
-        }
+        // A whole block row is a copy of constant size, which the compiler
+        // inlines (a call per 16 bytes was most of a gather's time).
+        const auto run = static_cast<std::size_t>(x1 - x0 + 1);
+        if (run == kBlockEdge)
+          copy_rows(std::integral_constant<std::size_t, kBlockEdge>{});
+        else
+          copy_rows(run);
       }
 }
 

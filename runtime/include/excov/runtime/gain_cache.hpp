@@ -59,8 +59,8 @@ class GainCache {
       return KeyBox{st.position + b.min, st.position + b.max};
     };
     const auto reads = [&](LatticeState st, const KeyBox& c) { return footprints_.may_meet(st, c); };
-    detail::visit_meeting(gains_, changed, box_of, reads, [&](auto& entry) {
-      if (detail::reads_any(entry.first, box_of(entry.first), opened, reads)) return true;  // drop
+    detail::visit_meeting(gains_, changed, box_of, reads, [&](auto& entry, const KeyBox& f) {
+      if (detail::reads_any(entry.first, f, opened, reads)) return true;  // drop
       entry.second |= kAtMost;
       return false;
     });

@@ -12,17 +12,18 @@
 
 namespace excov::detail {
 
-// `box_of(key)`: a box holding the keys the entry's value depends on;
-// `reads(key, box)`: whether the entry may depend on a key of `box`, asked
-// only when box_of(key) meets it (a finer test, as FrustumFootprints).
-// `act(entry)` is called for each entry that meets a changed box, and says
-// whether to erase it.
 // Whether entry `key`, whose value depends on keys of `f` = box_of(key), may
-// depend on a key of one of `boxes`.
+// depend on a key of one of `boxes`; `reads(key, box)` is the finer test
+// (as FrustumFootprints), asked only for boxes that meet f.
 template <class Key, class Reads>
 bool reads_any(const Key& key, const KeyBox& f, std::span<const KeyBox> boxes, Reads reads) {
   return std::any_of(boxes.begin(), boxes.end(), [&](const KeyBox& c) { return f.meets(c) && reads(key, c); });
 }
+// `box_of(key)`: a box holding the keys the entry's value depends on;
+// `reads(key, box)`: whether the entry may depend on a key of `box`, asked
+// only when box_of(key) meets it. `act(entry, box_of(entry key))` is called
+// for each entry that may depend on a changed box, and says whether to
+// erase it.
 template <class Map, class BoxOf, class Reads, class Act>
 void visit_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, Reads reads, Act act) {
   if (changed.empty() || entries.empty()) return;
@@ -31,12 +32,12 @@ void visit_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, 
   for (auto it = entries.begin(); it != entries.end();) {
     const KeyBox f = box_of(it->first);
     const bool meets = f.meets(hull) && reads_any(it->first, f, changed, reads);
-    it = meets && act(*it) ? entries.erase(it) : std::next(it);
+    it = meets && act(*it, f) ? entries.erase(it) : std::next(it);
   }
 }
 template <class Map, class BoxOf, class Reads>
 void erase_meeting(Map& entries, std::span<const KeyBox> changed, BoxOf box_of, Reads reads) {
-  visit_meeting(entries, changed, box_of, reads, [](const auto&) { return true; });
+  visit_meeting(entries, changed, box_of, reads, [](const auto&, const KeyBox&) { return true; });
 }
 // The same when an entry may depend on every key of its box.
 template <class Map, class BoxOf>
