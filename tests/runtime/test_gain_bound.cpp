@@ -6,6 +6,8 @@
 //  - after random label changes reported to invalidate(), it still equals
 //    the written-out sum (no stale block), and it does not without the
 //    report (so the test would see a missing invalidation);
+//  - outside the volume it counts for, or when that volume is unbounded,
+//    B(s) is |V_psi| counted from the records;
 //  - lazy goal selection with the bound chooses exactly what the exhaustive
 //    evaluation chooses, on random maps, for both goal rules, with fewer
 //    I(s) calls than without the bound.
@@ -68,6 +70,8 @@ void randomise(excov::VoxelMap& m, std::mt19937& rng, int count) {
   }
 }
 
+// Where states_of_every_phase puts them: the bound's volume.
+const KeyBox kStates{{-9, -9, -3}, {9, 9, 3}};
 std::vector<LatticeState> states_of_every_phase(std::mt19937& rng) {
   std::vector<LatticeState> out;
   std::uniform_int_distribution<int> at(-9, 9);
@@ -86,7 +90,7 @@ TEST(GainBound, IsTheCellSumWrittenOutAndAtLeastI) {
   for (int map_no = 0; map_no < 6; ++map_no) {
     excov::VoxelMap m(t.voxel_size_um());
     randomise(m, rng, 4000 + 3000 * map_no);
-    excov::GainBound fast(t), plain(t);
+    excov::GainBound fast(t, kStates), plain(t, kStates);
     const excov::test::PlainMap pm{m};
     for (const LatticeState& s : states_of_every_phase(rng)) {
       const std::uint32_t want = written_out_bound(m, s);
@@ -113,7 +117,7 @@ TEST(GainBound, InvalidatedBlocksAreRecountedAndOnlyThose) {
   excov::VoxelMap m(t.voxel_size_um());
   randomise(m, rng, 6000);
   (void)m.take_label_changes();
-  excov::GainBound b(t), unaware(t);
+  excov::GainBound b(t, kStates), unaware(t, kStates);
   const auto states = states_of_every_phase(rng);
   for (const auto& s : states) {
     (void)b.upper_bound(m, s);
@@ -137,6 +141,34 @@ TEST(GainBound, InvalidatedBlocksAreRecountedAndOnlyThose) {
   // A region larger than the stored blocks (walked block by block otherwise).
   b.invalidate(excov::kKeyRange);
   EXPECT_EQ(b.blocks(), 0u);
+}
+
+// Outside the volume it counts for, and for a volume too large to count
+// (unbounded), B(s) is |V_psi|: the V_psi voxels of the records, counted
+// here, which no I(s) exceeds.
+TEST(GainBound, OutsideItsVolumeTheBoundIsTheFrustumsVoxelCount) {
+  const auto& t = fx().tables;
+  excov::QueryScratch qs(t);
+  std::mt19937 rng(3);
+  excov::VoxelMap m(t.voxel_size_um());
+  randomise(m, rng, 8000);
+  excov::GainBound counted(t, kStates), unbounded(t, excov::kKeyRange);
+  EXPECT_TRUE(counted.counting());
+  EXPECT_FALSE(unbounded.counting());
+  EXPECT_LT(unbounded.bytes(), counted.bytes());
+  std::size_t below = 0;
+  for (LatticeState s : states_of_every_phase(rng)) {
+    const auto& f = t.yaw(s.yaw);
+    std::uint32_t voxels = 0;
+    for (const auto& r : f.frustum->voxels.records) voxels += !(r.flags & excov::format::kVoxelOccluder);
+    ASSERT_EQ(unbounded.upper_bound(m, s), voxels);
+    below += counted.upper_bound(m, s) < voxels;
+    // Far outside kStates: the frustum leaves the counted cells.
+    s.position = s.position + VoxelKey{200, 0, 0};
+    ASSERT_EQ(counted.upper_bound(m, s), voxels);
+    ASSERT_LE(excov::information_gain(m, t, s, qs).value(), voxels);
+  }
+  EXPECT_GT(below, 0u) << "inside its volume the bound counts the map";
 }
 
 TEST(GainBound, LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries) {
@@ -172,7 +204,7 @@ TEST(GainBound, LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries) {
       o.lambda_per_s = 0.5;
       const excov::GoalChoice all = excov::select_goal_exhaustive(space, a, o, ss, qs);
       const excov::GoalChoice lazy = excov::select_goal(space, a, o, ss, qs);
-      excov::GainBound bound(t);
+      excov::GainBound bound(t, volume);
       o.bound = &bound;
       const excov::GoalChoice pruned = excov::select_goal(space, a, o, ss, qs);
       ASSERT_EQ(pruned.goal, all.goal) << "map " << map_no;
@@ -188,7 +220,7 @@ TEST(GainBound, LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries) {
         traced.bound = nullptr;
         traced.trace = &every;
         (void)excov::select_goal_exhaustive(space, a, traced, ss, qs);
-        excov::GainBound fresh(t);
+        excov::GainBound fresh(t, volume);
         const excov::GainView<excov::VoxelMap> view{m, volume};
         std::size_t could = 0;
         for (const auto& c : every) {

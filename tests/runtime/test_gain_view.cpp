@@ -108,7 +108,8 @@ TEST(GainView, ReadsAsTheMapWithUnknownOutsideTheVolumeSetFree) {
         EXPECT_EQ(i.value(), i_want.value());
         EXPECT_EQ(excov::information_gain(plain_view, t, s, qs).value(), i_want.value());
         // Its bound counts the same unknown voxels.
-        excov::GainBound b_view(t), b_edited(t);
+        const KeyBox at{s.position, s.position};  // where the bound counts
+        excov::GainBound b_view(t, at), b_edited(t, at);
         EXPECT_EQ(b_view.upper_bound(view, s), b_edited.upper_bound(edited, s));
         const auto c = excov::coverage_gain(view, t, s, qs), c_map = excov::coverage_gain(m, t, s, qs2);
         ASSERT_TRUE(c && c_map);

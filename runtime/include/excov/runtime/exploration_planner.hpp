@@ -63,6 +63,8 @@ struct PlannerOptions {
   // Skip candidates whose upper bound on I(s) (gain_bound.hpp: unknown
   // voxels per 4^3 cell) cannot beat the best U1 so far. Exact under the
   // same contract as cache_gains; the choices are the same as without it.
+  // Needs a bounded `volume` (it counts that volume's cells); with the
+  // unbounded default it is not used.
   bool bound_gains = true;
   // The same for edge usability (edge_cache.hpp), which the searches check
   // swath voxel by swath voxel: the largest part of a late replan.
@@ -101,7 +103,7 @@ struct ReplanTiming {
 class ExplorationPlanner {
  public:
   ExplorationPlanner(const Lattice& lattice, PlannerOptions options)
-      : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice) {}
+      : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice, options.volume) {}
 
   // Records in the map the faces the scan from `state` has observed (the
   // history S of C(s|S)); call it after integrating each scan. Only the
@@ -129,7 +131,7 @@ class ExplorationPlanner {
     GoalOptions go = options_.goal;
     go.looked_from = &looked_;
     if (options_.cache_gains) go.gains = &caches_.gains;
-    if (options_.bound_gains) go.bound = &caches_.bounds;
+    if (options_.bound_gains && caches_.bounds.counting()) go.bound = &caches_.bounds;
     if (options_.cache_frontier) go.frontier = &caches_.frontier;
     const bool tracing = options_.trace;
     if (tracing) {

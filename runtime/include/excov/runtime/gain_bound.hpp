@@ -10,10 +10,17 @@
 //
 // The V_psi voxels per cell depend only on the yaw and on the state's
 // position modulo 4 (its phase): one list per (yaw, phase), made from the
-// table's voxel records when first needed. The unknown voxels per cell are
-// kept per 16^3 block of the map, counted when first needed and dropped
-// where the map may have changed (`invalidate`, the contract of GainCache).
-// Counts never read stale: a block is recounted after its invalidation.
+// table's voxel records when first needed, as runs of cells along x. The
+// unknown voxels per cell are kept in one dense array over the cells a
+// frustum of a state in the flight volume can reach (a byte a cell, x
+// fastest), so a run of the list reads a run of bytes: no lookup per cell
+// (goal selection asks B(s) of every candidate, about ten thousand a replan
+// late in an exploration). They are counted per 16^3 block when first
+// needed and again after the block's invalidation (`invalidate`, the
+// contract of GainCache): counts never read stale. A state whose frustum
+// leaves that array (its position outside the volume), or every state when
+// the volume is too large for it (more than kMaxCells cells: an unbounded
+// volume), gets the trivial bound |V_psi|: still exact, never skipped.
 // Ask it always of the same map (the planners: GainView of theirs, with
 // the flight volume).
 // Standard library only.
@@ -23,12 +30,10 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
-#include "excov/runtime/detail/block_id.hpp"
-#include "excov/runtime/detail/hashed_bytes.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "excov/runtime/occupancy_map.hpp"
 #include "excov/runtime/tables.hpp"
@@ -40,8 +45,33 @@ class GainBound {
  public:
   static constexpr std::int32_t kCellShift = 2;   // 4^3 voxels a cell
   static constexpr std::int32_t kBlockShift = 2;  // 4^3 cells a block (16^3 voxels)
+  // The largest count array (bytes) kept; a larger volume gets the trivial bound.
+  static constexpr std::int64_t kMaxCells = std::int64_t{1} << 26;
 
-  explicit GainBound(const Tables& t) : tables_(&t), phases_(t.yaw_count() * kPhases) {}
+  // Counts for states whose position lies in `volume` (the planner's flight
+  // volume): its cells grown by the reach of every yaw's frustum box.
+  GainBound(const Tables& t, const KeyBox& volume) : tables_(&t), phases_(t.yaw_count() * kPhases) {
+    KeyBox reach{{0, 0, 0}, {0, 0, 0}};
+    for (std::size_t y = 0; y < t.yaw_count(); ++y) reach = reach.hull(t.yaw(YawBin(static_cast<std::uint16_t>(y))).box);
+    std::int64_t n[3], lo[3];
+    const std::int64_t vmin[3] = {volume.min.x, volume.min.y, volume.min.z}, vmax[3] = {volume.max.x, volume.max.y, volume.max.z};
+    const std::int64_t rmin[3] = {reach.min.x, reach.min.y, reach.min.z}, rmax[3] = {reach.max.x, reach.max.y, reach.max.z};
+    std::int64_t cells = 1;
+    for (int a = 0; a < 3; ++a) {
+      // Whole blocks, so that a block's cells are all in the array.
+      lo[a] = (vmin[a] + rmin[a]) >> kBlockVoxelShift;
+      n[a] = ((vmax[a] + rmax[a]) >> kBlockVoxelShift) - lo[a] + 1;
+      if (n[a] < 1) return;  // an empty volume
+      cells *= n[a] << kBlockShift;
+      if (cells > kMaxCells) return;
+    }
+    block_lo_ = {static_cast<std::int32_t>(lo[0]), static_cast<std::int32_t>(lo[1]), static_cast<std::int32_t>(lo[2])};
+    blocks_n_ = {static_cast<std::int32_t>(n[0]), static_cast<std::int32_t>(n[1]), static_cast<std::int32_t>(n[2])};
+    cell_lo_ = {block_lo_.x << kBlockShift, block_lo_.y << kBlockShift, block_lo_.z << kBlockShift};
+    cells_n_ = {blocks_n_.x << kBlockShift, blocks_n_.y << kBlockShift, blocks_n_.z << kBlockShift};
+    counts_.assign(static_cast<std::size_t>(cells), 0);
+    stale_.assign(static_cast<std::size_t>(n[0] * n[1] * n[2]), 1);
+  }
 
   // B(s) >= I(s) for the map as it is now (if every change since the counts
   // were taken was passed to invalidate). Precondition: s.yaw is a yaw of
@@ -51,71 +81,95 @@ class GainBound {
   std::uint32_t upper_bound(const M& map, LatticeState s) {
     const Phase& ph = phase(s);
     const VoxelKey q{s.position.x >> kCellShift, s.position.y >> kCellShift, s.position.z >> kCellShift};
-    const VoxelKey b0 = block_of(q + ph.extent.min), b1 = block_of(q + ph.extent.max);
-    const std::int32_t nx = b1.x - b0.x + 1, ny = b1.y - b0.y + 1;
-    // The blocks this frustum spans, looked up once each.
-    local_.assign(static_cast<std::size_t>(nx) * ny * (b1.z - b0.z + 1), nullptr);
+    const VoxelKey lo = q + ph.extent.min, hi = q + ph.extent.max;
+    if (ph.runs.empty() || !counted_region(lo) || !counted_region(hi)) return ph.total;
+    // Recount the blocks this frustum spans that changed since they were counted.
+    if (counted_ < stale_.size()) {
+      const VoxelKey b0 = block_of(lo), b1 = block_of(hi);
+      for (std::int32_t z = b0.z; z <= b1.z; ++z)
+        for (std::int32_t y = b0.y; y <= b1.y; ++y)
+          for (std::int32_t x = b0.x; x <= b1.x; ++x)
+            if (stale_[block_index({x, y, z})]) recount(map, {x, y, z});
+    }
+    const std::uint8_t* at = counts_.data() + cell_index(q);
     std::uint32_t sum = 0;
-    for (const CellCount& e : ph.cells) {
-      const VoxelKey c = q + VoxelKey{e.dx, e.dy, e.dz};
-      const VoxelKey b = block_of(c);
-      const std::uint8_t*& counts = local_[(static_cast<std::size_t>(b.z - b0.z) * ny + (b.y - b0.y)) * nx + (b.x - b0.x)];
-      if (!counts) counts = unknown_counts(map, b);
-      constexpr std::int32_t m = (1 << kBlockShift) - 1;
-      sum += std::min<std::uint32_t>(counts[cell_index(c.x & m, c.y & m, c.z & m)], e.count);
+    for (const Run& r : ph.runs) {
+      const std::uint8_t* u = at + r.offset;
+      const std::uint8_t* v = ph.counts.data() + r.first;
+      for (std::uint32_t k = 0; k < r.length; ++k) sum += std::min(u[k], v[k]);
     }
     return sum;
   }
 
   // The map's labels may have changed inside these boxes.
   void invalidate(std::span<const KeyBox> changed) {
+    if (stale_.empty()) return;
+    const VoxelKey last = block_lo_ + blocks_n_ + VoxelKey{-1, -1, -1};
     for (const KeyBox& r : changed) {
-      const VoxelKey lo = block_of_voxel(r.min), hi = block_of_voxel(r.max);
-      const std::uint64_t n = std::uint64_t(hi.x - lo.x + 1) * std::uint64_t(hi.y - lo.y + 1) * std::uint64_t(hi.z - lo.z + 1);
-      if (n > blocks_.size()) {  // a large region: walk the stored blocks instead
-        const KeyBox bb{lo, hi};
-        std::erase_if(blocks_, [&](const auto& kv) { return bb.contains(detail::unpack_block(kv.first)); });
-      } else {
-        for (std::int32_t z = lo.z; z <= hi.z; ++z)
-          for (std::int32_t y = lo.y; y <= hi.y; ++y)
-            for (std::int32_t x = lo.x; x <= hi.x; ++x) blocks_.erase(detail::pack_block({x, y, z}));
-      }
+      const VoxelKey a = block_of_voxel(r.min), b = block_of_voxel(r.max);
+      const VoxelKey lo{std::max(a.x, block_lo_.x), std::max(a.y, block_lo_.y), std::max(a.z, block_lo_.z)};
+      const VoxelKey hi{std::min(b.x, last.x), std::min(b.y, last.y), std::min(b.z, last.z)};
+      for (std::int32_t z = lo.z; z <= hi.z; ++z)
+        for (std::int32_t y = lo.y; y <= hi.y; ++y)
+          for (std::int32_t x = lo.x; x <= hi.x; ++x) {
+            std::uint8_t& st = stale_[block_index({x, y, z})];
+            counted_ -= st == 0;
+            st = 1;
+          }
     }
   }
   void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
-  void clear() { blocks_.clear(); }
+  void clear() { invalidate(kKeyRange); }
 
-  [[nodiscard]] std::size_t blocks() const { return blocks_.size(); }
+  // Blocks counted and not invalidated since.
+  [[nodiscard]] std::size_t blocks() const { return counted_; }
+  // False when the volume was too large to count: every B(s) is then |V_psi|.
+  [[nodiscard]] bool counting() const { return !counts_.empty(); }
   [[nodiscard]] std::size_t bytes() const {
-    std::size_t n = detail::hashed_bytes(blocks_, sizeof(std::uint64_t) + sizeof(Counts)) + local_.capacity() * sizeof(void*) +
-                    counted_.capacity();
-    for (const Phase& p : phases_) n += p.cells.capacity() * sizeof(CellCount);
+    std::size_t n = counts_.capacity() + stale_.capacity() + counted_voxels_.capacity();
+    for (const Phase& p : phases_) n += p.runs.capacity() * sizeof(Run) + p.counts.capacity();
     return n;
   }
 
  private:
   static constexpr std::size_t kPhases = 64;  // position modulo 4, per axis
   static constexpr std::int32_t kBlockVoxelShift = kCellShift + kBlockShift;
-  using Counts = std::array<std::uint8_t, 64>;  // unknown voxels per cell of a block, x fastest
 
-  struct CellCount {
-    std::int16_t dx, dy, dz;  // cell offset from the state's cell
-    std::uint16_t count;      // V_psi voxels in that cell
+  // Cells of one (yaw, phase) along x: `length` cells from `offset` (in the
+  // count array, from the state's cell), V_psi voxels at counts[first..].
+  struct Run {
+    std::int64_t offset;
+    std::uint32_t first, length;
   };
   struct Phase {
     bool built = false;
-    std::vector<CellCount> cells;  // z, y, x order
-    KeyBox extent{};               // hull of the offsets in `cells`
+    std::vector<Run> runs;             // z, y, x order
+    std::vector<std::uint8_t> counts;  // V_psi voxels per cell (at most 64)
+    KeyBox extent{};                   // hull of the cell offsets
+    std::uint32_t total = 0;           // |V_psi|
   };
 
-  // A cell's index within its block's Counts (coordinates 0..3).
-  static std::size_t cell_index(std::int32_t x, std::int32_t y, std::int32_t z) {
-    return static_cast<std::size_t>((((z << kBlockShift) + y) << kBlockShift) + x);
-  }
   static VoxelKey block_of(VoxelKey cell) { return {cell.x >> kBlockShift, cell.y >> kBlockShift, cell.z >> kBlockShift}; }
   static VoxelKey block_of_voxel(VoxelKey k) {
     return {k.x >> kBlockVoxelShift, k.y >> kBlockVoxelShift, k.z >> kBlockVoxelShift};
   }
+  [[nodiscard]] bool counted_region(VoxelKey cell) const {
+    return !counts_.empty() && cell.x >= cell_lo_.x && cell.y >= cell_lo_.y && cell.z >= cell_lo_.z &&
+           cell.x < cell_lo_.x + cells_n_.x && cell.y < cell_lo_.y + cells_n_.y && cell.z < cell_lo_.z + cells_n_.z;
+  }
+  [[nodiscard]] std::size_t cell_index(VoxelKey cell) const {
+    return (static_cast<std::size_t>(cell.z - cell_lo_.z) * static_cast<std::size_t>(cells_n_.y) +
+            static_cast<std::size_t>(cell.y - cell_lo_.y)) *
+               static_cast<std::size_t>(cells_n_.x) +
+           static_cast<std::size_t>(cell.x - cell_lo_.x);
+  }
+  [[nodiscard]] std::size_t block_index(VoxelKey b) const {
+    return (static_cast<std::size_t>(b.z - block_lo_.z) * static_cast<std::size_t>(blocks_n_.y) +
+            static_cast<std::size_t>(b.y - block_lo_.y)) *
+               static_cast<std::size_t>(blocks_n_.x) +
+           static_cast<std::size_t>(b.x - block_lo_.x);
+  }
+
   const Phase& phase(LatticeState s) {
     const std::size_t k = s.yaw.value() * kPhases + std::size_t((s.position.z & 3) << 4 | (s.position.y & 3) << 2 | (s.position.x & 3));
     Phase& p = phases_[k];
@@ -129,54 +183,64 @@ class GainBound {
       const VoxelKey o = phi + rotated_offset(records[i], f.quarter_turns);
       ++per_cell[{o.z >> kCellShift, o.y >> kCellShift, o.x >> kCellShift}];
     }
-    p.cells.reserve(per_cell.size());
-    for (const auto& [c, n] : per_cell)
-      p.cells.push_back({static_cast<std::int16_t>(c[2]), static_cast<std::int16_t>(c[1]), static_cast<std::int16_t>(c[0]), n});
-    if (!p.cells.empty()) {
-      const VoxelKey first{p.cells[0].dx, p.cells[0].dy, p.cells[0].dz};
-      p.extent = {first, first};
-      for (const CellCount& e : p.cells) p.extent = p.extent.hull(VoxelKey{e.dx, e.dy, e.dz});
+    std::optional<VoxelKey> previous;
+    for (const auto& [c, n] : per_cell) {
+      const VoxelKey d{c[2], c[1], c[0]};
+      p.extent = previous ? p.extent.hull(d) : KeyBox{d, d};
+      p.total += n;
+      if (counts_.empty()) continue;  // nothing counted: only |V_psi| is asked
+      // A new run unless this cell follows the last one along x.
+      if (!previous || previous->z != d.z || previous->y != d.y || previous->x + 1 != d.x)
+        p.runs.push_back({(std::int64_t{d.z} * cells_n_.y + d.y) * cells_n_.x + d.x, static_cast<std::uint32_t>(p.counts.size()), 0});
+      p.counts.push_back(static_cast<std::uint8_t>(n));
+      ++p.runs.back().length;
+      previous = d;
     }
     p.built = true;
     return p;
   }
 
-  // The unknown voxels per cell of block b, counted from the map when not
-  // kept. Voxels outside the map's key range count as unknown (they lie in
-  // no frustum a query accepts, and more can only loosen the bound).
+  // Counts the unknown voxels per cell of block b from the map. Voxels
+  // outside the map's key range count as unknown (they lie in no frustum a
+  // query accepts, and more can only loosen the bound).
   template <OccupancyMap M>
-  const std::uint8_t* unknown_counts(const M& map, VoxelKey b) {
-    const std::uint64_t id = detail::pack_block(b);
-    if (const auto it = blocks_.find(id); it != blocks_.end()) return it->second.data();
-    constexpr std::int32_t n = 1 << kBlockVoxelShift;
+  void recount(const M& map, VoxelKey b) {
+    constexpr std::int32_t n = 1 << kBlockVoxelShift, cn = 1 << kBlockShift;
     const VoxelKey o{b.x * n, b.y * n, b.z * n};
-    const KeyBox range = map.key_range();
-    KeyBox box{o, o + VoxelKey{n - 1, n - 1, n - 1}};
-    box = {{std::max(box.min.x, range.min.x), std::max(box.min.y, range.min.y), std::max(box.min.z, range.min.z)},
-           {std::min(box.max.x, range.max.x), std::min(box.max.y, range.max.y), std::min(box.max.z, range.max.z)}};
-    Counts counts{};
+    const VoxelKey c0{b.x * cn, b.y * cn, b.z * cn};
+    std::array<std::uint8_t, 64> counts;  // x fastest, within the block
     counts.fill(64);
+    const KeyBox range = map.key_range();
+    const KeyBox box{{std::max(o.x, range.min.x), std::max(o.y, range.min.y), std::max(o.z, range.min.z)},
+                     {std::min(o.x + n - 1, range.max.x), std::min(o.y + n - 1, range.max.y), std::min(o.z + n - 1, range.max.z)}};
     if (box.min.x <= box.max.x && box.min.y <= box.max.y && box.min.z <= box.max.z) {
       const std::int32_t sx = box.max.x - box.min.x + 1, sy = box.max.y - box.min.y + 1, sz = box.max.z - box.min.z + 1;
-      counted_.resize(static_cast<std::size_t>(sx) * sy * sz);
-      gather_cells(map, box, counted_.data());
+      counted_voxels_.resize(static_cast<std::size_t>(sx) * sy * sz);
+      gather_cells(map, box, counted_voxels_.data());
       std::size_t i = 0;
       for (std::int32_t z = 0; z < sz; ++z)
         for (std::int32_t y = 0; y < sy; ++y)
           for (std::int32_t x = 0; x < sx; ++x, ++i)
-            if (static_cast<Label>(counted_[i] & 3u) != Label::kUnknown) {
+            if (static_cast<Label>(counted_voxels_[i] & 3u) != Label::kUnknown) {
               const VoxelKey v{box.min.x - o.x + x, box.min.y - o.y + y, box.min.z - o.z + z};
-              --counts[cell_index(v.x >> kCellShift, v.y >> kCellShift, v.z >> kCellShift)];
+              --counts[static_cast<std::size_t>(((v.z >> kCellShift) * cn + (v.y >> kCellShift)) * cn + (v.x >> kCellShift))];
             }
     }
-    return blocks_.emplace(id, counts).first->second.data();
+    for (std::int32_t z = 0; z < cn; ++z)
+      for (std::int32_t y = 0; y < cn; ++y)
+        std::copy_n(counts.data() + (z * cn + y) * cn, cn, counts_.data() + cell_index(c0 + VoxelKey{0, y, z}));
+    stale_[block_index(b)] = 0;
+    ++counted_;
   }
 
   const Tables* tables_;
   std::vector<Phase> phases_;  // yaw * kPhases + phase, built when first used
-  std::unordered_map<std::uint64_t, Counts> blocks_;
-  std::vector<const std::uint8_t*> local_;  // upper_bound's blocks, scratch
-  std::vector<std::uint8_t> counted_;       // a gathered block, scratch
+  // The counted region: blocks [block_lo_, block_lo_ + blocks_n_), cells likewise.
+  VoxelKey block_lo_{}, blocks_n_{}, cell_lo_{}, cells_n_{};
+  std::vector<std::uint8_t> counts_;  // unknown voxels per cell, x fastest; empty: not counting
+  std::vector<std::uint8_t> stale_;   // per block: 1 until counted, and again after invalidation
+  std::size_t counted_ = 0;           // blocks with stale_ 0
+  std::vector<std::uint8_t> counted_voxels_;  // a gathered block, scratch
 };
 
 }  // namespace excov

@@ -198,7 +198,7 @@ class NbvPlanner {
 // ---------------------------------------------------------------------------
 
 inline NbvPlanner::NbvPlanner(const Lattice& lattice, NbvOptions options)
-    : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice) {
+    : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice, options.volume) {
   options_.max_tree_nodes = std::max(options_.max_tree_nodes, options_.tree_nodes);
   capacity_ = options_.max_tree_nodes + 1;
   for (std::size_t y = 0; y < lattice.yaw_count(); ++y) {

@@ -24,8 +24,9 @@ namespace excov {
 
 class PlannerCaches {
  public:
-  explicit PlannerCaches(const Lattice& lattice)
-      : gains(lattice.tables()), bounds(lattice.tables()), edges(lattice),
+  // `volume`: the planner's flight volume (where GainBound counts).
+  PlannerCaches(const Lattice& lattice, const KeyBox& volume)
+      : gains(lattice.tables()), bounds(lattice.tables(), volume), edges(lattice),
         scan_reach_(static_cast<std::int32_t>((std::uint64_t{lattice.tables().metadata().depth_far_um} + kScanMarginUm +
                                                lattice.tables().voxel_size_um() - 1) /
                                               lattice.tables().voxel_size_um())) {}
