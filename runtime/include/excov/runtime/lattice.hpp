@@ -159,10 +159,12 @@ struct std::hash<excov::LatticeState> {
 
 namespace excov::detail {
 // A state's place among the 1,024 slots of its cube and yaw group (the low
-// two bits of each coordinate, the low four of the yaw).
+// four bits of the yaw, then the low two of each coordinate): the yaws of
+// one position are adjacent, so a search's turns in place (two of its five
+// moves a state with the reference table) probe the cache line it has just read.
 inline std::uint32_t local_index(const LatticeState& s) {
   const VoxelKey k = s.position;
-  return (k.x & 3) | (k.y & 3) << 2 | (k.z & 3) << 4 | (s.yaw.value() & 15u) << 6;
+  return (s.yaw.value() & 15u) | (k.x & 3) << 4 | (k.y & 3) << 6 | (k.z & 3) << 8;
 }
 // The home slot of a state in a power-of-two open-addressing table of
 // `mask` + 1 >= 1024 slots (the searches' and the edge cache's), chosen so
