@@ -7,7 +7,7 @@
 
 namespace excov {
 
-static_assert(VoxelMap::kBlockEdge == 16, "a block is 64 cells of 4^3: one bit each in opened_cells");
+static_assert(VoxelMap::kBlockEdge == 16, "a block is 64 cells of 4^3: one bit each in freed_cells");
 
 VoxelMap::VoxelMap(std::uint32_t voxel_size_um) : VoxelMap(voxel_size_um, LogOddsLimits{}) {}
 VoxelMap::VoxelMap(std::uint32_t voxel_size_um, LogOddsLimits limits) : voxel_um_(voxel_size_um), limits_(limits) {}
@@ -82,15 +82,27 @@ void VoxelMap::integrate(VoxelKey k, std::int16_t delta) {
 
 void VoxelMap::note_label_change(Block* b, VoxelKey k, unsigned from, unsigned to) {
   if (from == static_cast<unsigned>(Label::kFree)) b->label_changed |= kLeftFree;
-  if (from == static_cast<unsigned>(Label::kOccupied) || to == static_cast<unsigned>(Label::kUnknown)) {
-    b->label_changed |= kOpened;
-    const int m = kBlockEdge - 1;
-    b->opened_cells |= std::uint64_t{1} << ((((k.z & m) >> 2) * 4 + ((k.y & m) >> 2)) * 4 + ((k.x & m) >> 2));
-  }
+  const int m = kBlockEdge - 1;
+  if (from == static_cast<unsigned>(Label::kOccupied) || to == static_cast<unsigned>(Label::kUnknown)) opened_.push_back(k);
+  if (to == static_cast<unsigned>(Label::kFree)) b->freed_cells |= std::uint64_t{1} << ((((k.z & m) >> 2) * 4 + ((k.y & m) >> 2)) * 4 + ((k.x & m) >> 2));
   if (b->label_changed & kListed) return;
   b->label_changed |= kListed;
   label_changes_.push_back(k);
 }
+
+namespace {
+// The 4^3 cells of a mask (bit (z * 4 + y) * 4 + x) of the block at `lo`:
+// per row of four cells along x (4 bits), each run of set cells as one box.
+void append_cell_runs(VoxelKey lo, std::uint64_t cells, std::vector<KeyBox>& out) {
+  for (int r = 0; cells && r < 16; ++r)
+    for (unsigned row = static_cast<unsigned>(cells >> (4 * r)) & 15u; row;) {
+      const int cx = std::countr_zero(row), n = std::countr_one(row >> cx);
+      const VoxelKey c0 = lo + VoxelKey{4 * cx, 4 * (r & 3), 4 * (r >> 2)};
+      out.push_back({c0, c0 + VoxelKey{4 * n - 1, 3, 3}});
+      row &= ~(((1u << n) - 1u) << cx);
+    }
+}
+}  // namespace
 
 LabelChanges VoxelMap::take_label_changes() {
   LabelChanges out;
@@ -101,21 +113,15 @@ LabelChanges VoxelMap::take_label_changes() {
     const KeyBox box{lo, lo + VoxelKey{kBlockEdge - 1, kBlockEdge - 1, kBlockEdge - 1}};
     out.changed.push_back(box);
     if (b->label_changed & kLeftFree) out.left_free.push_back(box);
-    if (b->label_changed & kOpened) {
-      // Per row of four cells along x (4 bits of the mask), each run of
-      // opened cells as one box.
-      for (int r = 0; r < 16; ++r)
-        for (unsigned row = static_cast<unsigned>(b->opened_cells >> (4 * r)) & 15u; row;) {
-          const int cx = std::countr_zero(row), n = std::countr_one(row >> cx);
-          const VoxelKey c0 = lo + VoxelKey{4 * cx, 4 * (r & 3), 4 * (r >> 2)};
-          out.opened.push_back({c0, c0 + VoxelKey{4 * n - 1, 3, 3}});
-          row &= ~(((1u << n) - 1u) << cx);
-        }
-    }
+    append_cell_runs(lo, b->freed_cells, out.freed);
     b->label_changed = 0;
-    b->opened_cells = 0;
+    b->freed_cells = 0;
   }
   label_changes_.clear();
+  std::sort(opened_.begin(), opened_.end());
+  opened_.erase(std::unique(opened_.begin(), opened_.end()), opened_.end());
+  out.opened.swap(opened_);
+  opened_.clear();
   return out;
 }
 

@@ -4,7 +4,10 @@
 //    random maps changed between the queries (the body exemption included);
 //  - FrustumFootprints::may_meet is exactly the cell-level test written
 //    out here from the frustum's voxel records, and never misses a box that
-//    holds a frustum voxel, over random boxes and every yaw;
+//    holds a frustum voxel, over random boxes and every yaw, and reads() is
+//    exactly the records' voxels;
+//  - where voxels opened, invalidate() drops exactly the entries whose
+//    frustum holds one and keeps the others that read the change as bounds;
 //  - invalidate() drops exactly the entries whose frustum cells meet the
 //    region, over every state of a grid and yaw, and keeps them as upper
 //    bounds where the map changed only in ways that cannot raise I(s);
@@ -73,15 +76,24 @@ struct Corridor {
   [[nodiscard]] excov::Label label(VoxelKey k) const { return solid(k) ? excov::Label::kOccupied : excov::Label::kFree; }
 };
 const KeyBox kCorridorVolume{{-31, -3, -1}, {31, 3, 1}};
+// Every yaw at the lattice points of a small grid around the origin.
+std::vector<LatticeState> grid_states() {
+  std::vector<LatticeState> all;
+  for (int x = -12; x <= 12; x += 2)
+    for (int y = -12; y <= 12; y += 2)
+      for (int z = -2; z <= 2; z += 2)
+        for (std::uint16_t k = 0; k < fx().tables.yaw_count(); ++k) all.push_back({{x, y, z}, YawBin(k)});
+  return all;
+}
 }  // namespace
 
-TEST(FrustumFootprints, MayMeetIsTheCellTestAndNeverMissesAFrustumVoxel) {
+TEST(FrustumFootprints, MayMeetIsTheCellTestAndNeverMissesAFrustumVoxelAndReadsIsExact) {
   const auto& t = fx().tables;
   static_assert(excov::FrustumFootprints::kCell == 4, "frustum_cell_meets writes the cells out at 4");
   const excov::FrustumFootprints fp(t);
   std::mt19937 rng(3);
   std::uniform_int_distribution<int> at(-16, 16), len(0, 9);
-  std::size_t with_voxel = 0, box_only = 0, cells_only = 0;
+  std::size_t with_voxel = 0, box_only = 0, cells_only = 0, voxels_in = 0;
   for (std::uint16_t k = 0; k < t.yaw_count(); ++k)
     for (int i = 0; i < 300; ++i) {
       const LatticeState s{{at(rng) / 4, at(rng) / 4, at(rng) / 8}, YawBin(k)};
@@ -100,6 +112,11 @@ TEST(FrustumFootprints, MayMeetIsTheCellTestAndNeverMissesAFrustumVoxel) {
       with_voxel += voxel;
       cells_only += got && !voxel;
       box_only += meets_box && !got;
+      // The voxel test is exact: the records' voxels, and no other.
+      const VoxelKey v = s.position + VoxelKey{at(rng), at(rng), at(rng) / 4};
+      const bool in = frustum_voxel_in(s, {v, v});
+      ASSERT_EQ(fp.reads(s, v), in) << "yaw " << k << " voxel " << i;
+      voxels_in += in;
     }
   std::printf("%zu boxes hold a frustum voxel; %zu more meet a marked cell only; %zu meet the frustum box but no marked cell\n",
               with_voxel, cells_only, box_only);
@@ -108,23 +125,19 @@ TEST(FrustumFootprints, MayMeetIsTheCellTestAndNeverMissesAFrustumVoxel) {
   // test boxes never probed the box's empty corners).
   EXPECT_GT(box_only, 0u);
   EXPECT_GT(with_voxel, 0u);
+  EXPECT_GT(voxels_in, 0u);
 }
 
 TEST(GainCache, InvalidateDropsExactlyTheStatesWhoseFrustumCellsMeetTheRegion) {
   const auto& t = fx().tables;
   const KeyBox region{{3, -2, 0}, {4, 1, 0}};
   GainCache c(t);
-  std::vector<LatticeState> all;
-  for (int x = -12; x <= 12; x += 2)
-    for (int y = -12; y <= 12; y += 2)
-      for (int z = -2; z <= 2; z += 2)
-        for (std::uint16_t k = 0; k < t.yaw_count(); ++k) {
-          const LatticeState s{{x, y, z}, YawBin(k)};
-          // Values and upper bounds alike (goal selection stores both).
-          if (all.size() % 3 == 0) c.store_at_most(s, static_cast<std::uint32_t>(all.size()));
-          else c.store(s, static_cast<std::uint32_t>(all.size()));
-          all.push_back(s);
-        }
+  const std::vector<LatticeState> all = grid_states();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    // Values and upper bounds alike (goal selection stores both).
+    if (i % 3 == 0) c.store_at_most(all[i], static_cast<std::uint32_t>(i));
+    else c.store(all[i], static_cast<std::uint32_t>(i));
+  }
   c.invalidate(region);
   std::size_t dropped = 0;
   for (std::size_t i = 0; i < all.size(); ++i) {
@@ -221,6 +234,13 @@ TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
   EXPECT_EQ(c.changed[1].min, b1.min);
   EXPECT_EQ(c.changed[1].max, b1.max);
   EXPECT_TRUE(c.left_free.empty()) << "no voxel was free before";
+  // Freed is listed per 4^3 cell: the cells of (1, 2, 3) and (-1, 0, 0), not
+  // that of (15, 0, 0) (unknown -> occupied).
+  ASSERT_EQ(c.freed.size(), 2u);
+  EXPECT_EQ(c.freed[0].min, (VoxelKey{0, 0, 0}));
+  EXPECT_EQ(c.freed[0].max, (VoxelKey{3, 3, 3}));
+  EXPECT_EQ(c.freed[1].min, (VoxelKey{-4, 0, 0}));
+  EXPECT_EQ(c.freed[1].max, (VoxelKey{-1, 3, 3}));
   EXPECT_TRUE(m.take_label_changes().changed.empty()) << "taken once";
   m.set_label({1, 2, 3}, excov::Label::kFree);  // no change of label
   m.integrate({-1, 0, 0}, -100);               // free stays free
@@ -233,43 +253,93 @@ TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
   EXPECT_EQ(c.changed[1].min, b0.min);
   ASSERT_EQ(c.left_free.size(), 1u);
   EXPECT_EQ(c.left_free[0].min, b1.min);
-  // Opened is listed per 4^3 cell: the cell of (15, 0, 0) in b0.
+  // Opened lists the voxels; freed the 4^3 cells: that of (15, 0, 0) in b0.
   const KeyBox cell15{{12, 0, 0}, {15, 3, 3}};
-  ASSERT_EQ(c.opened.size(), 1u) << "only the occupied voxel set free opens";
-  EXPECT_EQ(c.opened[0].min, cell15.min);
-  EXPECT_EQ(c.opened[0].max, cell15.max);
+  EXPECT_EQ(c.opened, (std::vector<VoxelKey>{{15, 0, 0}})) << "only the occupied voxel set free opens";
+  ASSERT_EQ(c.freed.size(), 1u) << "and only it became free";
+  EXPECT_EQ(c.freed[0].min, cell15.min);
+  EXPECT_EQ(c.freed[0].max, cell15.max);
   m.set_label({15, 0, 0}, excov::Label::kUnknown);  // free -> unknown leaves free too, and opens
   c = m.take_label_changes();
   ASSERT_EQ(c.left_free.size(), 1u);
   EXPECT_EQ(c.left_free[0].min, b0.min);
-  ASSERT_EQ(c.opened.size(), 1u);
-  EXPECT_EQ(c.opened[0].min, cell15.min);
-  EXPECT_EQ(c.opened[0].max, cell15.max);
+  EXPECT_EQ(c.opened, (std::vector<VoxelKey>{{15, 0, 0}}));
   EXPECT_TRUE(m.take_label_changes().left_free.empty()) << "taken once";
   m.integrate({-1, 0, 0}, -4000);  // occupied -> free by integration opens too
   c = m.take_label_changes();
-  ASSERT_EQ(c.opened.size(), 1u);
-  EXPECT_EQ(c.opened[0].min, (VoxelKey{-4, 0, 0}));
-  EXPECT_EQ(c.opened[0].max, (VoxelKey{-1, 3, 3}));
+  EXPECT_EQ(c.opened, (std::vector<VoxelKey>{{-1, 0, 0}}));
   EXPECT_TRUE(m.take_label_changes().opened.empty()) << "taken once";
-  // Several cells of one block: a run along x is one box, other rows and
-  // gaps make their own; every voxel set unknown is inside one of them.
+  // Several voxels, one of them opened twice: each once, in key order.
   const std::vector<VoxelKey> opened{{0, 0, 0}, {5, 1, 2}, {6, 3, 3}, {13, 2, 1}, {9, 9, 9}, {2, 14, 15}};
   for (const VoxelKey& k : opened) m.set_label(k, excov::Label::kOccupied);
   EXPECT_TRUE(m.take_label_changes().opened.empty()) << "unknown or free to occupied opens nothing";
   for (const VoxelKey& k : opened) m.set_label(k, excov::Label::kUnknown);
+  m.set_label({5, 1, 2}, excov::Label::kOccupied);
+  m.set_label({5, 1, 2}, excov::Label::kUnknown);
   c = m.take_label_changes();
-  ASSERT_EQ(c.opened.size(), 4u);
+  std::vector<VoxelKey> sorted = opened;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(c.opened, sorted);
+  EXPECT_TRUE(c.freed.empty()) << "occupied -> unknown frees nothing";
+  // Several cells of one block: a run along x is one box, other rows and
+  // gaps make their own; every voxel set free is inside one of them.
   const std::vector<KeyBox> want{{{0, 0, 0}, {7, 3, 3}},       // cells x 0 and 1: one run
                                  {{12, 0, 0}, {15, 3, 3}},     // x cell 3 of the same row, after a gap
                                  {{8, 8, 8}, {11, 11, 11}},    // another row
                                  {{0, 12, 12}, {3, 15, 15}}};  // and another
+  for (const VoxelKey& k : opened) m.set_label(k, excov::Label::kFree);
+  c = m.take_label_changes();
+  ASSERT_EQ(c.freed.size(), 4u);
   for (std::size_t i = 0; i < want.size(); ++i) {
-    EXPECT_EQ(c.opened[i].min, want[i].min) << i;
-    EXPECT_EQ(c.opened[i].max, want[i].max) << i;
+    EXPECT_EQ(c.freed[i].min, want[i].min) << i;
+    EXPECT_EQ(c.freed[i].max, want[i].max) << i;
   }
   for (const VoxelKey& k : opened)
-    EXPECT_TRUE(std::any_of(c.opened.begin(), c.opened.end(), [&](const KeyBox& b) { return b.contains(k); }));
+    EXPECT_TRUE(std::any_of(c.freed.begin(), c.freed.end(), [&](const KeyBox& b) { return b.contains(k); }));
+  EXPECT_EQ(c.opened.size(), 0u) << "unknown -> free opens nothing";
+}
+
+// Where voxels opened, the cache drops exactly the entries whose frustum
+// holds one of them (V_psi or an occluder, from the records), and keeps
+// every other entry that may read the changed region as an upper bound.
+TEST(GainCache, OpenedVoxelsDropExactlyTheStatesWhoseFrustumHoldsOne) {
+  const auto& t = fx().tables;
+  std::mt19937 rng(9);
+  std::size_t dropped = 0, demoted = 0, cell_only = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    GainCache c(t);
+    const std::vector<LatticeState> all = grid_states();
+    for (std::size_t i = 0; i < all.size(); ++i) c.store(all[i], static_cast<std::uint32_t>(i));
+    // A changed block's worth of keys, and a few opened voxels in it (in key order).
+    std::uniform_int_distribution<int> at(-8, 8);
+    const VoxelKey lo{at(rng), at(rng), at(rng) / 2};
+    const KeyBox changed{lo, lo + VoxelKey{5, 5, 3}};
+    std::vector<VoxelKey> opened;
+    for (int i = 0; i < 1 + trial % 3; ++i) opened.push_back(lo + VoxelKey{static_cast<int>(rng() % 6), static_cast<int>(rng() % 6), static_cast<int>(rng() % 4)});
+    std::sort(opened.begin(), opened.end());
+    opened.erase(std::unique(opened.begin(), opened.end()), opened.end());
+    c.invalidate(std::span<const KeyBox>(&changed, 1), opened);
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const bool holds = std::any_of(opened.begin(), opened.end(), [&](VoxelKey v) { return frustum_voxel_in(all[i], {v, v}); });
+      const bool reads = frustum_cell_meets(all[i], changed);
+      const auto known = c.find(all[i]);
+      if (holds) {
+        ASSERT_FALSE(known.has_value()) << "trial " << trial << ", state " << i;
+        ++dropped;
+        continue;
+      }
+      ASSERT_TRUE(known.has_value()) << "trial " << trial << ", state " << i;
+      EXPECT_EQ(known->value, i);
+      EXPECT_EQ(known->exact, !reads) << "trial " << trial << ", state " << i;
+      demoted += reads;
+      // Kept, though a cell of its frustum holds an opened voxel (the rule before).
+      cell_only += std::any_of(opened.begin(), opened.end(), [&](VoxelKey v) { return frustum_cell_meets(all[i], {v, v}); });
+    }
+  }
+  std::printf("%zu entries dropped, %zu kept as bounds (%zu of them dropped by the cell rule)\n", dropped, demoted, cell_only);
+  EXPECT_GT(dropped, 0u);
+  EXPECT_GT(demoted, 0u);
+  EXPECT_GT(cell_only, 0u) << "the voxel rule keeps entries the cell rule drops";
 }
 
 // I(s) can rise only where a voxel stopped being occupied or became unknown
@@ -372,7 +442,7 @@ TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
   std::vector<LatticeState> pool;
   for (int i = 0; i < 300; ++i)
     pool.push_back({{coord(volume, 0), coord(volume, 1), coord(volume, 2)}, YawBin(static_cast<std::uint16_t>(rng() % fx().tables.yaw_count()))});
-  std::size_t checked = 0, usable = 0, kept = 0, dropped = 0, kept_beyond_full_drop = 0;
+  std::size_t checked = 0, usable = 0, kept = 0, dropped = 0, kept_beyond_full_drop = 0, kept_beyond_blocks = 0;
   for (int round = 0; round < 20; ++round) {
     const VoxelKey mav{coord(volume, 0), coord(volume, 1), coord(volume, 2)};
     const excov::FreeSpace<excov::VoxelMap> cached{m, volume, lat, true, mav, &cache}, plain{m, volume, lat, true, mav};
@@ -393,36 +463,50 @@ TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
       ASSERT_EQ(all_cached, all_plain) << "round " << round << ", query " << q;
     }
     // Between rounds the map changes in a few places, as a scan would: any
-    // way in even rounds, and in odd rounds only by unknown or occupied
-    // voxels becoming free (most of a scan), where the cache keeps what it
-    // knew usable and must learn which unusable edges opened.
-    const bool freeing = round % 2 == 1;
-    for (int k = 0; k < 200; ++k) {
+    // way (round 0 mod 3); only by unknown or occupied voxels becoming free
+    // (1 mod 3: most of a scan), where the cache keeps what it knew usable
+    // and must learn which unusable edges opened, in the freed 4^3 cells
+    // only; or only by unknown voxels becoming occupied (2 mod 3), which
+    // changes no answer: the cache keeps everything.
+    const int kind = round % 3;
+    for (int k = 0, occupied = 0; kind == 2 ? occupied < 20 && k < 100000 : k < 200; ++k) {
       const VoxelKey v{coord(area, 0), coord(area, 1), coord(area, 2)};
-      if (!freeing) m.set_label(v, random_label());
-      else if (m.label(v) != excov::Label::kFree) m.set_label(v, excov::Label::kFree);
+      const excov::Label now = m.label(v);
+      if (kind == 0) m.set_label(v, random_label());
+      else if (kind == 1 && now != excov::Label::kFree) m.set_label(v, excov::Label::kFree);
+      else if (kind == 2 && now == excov::Label::kUnknown) m.set_label(v, excov::Label::kOccupied), ++occupied;
     }
-    const std::size_t before = cache.size();
+    const std::size_t before = cache.size(), moves_before = cache.known_moves();
     const excov::LabelChanges changes = m.take_label_changes();
-    EXPECT_EQ(freeing, changes.left_free.empty()) << "round " << round;
-    if (freeing) {  // what dropping everything near the changes would keep, for comparison
-      EdgeCache full = cache;
+    ASSERT_FALSE(changes.changed.empty()) << "round " << round;
+    EXPECT_EQ(kind != 0, changes.left_free.empty()) << "round " << round;
+    EXPECT_EQ(kind == 2, changes.freed.empty()) << "round " << round;
+    if (kind == 1) {  // what dropping everything near the changes would keep, and the unusable moves of their blocks
+      EdgeCache full = cache, blockwise = cache;
       full.invalidate(std::span<const KeyBox>(changes.changed));
-      cache.invalidate(changes.changed, changes.left_free);
+      blockwise.invalidate(changes.left_free, changes.changed);
+      cache.invalidate(changes);
       ASSERT_GE(cache.size(), full.size());
+      ASSERT_GE(cache.known_moves(), blockwise.known_moves());
       kept_beyond_full_drop += cache.size() - full.size();
+      kept_beyond_blocks += cache.known_moves() - blockwise.known_moves();
     } else {
-      cache.invalidate(changes.changed, changes.left_free);
+      cache.invalidate(changes);
+    }
+    if (kind == 2) {
+      EXPECT_EQ(cache.known_moves(), moves_before) << "round " << round;
     }
     kept += cache.size();
     dropped += before - cache.size();
   }
   std::printf("%zu edge checks, %zu usable; over the rounds %zu cache entries kept and %zu dropped by map changes, %zu kept "
-              "by the freeing rounds that a full drop would forget\n",
-              checked, usable, kept, dropped, kept_beyond_full_drop);
+              "by the freeing rounds that a full drop would forget, %zu moves they kept that dropping the unusable moves of "
+              "the changed blocks would forget\n",
+              checked, usable, kept, dropped, kept_beyond_full_drop, kept_beyond_blocks);
   EXPECT_GT(kept, 0u);
   EXPECT_GT(dropped, 0u);
   EXPECT_GT(kept_beyond_full_drop, 0u) << "the freeing rounds kept usable edges a full drop forgets (checked by the next round)";
+  EXPECT_GT(kept_beyond_blocks, 0u) << "and unusable ones outside the freed cells";
   EXPECT_GT(usable, checked / 20) << "the maps leave some edges usable";
   EXPECT_LT(usable, checked) << "and some not";
   EXPECT_GT(cache.size(), 0u);

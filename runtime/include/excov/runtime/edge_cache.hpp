@@ -3,9 +3,11 @@
 // fixed per planner), so a search late in an exploration, which settles
 // most of the known free space, would otherwise check the same swaths voxel
 // by voxel every replan. Like GainCache, entries are dropped where the map's
-// labels changed, but by what changed: where no free voxel stopped being
-// free (most of a scan: unknown becomes free or occupied), a usable edge
-// stays usable and only the unusable ones are checked again. The body
+// labels changed, but by what changed: near a free voxel that stopped
+// being free every answer goes; near a voxel that became free (a 4^3 cell
+// of it: most of a scan frees a few voxels of many blocks) only the
+// unusable moves are checked again; any other change (unknown becomes
+// occupied) changes no answer. The body
 // exemption at the MAV's position (FreeSpace) is never cached: states near
 // it are checked afresh. The planners set it only when it changes an answer
 // (body_needs_exemption), which is rare: the MAV stands in known free space.
@@ -94,12 +96,15 @@ class EdgeCache {
 
   // The map's labels may have changed inside these boxes, any way.
   void invalidate(std::span<const KeyBox> changed) { drop(changed, false); }
-  // What a LabelChangeTrackingMap reports (LabelChanges): near a voxel that
-  // left free, every answer goes; near other changes, only the unusable ones.
-  void invalidate(std::span<const KeyBox> changed, std::span<const KeyBox> left_free) {
+  // What a LabelChangeTrackingMap reports: where a voxel left free
+  // (`left_free`), every answer goes; where one became free (`freed`), only
+  // the unusable ones. A move is usable when its whole swath is free, so no
+  // other change can alter an answer.
+  void invalidate(std::span<const KeyBox> left_free, std::span<const KeyBox> freed) {
     drop(left_free, false);
-    drop(changed, true);
+    drop(freed, true);
   }
+  void invalidate(const LabelChanges& c) { invalidate(c.left_free, c.freed); }
   void clear() {
     entries_.clear();
     slots_.clear();
@@ -107,8 +112,13 @@ class EdgeCache {
     live_ = 0;
   }
 
-  // States with something cached.
+  // States with something cached, and (a pass over them) the moves whose answer is.
   [[nodiscard]] std::size_t size() const { return live_; }
+  [[nodiscard]] std::size_t known_moves() const {
+    std::size_t n = 0;
+    for (const Entry& e : entries_) n += static_cast<std::size_t>(std::popcount(e.known));
+    return n;
+  }
   [[nodiscard]] std::size_t bytes() const {
     std::size_t n = entries_.capacity() * sizeof(Entry) + slots_.capacity() * sizeof(Slot) +
                     detail::hashed_bytes(by_block_, sizeof(std::uint64_t) + sizeof(std::vector<std::uint32_t>));

@@ -8,7 +8,8 @@
 //
 // The answer is exact at the cell level and conservative at the voxel
 // level: true exactly when some marked cell meets the box, so never false
-// when a frustum voxel lies in the box. Standard library only.
+// when a frustum voxel lies in the box. `reads` is the exact voxel test (a
+// bit per voxel of the dense box). Standard library only.
 #pragma once
 
 #include <algorithm>
@@ -36,7 +37,9 @@ class FrustumFootprints {
       const std::size_t sx = static_cast<std::size_t>(y.cells.x) + 1, sy = static_cast<std::size_t>(y.cells.y) + 1;
       y.sum.assign(sx * sy * (static_cast<std::size_t>(y.cells.z) + 1), 0);
       // Marks first, at the summed table's (x+1, y+1, z+1): then the sums in place.
+      y.bits.assign((static_cast<std::size_t>(f.size_x) * f.size_y * f.size_z + 63) / 64, 0);
       for (const std::uint32_t i : f.dense_index) {
+        y.bits[i / 64] |= std::uint64_t{1} << (i % 64);
         const std::int32_t x = static_cast<std::int32_t>(i % static_cast<std::uint32_t>(f.size_x));
         const std::int32_t r = static_cast<std::int32_t>(i / static_cast<std::uint32_t>(f.size_x));
         const std::int32_t yy = r % f.size_y, z = r / f.size_y;
@@ -76,9 +79,21 @@ class FrustumFootprints {
     return n != 0;
   }
 
+  // Whether v (a world key) is one of s's frustum voxels (V_psi or an
+  // occluder: the voxels whose labels I(s) reads).
+  [[nodiscard]] bool reads(LatticeState s, VoxelKey v) const {
+    const Yaw& y = yaws_[s.yaw.value()];
+    const VoxelKey d = v - (s.position + y.origin);
+    if (d.x < 0 || d.y < 0 || d.z < 0 || d.x >= y.size.x || d.y >= y.size.y || d.z >= y.size.z) return false;
+    const std::size_t i = (static_cast<std::size_t>(d.z) * static_cast<std::size_t>(y.size.y) + static_cast<std::size_t>(d.y)) *
+                              static_cast<std::size_t>(y.size.x) +
+                          static_cast<std::size_t>(d.x);
+    return (y.bits[i / 64] >> (i % 64) & 1u) != 0;
+  }
+
   [[nodiscard]] std::size_t bytes() const {
     std::size_t n = yaws_.capacity() * sizeof(Yaw);
-    for (const auto& y : yaws_) n += y.sum.capacity() * sizeof(std::uint32_t);
+    for (const auto& y : yaws_) n += y.sum.capacity() * sizeof(std::uint32_t) + y.bits.capacity() * sizeof(std::uint64_t);
     return n;
   }
 
@@ -90,6 +105,7 @@ class FrustumFootprints {
     // Summed marks, (cells + 1) per axis, x fastest: sum(x, y, z) counts the
     // marked cells below (x, y, z) on every axis.
     std::vector<std::uint32_t> sum;
+    std::vector<std::uint64_t> bits;  // per voxel of the dense box (x fastest): a frustum voxel
   };
   static std::size_t at(std::size_t sx, std::size_t sy, std::size_t x, std::size_t y, std::size_t z) {
     return (z * sy + y) * sx + x;

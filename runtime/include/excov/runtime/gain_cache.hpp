@@ -4,8 +4,8 @@
 // (`invalidate`: a VoxelMap lists the blocks whose labels changed), and
 // every entry whose frustum may hold a voxel of that region (its box meets
 // it, and so does a cell of its FrustumFootprints) becomes an upper bound
-// on I(s), or is dropped where a change may have raised I(s); the rest are
-// reused. Goal selection re-evaluates most
+// on I(s), or is dropped when one of its frustum voxels changed in a way
+// that may raise I(s) (opened); the rest are reused. Goal selection re-evaluates most
 // candidates each replan while the MAV's scans change the map only near it,
 // so most of its I(s) calls (the planner's largest cost) become lookups.
 // An entry is I(s) itself or an upper bound on it (a floored evaluation
@@ -13,6 +13,7 @@
 // Standard library only.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -46,27 +47,28 @@ class GainCache {
   // I(s) <= bound.
   void store_at_most(LatticeState s, std::uint32_t bound) { gains_[s] = (bound & ~kAtMost) | kAtMost; }
 
-  // The map's labels may have changed inside `changed`, and inside `opened`
-  // (a subset) a voxel may also have stopped being occupied or become
-  // unknown (LabelChanges). An entry whose frustum may hold a voxel of
-  // `opened` is dropped; one that meets only `changed` is kept as an upper
-  // bound: there voxels only turned known or occupied, which counts fewer
-  // unknown voxels and hides more, so I(s) can only have fallen. One pass
-  // over the entries; `opened` is tested only for those meeting `changed`.
-  void invalidate(std::span<const KeyBox> changed, std::span<const KeyBox> opened) {
-    const auto box_of = [&](LatticeState st) {
-      const KeyBox& b = tables_->yaw(st.yaw).box;
-      return KeyBox{st.position + b.min, st.position + b.max};
-    };
-    const auto reads = [&](LatticeState st, const KeyBox& c) { return footprints_.may_meet(st, c); };
-    detail::visit_meeting(gains_, changed, box_of, reads, [&](auto& entry, const KeyBox& f) {
-      if (detail::reads_any(entry.first, f, opened, reads)) return true;  // drop
+  // The map's labels may have changed inside `changed`, and the voxels
+  // `opened` (in key order, inside `changed`) may have stopped being
+  // occupied or become unknown (LabelChanges). An entry whose frustum holds
+  // an opened voxel (FrustumFootprints::reads, exact) is dropped; one that
+  // may read `changed` otherwise is kept as an upper bound: there voxels
+  // only turned known or occupied, which counts fewer unknown voxels and
+  // hides more, so I(s) can only have fallen. One pass over the entries;
+  // `opened` is searched only for those meeting `changed`, and only within
+  // their frustum box's x range.
+  void invalidate(std::span<const KeyBox> changed, std::span<const VoxelKey> opened) {
+    visit_reading(changed, [&](auto& entry, const KeyBox& f) {
+      const auto first = std::lower_bound(opened.begin(), opened.end(), VoxelKey{f.min.x, kKeyRange.min.y, kKeyRange.min.z});
+      for (auto v = first; v != opened.end() && v->x <= f.max.x; ++v)
+        if (f.contains(*v) && footprints_.reads(entry.first, *v)) return true;  // drop
       entry.second |= kAtMost;
       return false;
     });
   }
   // Any change inside `changed`: every entry that may read it is dropped.
-  void invalidate(std::span<const KeyBox> changed) { invalidate(changed, changed); }
+  void invalidate(std::span<const KeyBox> changed) {
+    visit_reading(changed, [](const auto&, const KeyBox&) { return true; });
+  }
   void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
   void clear() { gains_.clear(); }
 
@@ -77,6 +79,17 @@ class GainCache {
 
  private:
   static constexpr std::uint32_t kAtMost = 1u << 31;  // above any frustum's voxel count
+  // act(entry, frustum box) for each entry that may read a changed box (its
+  // frustum box meets it, and a cell of its footprint); true erases it.
+  template <class Act>
+  void visit_reading(std::span<const KeyBox> changed, Act act) {
+    const auto box_of = [&](LatticeState st) {
+      const KeyBox& b = tables_->yaw(st.yaw).box;
+      return KeyBox{st.position + b.min, st.position + b.max};
+    };
+    const auto reads = [&](LatticeState st, const KeyBox& c) { return footprints_.may_meet(st, c); };
+    detail::visit_meeting(gains_, changed, box_of, reads, act);
+  }
   const Tables* tables_;
   FrustumFootprints footprints_;
   std::unordered_map<LatticeState, std::uint32_t> gains_;

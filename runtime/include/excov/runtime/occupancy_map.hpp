@@ -52,17 +52,21 @@ concept GatheringMap = OccupancyMap<M> && requires(const M& m, const KeyBox& b, 
 struct LabelChanges {
   std::vector<KeyBox> changed;
   std::vector<KeyBox> left_free;  // of `changed`: where a free voxel stopped being free
-  // Within `changed`: where a voxel stopped being occupied or became unknown
-  // (VoxelMap lists 4^3 cells here, not blocks).
-  // Only there can a count of unknown voxels that occupied ones hide, such
-  // as I(s), rise; elsewhere a change (unknown to known, free to occupied)
-  // only lowers it.
-  std::vector<KeyBox> opened;
+  // Within `changed`: the voxels that stopped being occupied or became
+  // unknown, each once, in key order (x, then y, then z). Only there can a
+  // count of unknown voxels that occupied ones hide, such as I(s), rise;
+  // elsewhere a change (unknown to known, free to occupied) only lowers it.
+  std::vector<VoxelKey> opened;
+  // Within `changed`: where a voxel became free (from unknown or occupied;
+  // VoxelMap lists 4^3 cells). Only there can a swath that was not all free
+  // become all free; elsewhere an unusable move stays unusable.
+  std::vector<KeyBox> freed;
 };
 
 // A map that says where its labels changed (VoxelMap does), and forgets it
-// when asked; it fills all three lists of LabelChanges (an empty `opened`
-// tells the I(s) cache to keep its entries there as bounds). Caches of
+// when asked; it fills all four lists of LabelChanges (an empty `opened`
+// tells the I(s) cache to keep its entries there as bounds, an empty
+// `freed` the edge cache to keep its unusable moves). Caches of
 // values computed from labels use it (gain_cache.hpp); others fall back to
 // a bound on what a scan can reach.
 template <class M>

@@ -36,16 +36,22 @@ class PlannerCaches {
   void map_observed(M& map, LatticeState state) {
     if constexpr (LabelChangeTrackingMap<M>) {
       const LabelChanges c = map.take_label_changes();
-      invalidate(c.changed, c.left_free, c.opened);
+      gains.invalidate(c.changed, c.opened);
+      bounds.invalidate(c.changed);
+      edges.invalidate(c);
+      frontier.invalidate(c.changed);
     } else {
       const VoxelKey r{scan_reach_, scan_reach_, scan_reach_};
       map_changed({state.position + VoxelKey{-r.x, -r.y, -r.z}, state.position + r});
     }
   }
-  // The map's labels may have changed inside `box`.
+  // The map's labels may have changed inside `box`, any way.
   void map_changed(const KeyBox& box) {
     const std::span<const KeyBox> changed(&box, 1);
-    invalidate(changed, changed, changed);  // any change: free voxels may have left free, occupied ones too
+    gains.invalidate(changed);
+    bounds.invalidate(changed);
+    edges.invalidate(changed);
+    frontier.invalidate(changed);
   }
 
   [[nodiscard]] std::size_t bytes() const { return gains.bytes() + bounds.bytes() + edges.bytes() + frontier.bytes(); }
@@ -56,17 +62,6 @@ class PlannerCaches {
   FrontierIndex frontier;
 
  private:
-  // `left_free`: where a free voxel may have stopped being free, `opened`:
-  // where an occupied one may have stopped being occupied or a voxel become
-  // unknown (subsets of `changed`); the edge cache tells the first apart,
-  // the I(s) cache the second.
-  void invalidate(std::span<const KeyBox> changed, std::span<const KeyBox> left_free, std::span<const KeyBox> opened) {
-    gains.invalidate(changed, opened);
-    bounds.invalidate(changed);
-    edges.invalidate(changed, left_free);
-    frontier.invalidate(changed);
-  }
-
   static constexpr std::uint64_t kScanMarginUm = 500000;  // the camera's offset and the sensor model's band
   std::int32_t scan_reach_;  // voxels: how far from its state a scan may change the map
 };
