@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstring>
 #include <type_traits>
+#include <utility>
 
 namespace excov {
 
@@ -83,8 +84,12 @@ void VoxelMap::integrate(VoxelKey k, std::int16_t delta) {
 void VoxelMap::note_label_change(Block* b, VoxelKey k, unsigned from, unsigned to) {
   if (from == static_cast<unsigned>(Label::kFree)) b->label_changed |= kLeftFree;
   const int m = kBlockEdge - 1;
-  if (from == static_cast<unsigned>(Label::kOccupied) || to == static_cast<unsigned>(Label::kUnknown)) opened_.push_back(k);
-  if (to == static_cast<unsigned>(Label::kFree)) b->freed_cells |= std::uint64_t{1} << ((((k.z & m) >> 2) * 4 + ((k.y & m) >> 2)) * 4 + ((k.x & m) >> 2));
+  const int cell = (((k.z & m) >> 2) * 4 + ((k.y & m) >> 2)) * 4 + ((k.x & m) >> 2);
+  if (from == static_cast<unsigned>(Label::kOccupied) || to == static_cast<unsigned>(Label::kUnknown)) {
+    b->label_changed |= kOpened;
+    b->opened[cell] |= std::uint64_t{1} << (((k.z & 3) * 4 + (k.y & 3)) * 4 + (k.x & 3));
+  }
+  if (to == static_cast<unsigned>(Label::kFree)) b->freed_cells |= std::uint64_t{1} << cell;
   if (b->label_changed & kListed) return;
   b->label_changed |= kListed;
   label_changes_.push_back(k);
@@ -114,14 +119,17 @@ LabelChanges VoxelMap::take_label_changes() {
     out.changed.push_back(box);
     if (b->label_changed & kLeftFree) out.left_free.push_back(box);
     append_cell_runs(lo, b->freed_cells, out.freed);
+    if (b->label_changed & kOpened)
+      for (int c = 0; c < kBlockVoxels / 64; ++c)
+        for (std::uint64_t v = std::exchange(b->opened[c], 0); v; v &= v - 1) {
+          const int i = std::countr_zero(v);
+          out.opened.push_back(lo + VoxelKey{4 * (c & 3) + (i & 3), 4 * ((c >> 2) & 3) + ((i >> 2) & 3), 4 * (c >> 4) + (i >> 4)});
+        }
     b->label_changed = 0;
     b->freed_cells = 0;
   }
   label_changes_.clear();
-  std::sort(opened_.begin(), opened_.end());
-  opened_.erase(std::unique(opened_.begin(), opened_.end()), opened_.end());
-  out.opened.swap(opened_);
-  opened_.clear();
+  std::sort(out.opened.begin(), out.opened.end());  // key order; each voxel is in one block, once
   return out;
 }
 

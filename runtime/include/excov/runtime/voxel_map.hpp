@@ -89,8 +89,9 @@ class VoxelMap {
   struct Block {
     std::int16_t log_odds[kBlockVoxels];
     std::uint8_t state[kBlockVoxels];  // bits 0-1 Label, bits 2-7 observed faces
-    std::uint8_t label_changed;        // since the last take_label_changes(): kListed, kLeftFree
+    std::uint8_t label_changed;        // since the last take_label_changes(): kListed, kLeftFree, kOpened
     std::uint64_t freed_cells;         // which 4^3 cells had a voxel become free (bit (z * 4 + y) * 4 + x)
+    std::uint64_t opened[kBlockVoxels / 64];  // with kOpened, per 4^3 cell (as above): which voxels opened (the same bits)
   };
 
   // Dense copy of a box (see GatheringMap): block by block, 16-byte runs.
@@ -102,14 +103,13 @@ class VoxelMap {
   [[nodiscard]] const Block* find(VoxelKey k) const;
   [[nodiscard]] const Block* find_block(std::uint64_t id) const;
   Block* get_or_add(VoxelKey k);
-  static constexpr std::uint8_t kListed = 1, kLeftFree = 2;
+  static constexpr std::uint8_t kListed = 1, kLeftFree = 2, kOpened = 4;
   void note_label_change(Block* b, VoxelKey k, unsigned from, unsigned to);
 
   std::uint32_t voxel_um_;
   LogOddsLimits limits_;
   std::unordered_map<std::uint64_t, std::unique_ptr<Block>> blocks_;
   std::vector<VoxelKey> label_changes_;  // a voxel of each block whose label changed
-  std::vector<VoxelKey> opened_;         // each voxel that opened (repeats possible)
 };
 
 static_assert(GatheringMap<VoxelMap>);
