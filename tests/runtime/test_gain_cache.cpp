@@ -469,12 +469,18 @@ TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
     // only; or only by unknown voxels becoming occupied (2 mod 3), which
     // changes no answer: the cache keeps everything.
     const int kind = round % 3;
+    // Unknown voxels are few: the last kind draws until 20 of them are occupied.
     for (int k = 0, occupied = 0; kind == 2 ? occupied < 20 && k < 100000 : k < 200; ++k) {
       const VoxelKey v{coord(area, 0), coord(area, 1), coord(area, 2)};
       const excov::Label now = m.label(v);
-      if (kind == 0) m.set_label(v, random_label());
-      else if (kind == 1 && now != excov::Label::kFree) m.set_label(v, excov::Label::kFree);
-      else if (kind == 2 && now == excov::Label::kUnknown) m.set_label(v, excov::Label::kOccupied), ++occupied;
+      if (kind == 0) {
+        m.set_label(v, random_label());
+      } else if (kind == 1 && now != excov::Label::kFree) {
+        m.set_label(v, excov::Label::kFree);
+      } else if (kind == 2 && now == excov::Label::kUnknown) {
+        m.set_label(v, excov::Label::kOccupied);
+        ++occupied;
+      }
     }
     const std::size_t before = cache.size(), moves_before = cache.known_moves();
     const excov::LabelChanges changes = m.take_label_changes();
