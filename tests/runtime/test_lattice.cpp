@@ -170,43 +170,136 @@ TEST(Lattice, PathsReplayAndBackwardAndAStarAgreeWithDijkstra) {
   for (std::uint32_t i : fwd.settled_order()) EXPECT_LE(fwd.node(i).cost, 500u);
 }
 
-// A scratch tells its searches apart by a 16-bit stamp in each slot, and
-// clears the slots when the stamp wraps: across the wrap, what a search
-// 65,536 searches earlier left must not read as reached, and a full search
-// must answer as in a fresh scratch.
+// A scratch tells its searches apart by a 16-bit stamp in each slot (in each
+// node, when a search runs on an edge cache's ids), and clears the stamps
+// when theirs wraps: across the wrap, what a search 65,536 searches earlier
+// left must not read as reached, and a full search must answer as in a
+// fresh scratch. Both ways of keeping nodes.
 TEST(Lattice, ScratchReusedPastItsStampWrapForgetsEarlierSearches) {
   const auto& lat = fx().lattice;
   const KeyBox volume{{-6, -6, -1}, {6, 6, 2}};
   const VoxelMap m = random_map(1, {{-9, -9, -4}, {9, 9, 5}}, 1.0, 0.0);  // all free
-  const FreeSpace<VoxelMap> space{m, volume, lat};
-  const LatticeState a{{0, 0, 0}, YawBin(0)}, b{{2, 0, 0}, YawBin(3)};
-  excov::SearchScratch sc, fresh;
-  excov::dijkstra(space, a, excov::kUnreachable - 1, sc);
-  std::vector<LatticeState> reached;
-  for (std::uint32_t i : sc.settled_order())
-    if (sc.node(i).state != b) reached.push_back(sc.node(i).state);
-  ASSERT_GT(reached.size(), 1000u);
-  // Searches of b alone (cost bound 0), past the wrap of the stamp.
-  std::size_t checked = 0;
-  for (std::uint32_t k = 1; k <= 65536 + 8; ++k) {
-    excov::dijkstra(space, b, 0, sc);
-    if (k < 65536 - 8) continue;
-    ASSERT_EQ(sc.expanded(), 1u);
-    EXPECT_EQ(sc.cost(b), 0u);
-    for (const LatticeState& s : reached) ASSERT_EQ(sc.find(s), nullptr) << "search " << k;
-    ++checked;
+  for (const bool on_ids : {false, true}) {
+    SCOPED_TRACE(on_ids ? "nodes by the edge cache's ids" : "nodes by state");
+    excov::EdgeCache cache(lat);
+    const FreeSpace<VoxelMap> space{m, volume, lat, false, {}, on_ids ? &cache : nullptr};
+    const LatticeState a{{0, 0, 0}, YawBin(0)}, b{{2, 0, 0}, YawBin(3)};
+    excov::SearchScratch sc, fresh;
+    excov::dijkstra(space, a, excov::kUnreachable - 1, sc);
+    std::vector<LatticeState> reached;
+    for (std::uint32_t i : sc.settled_order())
+      if (sc.node(i).state != b) reached.push_back(sc.node(i).state);
+    ASSERT_GT(reached.size(), 1000u);
+    EXPECT_EQ(cache.size(), on_ids ? sc.settled_order().size() : 0u);  // every settled state's moves are known
+    // Searches of b alone (cost bound 0), past the wrap of the stamp.
+    std::size_t checked = 0;
+    for (std::uint32_t k = 1; k <= 65536 + 8; ++k) {
+      excov::dijkstra(space, b, 0, sc);
+      if (k < 65536 - 8) continue;
+      ASSERT_EQ(sc.expanded(), 1u);
+      EXPECT_EQ(sc.cost(b), 0u);
+      for (const LatticeState& s : reached) ASSERT_EQ(sc.find(s), nullptr) << "search " << k;
+      ++checked;
+    }
+    EXPECT_EQ(checked, 17u);
+    excov::dijkstra(space, b, excov::kUnreachable - 1, sc);
+    excov::dijkstra(FreeSpace<VoxelMap>{m, volume, lat}, b, excov::kUnreachable - 1, fresh);
+    ASSERT_EQ(sc.settled_order().size(), fresh.settled_order().size());
+    for (std::size_t k = 0; k < fresh.settled_order().size(); ++k) {
+      const SearchNode& x = sc.node(sc.settled_order()[k]);
+      const SearchNode& y = fresh.node(fresh.settled_order()[k]);
+      ASSERT_EQ(x.state, y.state);
+      EXPECT_EQ(x.cost, y.cost);
+      EXPECT_EQ(sc.cost(y.state), y.cost);
+    }
   }
-  EXPECT_EQ(checked, 17u);
-  excov::dijkstra(space, b, excov::kUnreachable - 1, sc);
-  excov::dijkstra(space, b, excov::kUnreachable - 1, fresh);
-  ASSERT_EQ(sc.settled_order().size(), fresh.settled_order().size());
-  for (std::size_t k = 0; k < fresh.settled_order().size(); ++k) {
-    const SearchNode& x = sc.node(sc.settled_order()[k]);
-    const SearchNode& y = fresh.node(fresh.settled_order()[k]);
-    ASSERT_EQ(x.state, y.state);
-    EXPECT_EQ(x.cost, y.cost);
-    EXPECT_EQ(sc.cost(y.state), y.cost);
+}
+
+// Given an edge cache, the forward searches run on its state ids (nodes by
+// id, successors from the cache). Against the same searches by state, over
+// maps that change between rounds (the cache invalidated as the planner
+// does, so its ids and their successors outlive the changes) with the MAV's
+// body exempt somewhere each round (states near it bypass the cached
+// answers, not the ids): the same settled states in the same order, costs,
+// parents and moves, and find() for every state of the volume, reached or
+// not. One scratch alternates between the two ways.
+TEST(Lattice, SearchesOnAnEdgeCachesIdsEqualSearchesByState) {
+  const auto& lat = fx().lattice;
+  const KeyBox area{{-12, -12, -4}, {12, 12, 4}}, volume{{-8, -8, -2}, {8, 8, 2}};
+  VoxelMap m = random_map(11, area, 0.97, 0.02);
+  (void)m.take_label_changes();
+  excov::EdgeCache cache(lat);
+  excov::SearchScratch by_state, on_ids, mixed;
+  std::mt19937 rng(21);
+  auto coord = [&](int lo, int hi) { return lo + static_cast<int>(rng() % static_cast<unsigned>(hi - lo + 1)); };
+  auto same = [&](const excov::SearchScratch& want, const excov::SearchScratch& got, const char* what) {
+    SCOPED_TRACE(what);
+    ASSERT_EQ(got.settled_order().size(), want.settled_order().size());
+    for (std::size_t k = 0; k < want.settled_order().size(); ++k) {
+      const SearchNode& x = want.node(want.settled_order()[k]);
+      const SearchNode& y = got.node(got.settled_order()[k]);
+      ASSERT_EQ(y.state, x.state) << k;
+      ASSERT_EQ(y.cost, x.cost) << k;
+      ASSERT_EQ(y.parent == SearchNode::kNoParent, x.parent == SearchNode::kNoParent) << k;
+      if (x.parent != SearchNode::kNoParent) {
+        ASSERT_EQ(got.node(y.parent).state, want.node(x.parent).state) << k;
+        ASSERT_EQ(y.via, x.via) << k;
+      }
+    }
+    for (int z = volume.min.z; z <= volume.max.z; ++z)
+      for (int y = volume.min.y; y <= volume.max.y; ++y)
+        for (int x = volume.min.x; x <= volume.max.x; ++x)
+          for (std::uint16_t yaw = 0; yaw < lat.yaw_count(); ++yaw) {
+            const LatticeState s{{x, y, z}, YawBin(yaw)};
+            const SearchNode* a = want.find(s);
+            const SearchNode* b = got.find(s);
+            ASSERT_EQ(a == nullptr, b == nullptr) << s.position.x << "," << s.position.y << "," << s.position.z;
+            if (a) {
+              ASSERT_EQ(b->settled, a->settled);
+              ASSERT_EQ(b->cost, a->cost);
+            }
+            ASSERT_EQ(got.path(s), want.path(s));
+          }
+  };
+  std::size_t settled = 0, numbered = 0;
+  for (int round = 0; round < 8; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    // The MAV at the start, or elsewhere.
+    const VoxelKey mav{coord(-4, 4), coord(-4, 4), coord(-1, 1)};
+    const LatticeState a{round % 3 ? mav : VoxelKey{coord(-6, 6), coord(-6, 6), coord(-1, 1)},
+                         YawBin(static_cast<std::uint16_t>(rng() % lat.yaw_count()))};
+    const FreeSpace<VoxelMap> plain{m, volume, lat, true, mav}, cached{m, volume, lat, true, mav, &cache};
+    // Whole, bounded by a cost, and toward a second state within a budget.
+    const std::uint64_t bound = round % 2 ? excov::kUnreachable - 1 : 600;
+    excov::dijkstra(plain, a, bound, by_state);
+    excov::dijkstra(cached, a, bound, on_ids);
+    same(by_state, on_ids, "dijkstra");
+    excov::dijkstra(plain, a, bound, mixed);
+    same(by_state, mixed, "dijkstra by state, the mixed scratch");
+    excov::dijkstra(cached, a, bound, mixed);
+    same(by_state, mixed, "dijkstra on ids, the mixed scratch");
+    settled += by_state.settled_order().size();
+    for (const std::uint32_t i : on_ids.settled_order()) numbered += cache.find_id(on_ids.node(i).state) == i;
+    if (by_state.settled_order().size() > 1) {
+      const LatticeState b = by_state.node(by_state.settled_order()[by_state.settled_order().size() / 2]).state;
+      const std::uint64_t budget = by_state.cost(b) * 3 / 2;
+      excov::dijkstra_toward(plain, a, b, budget, by_state);
+      excov::dijkstra_toward(cached, a, b, budget, on_ids);
+      same(by_state, on_ids, "dijkstra_toward");
+      const std::uint64_t l = excov::astar(plain, a, b, by_state);
+      EXPECT_EQ(excov::astar(cached, a, b, on_ids), l);
+      EXPECT_EQ(on_ids.path(b), by_state.path(b));
+    }
+    // The map changes in a few places, any way, as the planner's scans do.
+    for (int k = 0; k < 60; ++k) {
+      const VoxelKey v{coord(area.min.x, area.max.x), coord(area.min.y, area.max.y), coord(area.min.z, area.max.z)};
+      const auto r = rng() % 20;
+      m.set_label(v, r < 17 ? Label::kFree : r < 19 ? Label::kOccupied : Label::kUnknown);
+    }
+    cache.invalidate(m.take_label_changes());
   }
+  EXPECT_GT(settled, 2000u) << "the searches go somewhere";
+  EXPECT_EQ(numbered, settled) << "the cached searches ran on the cache's ids";
 }
 
 // dijkstra_toward and backward_toward (the budget region's searches) against

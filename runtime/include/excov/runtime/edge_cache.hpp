@@ -19,7 +19,10 @@
 // (a search asks for all moves of a state at once: for_each_usable), and
 // listed per 16^3 block of its position, so an invalidation visits only the
 // entries near the changed boxes. Dropping an entry clears its bits; the
-// slot stays, so the memory is bounded by the states ever asked about.
+// slot stays, so the memory is bounded by the states ever asked about. An
+// entry's index is the state's id, and beside it the ids its moves lead
+// to: a search on ids (lattice_search.hpp) expands a state and reaches its
+// successors' nodes without a probe.
 #pragma once
 
 #include <algorithm>
@@ -45,6 +48,7 @@ class EdgeCache {
     for (std::size_t y = 0; y < lattice.yaw_count(); ++y) {
       const auto [first, last] = lattice.moves_from(YawBin(static_cast<std::uint16_t>(y)));
       if (last.value() - first.value() > 32) enabled_ = false;  // one bit per move in a 32-bit mask
+      stride_ = std::max(stride_, last.value() - first.value());
       KeyBox box{{0, 0, 0}, {0, 0, 0}};
       for (std::uint32_t p = first.value(); p < last.value(); ++p)
         for (const auto& v : lattice.swath(PrimitiveId(p))) {
@@ -63,7 +67,7 @@ class EdgeCache {
   bool usable(const Space& space, LatticeState s, PrimitiveId p) {
     if (bypass(space, s)) return space.usable_uncached(s, p);
     const std::uint32_t bit = 1u << (p.value() - lattice_->moves_from(s.yaw).first.value());
-    Entry& e = entry(s);
+    Entry& e = entries_[id_of(s)];
     if (!(e.known & bit)) {
       if (!e.known) ++live_;
       e.known |= bit;
@@ -82,16 +86,68 @@ class EdgeCache {
         if (space.usable_uncached(s, PrimitiveId(p))) f(PrimitiveId(p));
       return;
     }
+    for (std::uint32_t m = usable_moves(space, id_of(s)); m; m &= m - 1)
+      f(PrimitiveId(first.value() + static_cast<std::uint32_t>(std::countr_zero(m))));
+  }
+
+  // State ids. The cache numbers the states it is asked about, 0, 1, ...
+  // in order of first use, for its life (clear() forgets them), and keeps
+  // the ids of their successors: where a move leads is fixed by the
+  // lattice, whatever the map says. A search that runs on ids (forward
+  // searches given a cache, lattice_search.hpp) then finds a state's
+  // answers and its successors without a hash probe. Only when
+  // numbers_states() (every yaw has at most 32 moves).
+  static constexpr std::uint32_t kNoId = ~0u;
+  [[nodiscard]] bool numbers_states() const { return enabled_; }
+  // The id of s, numbered now if new.
+  std::uint32_t id_of(LatticeState s) {
+    if (2 * (entries_.size() + 1) > slots_.size()) grow();
+    const std::uint16_t tag = detail::slot_tag(s);
+    std::size_t i = slot_of(s);
+    for (; slots_[i].entry != kEmpty; i = (i + 1) & (slots_.size() - 1))
+      if (slots_[i].tag == tag && entries_[slots_[i].entry].state == s) return slots_[i].entry;
+    const auto id = static_cast<std::uint32_t>(entries_.size());
+    slots_[i] = {id, tag};
+    by_block_[detail::pack_block(block_of(s.position))].push_back(id);
+    entries_.push_back(Entry{s});
+    successors_.resize(successors_.size() + stride_, kNoId);
+    return id;
+  }
+  // The id of s, or kNoId when it has none.
+  [[nodiscard]] std::uint32_t find_id(LatticeState s) const {
+    if (slots_.empty()) return kNoId;
+    const std::uint16_t tag = detail::slot_tag(s);
+    for (std::size_t i = slot_of(s); slots_[i].entry != kEmpty; i = (i + 1) & (slots_.size() - 1))
+      if (slots_[i].tag == tag && entries_[slots_[i].entry].state == s) return slots_[i].entry;
+    return kNoId;
+  }
+  // The moves of state `id` that `space` may use, as a mask over its yaw's
+  // moves (bit k: moves_from(yaw).first + k), computed where not known.
+  template <class Space>
+  std::uint32_t usable_moves(const Space& space, std::uint32_t id) {
+    const LatticeState s = entries_[id].state;
+    if (bypass(space, s)) return uncached_moves(space, s);
+    const auto [first, last] = lattice_->moves_from(s.yaw);
     const std::uint32_t count = last.value() - first.value();
     const std::uint32_t all = count == 32 ? ~0u : (1u << count) - 1u;
-    Entry& e = entry(s);
+    Entry& e = entries_[id];
     if (e.known != all) {
       if (!e.known) ++live_;
       for (std::uint32_t i = 0; i < count; ++i)
         if (!(e.known >> i & 1u) && space.usable_uncached(s, PrimitiveId(first.value() + i))) e.usable |= 1u << i;
       e.known = all;
     }
-    for (std::uint32_t m = e.usable; m; m &= m - 1) f(PrimitiveId(first.value() + static_cast<std::uint32_t>(std::countr_zero(m))));
+    return e.usable;
+  }
+  // The id of the state move k of state `id` leads to (`to`, which the
+  // caller has computed: Lattice::apply), numbered now if new.
+  std::uint32_t successor(std::uint32_t id, std::uint32_t k, LatticeState to) {
+    const std::size_t at = std::size_t{id} * stride_ + k;
+    if (successors_[at] == kNoId) {
+      const std::uint32_t t = id_of(to);  // may grow successors_: index again
+      successors_[at] = t;
+    }
+    return successors_[at];
   }
 
   // The map's labels may have changed inside these boxes, any way.
@@ -107,6 +163,7 @@ class EdgeCache {
   void invalidate(const LabelChanges& c) { invalidate(c.left_free, c.freed); }
   void clear() {
     entries_.clear();
+    successors_.clear();
     slots_.clear();
     by_block_.clear();
     live_ = 0;
@@ -120,7 +177,8 @@ class EdgeCache {
     return n;
   }
   [[nodiscard]] std::size_t bytes() const {
-    std::size_t n = entries_.capacity() * sizeof(Entry) + slots_.capacity() * sizeof(Slot) +
+    std::size_t n = entries_.capacity() * sizeof(Entry) + successors_.capacity() * sizeof(std::uint32_t) +
+                    slots_.capacity() * sizeof(Slot) +
                     detail::hashed_bytes(by_block_, sizeof(std::uint64_t) + sizeof(std::vector<std::uint32_t>));
     for (const auto& [id, list] : by_block_) n += list.capacity() * sizeof(std::uint32_t);
     return n;
@@ -180,16 +238,15 @@ class EdgeCache {
   static VoxelKey block_of(VoxelKey k) { return {k.x >> kBlockShift, k.y >> kBlockShift, k.z >> kBlockShift}; }
   [[nodiscard]] std::size_t slot_of(LatticeState s) const { return detail::local_slot(s, slots_.size() - 1); }
 
-  // The entry of s, added (nothing known) if new.
-  Entry& entry(LatticeState s) {
-    if (2 * (entries_.size() + 1) > slots_.size()) grow();
-    const std::uint16_t tag = detail::slot_tag(s);
-    std::size_t i = slot_of(s);
-    for (; slots_[i].entry != kEmpty; i = (i + 1) & (slots_.size() - 1))
-      if (slots_[i].tag == tag && entries_[slots_[i].entry].state == s) return entries_[slots_[i].entry];
-    slots_[i] = {static_cast<std::uint32_t>(entries_.size()), tag};
-    by_block_[detail::pack_block(block_of(s.position))].push_back(slots_[i].entry);
-    return entries_.emplace_back(Entry{s});
+  // The mask usable_moves answers, from the map (the states near the
+  // exemption; at most 32 moves, as numbers_states() requires).
+  template <class Space>
+  [[nodiscard]] std::uint32_t uncached_moves(const Space& space, LatticeState s) const {
+    const auto [first, last] = lattice_->moves_from(s.yaw);
+    std::uint32_t mask = 0;
+    for (std::uint32_t p = first.value(); p < last.value(); ++p)
+      if (space.usable_uncached(s, PrimitiveId(p))) mask |= 1u << (p - first.value());
+    return mask;
   }
   void grow() {
     slots_.assign(std::max<std::size_t>(1u << 12, slots_.size() * 2), Slot{});
@@ -205,7 +262,9 @@ class EdgeCache {
   KeyBox reach_{};             // their hull over every yaw
   std::int32_t exempt_reach_ = 0;
   bool enabled_ = true;
-  std::vector<Entry> entries_;  // in order of first use; never removed
+  std::vector<Entry> entries_;  // by id: in order of first use; never removed
+  std::uint32_t stride_ = 0;    // the most moves of any yaw
+  std::vector<std::uint32_t> successors_;  // per id, stride_ of them: the ids its moves lead to, or kNoId
   std::vector<Slot> slots_;  // open addressing into entries_
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> by_block_;  // entries per block of their position
   std::size_t live_ = 0;  // entries with some bit known

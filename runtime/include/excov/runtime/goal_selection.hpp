@@ -348,7 +348,7 @@ GoalChoice select_coverage_goal_among(const FreeSpace<M>& space, const GoalOptio
                                       std::uint32_t min_faces, std::uint64_t seed, const SearchScratch& settled,
                                       QueryScratch& query_scratch) {
   GoalChoice best;
-  // Positions in the settle order (node indices are discovery order).
+  // Positions in the settle order (node indices are opaque).
   const std::vector<std::uint32_t>& order = settled.settled_order();
   std::vector<std::uint32_t> pool;
   for (std::uint32_t k = 0; k < order.size(); ++k) {

@@ -13,10 +13,14 @@
 //                   are never expanded (the budget region's ellipse)
 // Ties are broken by the state's key order, so every search is
 // deterministic. The caller owns the SearchScratch (like QueryScratch): after
-// it has grown to the size of a search, a search allocates nothing.
+// it has grown to the size of a search, a search allocates nothing. Given an
+// EdgeCache (FreeSpace::edges), the forward searches run on its state ids:
+// a state's moves and its successors come from the cache without a hash
+// probe, and the nodes are kept by id (the same states, costs and order).
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -37,6 +41,7 @@ struct SearchNode {
   std::uint32_t parent = kNoParent;  // node index
   PrimitiveId via{};                 // the primitive from parent to this state (to child, backward)
   bool settled = false;
+  std::uint16_t stamp = 0;  // the search of its scratch that wrote it, when kept by id (internal)
   static constexpr std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
 };
 
@@ -44,6 +49,12 @@ class SearchScratch {
  public:
   // The node of `s` in the last search, or nullptr when it was never reached.
   [[nodiscard]] const SearchNode* find(LatticeState s) const {
+    if (ids_) {
+      const std::uint32_t id = ids_->find_id(s);
+      if (id >= nodes_.size()) return nullptr;  // kNoId too
+      const SearchNode& n = nodes_[id];
+      return n.stamp == stamp_ && n.state == s ? &n : nullptr;
+    }
     if (slots_.empty()) return nullptr;
     const std::uint16_t tag = detail::slot_tag(s);
     for (std::size_t i = slot_of(s);; i = (i + 1) & (slots_.size() - 1)) {
@@ -66,7 +77,8 @@ class SearchScratch {
     if (!backward_) std::reverse(out.begin(), out.end());
     return out;
   }
-  // Settled nodes of the last search, in the order they were settled.
+  // Settled nodes of the last search, in the order they were settled (node
+  // indices: opaque, for node()).
   [[nodiscard]] const std::vector<std::uint32_t>& settled_order() const { return order_; }
   [[nodiscard]] const SearchNode& node(std::uint32_t i) const { return nodes_[i]; }
   [[nodiscard]] std::size_t expanded() const { return order_.size(); }
@@ -95,16 +107,32 @@ class SearchScratch {
   };
 
   [[nodiscard]] std::size_t slot_of(LatticeState s) const { return detail::local_slot(s, slots_.size() - 1); }
-  void reset(bool backward) {
+  // A search by state (ids == nullptr: nodes in order of discovery, found
+  // through slots_) or by the ids of `ids` (node index = id, a node is of
+  // this search when its stamp is).
+  void reset(bool backward, const EdgeCache* ids) {
     backward_ = backward;
-    nodes_.clear();
+    ids_ = ids;
+    if (!ids) nodes_.clear();
     heap_.clear();
     order_.clear();
     if (slots_.empty()) slots_.resize(1u << 12);
     if (++stamp_ == 0) {  // wrapped: clear the stamps once
       for (auto& s : slots_) s.stamp = 0;
+      for (auto& n : nodes_) n.stamp = 0;
       stamp_ = 1;
     }
+  }
+  // The node of the state with id `id` (which is s), created unreached if
+  // not of this search.
+  std::uint32_t node_of_id(std::uint32_t id, LatticeState s) {
+    if (id >= nodes_.size()) nodes_.resize(std::size_t{id} + 1);  // stamp 0: of no search
+    SearchNode& n = nodes_[id];
+    if (n.stamp != stamp_) {
+      n = SearchNode{s};
+      n.stamp = stamp_;
+    }
+    return id;
   }
   // The node of s, created unreached if new.
   std::uint32_t node_of(LatticeState s) {
@@ -135,6 +163,7 @@ class SearchScratch {
   std::vector<std::uint32_t> order_;
   std::uint16_t stamp_ = 0;
   bool backward_ = false;
+  const EdgeCache* ids_ = nullptr;  // the last search ran on its ids
 };
 
 // The one search loop behind dijkstra, backward and astar. `visit(node)`
@@ -146,7 +175,10 @@ class SearchScratch {
 template <OccupancyMap M, class Visit>
 void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::uint64_t max_cost, SearchScratch& sc,
             Visit&& visit, std::optional<LatticeState> goal, std::optional<LatticeState> toward) {
-  sc.reset(backward);
+  // Forward searches given a cache run on its ids (the same states, costs
+  // and order; edge_cache.hpp).
+  EdgeCache* const ids = !backward && space.edges && space.edges->numbers_states() ? space.edges : nullptr;
+  sc.reset(backward, ids);
   const Lattice& lat = space.lattice;
   if (!space.volume.contains(source.position) || source.yaw.value() >= lat.yaw_count()) return;
   const double vmax = lat.max_speed_um_per_ms(), s_um = lat.voxel_size_um();
@@ -158,7 +190,7 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
     return static_cast<std::uint64_t>(std::floor(std::sqrt(dx * dx + dy * dy + dz * dz) * s_um / vmax * (1 - 1e-12)));
   };
   auto h = [&](LatticeState s) -> std::uint64_t { return goal ? straight(s.position, goal->position) : 0; };
-  const std::uint32_t n0 = sc.node_of(source);
+  const std::uint32_t n0 = ids ? sc.node_of_id(ids->id_of(source), source) : sc.node_of(source);
   sc.nodes_[n0].cost = 0;
   sc.heap_.push_back({h(source), source, n0});
   while (!sc.heap_.empty()) {
@@ -173,9 +205,11 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
     const std::uint64_t cost = n.cost;
     if (!visit(static_cast<const SearchNode&>(n))) return;
     if (goal && s == *goal) return;
-    auto relax = [&](LatticeState t, PrimitiveId p, std::uint64_t c) {
-      if (c > max_cost || (toward && c + straight(t.position, toward->position) > max_cost)) return;
-      const std::uint32_t m = sc.node_of(t);  // may grow nodes_: no references held across it
+    auto pruned = [&](LatticeState t, std::uint64_t c) {
+      return c > max_cost || (toward && c + straight(t.position, toward->position) > max_cost);
+    };
+    // `m` is t's node (node_of or node_of_id may grow nodes_: no references held across them).
+    auto relax = [&](std::uint32_t m, LatticeState t, PrimitiveId p, std::uint64_t c) {
       SearchNode& tn = sc.nodes_[m];
       if (tn.settled || c >= tn.cost) return;
       tn.cost = c;
@@ -184,12 +218,26 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
       sc.heap_.push_back({c + h(t), t, m});
       std::push_heap(sc.heap_.begin(), sc.heap_.end());
     };
-    if (!backward) {
-      space.for_each_usable(s, [&](PrimitiveId p) { relax(lat.apply(s, p), p, cost + lat.primitive(p).cost_ms); });
+    if (ids) {
+      const std::uint32_t first = lat.moves_from(s.yaw).first.value();
+      for (std::uint32_t mask = ids->usable_moves(space, top.node); mask; mask &= mask - 1) {
+        const auto k = static_cast<std::uint32_t>(std::countr_zero(mask));
+        const PrimitiveId p(first + k);
+        const LatticeState t = lat.apply(s, p);
+        const std::uint64_t c = cost + lat.primitive(p).cost_ms;
+        if (!pruned(t, c)) relax(sc.node_of_id(ids->successor(top.node, k, t), t), t, p, c);
+      }
+    } else if (!backward) {
+      space.for_each_usable(s, [&](PrimitiveId p) {
+        const LatticeState t = lat.apply(s, p);
+        const std::uint64_t c = cost + lat.primitive(p).cost_ms;
+        if (!pruned(t, c)) relax(sc.node_of(t), t, p, c);
+      });
     } else {
       for (const PrimitiveId p : lat.moves_into(s.yaw)) {
         const LatticeState from = lat.unapply(s, p);
-        if (space.volume.contains(from.position) && space.usable(from, p)) relax(from, p, cost + lat.primitive(p).cost_ms);
+        const std::uint64_t c = cost + lat.primitive(p).cost_ms;
+        if (space.volume.contains(from.position) && space.usable(from, p) && !pruned(from, c)) relax(sc.node_of(from), from, p, c);
       }
     }
   }
