@@ -3,6 +3,7 @@
 // disassembles it to make sure.
 #include "excov/runtime/detail/query_core.hpp"
 
+#include <bit>
 #include <cstring>
 
 namespace excov::detail {
@@ -11,46 +12,51 @@ namespace {
 constexpr std::uint8_t kLabelMask = 3, kOccupied = 2, kUnknown = 0;
 
 inline bool occupied(std::uint8_t c) { return (c & kLabelMask) == kOccupied; }
+constexpr std::uint64_t k01 = 0x0101010101010101ull, k7f = 0x7F7F7F7F7F7F7F7Full, k80 = 0x8080808080808080ull;
 
-// Inline SWAR popcount: baseline x86-64 has no POPCNT, and the libgcc
-// fallback is a call per word.
-inline unsigned popcount64(std::uint64_t x) {
-  x = x - ((x >> 1) & 0x5555555555555555ull);
-  x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
-  x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0Full;
-  return static_cast<unsigned>((x * 0x0101010101010101ull) >> 56);
+// Eight bytes as one word, byte i of memory at bits 8i (whatever the host's order).
+inline unsigned byte_shift(unsigned i) { return std::endian::native == std::endian::little ? 8 * i : 8 * (7 - i); }
+// Bit 8i set where byte i of x is zero (SWAR: no SIMD registers in this
+// file): a byte of t has its high bit clear exactly when the byte of x is 0.
+inline std::uint64_t zero_bytes(std::uint64_t x) { return (~(((x & k7f) + k7f) | x) & k80) >> 7; }
+// Bit 8i set where byte i is a state labelled occupied (bits 1-2 = 2: bit 2
+// set, bit 1 clear), occluders included.
+inline std::uint64_t occupied_bytes(std::uint64_t x) { return (x >> 2) & ~(x >> 1) & k01; }
+// The byte index of the lowest (highest) set bit of such a mask, in memory order.
+inline unsigned first_byte(std::uint64_t m) {
+  return std::endian::native == std::endian::little ? static_cast<unsigned>(std::countr_zero(m)) / 8
+                                                    : 7 - static_cast<unsigned>(std::countl_zero(m)) / 8;
 }
-}  // namespace
+inline unsigned last_byte(std::uint64_t m) {
+  return std::endian::native == std::endian::little ? 7 - static_cast<unsigned>(std::countl_zero(m)) / 8
+                                                    : static_cast<unsigned>(std::countr_zero(m)) / 8;
+}
+inline std::uint64_t byte_bit(unsigned i) { return std::uint64_t{1} << byte_shift(i); }
 
-namespace {
-// Zero bytes of state[0, n), eight at a time (SWAR: no SIMD registers in
-// this file): a byte of t has its high bit clear exactly when the byte of x is zero.
-std::uint32_t count_zero_bytes(const std::uint8_t* state, std::uint32_t n) {
-  std::uint32_t zeros = 0, v = 0;
-  constexpr std::uint64_t k7f = 0x7F7F7F7F7F7F7F7Full, k80 = 0x8080808080808080ull;
-  for (; v + 8 <= n; v += 8) {
-    std::uint64_t x;
-    std::memcpy(&x, state + v, 8);
-    const std::uint64_t t = ((x & k7f) + k7f) | x;
-    zeros += popcount64(~t & k80);
+// Sums of 0/1 bytes, eight lanes in a word, without a popcount per word
+// (baseline x86-64 has no POPCNT, and the libgcc fallback is a call).
+class LaneSum {
+ public:
+  void add(std::uint64_t ones) {
+    acc_ += ones;
+    if (++words_ == 255) flush();  // a lane holds at most 255
   }
-  for (; v < n; ++v) zeros += state[v] == 0;
-  return zeros;
-}
-
-// Bytes of state[0, n) labelled occupied (bits 1-2 = 2: bit 2 set, bit 1
-// clear), occluders included, eight at a time.
-std::uint32_t count_occupied(const std::uint8_t* state, std::uint32_t n) {
-  std::uint32_t count = 0, v = 0;
-  constexpr std::uint64_t k01 = 0x0101010101010101ull;
-  for (; v + 8 <= n; v += 8) {
-    std::uint64_t x;
-    std::memcpy(&x, state + v, 8);
-    count += popcount64((x >> 2) & ~(x >> 1) & k01);
+  std::uint32_t total() {
+    flush();
+    return total_;
   }
-  for (; v < n; ++v) count += occupied(state[v] >> 1);
-  return count;
-}
+
+ private:
+  void flush() {
+    const std::uint64_t pairs = (acc_ & 0x00FF00FF00FF00FFull) + (acc_ >> 8 & 0x00FF00FF00FF00FFull);
+    total_ += static_cast<std::uint32_t>((pairs * 0x0001000100010001ull) >> 48);
+    acc_ = 0;
+    words_ = 0;
+  }
+  std::uint64_t acc_ = 0;
+  unsigned words_ = 0;
+  std::uint32_t total_ = 0;
+};
 }  // namespace
 
 std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state, std::uint32_t floor,
@@ -58,6 +64,7 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
   const auto& f = *yaw.frustum;
   const std::uint32_t n = static_cast<std::uint32_t>(f.voxels.records.size());
   const std::uint32_t* idx = yaw.dense_index.data();
+  const std::uint8_t* init = yaw.initial_state.data();
   const format::VoxelRecord* vox = f.voxels.records.data();
   const std::uint32_t* occ = f.occlusion.records.data();
   const std::uint32_t* hider_end = yaw.hiders_end.data();
@@ -66,42 +73,77 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
   // counted); a voxel counts exactly when its state is 0 (unknown, label 0).
   // Only occupied voxels occlude (the map is mostly free and unknown), and
   // the 20-byte voxel records are read for occupied voxels only.
-  std::memcpy(state, yaw.initial_state.data(), n);
-  // The labels: a voxel counts exactly when its state is then 0.
-  for (std::uint32_t v = 0; v < n; ++v) state[v] = static_cast<std::uint8_t>(state[v] | ((cells[idx[v]] & kLabelMask) << 1));
-  std::uint32_t gain = count_zero_bytes(state, n);
+  // One pass, eight voxels a word: the initial states with the labels over
+  // them, and the counted unknown and the occupied voxels among them.
+  const std::uint32_t words = n / 8;
+  LaneSum unknown, occupied_count;
+  for (std::uint32_t w = 0; w < words; ++w) {
+    const std::uint32_t v = 8 * w;
+    std::uint64_t x;
+    std::memcpy(&x, init + v, 8);
+    for (unsigned i = 0; i < 8; ++i) x |= std::uint64_t(cells[idx[v + i]] & kLabelMask) << (byte_shift(i) + 1);
+    std::memcpy(state + v, &x, 8);
+    unknown.add(zero_bytes(x));
+    occupied_count.add(occupied_bytes(x));
+  }
+  std::uint32_t gain = unknown.total(), occupied_voxels = occupied_count.total();
+  for (std::uint32_t v = 8 * words; v < n; ++v) {
+    state[v] = static_cast<std::uint8_t>(init[v] | ((cells[idx[v]] & kLabelMask) << 1));
+    gain += state[v] == 0;
+    occupied_voxels += occupied(state[v] >> 1);
+  }
   if (gain <= floor || gain == 0) return gain;
   // The lists either pass would read, estimated by the voxels that read
   // them (a list has pairs / voxels entries on average either way): the
   // counted unknown voxels backward, the occupied ones forward.
-  const bool backward = pass == OcclusionPass::kBackward || (pass == OcclusionPass::kCheaper && gain < count_occupied(state, n));
+  const bool backward = pass == OcclusionPass::kBackward || (pass == OcclusionPass::kCheaper && gain < occupied_voxels);
   if (backward) {
     // Each counted unknown u, farthest first (the likeliest hidden), is
     // uncounted when a hider is occupied; hiders nearest u first (the
     // surface just in front of it, for the inside of a wall). The count only
     // falls, so once it is at most `floor` it bounds the answer.
-    for (std::uint32_t u = n; u-- > 0 && gain > floor;) {
-      if (state[u] != 0) continue;
+    const auto hidden = [&](std::uint32_t u) {
       const std::uint32_t begin = yaw.hiders_begin(u);
       for (std::uint32_t k = hider_end[u]; k-- > begin;)
-        if (occupied(state[hiders[k]] >> 1)) {
-          --gain;
-          break;
-        }
+        if (occupied(state[hiders[k]] >> 1)) return true;
+      return false;
+    };
+    for (std::uint32_t u = n; u-- > 8 * words && gain > floor;)
+      if (state[u] == 0) gain -= hidden(u);
+    // The rest a word at a time: most voxels are known, most words hold no unknown one.
+    for (std::uint32_t w = words; w-- > 0 && gain > floor;) {
+      std::uint64_t x;
+      std::memcpy(&x, state + 8 * w, 8);
+      for (std::uint64_t z = zero_bytes(x); z && gain > floor;) {
+        const unsigned i = last_byte(z);
+        z &= ~byte_bit(i);
+        gain -= hidden(8 * w + i);
+      }
     }
     return gain;
   }
   // Forward: each occupied voxel, nearest first, marks O(v), uncounting
-  // what it hides.
-  for (std::uint32_t v = 0; v < n && gain > floor; ++v) {
-    if (!occupied(state[v] >> 1)) continue;
+  // what it hides. Its own state never changes (only unknown ones are
+  // marked), so the occupied voxels of a word can be taken at once.
+  const auto mark = [&](std::uint32_t v) {
     const std::uint32_t end = vox[v].occluded_end;
     for (std::uint32_t k = f.occluded_begin(v); k < end; ++k) {
       std::uint8_t& h = state[occ[k]];
       gain -= h == 0;
       h |= 1u;
     }
+  };
+  for (std::uint32_t w = 0; w < words && gain > floor; ++w) {
+    std::uint64_t x;
+    std::memcpy(&x, state + 8 * w, 8);
+    for (std::uint64_t o = occupied_bytes(x); o && gain > floor;) {
+      const unsigned i = first_byte(o);
+      o &= ~byte_bit(i);
+      mark(8 * w + i);
+    }
   }
+  for (std::uint32_t v = 8 * words; v < n && gain > floor; ++v)
+    if (occupied(state[v] >> 1)) mark(v);
   return gain;
 }
 
