@@ -517,3 +517,72 @@ TEST(EdgeCache, AgreesWithTheSwathCheckAcrossMapChanges) {
   EXPECT_LT(usable, checked) << "and some not";
   EXPECT_GT(cache.size(), 0u);
 }
+
+// Per move, not per state: a change forgets the answers of the moves whose
+// swath's box meets a changed box (all of them where a voxel left free, the
+// unusable ones where one became free) and keeps the other moves of the
+// same state. Each trial caches every move of one state, changes one voxel
+// near it, and counts the moves the cache still knows against that rule
+// worked out here from the swaths; and against the rule by the box of all
+// the yaw's swaths, which forgets more.
+TEST(EdgeCache, AChangeForgetsOnlyTheMovesWhoseSwathBoxMeetsIt) {
+  const auto& lat = fx().lattice;
+  std::mt19937 rng(17);
+  const KeyBox area{{-20, -20, -6}, {20, 20, 6}}, volume{{-16, -16, -3}, {16, 16, 3}};
+  auto coord = [&](int lo, int hi) { return lo + static_cast<int>(rng() % static_cast<unsigned>(hi - lo + 1)); };
+  auto box_of = [&](LatticeState s, excov::PrimitiveId p) {
+    KeyBox b{s.position, s.position};
+    for (const auto& v : lat.swath(p)) b = b.hull(s.position + VoxelKey{v.dx, v.dy, v.dz});
+    return b;
+  };
+  std::size_t trials = 0, kept_by_move = 0, kept_by_yaw = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    excov::VoxelMap m(fx().tables.voxel_size_um());
+    for (int z = area.min.z; z <= area.max.z; ++z)
+      for (int y = area.min.y; y <= area.max.y; ++y)
+        for (int x = area.min.x; x <= area.max.x; ++x)
+          m.set_label({x, y, z}, rng() % 100 < 95 ? excov::Label::kFree : excov::Label::kOccupied);
+    const LatticeState s{{coord(-6, 6), coord(-6, 6), coord(-1, 1)}, YawBin(static_cast<std::uint16_t>(rng() % lat.yaw_count()))};
+    const excov::FreeSpace<excov::VoxelMap> space{m, volume, lat, false, {}, nullptr};
+    EdgeCache cache(lat);
+    const excov::FreeSpace<excov::VoxelMap> cached{m, volume, lat, false, {}, &cache};
+    cached.for_each_usable(s, [](excov::PrimitiveId) {});
+    const auto [first, last] = lat.moves_from(s.yaw);
+    ASSERT_EQ(cache.known_moves(), last.value() - first.value());
+    std::vector<bool> was_usable;
+    for (std::uint32_t p = first.value(); p < last.value(); ++p) was_usable.push_back(space.usable(s, excov::PrimitiveId(p)));
+    (void)m.take_label_changes();
+    // One voxel near s: freed (odd trials) or made occupied where it was free.
+    const VoxelKey v = s.position + VoxelKey{coord(-6, 6), coord(-6, 6), coord(-3, 3)};
+    const bool freeing = trial % 2 == 1;
+    if (freeing == (m.label(v) == excov::Label::kFree)) continue;
+    m.set_label(v, freeing ? excov::Label::kFree : excov::Label::kOccupied);
+    const excov::LabelChanges c = m.take_label_changes();
+    const std::vector<KeyBox>& boxes = freeing ? c.freed : c.left_free;
+    ASSERT_FALSE(boxes.empty());
+    cache.invalidate(c);
+    KeyBox yaw_box = box_of(s, first);
+    for (std::uint32_t p = first.value(); p < last.value(); ++p) yaw_box = yaw_box.hull(box_of(s, excov::PrimitiveId(p)));
+    std::size_t want = 0, by_yaw = 0;
+    for (std::uint32_t p = first.value(); p < last.value(); ++p) {
+      const bool may_forget = !freeing || !was_usable[p - first.value()];
+      bool meets = false, meets_yaw = false;
+      for (const KeyBox& b : boxes) {
+        meets = meets || box_of(s, excov::PrimitiveId(p)).meets(b);
+        meets_yaw = meets_yaw || yaw_box.meets(b);
+      }
+      want += !(may_forget && meets);
+      by_yaw += !(may_forget && meets_yaw);
+    }
+    ASSERT_EQ(cache.known_moves(), want) << "trial " << trial;
+    // And what it keeps is right.
+    for (std::uint32_t p = first.value(); p < last.value(); ++p)
+      ASSERT_EQ(cached.usable(s, excov::PrimitiveId(p)), space.usable(s, excov::PrimitiveId(p))) << "trial " << trial;
+    ++trials;
+    kept_by_move += want;
+    kept_by_yaw += by_yaw;
+  }
+  std::printf("%zu trials: %zu moves kept, %zu by the yaw's box\n", trials, kept_by_move, kept_by_yaw);
+  EXPECT_GT(trials, 100u);
+  EXPECT_GT(kept_by_move, kept_by_yaw) << "the per-move rule keeps moves the yaw's box would forget";
+}

@@ -2,12 +2,12 @@
 // depends only on the map's labels in its swath (and on the flight volume,
 // fixed per planner), so a search late in an exploration, which settles
 // most of the known free space, would otherwise check the same swaths voxel
-// by voxel every replan. Like GainCache, entries are dropped where the map's
-// labels changed, but by what changed: near a free voxel that stopped
-// being free every answer goes; near a voxel that became free (a 4^3 cell
-// of it: most of a scan frees a few voxels of many blocks) only the
-// unusable moves are checked again; any other change (unknown becomes
-// occupied) changes no answer. The body
+// by voxel every replan. Like GainCache, answers are dropped where the map's
+// labels changed (the moves whose swath's box meets a changed box), but by
+// what changed: near a free voxel that stopped being free every answer
+// goes; near a voxel that became free (a 4^3 cell of it: most of a scan
+// frees a few voxels of many blocks) only the unusable moves are checked
+// again; any other change (unknown becomes occupied) changes no answer. The body
 // exemption at the MAV's position (FreeSpace) is never cached: states near
 // it are checked afresh. The planners set it only when it changes an answer
 // (body_needs_exemption), which is rare: the MAV stands in known free space.
@@ -42,6 +42,7 @@ namespace excov {
 class EdgeCache {
  public:
   explicit EdgeCache(const Lattice& lattice) : lattice_(&lattice), boxes_(lattice.yaw_count()) {
+    move_boxes_.resize(lattice.tables().view().primitives().size());
     std::int32_t body = 0;
     for (const auto& b : lattice.body()) body = std::max({body, std::abs(int{b.dx}), std::abs(int{b.dy}), std::abs(int{b.dz})});
     std::int32_t swath = 0;
@@ -50,11 +51,15 @@ class EdgeCache {
       if (last.value() - first.value() > 32) enabled_ = false;  // one bit per move in a 32-bit mask
       stride_ = std::max(stride_, last.value() - first.value());
       KeyBox box{{0, 0, 0}, {0, 0, 0}};
-      for (std::uint32_t p = first.value(); p < last.value(); ++p)
+      for (std::uint32_t p = first.value(); p < last.value(); ++p) {
+        KeyBox move{{0, 0, 0}, {0, 0, 0}};
         for (const auto& v : lattice.swath(PrimitiveId(p))) {
-          box = box.hull(VoxelKey{v.dx, v.dy, v.dz});
+          move = move.hull(VoxelKey{v.dx, v.dy, v.dz});
           swath = std::max({swath, std::abs(int{v.dx}), std::abs(int{v.dy}), std::abs(int{v.dz})});
         }
+        move_boxes_[p] = move;
+        box = box.hull(move);
+      }
       boxes_[y] = box;
       reach_ = y == 0 ? box : reach_.hull(box);
     }
@@ -67,13 +72,13 @@ class EdgeCache {
   bool usable(const Space& space, LatticeState s, PrimitiveId p) {
     if (bypass(space, s)) return space.usable_uncached(s, p);
     const std::uint32_t bit = 1u << (p.value() - lattice_->moves_from(s.yaw).first.value());
-    Entry& e = entries_[id_of(s)];
-    if (!(e.known & bit)) {
-      if (!e.known) ++live_;
-      e.known |= bit;
-      if (space.usable_uncached(s, p)) e.usable |= bit;
+    std::uint32_t* r = row(id_of(s));
+    if (!(r[kKnown] & bit)) {
+      if (!r[kKnown]) ++live_;
+      r[kKnown] |= bit;
+      if (space.usable_uncached(s, p)) r[kUsable] |= bit;
     }
-    return (e.usable & bit) != 0;
+    return (r[kUsable] & bit) != 0;
   }
 
   // f(p) for each move p from s that `space` may use, in id order: what
@@ -101,16 +106,17 @@ class EdgeCache {
   [[nodiscard]] bool numbers_states() const { return enabled_; }
   // The id of s, numbered now if new.
   std::uint32_t id_of(LatticeState s) {
-    if (2 * (entries_.size() + 1) > slots_.size()) grow();
+    if (2 * (states_.size() + 1) > slots_.size()) grow();
     const std::uint16_t tag = detail::slot_tag(s);
     std::size_t i = slot_of(s);
     for (; slots_[i].entry != kEmpty; i = (i + 1) & (slots_.size() - 1))
-      if (slots_[i].tag == tag && entries_[slots_[i].entry].state == s) return slots_[i].entry;
-    const auto id = static_cast<std::uint32_t>(entries_.size());
+      if (slots_[i].tag == tag && states_[slots_[i].entry] == s) return slots_[i].entry;
+    const auto id = static_cast<std::uint32_t>(states_.size());
     slots_[i] = {id, tag};
     by_block_[detail::pack_block(block_of(s.position))].push_back(id);
-    entries_.push_back(Entry{s});
-    successors_.resize(successors_.size() + stride_, kNoId);
+    states_.push_back(s);
+    rows_.resize(rows_.size() + kSuccessors + stride_, kNoId);
+    rows_[std::size_t{id} * row_words() + kKnown] = rows_[std::size_t{id} * row_words() + kUsable] = 0;
     return id;
   }
   // The id of s, or kNoId when it has none.
@@ -118,36 +124,36 @@ class EdgeCache {
     if (slots_.empty()) return kNoId;
     const std::uint16_t tag = detail::slot_tag(s);
     for (std::size_t i = slot_of(s); slots_[i].entry != kEmpty; i = (i + 1) & (slots_.size() - 1))
-      if (slots_[i].tag == tag && entries_[slots_[i].entry].state == s) return slots_[i].entry;
+      if (slots_[i].tag == tag && states_[slots_[i].entry] == s) return slots_[i].entry;
     return kNoId;
   }
   // The moves of state `id` that `space` may use, as a mask over its yaw's
   // moves (bit k: moves_from(yaw).first + k), computed where not known.
   template <class Space>
   std::uint32_t usable_moves(const Space& space, std::uint32_t id) {
-    const LatticeState s = entries_[id].state;
+    const LatticeState s = states_[id];
     if (bypass(space, s)) return uncached_moves(space, s);
     const auto [first, last] = lattice_->moves_from(s.yaw);
     const std::uint32_t count = last.value() - first.value();
     const std::uint32_t all = count == 32 ? ~0u : (1u << count) - 1u;
-    Entry& e = entries_[id];
-    if (e.known != all) {
-      if (!e.known) ++live_;
+    std::uint32_t* r = row(id);
+    if (r[kKnown] != all) {
+      if (!r[kKnown]) ++live_;
       for (std::uint32_t i = 0; i < count; ++i)
-        if (!(e.known >> i & 1u) && space.usable_uncached(s, PrimitiveId(first.value() + i))) e.usable |= 1u << i;
-      e.known = all;
+        if (!(r[kKnown] >> i & 1u) && space.usable_uncached(s, PrimitiveId(first.value() + i))) r[kUsable] |= 1u << i;
+      r[kKnown] = all;
     }
-    return e.usable;
+    return r[kUsable];
   }
   // The id of the state move k of state `id` leads to (`to`, which the
   // caller has computed: Lattice::apply), numbered now if new.
   std::uint32_t successor(std::uint32_t id, std::uint32_t k, LatticeState to) {
-    const std::size_t at = std::size_t{id} * stride_ + k;
-    if (successors_[at] == kNoId) {
-      const std::uint32_t t = id_of(to);  // may grow successors_: index again
-      successors_[at] = t;
+    const std::size_t at = std::size_t{id} * row_words() + kSuccessors + k;
+    if (rows_[at] == kNoId) {
+      const std::uint32_t t = id_of(to);  // may grow rows_: index again
+      rows_[at] = t;
     }
-    return successors_[at];
+    return rows_[at];
   }
 
   // The map's labels may have changed inside these boxes, any way.
@@ -162,8 +168,8 @@ class EdgeCache {
   }
   void invalidate(const LabelChanges& c) { invalidate(c.left_free, c.freed); }
   void clear() {
-    entries_.clear();
-    successors_.clear();
+    states_.clear();
+    rows_.clear();
     slots_.clear();
     by_block_.clear();
     live_ = 0;
@@ -173,11 +179,11 @@ class EdgeCache {
   [[nodiscard]] std::size_t size() const { return live_; }
   [[nodiscard]] std::size_t known_moves() const {
     std::size_t n = 0;
-    for (const Entry& e : entries_) n += static_cast<std::size_t>(std::popcount(e.known));
+    for (std::size_t i = 0; i < states_.size(); ++i) n += static_cast<std::size_t>(std::popcount(rows_[i * row_words() + kKnown]));
     return n;
   }
   [[nodiscard]] std::size_t bytes() const {
-    std::size_t n = entries_.capacity() * sizeof(Entry) + successors_.capacity() * sizeof(std::uint32_t) +
+    std::size_t n = states_.capacity() * sizeof(LatticeState) + rows_.capacity() * sizeof(std::uint32_t) +
                     slots_.capacity() * sizeof(Slot) +
                     detail::hashed_bytes(by_block_, sizeof(std::uint64_t) + sizeof(std::vector<std::uint32_t>));
     for (const auto& [id, list] : by_block_) n += list.capacity() * sizeof(std::uint32_t);
@@ -185,8 +191,9 @@ class EdgeCache {
   }
 
  private:
-  // Forgets what the entries whose swath box meets a changed box know:
-  // everything, or with `keep_usable` only their unusable moves.
+  // Forgets what the entries know of the moves whose swath box meets a
+  // changed box: everything, or with `keep_usable` only the unusable ones.
+  // (A move's answer depends only on the labels in its swath.)
   void drop(std::span<const KeyBox> changed, bool keep_usable) {
     for (const KeyBox& c : changed) {
       // A state's swath box meets c only when its position lies here.
@@ -195,13 +202,22 @@ class EdgeCache {
       const std::uint64_t n = std::uint64_t(hi.x - lo.x + 1) * std::uint64_t(hi.y - lo.y + 1) * std::uint64_t(hi.z - lo.z + 1);
       auto drop_meeting = [&](const std::vector<std::uint32_t>& list) {
         for (const std::uint32_t i : list) {
-          Entry& e = entries_[i];
-          if (!e.known) continue;
-          const KeyBox& b = boxes_[e.state.yaw.value()];
-          if (!KeyBox{e.state.position + b.min, e.state.position + b.max}.meets(c)) continue;
-          e.known = keep_usable ? e.usable : 0;
-          e.usable = e.known;
-          if (!e.known) --live_;
+          std::uint32_t* r = row(i);
+          if (!r[kKnown]) continue;
+          const LatticeState s = states_[i];
+          const KeyBox& b = boxes_[s.yaw.value()];
+          if (!KeyBox{s.position + b.min, s.position + b.max}.meets(c)) continue;
+          const std::uint32_t first = lattice_->moves_from(s.yaw).first.value();
+          std::uint32_t hit = 0;
+          for (std::uint32_t m = r[kKnown]; m; m &= m - 1) {
+            const auto k = static_cast<std::uint32_t>(std::countr_zero(m));
+            const KeyBox& mb = move_boxes_[first + k];
+            hit |= std::uint32_t{KeyBox{s.position + mb.min, s.position + mb.max}.meets(c)} << k;
+          }
+          if (keep_usable) hit &= ~r[kUsable];
+          r[kKnown] &= ~hit;
+          r[kUsable] &= ~hit;
+          if (hit && !r[kKnown]) --live_;
         }
       };
       if (n > by_block_.size()) {  // a large region: walk the stored blocks instead
@@ -217,14 +233,14 @@ class EdgeCache {
     }
   }
 
-  struct Entry {
-    LatticeState state;
-    std::uint32_t known = 0, usable = 0;  // per move of the state's yaw
-  };
+  // A state's row: what a search reads of it, in one or two cache lines.
+  static constexpr std::size_t kKnown = 0, kUsable = 1, kSuccessors = 2;  // bits per move of its yaw; then successor ids
+  [[nodiscard]] std::size_t row_words() const { return kSuccessors + stride_; }
+  std::uint32_t* row(std::uint32_t id) { return rows_.data() + std::size_t{id} * row_words(); }
   static constexpr std::uint32_t kEmpty = ~0u;
   struct Slot {
-    std::uint32_t entry = kEmpty;
-    std::uint16_t tag = 0;  // detail::slot_tag of entries_[entry].state
+    std::uint32_t entry = kEmpty;  // an id
+    std::uint16_t tag = 0;  // detail::slot_tag of states_[entry]
   };
   static constexpr std::int32_t kBlockShift = 4;  // 16^3 voxels a block
 
@@ -250,22 +266,24 @@ class EdgeCache {
   }
   void grow() {
     slots_.assign(std::max<std::size_t>(1u << 12, slots_.size() * 2), Slot{});
-    for (std::uint32_t n = 0; n < entries_.size(); ++n) {
-      std::size_t i = slot_of(entries_[n].state);
+    for (std::uint32_t n = 0; n < states_.size(); ++n) {
+      std::size_t i = slot_of(states_[n]);
       while (slots_[i].entry != kEmpty) i = (i + 1) & (slots_.size() - 1);
-      slots_[i] = {n, detail::slot_tag(entries_[n].state)};
+      slots_[i] = {n, detail::slot_tag(states_[n])};
     }
   }
 
   const Lattice* lattice_;
   std::vector<KeyBox> boxes_;  // per yaw: the box of its moves' swath offsets
+  std::vector<KeyBox> move_boxes_;  // per move: the box of its swath offsets
   KeyBox reach_{};             // their hull over every yaw
   std::int32_t exempt_reach_ = 0;
   bool enabled_ = true;
-  std::vector<Entry> entries_;  // by id: in order of first use; never removed
-  std::uint32_t stride_ = 0;    // the most moves of any yaw
-  std::vector<std::uint32_t> successors_;  // per id, stride_ of them: the ids its moves lead to, or kNoId
-  std::vector<Slot> slots_;  // open addressing into entries_
+  std::uint32_t stride_ = 0;  // the most moves of any yaw
+  // By id, in order of first use; never removed.
+  std::vector<LatticeState> states_;
+  std::vector<std::uint32_t> rows_;  // row_words() per id: known, usable, then the ids its moves lead to (or kNoId)
+  std::vector<Slot> slots_;  // open addressing into the ids
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> by_block_;  // entries per block of their position
   std::size_t live_ = 0;  // entries with some bit known
 };
