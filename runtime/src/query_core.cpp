@@ -57,6 +57,14 @@ class LaneSum {
   unsigned words_ = 0;
   std::uint32_t total_ = 0;
 };
+// Whether a voxel of hiders[begin, end) is occupied, nearest the hidden
+// voxel (last) first.
+template <class Index>
+bool any_occupied(const std::uint8_t* state, const Index* hiders, std::uint32_t begin, std::uint32_t end) {
+  for (std::uint32_t k = end; k-- > begin;)
+    if (occupied(state[hiders[k]] >> 1)) return true;
+  return false;
+}
 }  // namespace
 
 std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cells, std::uint8_t* state, std::uint32_t floor,
@@ -68,7 +76,6 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
   const format::VoxelRecord* vox = f.voxels.records.data();
   const std::uint32_t* occ = f.occlusion.records.data();
   const std::uint32_t* hider_end = yaw.hiders_end.data();
-  const std::uint32_t* hiders = yaw.hiders.data();
   // state[v]: bit 0 occluded, bits 1-2 label, bit 3 an occluder (never
   // counted); a voxel counts exactly when its state is 0 (unknown, label 0).
   // Only occupied voxels occlude (the map is mostly free and unknown), and
@@ -103,10 +110,9 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
     // surface just in front of it, for the inside of a wall). The count only
     // falls, so once it is at most `floor` it bounds the answer.
     const auto hidden = [&](std::uint32_t u) {
-      const std::uint32_t begin = yaw.hiders_begin(u);
-      for (std::uint32_t k = hider_end[u]; k-- > begin;)
-        if (occupied(state[hiders[k]] >> 1)) return true;
-      return false;
+      const std::uint32_t begin = yaw.hiders_begin(u), end = hider_end[u];
+      return yaw.hiders16.empty() ? any_occupied(state, yaw.hiders.data(), begin, end)
+                                  : any_occupied(state, yaw.hiders16.data(), begin, end);
     };
     for (std::uint32_t u = n; u-- > 8 * words && gain > floor;)
       if (state[u] == 0) gain -= hidden(u);

@@ -40,6 +40,11 @@ Result<Tables> Tables::finish(Tables t, std::span<const std::byte> bytes, const 
     for (std::size_t u = 1; u < n; ++u) next[u] = end[u - 1];
     for (std::uint32_t v = 0; v < n; ++v)
       for (const auto u : f.occluded_by(v)) hiders[next[u]++] = v;
+    auto& narrow = t.hiders16_.emplace_back();
+    if (o.narrow_hiders && n <= std::size_t{std::numeric_limits<std::uint16_t>::max()} + 1) {
+      narrow.assign(hiders.begin(), hiders.end());  // every index < n
+      std::vector<std::uint32_t>().swap(hiders);
+    }
   }
   for (const auto& y : t.view_.yaws()) {
     YawFrame fr{};
@@ -74,6 +79,7 @@ Result<Tables> Tables::finish(Tables t, std::span<const std::byte> bytes, const 
     t.frames_[i].initial_state = t.initial_state_[f];
     t.frames_[i].hiders_end = t.hiders_end_[f];
     t.frames_[i].hiders = t.hiders_[f];
+    t.frames_[i].hiders16 = t.hiders16_[f];
   }
   return t;
 }
@@ -84,6 +90,7 @@ std::size_t Tables::derived_bytes() const {
   for (const auto& v : initial_state_) n += v.capacity();
   for (const auto& v : hiders_end_) n += v.capacity() * sizeof(std::uint32_t);
   for (const auto& v : hiders_) n += v.capacity() * sizeof(std::uint32_t);
+  for (const auto& v : hiders16_) n += v.capacity() * sizeof(std::uint16_t);
   return n;
 }
 

@@ -40,6 +40,9 @@ constexpr int kW = 64, kH = 48, kP = 4;
 struct Fixture {
   excov::test::BuiltTable built = excov::test::build(excov::test::tiny_config());
   excov::Tables tables = std::move(excov::Tables::from_memory(built.bytes(), "tiny").value());
+  // The same file with 32-bit hider lists (what a frustum of more than
+  // 65,536 voxels gets).
+  excov::Tables wide = std::move(excov::Tables::from_memory(built.bytes(), "tiny", {.narrow_hiders = false}).value());
 };
 Fixture& fx() {
   static Fixture f;
@@ -372,38 +375,43 @@ TEST(Queries, InformationGainAboveAFloorIsExactAboveItAndABoundBelow) {
 }
 
 // H(u), derived at open, is O(v) reversed: the same (v, u) pairs, each
-// list ascending.
+// list ascending; 16-bit where the frustum allows, else 32-bit.
 TEST(Queries, HiderListsAreTheOcclusionListsReversed) {
-  const auto& t = fx().tables;
-  for (std::uint16_t yaw = 0; yaw < t.yaw_count(); ++yaw) {
-    const auto& y = t.yaw(YawBin(yaw));
-    const auto& f = *y.frustum;
-    const auto n = static_cast<std::uint32_t>(f.voxels.records.size());
-    std::set<std::pair<std::uint32_t, std::uint32_t>> forward, backward;  // (v, u): v hides u
-    for (std::uint32_t v = 0; v < n; ++v)
-      for (const auto u : f.occluded_by(v)) forward.insert({v, u});
-    ASSERT_EQ(y.hiders_end.size(), n);
-    for (std::uint32_t u = 0; u < n; ++u)
-      for (std::uint32_t k = y.hiders_begin(u); k < y.hiders_end[u]; ++k) {
-        if (k > y.hiders_begin(u)) {
-          EXPECT_LT(y.hiders[k - 1], y.hiders[k]) << "H(" << u << ") ascending";
+  for (const excov::Tables* table : {&fx().tables, &fx().wide}) {
+    const auto& t = *table;
+    for (std::uint16_t yaw = 0; yaw < t.yaw_count(); ++yaw) {
+      const auto& y = t.yaw(YawBin(yaw));
+      EXPECT_EQ(y.hiders16.empty(), table == &fx().wide);
+      const auto& f = *y.frustum;
+      const auto n = static_cast<std::uint32_t>(f.voxels.records.size());
+      std::set<std::pair<std::uint32_t, std::uint32_t>> forward, backward;  // (v, u): v hides u
+      for (std::uint32_t v = 0; v < n; ++v)
+        for (const auto u : f.occluded_by(v)) forward.insert({v, u});
+      ASSERT_EQ(y.hiders_end.size(), n);
+      for (std::uint32_t u = 0; u < n; ++u)
+        for (std::uint32_t k = y.hiders_begin(u); k < y.hiders_end[u]; ++k) {
+          if (k > y.hiders_begin(u)) {
+            EXPECT_LT(y.hider(k - 1), y.hider(k)) << "H(" << u << ") ascending";
+          }
+          backward.insert({y.hider(k), u});
         }
-        backward.insert({y.hiders[k], u});
-      }
-    EXPECT_EQ(y.hiders.size(), f.occlusion.records.size());
-    EXPECT_EQ(forward, backward) << "yaw " << yaw;
-    EXPECT_GT(forward.size(), 100u);
+      EXPECT_EQ(y.hider_count(), f.occlusion.records.size());
+      EXPECT_EQ(forward, backward) << "yaw " << yaw;
+      EXPECT_GT(forward.size(), 100u);
+    }
   }
 }
 
 // The two ways of applying occlusion (the paper's forward marking, and each
 // unknown voxel asking its hiders) give the ray marcher's I(s), with a
 // floor the same contract, on maps from nearly all unknown to nearly all
-// known (where goal selection's kCheaper goes backward).
+// known (where goal selection's kCheaper goes backward); the 16-bit and the
+// 32-bit hider lists give the same answers, bounds included.
 TEST(Queries, ForwardAndBackwardOcclusionPassesBothGiveI) {
   using excov::detail::OcclusionPass;
   const auto& t = fx().tables;
   excov::QueryScratch scratch(t);
+  std::size_t wide_checked = 0;
   std::vector<std::uint8_t> state(t.max_voxel_records());
   std::uint32_t seed = 500, nonzero = 0;
   for (double occ : {0.02, 0.15, 0.4})
@@ -420,6 +428,9 @@ TEST(Queries, ForwardAndBackwardOcclusionPassesBothGiveI) {
               << name << ", occ " << occ << " unknown " << unk << " yaw " << yaw;
           for (std::uint32_t floor : {1u, ref / 2, ref == 0 ? 0u : ref - 1, ref, ref + 3}) {
             const std::uint32_t r = excov::detail::information_gain_core(t.yaw(s.yaw), cells, state.data(), floor, pass);
+            EXPECT_EQ(excov::detail::information_gain_core(fx().wide.yaw(s.yaw), cells, state.data(), floor, pass), r)
+                << name << " floor " << floor << ", 32-bit hiders";
+            ++wide_checked;
             if (r > floor) {
               EXPECT_EQ(r, ref) << name << " floor " << floor;
             } else {
@@ -432,6 +443,7 @@ TEST(Queries, ForwardAndBackwardOcclusionPassesBothGiveI) {
         }
       }
   EXPECT_GT(nonzero, 20u);
+  EXPECT_EQ(wide_checked, 3u * 3 * 4 * 3 * 5);
 }
 
 TEST(Queries, CoverageMatchesLiteralAlg2ExactlyAndZBufferClosely) {

@@ -20,6 +20,9 @@ struct OpenOptions {
   // Structural checks always run; CRC-32C of every section by default. Off
   // saves ~30 ms on the reference table for trusted storage.
   bool verify_checksums = true;
+  // 16-bit hider lists where a frustum has at most 65,536 voxels (YawFrame);
+  // off keeps 32-bit ones everywhere (the same answers: a test compares).
+  bool narrow_hiders = true;
 };
 
 // One yaw as queries see it: its stored frustum, how to rotate it, and where
@@ -39,13 +42,19 @@ struct YawFrame {
   static constexpr std::uint8_t kUncounted = 8;
   // The occlusion lists reversed: H(u) = { v : u in O(v) }, the voxels that
   // hide u when occupied, ascending, at [hiders_begin(u), hiders_end[u]) of
-  // `hiders` (CSR). Late in an exploration a frustum holds few unknown
+  // the hider list (CSR). Late in an exploration a frustum holds few unknown
   // voxels and many occupied ones, and I(s) asks of each unknown voxel
   // whether one of its hiders is occupied rather than marking what every
-  // occupied voxel hides.
+  // occupied voxel hides. The list is 16-bit indices (`hiders16`) when the
+  // frustum has at most 65,536 voxels, else 32-bit ones (`hiders`); the
+  // other span is empty: the reference table's derived data is then 10.4
+  // instead of 18.7 MiB (the lists are 4 MB a frustum at 32 bits).
   std::span<const std::uint32_t> hiders_end;
   std::span<const std::uint32_t> hiders;
+  std::span<const std::uint16_t> hiders16;
   [[nodiscard]] std::uint32_t hiders_begin(std::uint32_t u) const { return u == 0 ? 0 : hiders_end[u - 1]; }
+  [[nodiscard]] std::uint32_t hider(std::size_t k) const { return hiders16.empty() ? hiders[k] : hiders16[k]; }
+  [[nodiscard]] std::size_t hider_count() const { return hiders16.empty() ? hiders.size() : hiders16.size(); }
   [[nodiscard]] std::size_t box_volume() const { return std::size_t(size_x) * size_y * size_z; }
 };
 
@@ -88,6 +97,7 @@ class Tables {
   std::vector<std::vector<std::uint32_t>> dense_index_;
   std::vector<std::vector<std::uint8_t>> initial_state_;  // per stored frustum
   std::vector<std::vector<std::uint32_t>> hiders_end_, hiders_;  // per stored frustum
+  std::vector<std::vector<std::uint16_t>> hiders16_;             // per stored frustum (or hiders_)
   std::string name_;
   std::size_t max_box_ = 0;
 };
