@@ -144,33 +144,52 @@ void VoxelMap::clear_observed_faces() {
     for (auto& s : b->state) s &= 3u;
 }
 
+namespace {
+// Copies 1 <= n <= 16 bytes with two overlapping constant-size moves, which
+// the compiler inlines, instead of a libc call for each partial block row at
+// a box's x edges.
+inline void copy_short(std::uint8_t* d, const std::uint8_t* s, std::size_t n) {
+  if (n >= 8) {
+    std::memcpy(d, s, 8);
+    std::memcpy(d + n - 8, s + n - 8, 8);
+  } else if (n >= 4) {
+    std::memcpy(d, s, 4);
+    std::memcpy(d + n - 4, s + n - 4, 4);
+  } else {
+    d[0] = s[0];
+    d[n / 2] = s[n / 2];
+    d[n - 1] = s[n - 1];
+  }
+}
+}  // namespace
+
 void VoxelMap::gather(const KeyBox& box, std::uint8_t* out) const {
-  const std::int64_t sx = box.max.x - box.min.x + 1, sy = box.max.y - box.min.y + 1, sz = box.max.z - box.min.z + 1;
-  std::memset(out, 0, static_cast<std::size_t>(sx * sy * sz));  // unknown, nothing observed
+  const std::int64_t sx = box.max.x - box.min.x + 1, sy = box.max.y - box.min.y + 1;
+  // Unknown, nothing observed: what a block nobody has written holds.
+  static constexpr std::uint8_t kUnwritten[kBlockVoxels] = {};
   const int m = kBlockEdge - 1;
+  // Every block the box meets writes its part (so no byte is left
+  // unwritten, and nothing needs clearing first).
   for (std::int32_t bz = box.min.z >> kBlockBits; bz <= box.max.z >> kBlockBits; ++bz)
     for (std::int32_t by = box.min.y >> kBlockBits; by <= box.max.y >> kBlockBits; ++by)
       for (std::int32_t bx = box.min.x >> kBlockBits; bx <= box.max.x >> kBlockBits; ++bx) {
         const auto it = blocks_.find(block_id(bx, by, bz));
-        if (it == blocks_.end()) continue;
-        const Block& b = *it->second;
+        const std::uint8_t* state = it == blocks_.end() ? kUnwritten : it->second->state;
         // The part of this block inside the box.
         const std::int32_t x0 = std::max(box.min.x, bx << kBlockBits), x1 = std::min(box.max.x, (bx << kBlockBits) + m);
         const std::int32_t y0 = std::max(box.min.y, by << kBlockBits), y1 = std::min(box.max.y, (by << kBlockBits) + m);
         const std::int32_t z0 = std::max(box.min.z, bz << kBlockBits), z1 = std::min(box.max.z, (bz << kBlockBits) + m);
-        const auto copy_rows = [&](auto run) {
+        const auto copy_rows = [&](auto copy) {
           for (std::int32_t z = z0; z <= z1; ++z)
             for (std::int32_t y = y0; y <= y1; ++y)
-              std::memcpy(out + ((z - box.min.z) * sy + (y - box.min.y)) * sx + (x0 - box.min.x),
-                          &b.state[((z & m) << (2 * kBlockBits)) | ((y & m) << kBlockBits) | (x0 & m)], run);
+              copy(out + ((z - box.min.z) * sy + (y - box.min.y)) * sx + (x0 - box.min.x),
+                   &state[((z & m) << (2 * kBlockBits)) | ((y & m) << kBlockBits) | (x0 & m)]);
         };
-        // A whole block row is a copy of constant size, which the compiler
-        // inlines (a call per 16 bytes was most of a gather's time).
         const auto run = static_cast<std::size_t>(x1 - x0 + 1);
         if (run == kBlockEdge)
-          copy_rows(std::integral_constant<std::size_t, kBlockEdge>{});
+          copy_rows([](std::uint8_t* d, const std::uint8_t* s) { std::memcpy(d, s, kBlockEdge); });
         else
-          copy_rows(run);
+          copy_rows([run](std::uint8_t* d, const std::uint8_t* s) { copy_short(d, s, run); });
       }
 }
 

@@ -145,3 +145,43 @@ TEST(GainView, OnAnUnknownMapIsTheFrustumsVoxelsInsideTheVolume) {
     }
   }
 }
+
+// VoxelMap::gather against the map key by key (pack_cell of label() and
+// observed_faces()), for boxes of every size from one voxel to several
+// blocks, at every alignment to the 16^3 blocks, over a map whose blocks are
+// partly written and partly never touched (those read as unknown, nothing
+// observed). The output is filled with a sentinel first: every byte must be
+// written.
+TEST(GainView, VoxelMapGatherEqualsTheMapKeyByKey) {
+  VoxelMap m(fx().tables.voxel_size_um());
+  std::mt19937 rng(9);
+  // Two written clusters with an untouched block between them (and around).
+  for (int i = 0; i < 6000; ++i) {
+    const int cluster = static_cast<int>(rng() % 2);
+    const VoxelKey k{static_cast<int>(rng() % 24) - 12 + cluster * 40, static_cast<int>(rng() % 30) - 15,
+                     static_cast<int>(rng() % 20) - 10};
+    const auto l = rng() % 3;
+    m.set_label(k, l == 0 ? Label::kFree : l == 1 ? Label::kOccupied : Label::kUnknown);
+    if (l == 1) m.mark_faces_observed(k, static_cast<std::uint8_t>(rng() % 64));
+  }
+  std::size_t boxes = 0, bytes = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const VoxelKey lo{static_cast<int>(rng() % 70) - 20, static_cast<int>(rng() % 40) - 20, static_cast<int>(rng() % 30) - 15};
+    const int sx = 1 + static_cast<int>(rng() % (trial % 4 == 0 ? 3 : 40)), sy = 1 + static_cast<int>(rng() % 20),
+              sz = 1 + static_cast<int>(rng() % 20);
+    const KeyBox box{lo, lo + VoxelKey{sx - 1, sy - 1, sz - 1}};
+    std::vector<std::uint8_t> got(std::size_t(sx) * sy * sz, 0xFF);  // label 3: no cell packs to it
+    m.gather(box, got.data());
+    std::size_t i = 0;
+    for (int z = box.min.z; z <= box.max.z; ++z)
+      for (int y = box.min.y; y <= box.max.y; ++y)
+        for (int x = box.min.x; x <= box.max.x; ++x, ++i) {
+          const VoxelKey k{x, y, z};
+          ASSERT_EQ(got[i], excov::pack_cell(m.label(k), m.observed_faces(k))) << "trial " << trial << " at " << x << "," << y << "," << z;
+        }
+    ++boxes;
+    bytes += got.size();
+  }
+  EXPECT_EQ(boxes, 400u);
+  EXPECT_GT(bytes, 100000u);
+}
