@@ -48,6 +48,8 @@ struct SearchNode {
 class SearchScratch {
  public:
   // The node of `s` in the last search, or nullptr when it was never reached.
+  // After a search on an edge cache's ids this asks the cache for s's id:
+  // the cache must still exist (find, cost and path).
   [[nodiscard]] const SearchNode* find(LatticeState s) const {
     if (ids_) {
       const std::uint32_t id = ids_->find_id(s);
