@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <cstring>
-#include <type_traits>
 #include <utility>
 
 namespace excov {
@@ -185,6 +184,8 @@ void VoxelMap::gather(const KeyBox& box, std::uint8_t* out) const {
               copy(out + ((z - box.min.z) * sy + (y - box.min.y)) * sx + (x0 - box.min.x),
                    &state[((z & m) << (2 * kBlockBits)) | ((y & m) << kBlockBits) | (x0 & m)]);
         };
+        // A whole block row is a copy of constant size, which the compiler
+        // inlines (a call per 16 bytes was most of a gather's time).
         const auto run = static_cast<std::size_t>(x1 - x0 + 1);
         if (run == kBlockEdge)
           copy_rows([](std::uint8_t* d, const std::uint8_t* s) { std::memcpy(d, s, kBlockEdge); });

@@ -107,25 +107,21 @@ class EdgeCache {
   // The id of s, numbered now if new.
   std::uint32_t id_of(LatticeState s) {
     if (2 * (states_.size() + 1) > slots_.size()) grow();
-    const std::uint16_t tag = detail::slot_tag(s);
-    std::size_t i = slot_of(s);
-    for (; slots_[i].entry != kEmpty; i = (i + 1) & (slots_.size() - 1))
-      if (slots_[i].tag == tag && states_[slots_[i].entry] == s) return slots_[i].entry;
+    Slot& slot = slots_[probe(s)];
+    if (slot.entry != kEmpty) return slot.entry;
     const auto id = static_cast<std::uint32_t>(states_.size());
-    slots_[i] = {id, tag};
+    slot = {id, detail::slot_tag(s)};
     by_block_[detail::pack_block(block_of(s.position))].push_back(id);
     states_.push_back(s);
     rows_.resize(rows_.size() + kSuccessors + stride_, kNoId);
-    rows_[std::size_t{id} * row_words() + kKnown] = rows_[std::size_t{id} * row_words() + kUsable] = 0;
+    std::uint32_t* r = row(id);
+    r[kKnown] = r[kUsable] = 0;
     return id;
   }
   // The id of s, or kNoId when it has none.
   [[nodiscard]] std::uint32_t find_id(LatticeState s) const {
-    if (slots_.empty()) return kNoId;
-    const std::uint16_t tag = detail::slot_tag(s);
-    for (std::size_t i = slot_of(s); slots_[i].entry != kEmpty; i = (i + 1) & (slots_.size() - 1))
-      if (slots_[i].tag == tag && states_[slots_[i].entry] == s) return slots_[i].entry;
-    return kNoId;
+    static_assert(kNoId == kEmpty);
+    return slots_.empty() ? kNoId : slots_[probe(s)].entry;
   }
   // The moves of state `id` that `space` may use, as a mask over its yaw's
   // moves (bit k: moves_from(yaw).first + k), computed where not known.
@@ -253,6 +249,14 @@ class EdgeCache {
   }
   static VoxelKey block_of(VoxelKey k) { return {k.x >> kBlockShift, k.y >> kBlockShift, k.z >> kBlockShift}; }
   [[nodiscard]] std::size_t slot_of(LatticeState s) const { return detail::local_slot(s, slots_.size() - 1); }
+  // The slot holding s's id, or the empty one where it would go (slots_ not empty).
+  [[nodiscard]] std::size_t probe(LatticeState s) const {
+    const std::uint16_t tag = detail::slot_tag(s);
+    std::size_t i = slot_of(s);
+    for (; slots_[i].entry != kEmpty; i = (i + 1) & (slots_.size() - 1))
+      if (slots_[i].tag == tag && states_[slots_[i].entry] == s) break;
+    return i;
+  }
 
   // The mask usable_moves answers, from the map (the states near the
   // exemption; at most 32 moves, as numbers_states() requires).
