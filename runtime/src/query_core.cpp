@@ -57,6 +57,20 @@ class LaneSum {
   unsigned words_ = 0;
   std::uint32_t total_ = 0;
 };
+// A hint that the line holding *p is read soon: the table's lists a walk
+// reads are scattered over megabytes, one cache miss each, and inside the
+// loops their loads wait behind data-dependent branches; fetched ahead a
+// batch at a time, the misses overlap.
+inline void prefetch(const void* p) {
+#if defined(__GNUC__)
+  __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
+}
+// Voxels walked a batch at a time: their lists prefetched, then read.
+constexpr unsigned kBatch = 16;
+
 // Whether a voxel of hiders[begin, end) is occupied, nearest the hidden
 // voxel (last) first.
 template <class Index>
@@ -114,17 +128,39 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
       return yaw.hiders16.empty() ? any_occupied(state, yaw.hiders.data(), begin, end)
                                   : any_occupied(state, yaw.hiders16.data(), begin, end);
     };
+    // The list's end, read first (nearest hiders).
+    const auto fetch = [&](std::uint32_t u) {
+      const std::uint32_t end = hider_end[u];
+      if (end == yaw.hiders_begin(u)) return;
+      if (yaw.hiders16.empty()) prefetch(yaw.hiders.data() + end - 1);
+      else prefetch(yaw.hiders16.data() + end - 1);
+    };
     for (std::uint32_t u = n; u-- > 8 * words && gain > floor;)
       if (state[u] == 0) gain -= hidden(u);
-    // The rest a word at a time: most voxels are known, most words hold no unknown one.
-    for (std::uint32_t w = words; w-- > 0 && gain > floor;) {
-      std::uint64_t x;
-      std::memcpy(&x, state + 8 * w, 8);
-      for (std::uint64_t z = zero_bytes(x); z && gain > floor;) {
+    // The rest a word at a time (most voxels are known, most words hold no
+    // unknown one), a batch of unknown voxels at a time: backward reads no
+    // state it changes, so the next ones can be found and fetched ahead.
+    std::uint32_t batch[kBatch];
+    std::uint32_t w = words;
+    std::uint64_t z = 0;
+    while (gain > floor) {
+      unsigned m = 0;
+      while (m < kBatch) {
+        if (!z) {
+          if (w == 0) break;
+          --w;
+          std::uint64_t x;
+          std::memcpy(&x, state + 8 * w, 8);
+          z = zero_bytes(x);
+          continue;
+        }
         const unsigned i = last_byte(z);
         z &= ~byte_bit(i);
-        gain -= hidden(8 * w + i);
+        batch[m++] = 8 * w + i;
       }
+      if (m == 0) break;
+      for (unsigned k = 0; k < m; ++k) fetch(batch[k]);
+      for (unsigned k = 0; k < m && gain > floor; ++k) gain -= hidden(batch[k]);
     }
     return gain;
   }
@@ -139,14 +175,27 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
       h |= 1u;
     }
   };
-  for (std::uint32_t w = 0; w < words && gain > floor; ++w) {
-    std::uint64_t x;
-    std::memcpy(&x, state + 8 * w, 8);
-    for (std::uint64_t o = occupied_bytes(x); o && gain > floor;) {
+  // A batch of occupied voxels at a time, their lists fetched first.
+  std::uint32_t batch[kBatch];
+  std::uint32_t w = 0;
+  std::uint64_t o = 0;
+  while (gain > floor) {
+    unsigned m = 0;
+    while (m < kBatch) {
+      if (!o) {
+        if (w == words) break;
+        std::uint64_t x;
+        std::memcpy(&x, state + 8 * w++, 8);
+        o = occupied_bytes(x);
+        continue;
+      }
       const unsigned i = first_byte(o);
       o &= ~byte_bit(i);
-      mark(8 * w + i);
+      batch[m++] = 8 * (w - 1) + i;
     }
+    if (m == 0) break;
+    for (unsigned k = 0; k < m; ++k) prefetch(occ + f.occluded_begin(batch[k]));
+    for (unsigned k = 0; k < m && gain > floor; ++k) mark(batch[k]);
   }
   for (std::uint32_t v = 8 * words; v < n && gain > floor; ++v)
     if (occupied(state[v] >> 1)) mark(v);
@@ -177,10 +226,11 @@ std::uint32_t coverage_core(const YawFrame& yaw, const format::TableMetadata& m,
   const format::SpanRecord* spans = f.spans.records.data();
   const std::uint32_t n = f.record->coverage_voxel_count;
   std::uint32_t gain = 0, seen = 0;
-  for (std::uint32_t v = 0; v < n && full_rows < height; ++v) {
+  const auto face_begin_of = [&](std::uint32_t v) { return v == 0 ? 0 : vox[v - 1].face_end; };
+  // Voxel v, occupied: its faces that are not interior, drawn into the rows.
+  const auto draw = [&](std::uint32_t v) {
     const std::uint8_t c = cells[idx[v]];
-    if (!occupied(c)) continue;  // records are read for occupied voxels only
-    const std::uint32_t face_begin = v == 0 ? 0 : vox[v - 1].face_end, face_end = vox[v].face_end;
+    const std::uint32_t face_begin = face_begin_of(v), face_end = vox[v].face_end;
     const unsigned observed = c >> 2;
     for (std::uint32_t fi = face_begin; fi < face_end; ++fi) {
       const format::FaceRecord& face = faces[fi];
@@ -213,6 +263,25 @@ std::uint32_t coverage_core(const YawFrame& yaw, const format::TableMetadata& m,
         if (b.seen) b.seen[seen++] = (v << 3) | wd;
       }
     }
+  };
+  // The records are read for occupied voxels only, a batch at a time: the
+  // face records fetched (the line holding the span begin of the first),
+  // then the first spans.
+  std::uint32_t batch[kBatch];
+  for (std::uint32_t next = 0; full_rows < height;) {
+    unsigned m = 0;
+    for (; next < n && m < kBatch; ++next)
+      if (occupied(cells[idx[next]])) batch[m++] = next;
+    if (m == 0) break;
+    for (unsigned k = 0; k < m; ++k) {
+      const std::uint32_t fb = face_begin_of(batch[k]);
+      prefetch(&faces[fb == 0 ? 0 : fb - 1]);
+    }
+    for (unsigned k = 0; k < m; ++k) {
+      const std::uint32_t fb = face_begin_of(batch[k]);
+      prefetch(&spans[fb == 0 ? 0 : faces[fb - 1].span_end]);
+    }
+    for (unsigned k = 0; k < m && full_rows < height; ++k) draw(batch[k]);
   }
   *seen_count = seen;
   return gain;
