@@ -1,6 +1,7 @@
 #include "excov/runtime/voxel_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstring>
 #include <utility>
@@ -162,10 +163,19 @@ inline void copy_short(std::uint8_t* d, const std::uint8_t* s, std::size_t n) {
 }
 }  // namespace
 
-void VoxelMap::gather(const KeyBox& box, std::uint8_t* out) const {
+void VoxelMap::gather(const KeyBox& box, std::uint8_t* out) const { gather_within(box, out, nullptr); }
+void VoxelMap::gather(const KeyBox& box, std::uint8_t* out, const KeyBox& volume) const { gather_within(box, out, &volume); }
+
+void VoxelMap::gather_within(const KeyBox& box, std::uint8_t* out, const KeyBox* volume) const {
   const std::int64_t sx = box.max.x - box.min.x + 1, sy = box.max.y - box.min.y + 1;
-  // Unknown, nothing observed: what a block nobody has written holds.
+  // Unknown, nothing observed: what a block nobody has written holds; and
+  // the same outside the volume, where unknown reads free.
   static constexpr std::uint8_t kUnwritten[kBlockVoxels] = {};
+  static constexpr auto kUnwrittenFree = [] {
+    std::array<std::uint8_t, kBlockVoxels> a{};
+    a.fill(pack_cell(Label::kFree, 0));
+    return a;
+  }();
   const int m = kBlockEdge - 1;
   // Every block the box meets writes its part (so no byte is left
   // unwritten, and nothing needs clearing first).
@@ -173,11 +183,15 @@ void VoxelMap::gather(const KeyBox& box, std::uint8_t* out) const {
     for (std::int32_t by = box.min.y >> kBlockBits; by <= box.max.y >> kBlockBits; ++by)
       for (std::int32_t bx = box.min.x >> kBlockBits; bx <= box.max.x >> kBlockBits; ++bx) {
         const auto it = blocks_.find(block_id(bx, by, bz));
-        const std::uint8_t* state = it == blocks_.end() ? kUnwritten : it->second->state;
         // The part of this block inside the box.
         const std::int32_t x0 = std::max(box.min.x, bx << kBlockBits), x1 = std::min(box.max.x, (bx << kBlockBits) + m);
         const std::int32_t y0 = std::max(box.min.y, by << kBlockBits), y1 = std::min(box.max.y, (by << kBlockBits) + m);
         const std::int32_t z0 = std::max(box.min.z, bz << kBlockBits), z1 = std::min(box.max.z, (bz << kBlockBits) + m);
+        const KeyBox part{{x0, y0, z0}, {x1, y1, z1}};
+        const bool inside = !volume || (volume->contains(part.min) && volume->contains(part.max));
+        const bool outside = volume && !inside && !volume->meets(part);
+        const bool unwritten = it == blocks_.end();
+        const std::uint8_t* state = !unwritten ? it->second->state : outside ? kUnwrittenFree.data() : kUnwritten;
         const auto copy_rows = [&](auto copy) {
           for (std::int32_t z = z0; z <= z1; ++z)
             for (std::int32_t y = y0; y <= y1; ++y)
@@ -191,6 +205,9 @@ void VoxelMap::gather(const KeyBox& box, std::uint8_t* out) const {
           copy_rows([](std::uint8_t* d, const std::uint8_t* s) { std::memcpy(d, s, kBlockEdge); });
         else
           copy_rows([run](std::uint8_t* d, const std::uint8_t* s) { copy_short(d, s, run); });
+        // What is left of GainView's rule: written blocks, and unwritten ones
+        // that straddle the volume's boundary.
+        if (!inside && !(outside && unwritten)) free_unknown_outside(part, *volume, out, box.min, sx, sy);
       }
 }
 

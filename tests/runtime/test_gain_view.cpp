@@ -6,7 +6,10 @@
 //    through a VoxelMap (gather) and a label-only map alike;
 //  - on a map that is all unknown, I(s) through the view is the number of
 //    V_psi voxels whose key lies in the volume, counted from the records;
-//  - C(s|S) is the same through the view as through the map.
+//  - C(s|S) is the same through the view as through the map;
+//  - VoxelMap's gather, with and without a flight volume, equals the map
+//    (and the view's rule) key by key, over written and never-written
+//    blocks, boxes of every size and alignment.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -164,7 +167,7 @@ TEST(GainView, VoxelMapGatherEqualsTheMapKeyByKey) {
     m.set_label(k, l == 0 ? Label::kFree : l == 1 ? Label::kOccupied : Label::kUnknown);
     if (l == 1) m.mark_faces_observed(k, static_cast<std::uint8_t>(rng() % 64));
   }
-  std::size_t boxes = 0, bytes = 0;
+  std::size_t boxes = 0, bytes = 0, inside = 0, outside_known = 0, outside_unknown = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const VoxelKey lo{static_cast<int>(rng() % 70) - 20, static_cast<int>(rng() % 40) - 20, static_cast<int>(rng() % 30) - 15};
     const int sx = 1 + static_cast<int>(rng() % (trial % 4 == 0 ? 3 : 40)), sy = 1 + static_cast<int>(rng() % 20),
@@ -179,9 +182,30 @@ TEST(GainView, VoxelMapGatherEqualsTheMapKeyByKey) {
           const VoxelKey k{x, y, z};
           ASSERT_EQ(got[i], excov::pack_cell(m.label(k), m.observed_faces(k))) << "trial " << trial << " at " << x << "," << y << "," << z;
         }
+    // With a flight volume (GainView's rule as the map copies): a random
+    // box that meets this one, contains it or misses it.
+    const VoxelKey vlo{static_cast<int>(rng() % 90) - 40, static_cast<int>(rng() % 60) - 30, static_cast<int>(rng() % 50) - 25};
+    const KeyBox volume = trial % 7 == 0 ? KeyBox{box.min - VoxelKey{1, 1, 1}, box.max + VoxelKey{2, 2, 2}}
+                                         : KeyBox{vlo, vlo + VoxelKey{static_cast<int>(rng() % 40), static_cast<int>(rng() % 30),
+                                                                      static_cast<int>(rng() % 25)}};
+    std::fill(got.begin(), got.end(), 0xFF);
+    m.gather(box, got.data(), volume);
+    i = 0;
+    for (int z = box.min.z; z <= box.max.z; ++z)
+      for (int y = box.min.y; y <= box.max.y; ++y)
+        for (int x = box.min.x; x <= box.max.x; ++x, ++i) {
+          const VoxelKey k{x, y, z};
+          const Label l = m.label(k) == Label::kUnknown && !volume.contains(k) ? Label::kFree : m.label(k);
+          ASSERT_EQ(got[i], excov::pack_cell(l, m.observed_faces(k))) << "trial " << trial << " at " << x << "," << y << "," << z << " (volume)";
+          (volume.contains(k) ? inside : m.label(k) != Label::kUnknown ? outside_known : outside_unknown) += 1;
+        }
     ++boxes;
     bytes += got.size();
   }
   EXPECT_EQ(boxes, 400u);
   EXPECT_GT(bytes, 100000u);
+  // Every case of the volume gather met: inside, known outside, unknown outside.
+  EXPECT_GT(inside, 10000u);
+  EXPECT_GT(outside_known, 10000u);
+  EXPECT_GT(outside_unknown, 10000u);
 }

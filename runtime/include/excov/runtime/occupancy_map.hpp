@@ -15,8 +15,10 @@
 //                              once instead of looking up every voxel.
 #pragma once
 
+#include <algorithm>
 #include <concepts>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "excov/format/records.hpp"
@@ -43,6 +45,14 @@ concept OccupancyMap = requires(const M& m, M& w, VoxelKey k, std::uint8_t faces
 
 template <class M>
 concept GatheringMap = OccupancyMap<M> && requires(const M& m, const KeyBox& b, std::uint8_t* out) { m.gather(b, out); };
+
+// A GatheringMap that applies GainView's rule as it copies: with a flight
+// volume, gather(box, out, volume) writes the bytes of gather(box, out)
+// with every unknown voxel outside `volume` free (free_unknown_outside).
+// VoxelMap copies a never-written block outside the volume as free at
+// once, instead of a pass over what it has just copied.
+template <class M>
+concept VolumeGatheringMap = GatheringMap<M> && requires(const M& m, const KeyBox& b, std::uint8_t* out) { m.gather(b, out, b); };
 
 // Where a map's labels changed since it was last asked: boxes covering every
 // voxel whose label changed, and, a subset of them, boxes covering every
@@ -84,6 +94,42 @@ concept CursorMap = OccupancyMap<M> && requires(const M& m, VoxelKey k) {
 // Packed per-voxel byte of a gathered box.
 constexpr std::uint8_t pack_cell(Label l, std::uint8_t observed_faces) {
   return static_cast<std::uint8_t>(static_cast<unsigned>(l) | ((observed_faces & kAllFaces) << 2));
+}
+
+// GainView's rule on a gathered box: within `part` (a box inside the
+// gathered one, whose lowest key is `origin`, rows of `sx` bytes, planes of
+// `sx * sy`), each unknown cell outside `volume` becomes free. Rows outside
+// the volume's y and z ranges entirely, the others outside its x range.
+inline void free_unknown_outside(const KeyBox& part, const KeyBox& volume, std::uint8_t* out, VoxelKey origin, std::int64_t sx,
+                                 std::int64_t sy) {
+  // Eight bytes at a time: a byte whose label bits are both clear (unknown,
+  // 0) gets label 1 (free).
+  static_assert(static_cast<unsigned>(Label::kUnknown) == 0 && static_cast<unsigned>(Label::kFree) == 1);
+  const auto free_unknown = [](std::uint8_t* c, std::uint8_t* end) {
+    constexpr std::uint64_t k01 = 0x0101010101010101ull;
+    for (; c + 8 <= end; c += 8) {
+      std::uint64_t x;
+      std::memcpy(&x, c, 8);
+      x |= ~(x | (x >> 1)) & k01;
+      std::memcpy(c, &x, 8);
+    }
+    for (; c < end; ++c)
+      if ((*c & 3u) == 0) *c = static_cast<std::uint8_t>(*c | 1u);
+  };
+  const std::int32_t run = part.max.x - part.min.x + 1;
+  // The x range [in0, in1) of a row inside the volume (empty when none).
+  const std::int32_t in0 = std::clamp(volume.min.x - part.min.x, 0, run);
+  const std::int32_t in1 = std::clamp(volume.max.x - part.min.x + 1, in0, run);
+  for (std::int32_t z = part.min.z; z <= part.max.z; ++z)
+    for (std::int32_t y = part.min.y; y <= part.max.y; ++y) {
+      std::uint8_t* row = out + ((z - origin.z) * sy + (y - origin.y)) * sx + (part.min.x - origin.x);
+      if (z < volume.min.z || z > volume.max.z || y < volume.min.y || y > volume.max.y) {
+        free_unknown(row, row + run);
+      } else {
+        free_unknown(row, row + in0);
+        free_unknown(row + in1, row + run);
+      }
+    }
 }
 
 // A dense copy of `box` (one pack_cell byte per key, x fastest, the box's

@@ -96,8 +96,13 @@ class VoxelMap {
 
   // Dense copy of a box (see GatheringMap): block by block, 16-byte runs.
   void gather(const KeyBox& box, std::uint8_t* out) const;
+  // The same with the unknown voxels outside `volume` free
+  // (VolumeGatheringMap, GainView's rule): a never-written block outside
+  // it is copied free, a block that straddles it is mended as it is copied.
+  void gather(const KeyBox& box, std::uint8_t* out, const KeyBox& volume) const;
 
  private:
+  void gather_within(const KeyBox& box, std::uint8_t* out, const KeyBox* volume) const;  // volume: none when null
   static std::uint64_t block_id(std::int32_t bx, std::int32_t by, std::int32_t bz);
   static int local(VoxelKey k);
   [[nodiscard]] const Block* find(VoxelKey k) const;
@@ -112,6 +117,6 @@ class VoxelMap {
   std::vector<VoxelKey> label_changes_;  // a voxel of each block whose label changed
 };
 
-static_assert(GatheringMap<VoxelMap>);
+static_assert(VolumeGatheringMap<VoxelMap>);
 
 }  // namespace excov
