@@ -9,6 +9,7 @@ Lattice::Lattice(const Tables& tables) : tables_(&tables), prims_(tables.view().
   for (std::uint32_t i = 0; i < prims_.size(); ++i) {
     const auto& p = prims_[i];
     into_[p.end_yaw].push_back(PrimitiveId(i));
+    max_cost_ = std::max(max_cost_, p.cost_ms);
     if (p.kind == static_cast<std::uint8_t>(format::PrimitiveKind::kStraight) && p.cost_ms > 0)
       max_speed_ = std::max(max_speed_, static_cast<double>(p.length_um) / p.cost_ms);
     if (body_.empty() && p.kind == static_cast<std::uint8_t>(format::PrimitiveKind::kTurn)) body_ = view().swath_of(i);

@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <map>
+#include <queue>
 #include <random>
 #include <set>
 
+#include "excov/runtime/detail/bucket_queue.hpp"
 #include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/goal_selection.hpp"
 #include "excov/runtime/lattice.hpp"
@@ -103,7 +105,7 @@ TEST(Lattice, DijkstraEqualsTheNaiveFixedPointOnRandomMaps) {
   const auto& lat = fx().lattice;
   const KeyBox volume{{-6, -6, -1}, {6, 6, 2}};
   const KeyBox map_box{{-9, -9, -4}, {9, 9, 5}};
-  std::size_t compared = 0;
+  std::size_t compared = 0, ties[2] = {0, 0};  // [forward, backward]
   excov::SearchScratch sc;
   for (const std::uint32_t seed : excov::test::sweep_seeds(12)) {
     const VoxelMap m = random_map(seed, map_box, 0.80 + 0.015 * seed, 0.05);
@@ -120,15 +122,70 @@ TEST(Lattice, DijkstraEqualsTheNaiveFixedPointOnRandomMaps) {
       EXPECT_TRUE(volume.contains(n.state.position));
     }
     EXPECT_EQ(settled, ref.size()) << "seed " << seed;
-    // Settled in nondecreasing cost, ties in key order: deterministic.
-    for (std::size_t k = 1; k < sc.settled_order().size(); ++k) {
-      const auto& a = sc.node(sc.settled_order()[k - 1]);
-      const auto& b = sc.node(sc.settled_order()[k]);
-      EXPECT_TRUE(a.cost < b.cost || (a.cost == b.cost && a.state < b.state));
+    // Settled in nondecreasing cost, ties in key order: deterministic. The
+    // same for the backward search.
+    for (const bool reversed : {false, true}) {
+      if (reversed) excov::backward(space, src, excov::kUnreachable - 1, sc);
+      std::size_t& tied = ties[reversed];
+      for (std::size_t k = 1; k < sc.settled_order().size(); ++k) {
+        const auto& a = sc.node(sc.settled_order()[k - 1]);
+        const auto& b = sc.node(sc.settled_order()[k]);
+        EXPECT_TRUE(a.cost < b.cost || (a.cost == b.cost && a.state < b.state)) << "seed " << seed << (reversed ? " backward" : "");
+        tied += a.cost == b.cost;
+      }
     }
     compared += ref.size();
   }
+  // Not vacuous: states of equal cost, whose order the tie rule decides.
+  EXPECT_GT(ties[0], 100u);
+  EXPECT_GT(ties[1], 100u);
   EXPECT_GT(compared, 2000u * excov::test::sweep(12) / 12);  // states per map: the comparison is not of tiny searches
+}
+
+// The searches' bucket queue against a binary heap (std::priority_queue):
+// a Dijkstra-like run (each pop pushes keys 1 .. span - 1 above it, items
+// repeating, several at the first key), reset with items left over, and
+// spans that are and are not powers of two. The same (key, item) sequence.
+TEST(Lattice, BucketQueuePopsInKeyThenItemOrderAsAHeap) {
+  excov::detail::BucketQueue<std::uint32_t> q;
+  std::mt19937 rng(17);
+  std::size_t popped = 0, ties = 0;
+  for (const std::uint32_t span : {2u, 7u, 64u, 449u}) {
+    for (int run = 0; run < 3; ++run) {
+      const std::uint64_t first = run == 0 ? 0 : 1000u * run + span;
+      q.reset(span, first);
+      std::priority_queue<std::pair<std::uint64_t, std::uint32_t>, std::vector<std::pair<std::uint64_t, std::uint32_t>>,
+                          std::greater<>>
+          ref;
+      for (int i = 0; i < 5; ++i) {
+        const std::uint32_t item = rng() % 50;
+        q.push(first, item);
+        ref.push({first, item});
+      }
+      std::uint64_t last_key = first;
+      for (int step = 0; step < 3000 && !ref.empty(); ++step) {
+        ASSERT_FALSE(q.empty());
+        const auto got = q.pop();
+        ASSERT_EQ(got, ref.top()) << "span " << span << " run " << run << " step " << step;
+        ties += step > 0 && got.first == last_key;
+        last_key = got.first;
+        ref.pop();
+        ++popped;
+        // The queue grows (1.5 pushes a pop), then drains a while; the
+        // items left are there when the next run resets it.
+        const int pushes = step < 2500 ? 1 + static_cast<int>(rng() % 2) : 0;
+        for (int i = 0; i < pushes; ++i) {
+          const std::uint64_t key = got.first + 1 + rng() % (span - 1);
+          const std::uint32_t item = rng() % 50;
+          q.push(key, item);
+          ref.push({key, item});
+        }
+      }
+      EXPECT_EQ(q.empty(), ref.empty());
+    }
+  }
+  EXPECT_EQ(popped, 4u * 3u * 3000u);
+  EXPECT_GT(ties, 1000u);  // many pops share a key: the item order is tested
 }
 
 TEST(Lattice, PathsReplayAndBackwardAndAStarAgreeWithDijkstra) {

@@ -49,6 +49,8 @@ class Lattice {
   // The largest speed of any move, micrometres per millisecond: the
   // admissible A* heuristic is distance / this.
   [[nodiscard]] double max_speed_um_per_ms() const { return max_speed_; }
+  // The largest cost of any move, milliseconds (the searches' bucket ring).
+  [[nodiscard]] std::uint32_t max_cost_ms() const { return max_cost_; }
   // Voxel size of the table, micrometres.
   [[nodiscard]] std::uint32_t voxel_size_um() const { return tables_->voxel_size_um(); }
   // The voxels the body occupies standing at `position` (the swath of the
@@ -63,6 +65,7 @@ class Lattice {
   std::vector<std::vector<PrimitiveId>> into_;
   std::span<const format::VoxelOffset> body_;
   double max_speed_ = 1;
+  std::uint32_t max_cost_ = 0;
 };
 
 // Which edges a search may use: swaths known free in `map` and ends inside

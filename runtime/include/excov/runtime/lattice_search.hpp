@@ -12,7 +12,9 @@
 //                   which even the straight line to it exceeds the budget
 //                   are never expanded (the budget region's ellipse)
 // Ties are broken by the state's key order, so every search is
-// deterministic. The caller owns the SearchScratch (like QueryScratch): after
+// deterministic. Searches without a goal keep their open states in a
+// bucket queue (detail/bucket_queue.hpp: integer costs, every move > 0 ms),
+// A* in a binary heap; both settle in (cost, state) order. The caller owns the SearchScratch (like QueryScratch): after
 // it has grown to the size of a search, a search allocates nothing. Given an
 // EdgeCache (FreeSpace::edges), the forward searches run on its state ids:
 // a state's moves and its successors come from the cache without a hash
@@ -27,6 +29,7 @@
 #include <optional>
 #include <vector>
 
+#include "excov/runtime/detail/bucket_queue.hpp"
 #include "excov/runtime/lattice.hpp"
 
 namespace excov {
@@ -87,8 +90,13 @@ class SearchScratch {
   // Memory held (capacity), bytes.
   [[nodiscard]] std::size_t bytes() const {
     return slots_.capacity() * sizeof(Slot) + nodes_.capacity() * sizeof(SearchNode) + heap_.capacity() * sizeof(HeapItem) +
-           order_.capacity() * sizeof(std::uint32_t);
+           buckets_.bytes() + order_.capacity() * sizeof(std::uint32_t);
   }
+  // Searches without a goal keep their open states in a bucket queue when
+  // the table's largest move cost is below this (a ring of that many
+  // buckets); A* and tables with longer moves use the binary heap. Both
+  // settle in the same order.
+  static constexpr std::uint32_t kMaxBucketSpan = 1u << 16;
 
  private:
   template <OccupancyMap M, class Visit>
@@ -106,6 +114,11 @@ class SearchScratch {
     std::uint32_t node;
     // std::push_heap keeps the largest on top: invert, with the state as tie-break.
     bool operator<(const HeapItem& o) const { return key != o.key ? key > o.key : state > o.state; }
+  };
+  struct BucketItem {  // the key is the bucket's
+    LatticeState state;
+    std::uint32_t node;
+    bool operator<(const BucketItem& o) const { return state < o.state; }
   };
 
   [[nodiscard]] std::size_t slot_of(LatticeState s) const { return detail::local_slot(s, slots_.size() - 1); }
@@ -162,6 +175,7 @@ class SearchScratch {
   std::vector<Slot> slots_;
   std::vector<SearchNode> nodes_;
   std::vector<HeapItem> heap_;
+  detail::BucketQueue<BucketItem> buckets_;
   std::vector<std::uint32_t> order_;
   std::uint16_t stamp_ = 0;
   bool backward_ = false;
@@ -192,13 +206,30 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
     return static_cast<std::uint64_t>(std::floor(std::sqrt(dx * dx + dy * dy + dz * dz) * s_um / vmax * (1 - 1e-12)));
   };
   auto h = [&](LatticeState s) -> std::uint64_t { return goal ? straight(s.position, goal->position) : 0; };
-  const std::uint32_t n0 = ids ? sc.node_of_id(ids->id_of(source), source) : sc.node_of(source);
-  sc.nodes_[n0].cost = 0;
-  sc.heap_.push_back({h(source), source, n0});
-  while (!sc.heap_.empty()) {
+  // The open states: by (key, state) from a bucket queue, or for A* (whose
+  // keys need not rise) and very long moves from a binary heap.
+  const bool buckets = !goal && lat.max_cost_ms() < SearchScratch::kMaxBucketSpan;
+  if (buckets) sc.buckets_.reset(lat.max_cost_ms() + 1);
+  const auto push = [&](std::uint64_t key, LatticeState t, std::uint32_t node) {
+    if (buckets) return sc.buckets_.push(key, {t, node});
+    sc.heap_.push_back({key, t, node});
+    std::push_heap(sc.heap_.begin(), sc.heap_.end());
+  };
+  const auto pop = [&]() -> SearchScratch::HeapItem {
+    if (buckets) {
+      const auto [key, item] = sc.buckets_.pop();
+      return {key, item.state, item.node};
+    }
     std::pop_heap(sc.heap_.begin(), sc.heap_.end());
     const SearchScratch::HeapItem top = sc.heap_.back();
     sc.heap_.pop_back();
+    return top;
+  };
+  const std::uint32_t n0 = ids ? sc.node_of_id(ids->id_of(source), source) : sc.node_of(source);
+  sc.nodes_[n0].cost = 0;
+  push(h(source), source, n0);
+  while (buckets ? !sc.buckets_.empty() : !sc.heap_.empty()) {
+    const SearchScratch::HeapItem top = pop();
     SearchNode& n = sc.nodes_[top.node];
     if (n.settled || top.key != n.cost + h(n.state)) continue;  // a stale entry
     n.settled = true;
@@ -217,8 +248,7 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
       tn.cost = c;
       tn.parent = top.node;
       tn.via = p;
-      sc.heap_.push_back({c + h(t), t, m});
-      std::push_heap(sc.heap_.begin(), sc.heap_.end());
+      push(c + h(t), t, m);
     };
     if (ids) {
       const std::uint32_t first = lat.moves_from(s.yaw).first.value();
