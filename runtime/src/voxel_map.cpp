@@ -8,7 +8,7 @@
 
 namespace excov {
 
-static_assert(VoxelMap::kBlockEdge == 16, "a block is 64 cells of 4^3: one bit each in freed_cells");
+static_assert(VoxelMap::kBlockEdge == 16, "a block is 64 cells of 4^3: one bit each in freed_cells and left_free_cells");
 
 VoxelMap::VoxelMap(std::uint32_t voxel_size_um) : VoxelMap(voxel_size_um, LogOddsLimits{}) {}
 VoxelMap::VoxelMap(std::uint32_t voxel_size_um, LogOddsLimits limits) : voxel_um_(voxel_size_um), limits_(limits) {}
@@ -82,9 +82,9 @@ void VoxelMap::integrate(VoxelKey k, std::int16_t delta) {
 }
 
 void VoxelMap::note_label_change(Block* b, VoxelKey k, unsigned from, unsigned to) {
-  if (from == static_cast<unsigned>(Label::kFree)) b->label_changed |= kLeftFree;
   const int m = kBlockEdge - 1;
   const int cell = (((k.z & m) >> 2) * 4 + ((k.y & m) >> 2)) * 4 + ((k.x & m) >> 2);
+  if (from == static_cast<unsigned>(Label::kFree)) b->left_free_cells |= std::uint64_t{1} << cell;
   if (from == static_cast<unsigned>(Label::kOccupied) || to == static_cast<unsigned>(Label::kUnknown)) {
     b->label_changed |= kOpened;
     b->opened[cell] |= std::uint64_t{1} << (((k.z & 3) * 4 + (k.y & 3)) * 4 + (k.x & 3));
@@ -117,7 +117,7 @@ LabelChanges VoxelMap::take_label_changes() {
     const VoxelKey lo{k.x & ~(kBlockEdge - 1), k.y & ~(kBlockEdge - 1), k.z & ~(kBlockEdge - 1)};
     const KeyBox box{lo, lo + VoxelKey{kBlockEdge - 1, kBlockEdge - 1, kBlockEdge - 1}};
     out.changed.push_back(box);
-    if (b->label_changed & kLeftFree) out.left_free.push_back(box);
+    append_cell_runs(lo, b->left_free_cells, out.left_free);
     append_cell_runs(lo, b->freed_cells, out.freed);
     if (b->label_changed & kOpened)
       for (int c = 0; c < kBlockVoxels / 64; ++c)
@@ -127,6 +127,7 @@ LabelChanges VoxelMap::take_label_changes() {
         }
     b->label_changed = 0;
     b->freed_cells = 0;
+    b->left_free_cells = 0;
   }
   label_changes_.clear();
   std::sort(out.opened.begin(), out.opened.end());  // key order; each voxel is in one block, once

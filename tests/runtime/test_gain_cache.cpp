@@ -219,6 +219,68 @@ TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
   EXPECT_LT(all_cached, all_plain);
 }
 
+// The 4^3 cells VoxelMap lists as left free and as freed, against the
+// labels before and after random changes (set and integrated, across
+// blocks), cell by cell: a cell is listed exactly when one of its voxels
+// went from free to something else (left free) or from something else to
+// free (freed), each cell once.
+TEST(GainCache, VoxelMapListsTheCellsWhereVoxelsLeftOrBecameFree) {
+  excov::VoxelMap m(100000);
+  std::mt19937 rng(23);
+  const KeyBox area{{-20, -12, -6}, {19, 11, 9}};
+  const auto coord = [&](int axis) {
+    const int lo = axis == 0 ? area.min.x : axis == 1 ? area.min.y : area.min.z;
+    const int hi = axis == 0 ? area.max.x : axis == 1 ? area.max.y : area.max.z;
+    return lo + static_cast<int>(rng() % static_cast<unsigned>(hi - lo + 1));
+  };
+  const auto cell_of = [](VoxelKey k) { return VoxelKey{k.x >> 2, k.y >> 2, k.z >> 2}; };
+  // The cells of a list of boxes, each box whole cells; a cell twice counts twice.
+  const auto cells_of = [&](const std::vector<KeyBox>& boxes) {
+    std::vector<VoxelKey> out;
+    for (const KeyBox& b : boxes) {
+      EXPECT_TRUE((b.min.x & 3) == 0 && (b.min.y & 3) == 0 && (b.min.z & 3) == 0 && (b.max.x & 3) == 3 && (b.max.y & 3) == 3 &&
+                  (b.max.z & 3) == 3);
+      for (int z = b.min.z >> 2; z <= b.max.z >> 2; ++z)
+        for (int y = b.min.y >> 2; y <= b.max.y >> 2; ++y)
+          for (int x = b.min.x >> 2; x <= b.max.x >> 2; ++x) out.push_back({x, y, z});
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  std::size_t left_cells = 0, freed_cells = 0;
+  for (int round = 0; round < 30; ++round) {
+    // Each change's label before and after it: a voxel changed back and
+    // forth within a round did leave free (and become free) on the way.
+    std::vector<VoxelKey> left, freed;
+    for (int k = 0; k < 40 + round * 10; ++k) {
+      const VoxelKey v{coord(0), coord(1), coord(2)};
+      const excov::Label was = m.label(v);
+      if (rng() % 2) m.set_label(v, static_cast<excov::Label>(rng() % 3));
+      else m.integrate(v, static_cast<std::int16_t>(static_cast<int>(rng() % 1200) - 600));
+      const excov::Label now = m.label(v);
+      if (was == excov::Label::kFree && now != excov::Label::kFree) left.push_back(cell_of(v));
+      if (was != excov::Label::kFree && now == excov::Label::kFree) freed.push_back(cell_of(v));
+    }
+    for (auto* v : {&left, &freed}) {
+      std::sort(v->begin(), v->end());
+      v->erase(std::unique(v->begin(), v->end()), v->end());
+    }
+    const excov::LabelChanges c = m.take_label_changes();
+    EXPECT_EQ(cells_of(c.left_free), left) << "round " << round;
+    EXPECT_EQ(cells_of(c.freed), freed) << "round " << round;
+    left_cells += left.size();
+    freed_cells += freed.size();
+    const auto got_left = cells_of(c.left_free);
+    // Every cell listed lies within a changed block.
+    for (const VoxelKey& cell : got_left) {
+      const VoxelKey k{cell.x * 4, cell.y * 4, cell.z * 4};
+      EXPECT_TRUE(std::any_of(c.changed.begin(), c.changed.end(), [&](const KeyBox& b) { return b.contains(k); }));
+    }
+  }
+  EXPECT_GT(left_cells, 100u);
+  EXPECT_GT(freed_cells, 100u);
+}
+
 TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
   excov::VoxelMap m(100000);
   EXPECT_TRUE(m.take_label_changes().changed.empty());
@@ -251,10 +313,12 @@ TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
   ASSERT_EQ(c.changed.size(), 2u);
   EXPECT_EQ(c.changed[0].min, b1.min);
   EXPECT_EQ(c.changed[1].min, b0.min);
+  // Left free and freed are listed per 4^3 cell: that of (-1, 0, 0) in b1,
+  // that of (15, 0, 0) in b0.
+  const KeyBox cell15{{12, 0, 0}, {15, 3, 3}}, cell_1{{-4, 0, 0}, {-1, 3, 3}};
   ASSERT_EQ(c.left_free.size(), 1u);
-  EXPECT_EQ(c.left_free[0].min, b1.min);
-  // Opened lists the voxels; freed the 4^3 cells: that of (15, 0, 0) in b0.
-  const KeyBox cell15{{12, 0, 0}, {15, 3, 3}};
+  EXPECT_EQ(c.left_free[0], cell_1);
+  // Opened lists the voxels.
   EXPECT_EQ(c.opened, (std::vector<VoxelKey>{{15, 0, 0}})) << "only the occupied voxel set free opens";
   ASSERT_EQ(c.freed.size(), 1u) << "and only it became free";
   EXPECT_EQ(c.freed[0].min, cell15.min);
@@ -262,7 +326,7 @@ TEST(GainCache, VoxelMapListsEachBlockWhoseLabelsChangedOnce) {
   m.set_label({15, 0, 0}, excov::Label::kUnknown);  // free -> unknown leaves free too, and opens
   c = m.take_label_changes();
   ASSERT_EQ(c.left_free.size(), 1u);
-  EXPECT_EQ(c.left_free[0].min, b0.min);
+  EXPECT_EQ(c.left_free[0], cell15);
   EXPECT_EQ(c.opened, (std::vector<VoxelKey>{{15, 0, 0}}));
   EXPECT_TRUE(m.take_label_changes().left_free.empty()) << "taken once";
   m.integrate({-1, 0, 0}, -4000);  // occupied -> free by integration opens too

@@ -61,7 +61,7 @@ concept VolumeGatheringMap = GatheringMap<M> && requires(const M& m, const KeyBo
 // (edge_cache.hpp); exploration mostly turns unknown into free or occupied.
 struct LabelChanges {
   std::vector<KeyBox> changed;
-  std::vector<KeyBox> left_free;  // of `changed`: where a free voxel stopped being free
+  std::vector<KeyBox> left_free;  // within `changed`: where a free voxel stopped being free (VoxelMap lists 4^3 cells)
   // Within `changed`: the voxels that stopped being occupied or became
   // unknown, each once, in key order (x, then y, then z). Only there can a
   // count of unknown voxels that occupied ones hide, such as I(s), rise;

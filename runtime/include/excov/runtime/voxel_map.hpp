@@ -72,15 +72,15 @@ class VoxelMap {
   void clear_observed_faces();
 
   // The blocks (as key boxes, each once) where some voxel's label changed
-  // since the last call, those where some voxel stopped being free, the
-  // voxels that stopped being occupied or became unknown (opened), and the
-  // 4^3 cells (runs of them along x, as boxes) where a voxel became free
-  // (freed), and forgets them: what a cache of values computed from labels
-  // must drop (gain_cache.hpp, edge_cache.hpp). The opened and freed lists
-  // are finer because a scan changes a few voxels of many blocks (surfaces
-  // seen at a new angle), and there the I(s) cache drops an entry (a
-  // re-walk) instead of keeping it as a bound, and the edge cache checks
-  // unusable moves again. One consumer per map.
+  // since the last call; the 4^3 cells (runs of them along x, as boxes)
+  // where a free voxel stopped being free (left_free) and where a voxel
+  // became free (freed); the voxels that stopped being occupied or became
+  // unknown (opened); and forgets them: what a cache of values computed
+  // from labels must drop (gain_cache.hpp, edge_cache.hpp). The lists but
+  // the first are finer because a scan changes a few voxels of many blocks
+  // (surfaces seen at a new angle, a beam's noise near them), and there the
+  // I(s) cache drops an entry (a re-walk) instead of keeping it as a bound,
+  // and the edge cache checks moves again. One consumer per map.
   LabelChanges take_label_changes();
 
   [[nodiscard]] std::size_t block_count() const { return blocks_.size(); }
@@ -89,8 +89,9 @@ class VoxelMap {
   struct Block {
     std::int16_t log_odds[kBlockVoxels];
     std::uint8_t state[kBlockVoxels];  // bits 0-1 Label, bits 2-7 observed faces
-    std::uint8_t label_changed;        // since the last take_label_changes(): kListed, kLeftFree, kOpened
+    std::uint8_t label_changed;        // since the last take_label_changes(): kListed, kOpened
     std::uint64_t freed_cells;         // which 4^3 cells had a voxel become free (bit (z * 4 + y) * 4 + x)
+    std::uint64_t left_free_cells;     // which had a free voxel stop being free (the same bits)
     std::uint64_t opened[kBlockVoxels / 64];  // with kOpened, per 4^3 cell (as above): which voxels opened (the same bits)
   };
 
@@ -108,7 +109,7 @@ class VoxelMap {
   [[nodiscard]] const Block* find(VoxelKey k) const;
   [[nodiscard]] const Block* find_block(std::uint64_t id) const;
   Block* get_or_add(VoxelKey k);
-  static constexpr std::uint8_t kListed = 1, kLeftFree = 2, kOpened = 4;
+  static constexpr std::uint8_t kListed = 1, kOpened = 2;
   void note_label_change(Block* b, VoxelKey k, unsigned from, unsigned to);
 
   std::uint32_t voxel_um_;
