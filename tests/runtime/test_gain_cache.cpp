@@ -20,11 +20,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <random>
 #include <span>
 #include <utility>
 #include <vector>
 
+#include "excov/runtime/detail/flat_state_map.hpp"
 #include "excov/runtime/exploration_planner.hpp"
 #include "excov/runtime/edge_cache.hpp"
 #include "excov/runtime/frustum_footprint.hpp"
@@ -217,6 +219,65 @@ TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
   // The savings are the office's (docs/benchmarks.md); this world is a few
   // map blocks long, so most scans change every block a candidate reads.
   EXPECT_LT(all_cached, all_plain);
+}
+
+// GainCache's table (detail/flat_state_map.hpp) against std::map: random
+// assignments (new and existing states, clustered as candidates are),
+// lookups of present and absent states, and passes that erase entries
+// while iterating (as an invalidation does), through rebuilds that grow the
+// table and ones that only clear its tombstones. The same contents after
+// every step; an iteration visits each live entry once.
+TEST(GainCache, FlatStateMapHoldsWhatAnOrderedMapHolds) {
+  excov::detail::FlatStateMap flat;
+  std::map<LatticeState, std::uint32_t> ref;
+  std::mt19937 rng(31);
+  const auto state = [&](int spread) {
+    return LatticeState{{static_cast<int>(rng() % spread) - spread / 2, static_cast<int>(rng() % spread) - spread / 2,
+                         static_cast<int>(rng() % 8)},
+                        YawBin(static_cast<std::uint16_t>(rng() % 16))};
+  };
+  std::size_t erased = 0, assigned = 0, max_size = 0;
+  for (int round = 0; round < 40; ++round) {
+    const int spread = round < 20 ? 24 + round * 4 : 40;
+    for (int k = 0; k < 3000; ++k, ++assigned) {
+      const LatticeState s = state(spread);
+      const auto v = static_cast<std::uint32_t>(rng() % 50000) | (rng() % 2 ? 1u << 31 : 0u);
+      flat.assign(s, v);
+      ref[s] = v;
+    }
+    max_size = std::max(max_size, ref.size());
+    // Erase about half (later rounds) while iterating, and change some values in place.
+    const unsigned drop = round < 20 ? 4 : 2;
+    for (auto it = flat.begin(); it != flat.end();) {
+      if (rng() % drop == 0) {
+        ASSERT_EQ(ref.erase(it->first), 1u);
+        it = flat.erase(it);
+        ++erased;
+      } else {
+        it->second ^= 1u;
+        ref[it->first] ^= 1u;
+        ++it;
+      }
+    }
+    ASSERT_EQ(flat.size(), ref.size()) << "round " << round;
+    std::map<LatticeState, std::uint32_t> seen;
+    for (const auto& e : flat) ASSERT_TRUE(seen.emplace(e.first, e.second).second) << "an entry twice";
+    ASSERT_EQ(seen, ref) << "round " << round;
+    for (int k = 0; k < 2000; ++k) {
+      const LatticeState s = state(spread + 20);
+      const auto* e = flat.find(s);
+      const auto r = ref.find(s);
+      ASSERT_EQ(e != nullptr, r != ref.end());
+      if (e) {
+        ASSERT_EQ(e->second, r->second);
+      }
+    }
+  }
+  EXPECT_GT(erased, 30000u);
+  EXPECT_GT(max_size, 8000u);  // past several rebuilds (the table starts at 4,096 slots)
+  flat.clear();
+  EXPECT_TRUE(flat.empty());
+  EXPECT_EQ(flat.find(LatticeState{{0, 0, 0}, YawBin(0)}), nullptr);
 }
 
 // The 4^3 cells VoxelMap lists as left free and as freed, against the

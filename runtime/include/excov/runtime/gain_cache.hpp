@@ -17,11 +17,10 @@
 #include <cstdint>
 #include <optional>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "excov/runtime/detail/erase_meeting.hpp"
-#include "excov/runtime/detail/hashed_bytes.hpp"
+#include "excov/runtime/detail/flat_state_map.hpp"
 #include "excov/runtime/frustum_footprint.hpp"
 #include "excov/runtime/lattice.hpp"
 #include "excov/runtime/tables.hpp"
@@ -39,13 +38,13 @@ class GainCache {
     bool exact;
   };
   [[nodiscard]] std::optional<Known> find(LatticeState s) const {
-    const auto it = gains_.find(s);
-    if (it == gains_.end()) return std::nullopt;
-    return Known{it->second & ~kAtMost, (it->second & kAtMost) == 0};
+    const auto* e = gains_.find(s);
+    if (!e) return std::nullopt;
+    return Known{e->second & ~kAtMost, (e->second & kAtMost) == 0};
   }
-  void store(LatticeState s, std::uint32_t gain) { gains_[s] = gain & ~kAtMost; }
+  void store(LatticeState s, std::uint32_t gain) { gains_.assign(s, gain & ~kAtMost); }
   // I(s) <= bound.
-  void store_at_most(LatticeState s, std::uint32_t bound) { gains_[s] = (bound & ~kAtMost) | kAtMost; }
+  void store_at_most(LatticeState s, std::uint32_t bound) { gains_.assign(s, (bound & ~kAtMost) | kAtMost); }
 
   // The map's labels may have changed inside `changed`, and the voxels
   // `opened` (in key order, inside `changed`) may have stopped being
@@ -74,11 +73,14 @@ class GainCache {
 
   [[nodiscard]] std::size_t size() const { return gains_.size(); }
   [[nodiscard]] std::size_t bytes() const {
-    return detail::hashed_bytes(gains_, sizeof(LatticeState) + sizeof(std::uint32_t)) + footprints_.bytes();
+    return gains_.bytes() + footprints_.bytes();
   }
 
  private:
   static constexpr std::uint32_t kAtMost = 1u << 31;  // above any frustum's voxel count
+  // Values are I(s) <= |V_psi| (far below 2^30: a frustum's voxels fit in
+  // memory), so with kAtMost they stay below FlatStateMap's markers.
+  static_assert((kAtMost | ((1u << 30) - 1)) < detail::FlatStateMap::kErased);
   // act(entry, frustum box) for each entry that may read a changed box (its
   // frustum box meets it, and a cell of its footprint); true erases it.
   template <class Act>
@@ -92,7 +94,7 @@ class GainCache {
   }
   const Tables* tables_;
   FrustumFootprints footprints_;
-  std::unordered_map<LatticeState, std::uint32_t> gains_;
+  detail::FlatStateMap gains_;  // values below kErased: a frustum's voxel count, with kAtMost
 };
 
 }  // namespace excov
