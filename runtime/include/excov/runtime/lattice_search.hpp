@@ -14,8 +14,9 @@
 // Ties are broken by the state's key order, so every search is
 // deterministic. Searches without a goal keep their open states in a
 // bucket queue (detail/bucket_queue.hpp: integer costs, every move > 0 ms),
-// A* in a binary heap; both settle in (cost, state) order. The caller owns the SearchScratch (like QueryScratch): after
-// it has grown to the size of a search, a search allocates nothing. Given an
+// A* in a binary heap; both settle in (cost, state) order. The caller owns
+// the SearchScratch (like QueryScratch): after it has grown to the size of
+// a search, a search allocates nothing. Given an
 // EdgeCache (FreeSpace::edges), the forward searches run on its state ids:
 // a state's moves and its successors come from the cache without a hash
 // probe, and the nodes are kept by id (the same states, costs and order).
