@@ -70,6 +70,28 @@ inline void prefetch(const void* p) {
 }
 // Voxels walked a batch at a time: their lists prefetched, then read.
 constexpr unsigned kBatch = 16;
+// The next batch of voxels a pass walks: the set bytes of mask(word) of the
+// state words, ascending from word w (or with kDown descending from word
+// w - 1, the last byte of each first). Returns how many it put in `batch`;
+// `w` and `bits` (the rest of the word begun) carry over to the next call.
+template <bool kDown, class Mask>
+unsigned next_batch(const std::uint8_t* state, std::uint32_t words, std::uint32_t& w, std::uint64_t& bits, Mask mask,
+                    std::uint32_t* batch) {
+  unsigned m = 0;
+  while (m < kBatch) {
+    if (!bits) {
+      if (kDown ? w == 0 : w == words) break;
+      std::uint64_t x;
+      std::memcpy(&x, state + 8 * (kDown ? --w : w++), 8);
+      bits = mask(x);
+      continue;
+    }
+    const unsigned i = kDown ? last_byte(bits) : first_byte(bits);
+    bits &= ~byte_bit(i);
+    batch[m++] = 8 * (kDown ? w : w - 1) + i;
+  }
+  return m;
+}
 
 // Whether a voxel of hiders[begin, end) is occupied, nearest the hidden
 // voxel (last) first.
@@ -128,10 +150,11 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
       return yaw.hiders16.empty() ? any_occupied(state, yaw.hiders.data(), begin, end)
                                   : any_occupied(state, yaw.hiders16.data(), begin, end);
     };
-    // The list's end, read first (nearest hiders).
+    // The list's end, read first (nearest hiders); for an empty list, a
+    // line of its neighbour's (harmless).
     const auto fetch = [&](std::uint32_t u) {
       const std::uint32_t end = hider_end[u];
-      if (end == yaw.hiders_begin(u)) return;
+      if (end == 0) return;
       if (yaw.hiders16.empty()) prefetch(yaw.hiders.data() + end - 1);
       else prefetch(yaw.hiders16.data() + end - 1);
     };
@@ -144,20 +167,7 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
     std::uint32_t w = words;
     std::uint64_t z = 0;
     while (gain > floor) {
-      unsigned m = 0;
-      while (m < kBatch) {
-        if (!z) {
-          if (w == 0) break;
-          --w;
-          std::uint64_t x;
-          std::memcpy(&x, state + 8 * w, 8);
-          z = zero_bytes(x);
-          continue;
-        }
-        const unsigned i = last_byte(z);
-        z &= ~byte_bit(i);
-        batch[m++] = 8 * w + i;
-      }
+      const unsigned m = next_batch<true>(state, words, w, z, zero_bytes, batch);
       if (m == 0) break;
       for (unsigned k = 0; k < m; ++k) fetch(batch[k]);
       for (unsigned k = 0; k < m && gain > floor; ++k) gain -= hidden(batch[k]);
@@ -180,19 +190,7 @@ std::uint32_t information_gain_core(const YawFrame& yaw, const std::uint8_t* cel
   std::uint32_t w = 0;
   std::uint64_t o = 0;
   while (gain > floor) {
-    unsigned m = 0;
-    while (m < kBatch) {
-      if (!o) {
-        if (w == words) break;
-        std::uint64_t x;
-        std::memcpy(&x, state + 8 * w++, 8);
-        o = occupied_bytes(x);
-        continue;
-      }
-      const unsigned i = first_byte(o);
-      o &= ~byte_bit(i);
-      batch[m++] = 8 * (w - 1) + i;
-    }
+    const unsigned m = next_batch<false>(state, words, w, o, occupied_bytes, batch);
     if (m == 0) break;
     for (unsigned k = 0; k < m; ++k) prefetch(occ + f.occluded_begin(batch[k]));
     for (unsigned k = 0; k < m && gain > floor; ++k) mark(batch[k]);
