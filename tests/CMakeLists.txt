@@ -161,30 +161,13 @@ if(EXCOV_SANITIZE)
 endif()
 
 # The command-line tools, end to end.
-# bench_orienteering end to end: an instance in our format written here (its
-# JSON, worked out by hand), --help, a corrupt file (exit 4, file and line
-# named), and the Tsiligirides sets when ../shared/data is there.
-add_test(NAME bench_orienteering_cli COMMAND bash -c [=[
-set -eu
-B=$1 DATA=$2 D=$(mktemp -d)
-trap 'rm -rf "$D"' EXIT
-printf 'excov-orienteering 1\nsize 3\nstart 0\nend 1\nbudget 7\nscores 0 0 10\ncosts\n0 5 3\n5 0 4\n3 4 0\n' > "$D/tri.txt"
-printf 'file,best_known_score\ntri.txt,10\n' > "$D/best_known.csv"
-out=$("$B" "$D/tri.txt" --json)
-for want in '"file":"tri.txt"' '"score":10' '"best_known":10' '"ratio":1.000000' '"valid":true'; do
-  grep -qF "$want" <<< "$out" || { echo "FAIL: no $want in: $out"; exit 1; }
-done
-"$B" --help | grep -q -- '--solver' || { echo "FAIL: --help"; exit 1; }
-printf 'excov-orienteering 1\nsize x\n' > "$D/bad.txt"
-rc=0; "$B" "$D/bad.txt" 2> "$D/err" || rc=$?
-[ "$rc" = 4 ] && grep -q 'bad.txt:2: field .size.' "$D/err" || { echo "FAIL: bad file gave $rc: $(cat "$D/err")"; exit 1; }
-if [ -f "$DATA/best_known.csv" ]; then
-  "$B" "$DATA"/tsiligirides_problem_*.txt | tail -1 | grep -q 'every route valid' || { echo "FAIL: Tsiligirides"; exit 1; }
-else
-  echo "SKIP: $DATA absent: the Tsiligirides run is left out"
-fi
-echo "ok: bench_orienteering"
-]=] _ $<TARGET_FILE:bench_orienteering> ${PROJECT_SOURCE_DIR}/../shared/data/orienteering)
+# bench_orienteering end to end (tools/bench_orienteering_test.sh): JSON
+# figures worked out by hand, each class of error with its exit code, the
+# time limit on a large instance, and the Tsiligirides sets when
+# ../shared/data is there.
+add_test(NAME bench_orienteering_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_orienteering_test.sh $<TARGET_FILE:bench_orienteering>
+          ${PROJECT_SOURCE_DIR}/../shared/data/orienteering)
 
 add_test(NAME cli_end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:excov-gen> $<TARGET_FILE:excov-dump>

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -164,10 +165,10 @@ bool better(const Tour& a, const Tour& b) {
 
 class Heuristic {
  public:
-  Heuristic(const OrienteeringProblem& p, const OrienteeringOptions& o) : p_(p), o_(o), n_(p.size), rng_{o.seed} {}
+  Heuristic(const OrienteeringProblem& p, const OrienteeringOptions& o)
+      : p_(p), o_(o), n_(p.size), rng_{o.seed}, t0_(std::chrono::steady_clock::now()) {}
 
   OrienteeringRoute run() {
-    const auto t0 = std::chrono::steady_clock::now();
     bounds();
     Tour cur;
     if (!initial(cur)) return {};
@@ -177,9 +178,7 @@ class Heuristic {
     std::uint32_t stall = 0;
     for (std::uint32_t it = 0; it < o_.iterations; ++it) {
       if (scoring_on(best) == scoring_) break;  // every node that scores and can be reached is on it: optimal
-      if (o_.time_limit_ms > 0 &&
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() > o_.time_limit_ms)
-        break;
+      if (out_of_time()) break;
       Tour next = cur;
       // Stuck since the last return to the best tour: shake harder.
       if (!perturb(next, stall >= kRestart)) continue;
@@ -215,6 +214,16 @@ class Heuristic {
   static constexpr std::uint32_t kRestart = 20;  // non-improving rounds before going back to the best tour
 
   double at(std::uint32_t i, std::uint32_t j) const { return p_.at(i, j); }
+  // The time limit, checked between rounds and inside the setup and each
+  // search's passes (their cost grows with the instance: the metric test is
+  // cubic, a greedy fill quadratic): past it every step stops where it is,
+  // and the tour so far, always valid, is the answer.
+  bool out_of_time() {
+    if (o_.time_limit_ms <= 0) return false;
+    if (!timed_out_)
+      timed_out_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_).count() > o_.time_limit_ms;
+    return timed_out_;
+  }
   std::size_t scoring_on(const Tour& t) const {
     std::size_t c = 0;
     for (const auto v : t.seq) c += v != p_.start && v != p_.end && p_.score[v] > 0;
@@ -237,6 +246,7 @@ class Heuristic {
     metric_ = true;
     for (std::uint32_t j = 0; j < n_ && metric_; ++j) {
       if (!usable_[j]) continue;
+      if (out_of_time()) break;  // the rest untested: taken as metric (no pair moves, which cost a factor n more)
       for (std::uint32_t i = 0; i < n_ && metric_; ++i) {
         if (i == j || i == p_.end || (!usable_[i] && i != p_.start)) continue;
         for (std::uint32_t k = 0; k < n_; ++k) {
@@ -295,9 +305,10 @@ class Heuristic {
 
   void local_search(Tour& t, double shake) {
     for (;;) {
+      if (out_of_time()) return;
       reduce_cost(t);
       bool grew = false;
-      while (insert_one(t, shake)) grew = true;
+      while (!out_of_time() && insert_one(t, shake)) grew = true;
       if (shake > 0) std::fill(removed_.begin(), removed_.end(), 0);
       shake = 0;  // only the first refill is steered
       if (grew) continue;
@@ -310,10 +321,10 @@ class Heuristic {
   // position in turn, the best move starting there (first improvement over
   // positions, best over the rest: fewer full scans than best improvement).
   void reduce_cost(Tour& t) {
-    while (two_opt(t)) {
+    while (!out_of_time() && two_opt(t)) {
     }
-    if (or_opt(t))
-      while (two_opt(t)) {
+    if (!out_of_time() && or_opt(t))
+      while (!out_of_time() && two_opt(t)) {
       }
   }
 
@@ -546,6 +557,8 @@ class Heuristic {
   std::size_t scoring_ = 0;  // usable nodes with a score
   bool metric_ = true;
   std::vector<char> removed_;  // by the last perturbation
+  std::chrono::steady_clock::time_point t0_;
+  bool timed_out_ = false;
 };
 
 }  // namespace
@@ -594,7 +607,7 @@ std::vector<Line> split_lines(std::string_view text, bool comments) {
 
 class Parser {
  public:
-  explicit Parser(const std::string& name) : name_(name) {}
+  Parser(const std::string& name, std::uint32_t max_nodes) : name_(name), max_nodes_(max_nodes) {}
 
   Error bad(std::size_t line, std::string_view field, std::string_view expected, std::string_view got) const {
     return {ErrorCode::kInvalidTable, name_ + ":" + std::to_string(line) + ": field '" + std::string(field) +
@@ -631,6 +644,7 @@ class Parser {
     std::string_view v;
     if (!keyed("size", v)) return missing("size", "'size N'");
     if (!integer(v, p.size) || p.size < 2) return bad(lines[li - 1].number, "size", "an integer >= 2", v);
+    if (p.size > max_nodes_) return too_many(lines[li - 1].number, p.size);
     if (!keyed("start", v)) return missing("start", "'start S'");
     if (!integer(v, p.start) || p.start >= p.size)
       return bad(lines[li - 1].number, "start", "an integer < size = " + std::to_string(p.size), v);
@@ -687,6 +701,7 @@ class Parser {
     if (!integer(head.tokens[1], paths) || paths != 1)
       return bad(head.number, "P", "1 (one path: the team orienteering problem is not supported)", head.tokens[1]);
     std::vector<double> x, y;
+    if (lines.size() - 1 > max_nodes_) return too_many(lines[max_nodes_ + 1].number, lines.size() - 1);
     for (std::size_t li = 1; li < lines.size(); ++li) {
       const auto& l = lines[li];
       const std::string pt = "point " + std::to_string(li - 1);
@@ -732,7 +747,16 @@ class Parser {
     return s;
   }
 
+  // More nodes than the limit: the cost matrix (8 bytes a pair) is not built.
+  Error too_many(std::size_t line, std::size_t n) const {
+    return {ErrorCode::kInvalidTable,
+            name_ + ":" + std::to_string(line) + ": field 'size': expected at most " + std::to_string(max_nodes_) +
+                " nodes (a cost matrix of " + std::to_string(std::size_t{max_nodes_} * max_nodes_ * 8 >> 20) +
+                " MiB; the reader's max_nodes raises it), got " + std::to_string(n)};
+  }
+
   const std::string& name_;
+  std::uint32_t max_nodes_;
 };
 
 void put(std::string& out, double v) {
@@ -744,8 +768,8 @@ void put(std::string& out, double v) {
 
 }  // namespace
 
-Result<OrienteeringProblem> parse_orienteering(std::string_view text, const std::string& name) {
-  Parser parser(name);
+Result<OrienteeringProblem> parse_orienteering(std::string_view text, const std::string& name, std::uint32_t max_nodes) {
+  Parser parser(name, max_nodes);
   // Comments are ours; Tsiligirides' files have none, and splitting twice is cheap.
   const auto ours = split_lines(text, true);
   if (!ours.empty() && ours[0].tokens[0] == kMagic) return parser.ours(ours);
@@ -754,13 +778,18 @@ Result<OrienteeringProblem> parse_orienteering(std::string_view text, const std:
   return parser.tsiligirides(lines);
 }
 
-Result<OrienteeringProblem> read_orienteering(const std::string& path) {
+Result<OrienteeringProblem> read_orienteering(const std::string& path, std::uint32_t max_nodes) {
+  std::error_code ec;
+  const auto type = std::filesystem::status(path, ec).type();
+  if (type == std::filesystem::file_type::directory) return Error{ErrorCode::kIo, path + ": expected a file, got a directory"};
+  if (!ec && type != std::filesystem::file_type::regular && type != std::filesystem::file_type::not_found)
+    return Error{ErrorCode::kIo, path + ": expected a regular file, got a FIFO, socket or device"};
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{ErrorCode::kIo, path + ": cannot open: " + std::strerror(errno)};
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) return Error{ErrorCode::kIo, path + ": read error"};
-  return parse_orienteering(ss.str(), path);
+  return parse_orienteering(ss.str(), path, max_nodes);
 }
 
 std::string write_orienteering(const OrienteeringProblem& p) {

@@ -7,7 +7,9 @@
 //                      [--iterations N] [--repeat N] [--json]
 //
 // Exit codes: 0 ok, 1 a route failed route_error, 2 usage (or --solver cbc
-// without CBC built in), 3 a file could not be read, 4 an invalid file.
+// without CBC built in), 3 a file could not be read, 4 an invalid file, 5
+// an instance is infeasible (even the cheapest start -> end path exceeds
+// its budget), every route otherwise valid.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -21,7 +23,9 @@
 #include <vector>
 
 #include "excov/runtime/orienteering.hpp"
+#include "cli_checks.hpp"
 #include "json_string.hpp"
+#include "tool_errors.hpp"
 #ifdef EXCOV_HAVE_CBC
 #include "excov/runtime/cbc_orienteering.hpp"
 #endif
@@ -67,6 +71,7 @@ struct Row {
   std::string error;  // route_error; empty: valid
   std::string extra;  // CBC: proven, bound, nodes, status
   bool proven = false;  // CBC proved the route optimal
+  bool infeasible = false;  // no route within the budget exists
 };
 
 double median(std::vector<double> v) {
@@ -86,40 +91,49 @@ int main(int argc, char** argv) {
   excov::OrienteeringOptions ho;
   unsigned repeat = 1;
   bool json = false;
-  app.add_option("files", files, "instance files")->required()->check(CLI::ExistingFile);
+  std::uint32_t max_nodes = excov::kDefaultMaxOrienteeringNodes;
+  app.add_option("files", files, "instance files")->required();
+  app.add_option("--max-nodes", max_nodes, "refuse instances of more nodes (the cost matrix takes 8 bytes a pair)")
+      ->capture_default_str()
+      ->check(CLI::Range(2u, 1u << 20));
   app.add_option("--solver", solver, "heuristic (ours) or cbc (the MIP, warm-started from the heuristic)")
       ->capture_default_str()
       ->check(CLI::IsMember({"heuristic", "cbc"}));
-  app.add_option("--time-limit", time_limit_s, "seconds per instance: a cap for the heuristic (0: none), CBC's limit (0: 3 s)")
+  app.add_option("--time-limit", time_limit_s,
+                 "seconds per instance, the whole solve (with cbc the heuristic's warm start included); 0: none for the "
+                 "heuristic, 3 s for cbc")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->check(excov::tools::finite_number());
   app.add_option("--seed", ho.seed, "the heuristic's seed")->capture_default_str();
   app.add_option("--iterations", ho.iterations, "the heuristic's rounds")->capture_default_str();
   app.add_option("--repeat", repeat, "solve each instance N times and report the fastest (the result is the same each time)")
       ->capture_default_str()
       ->check(CLI::Range(1u, 1000u));
   app.add_flag("--json", json, "one JSON array, an object per instance");
-  app.footer("Exit codes: 0 ok, 1 a route is invalid, 2 usage, 3 I/O error, 4 invalid instance file.");
+  app.footer("Exit codes: 0 ok, 1 a route is invalid, 2 usage, 3 I/O error, 4 invalid instance file, 5 an instance is infeasible "
+             "(no route within its budget).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? 0 : excov::tools::kExitUsage;
   }
 #ifndef EXCOV_HAVE_CBC
   if (solver == "cbc") {
-    std::fprintf(stderr, "error: --solver cbc: this bench_orienteering was built without CBC (install coinor-libcbc-dev and reconfigure)\n");
+    std::fprintf(stderr, "bench_orienteering: --solver cbc: this bench_orienteering was built without CBC (install coinor-libcbc-dev and reconfigure)\n");
     return 2;
   }
 #endif
-  if (solver == "heuristic") ho.time_limit_ms = time_limit_s * 1000;
+  // The limit holds for the whole solve: with CBC, the warm start's time counts.
+  ho.time_limit_ms = time_limit_s * 1000;
 
   std::map<fs::path, std::map<std::string, std::uint64_t>> known_by_dir;
   std::vector<Row> rows;
   for (const auto& file : files) {
-    auto p = excov::read_orienteering(file);
+    auto p = excov::read_orienteering(file, max_nodes);
     if (!p) {
-      std::fprintf(stderr, "error: %s\n", p.error().message.c_str());
-      return p.error().code == excov::ErrorCode::kIo ? 3 : 4;
+      std::fprintf(stderr, "bench_orienteering: %s\n", p.error().message.c_str());
+      return p.error().code == excov::ErrorCode::kIo ? excov::tools::kExitIo : excov::tools::kExitInvalid;
     }
     const fs::path path(file);
     const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
@@ -134,11 +148,12 @@ int main(int argc, char** argv) {
 #ifdef EXCOV_HAVE_CBC
       if (solver == "cbc") {
         excov::CbcOptions co;
-        co.time_limit_s = time_limit_s > 0 ? time_limit_s : 3;
+        const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        co.time_limit_s = std::max(0.05, (time_limit_s > 0 ? time_limit_s : 3) - spent);
         co.warm_start = route.nodes.empty() ? nullptr : &route;
         const auto res = excov::solve_orienteering_cbc(*p, co);
         if (!res) {
-          std::fprintf(stderr, "error: %s: %s\n", file.c_str(), res.error().message.c_str());
+          std::fprintf(stderr, "bench_orienteering: %s: %s\n", file.c_str(), res.error().message.c_str());
           return 4;
         }
         route = res->route;
@@ -153,17 +168,25 @@ int main(int argc, char** argv) {
       row.ms = r == 0 ? ms : std::min(row.ms, ms);
     }
     row.score = route.score;
-    // No route at all (nothing fits the budget) is a valid answer, not a broken route.
+    // No route at all: infeasible when even the cheapest start -> end path
+    // exceeds the budget, else the solver broke its contract.
     row.error = route.nodes.empty() ? std::string() : excov::route_error(*p, route);
-    if (route.nodes.empty() && excov::within_budget(excov::orienteering_reach(*p).from_start[p->end], p->budget))
-      row.error = "no route returned, yet the cheapest start -> end path fits the budget";
+    if (route.nodes.empty()) {
+      const double cheapest = excov::orienteering_reach(*p).from_start[p->end];
+      if (excov::within_budget(cheapest, p->budget)) row.error = "no route returned, yet the cheapest start -> end path fits the budget";
+      else row.infeasible = true;
+      if (row.infeasible)
+        std::fprintf(stderr, "%s: infeasible: the cheapest path from the start to the end costs %.17g, over the budget %.17g\n",
+                     file.c_str(), cheapest, p->budget);
+    }
     rows.push_back(std::move(row));
   }
 
-  bool all_valid = true;
+  bool all_valid = true, any_infeasible = false;
   std::vector<double> ratios, times;
   for (const auto& r : rows) {
     all_valid = all_valid && r.error.empty();
+    any_infeasible = any_infeasible || r.infeasible;
     times.push_back(r.ms);
     if (r.best_known && *r.best_known > 0) ratios.push_back(static_cast<double>(r.score) / static_cast<double>(*r.best_known));
   }
@@ -180,7 +203,8 @@ int main(int argc, char** argv) {
       } else {
         std::printf("null,\"ratio\":null");
       }
-      std::printf(",\"ms\":%.3f,\"valid\":%s", r.ms, r.error.empty() ? "true" : "false");
+      std::printf(",\"ms\":%.3f,\"valid\":%s,\"infeasible\":%s", r.ms, r.error.empty() && !r.infeasible ? "true" : "false",
+                  r.infeasible ? "true" : "false");
       if (!r.error.empty()) std::printf(",\"error\":%s", excov::tools::json_str(r.error).c_str());
       if (!r.extra.empty()) std::printf(",%s", r.extra.c_str());
       std::printf("}");
@@ -195,7 +219,7 @@ int main(int argc, char** argv) {
         if (*r.best_known > 0) std::snprintf(ratio, sizeof ratio, "%.4f", static_cast<double>(r.score) / static_cast<double>(*r.best_known));
       }
       std::printf("%-40s %8llu %10s %7s %10.2f  %s%s\n", r.file.c_str(), static_cast<unsigned long long>(r.score), known, ratio, r.ms,
-                  r.error.empty() ? "yes" : "NO: ", r.error.c_str());
+                  r.infeasible ? "infeasible" : r.error.empty() ? "yes" : "NO: ", r.error.c_str());
     }
     std::printf("%zu instances (%s), %zu with a best known score", rows.size(), solver.c_str(), ratios.size());
     if (!ratios.empty()) {
@@ -208,7 +232,7 @@ int main(int argc, char** argv) {
     if (solver == "cbc")
       std::printf("; %zu proven optimal", static_cast<std::size_t>(std::count_if(rows.begin(), rows.end(), [](const Row& r) { return r.proven; })));
     std::printf("; time median %.2f ms, max %.2f ms; %s\n", median(times), *std::max_element(times.begin(), times.end()),
-                all_valid ? "every route valid" : "SOME ROUTES INVALID");
+                !all_valid ? "SOME ROUTES INVALID" : any_infeasible ? "every route valid, some instances infeasible" : "every route valid");
   }
-  return all_valid ? 0 : 1;
+  return !all_valid ? excov::tools::kExitInvariant : any_infeasible ? excov::tools::kExitInfeasible : excov::tools::kExitOk;
 }

@@ -92,7 +92,10 @@ struct OrienteeringReach {
 struct OrienteeringOptions {
   std::uint64_t seed = 1;
   std::uint32_t iterations = 200;   // iterated-local-search rounds; deterministic per seed
-  double time_limit_ms = 0;         // 0: none; a cap only (then results may depend on speed)
+  // 0: none. A cap on the whole solve, setup included, for every instance
+  // size (checked between rounds and inside each step's passes); results
+  // then may depend on speed. The route returned is valid either way.
+  double time_limit_ms = 0;
 };
 
 // Our heuristic: greedy insertion by score per added cost, then iterated
@@ -126,11 +129,15 @@ struct OrienteeringOptions {
 //    Blank lines and lines starting with '#' are skipped.
 //  - Tsiligirides' (first line "Tmax P", then "x y score" a point; point 0
 //    is the start, point 1 the end; Euclidean costs; P must be 1).
-// Errors: kIo when the file cannot be read, kInvalidTable for bad contents,
-// always "FILE:LINE: field 'NAME': expected ..., got '...'".
-Result<OrienteeringProblem> read_orienteering(const std::string& path);
+// Errors: kIo when the file cannot be read (or is not a regular file),
+// kInvalidTable for bad contents, always "FILE:LINE: field 'NAME': expected
+// ..., got '...'". An instance of more than `max_nodes` nodes is refused
+// before its cost matrix (8 bytes a pair) is built.
+inline constexpr std::uint32_t kDefaultMaxOrienteeringNodes = 1u << 14;  // a 2 GiB cost matrix
+Result<OrienteeringProblem> read_orienteering(const std::string& path, std::uint32_t max_nodes = kDefaultMaxOrienteeringNodes);
 // The same from text already in memory; `name` stands for the file in messages.
-Result<OrienteeringProblem> parse_orienteering(std::string_view text, const std::string& name);
+Result<OrienteeringProblem> parse_orienteering(std::string_view text, const std::string& name,
+                                               std::uint32_t max_nodes = kDefaultMaxOrienteeringNodes);
 // Our format; read back it gives the same problem bit for bit (doubles are
 // written with 17 significant digits, locale-independent).
 [[nodiscard]] std::string write_orienteering(const OrienteeringProblem& p);
