@@ -207,6 +207,7 @@ add_test(NAME runtime_on_aarch64_under_qemu
           $<TARGET_FILE:runtime_golden> ${PROJECT_BINARY_DIR}/aarch64 "${EXCOV_LARGE_SWEEPS}")
 set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES TIMEOUT 900)
 
+excov_test(test_tool_common tools/test_tool_common.cpp)
 excov_test(test_worlds sim/test_worlds.cpp)
 target_link_libraries(test_worlds PRIVATE excov_sim_lib)
 excov_test(test_sensor sim/test_sensor.cpp)

@@ -71,7 +71,7 @@ endif()
 
 # excov-sim: worlds, depth camera, beam-model mapping, the metric and its
 # upper bound, the run loop.
-set(EXCOV_SIM_SOURCES sim/world_grid.cpp sim/clearance.cpp sim/office_world.cpp sim/two_rooms_world.cpp sim/world_loader.cpp sim/world_view.cpp
+set(EXCOV_SIM_SOURCES sim/world_grid.cpp sim/world_transform.cpp sim/clearance.cpp sim/office_world.cpp sim/two_rooms_world.cpp sim/world_loader.cpp sim/world_view.cpp
   sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp
   sim/mesh_files.cpp sim/mesh_voxelizer.cpp sim/truth_lattice.cpp sim/observable_bound.cpp sim/pilot.cpp sim/solvers.cpp sim/plan_pictures.cpp
   sim/run_files.cpp sim/experiment_table.cpp sim/line_plot.cpp)
@@ -87,8 +87,26 @@ if(NOT EXISTS ${EXCOV_THREE_DIR}/build/three.module.js)
 endif()
 list(APPEND EXCOV_SIM_SOURCES sim/html_report.cpp)
 set_source_files_properties(sim/html_report.cpp PROPERTIES COMPILE_DEFINITIONS "EXCOV_THREE_DIR=\"${EXCOV_THREE_DIR}\"")
+# The report's page, style and scripts: files in tools/report/, embedded at build time.
+set(EXCOV_REPORT_ASSETS kStyle=report/report.css kErrorCapture=report/error_capture.js kViewer=report/viewer.js
+    kViewHtml=report/view.html)
+set(EXCOV_REPORT_ASSET_FILES)
+set(EXCOV_REPORT_ASSET_ARGS)
+foreach(a IN LISTS EXCOV_REPORT_ASSETS)
+  string(REGEX REPLACE "^[^=]*=" "" f "${a}")
+  string(REGEX REPLACE "=.*$" "" n "${a}")
+  list(APPEND EXCOV_REPORT_ASSET_FILES ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+  list(APPEND EXCOV_REPORT_ASSET_ARGS "${n}=${CMAKE_CURRENT_SOURCE_DIR}/${f}")
+endforeach()
+string(REPLACE ";" "|" EXCOV_REPORT_ASSET_ARGS "${EXCOV_REPORT_ASSET_ARGS}")  # one argument
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hpp
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hpp "-DASSETS=${EXCOV_REPORT_ASSET_ARGS}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/report/embed.cmake
+  DEPENDS ${EXCOV_REPORT_ASSET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/report/embed.cmake
+  COMMENT "Embedding the report's page, style and scripts" VERBATIM)
+list(APPEND EXCOV_SIM_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hpp)
 add_library(excov_sim_lib STATIC ${EXCOV_SIM_SOURCES})
-target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
+target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(excov_sim_lib PUBLIC excov::runtime excov_gen_lib ${OpenCV_LIBS} excov::octomap PRIVATE CGAL::CGAL)
 # The coverage planner's MIP solver (--solver cbc), when CBC was found (runtime/).
 if(TARGET excov::cbc)
@@ -98,7 +116,8 @@ endif()
 # The same simulator under ASan + UBSan, on the sanitized generator (test_sim_asan).
 if(EXCOV_TESTS AND EXCOV_SANITIZE_TOOLS)
   add_library(excov_sim_lib_asan STATIC ${EXCOV_SIM_SOURCES})
-  target_include_directories(excov_sim_lib_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_include_directories(excov_sim_lib_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/common
+    PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(excov_sim_lib_asan PUBLIC excov::runtime excov_gen_lib_asan ${OpenCV_LIBS} excov::octomap
     PRIVATE CGAL::CGAL)
 endif()

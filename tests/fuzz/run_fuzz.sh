@@ -9,17 +9,18 @@ SRC=$1 GEN=$2 SECS=$3 OUT=${4:-$(mktemp -d)}
 CXX=${CLANGXX:-clang++}
 command -v "$CXX" >/dev/null || { echo "SKIP: $CXX not installed"; exit 0; }
 mkdir -p "$OUT/corpus-table" "$OUT/corpus-config" "$OUT/corpus-world" "$OUT/crashes"
-# World seeds: one small file per format, the first byte picking the loader.
-printf '\000FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n1 2 3\n' > "$OUT/corpus-world/a"
-printf '\001ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$OUT/corpus-world/b"
-printf '\002solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n' > "$OUT/corpus-world/c"
-printf '\003v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n' > "$OUT/corpus-world/d"
+# World seeds: one small file per format, the first byte picking the loader,
+# the second the transform (up axis, unit, a rotation).
+printf '\000\000FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n1 2 3\n' > "$OUT/corpus-world/a"
+printf '\001\007ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > "$OUT/corpus-world/b"
+printf '\002\201solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n' > "$OUT/corpus-world/c"
+printf '\003\023v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n' > "$OUT/corpus-world/d"
 # Line tables only: enough for file:line in a crash report, and a faster compile.
 FLAGS="-std=c++20 -O1 -gline-tables-only -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
-INC="-I$SRC/formats/include -I$SRC/runtime/include -I$SRC/tools/gen"
+INC="-I$SRC/formats/include -I$SRC/runtime/include -I$SRC/tools/gen -I$SRC/tools/common"
 $CXX $FLAGS $INC "$SRC/tests/fuzz/fuzz_table.cpp" "$SRC"/runtime/src/*.cpp -o "$OUT/fuzz_table"
 $CXX $FLAGS $INC "$SRC/tests/fuzz/fuzz_config.cpp" "$SRC/tools/gen/config.cpp" -lyaml-cpp -o "$OUT/fuzz_config"
-$CXX $FLAGS $INC -I"$SRC/tools/sim" -I/usr/include/eigen3 "$SRC/tests/fuzz/fuzz_world.cpp" "$SRC"/tools/sim/{world_loader,world_grid,mesh_files,mesh_voxelizer}.cpp \
+$CXX $FLAGS $INC -I"$SRC/tools/sim" -I/usr/include/eigen3 "$SRC/tests/fuzz/fuzz_world.cpp" "$SRC"/tools/sim/{world_loader,world_grid,world_transform,mesh_files,mesh_voxelizer}.cpp \
   -loctomap -loctomath -lgmp -lmpfr -o "$OUT/fuzz_world"
 # Seeds: two micro tables (few voxels, so mutations hit every section).
 for v in 1 2; do

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "tool_errors.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <string>
@@ -118,13 +120,27 @@ TEST(Config, NotYaml) {
   EXPECT_NE(e.find("cam.yaml:"), std::string::npos) << e;
   EXPECT_NE(e.find("not valid YAML"), std::string::npos) << e;
 }
-TEST(Config, MissingFile) {
+TEST(Config, MissingFileOrADirectoryIsAnIoError) {
   try {
     excov::gen::load_config("/nonexistent/cam.yaml");
     FAIL() << "no error";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/cam.yaml: cannot open"), std::string::npos) << e.what();
+  } catch (const excov::tools::IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/cam.yaml: cannot open config file: no such file");
   }
+  try {
+    excov::gen::load_config("/tmp");
+    FAIL() << "no error";
+  } catch (const excov::tools::IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "/tmp: expected a config file, got a directory");
+  }
+}
+
+TEST(Config, AKeyGivenTwiceNamesBothLines) {
+  // yaml-cpp keeps both and returns the first; other readers take the last.
+  const std::string e = error_of("name: a\nname: b\n");
+  EXPECT_NE(e.find("cam.yaml:2:1: field 'name': expected each field once, got a second 'name' (the first is on line 1)"),
+            std::string::npos)
+      << e;
 }
 
 TEST(Config, CanonicalYamlRoundTrips) {
@@ -314,4 +330,38 @@ TEST(Config, PlannerDoesNotChangeTheTableBytes) {
   const auto ta = excov::test::build(a), tb = excov::test::build(b);
   ASSERT_FALSE(ta.image.empty());
   EXPECT_TRUE(ta.image == tb.image) << "table bytes differ: " << ta.image.size() << " vs " << tb.image.size() << " words";
+}
+
+// estimate_build against what the builds really hold: within a factor of two
+// of the file's size (what the header claims) for the configs built here.
+TEST(BuildEstimate, WithinAFactorOfTwoOfTheRealFileAndRefusesAbsurdConfigsBeforeBuilding) {
+  std::vector<excov::gen::Config> configs{parse_config(excov::test::kTinyYaml, "tiny.yaml")};
+  for (const std::string& f : shipped_configs())
+    if (f.find("statue") != std::string::npos || f.find("stereo") != std::string::npos) configs.push_back(excov::gen::load_config(f));
+  ASSERT_EQ(configs.size(), 3u);
+  for (const auto& c : configs) {
+    const auto e = excov::gen::estimate_build(c, 2);
+    const double real = static_cast<double>(excov::gen::build_table(c, {}).image.size() * 8);
+    EXPECT_GT(e.file_bytes, real / 2) << c.name;
+    EXPECT_LT(e.file_bytes, real * 2) << c.name;
+  }
+  // A legal 16384 x 16384 camera, and a 1 mm voxel: refused with the
+  // estimate, before the camera model (which alone would take 10 GiB).
+  auto huge = parse_config(excov::test::kTinyYaml, "tiny.yaml");
+  huge.camera.width = huge.camera.height = 16384;
+  huge.camera.cx = huge.camera.cy = 8191.5;
+  huge.camera.fx = huge.camera.fy = 10000;
+  try {
+    (void)excov::gen::build_table(huge, {});
+    FAIL() << "built";
+  } catch (const excov::tools::LimitError& e) {
+    EXPECT_NE(std::string(e.what()).find("over the limit of 8.0 GiB"), std::string::npos) << e.what();
+  }
+  auto fine = parse_config(excov::test::kTinyYaml, "tiny.yaml");
+  fine.voxel_size = fine.lattice_spacing = 0.001;
+  EXPECT_THROW((void)excov::gen::build_table(fine, {}), excov::tools::LimitError);
+  // The limit is the caller's.
+  excov::gen::BuildOptions small;
+  small.max_bytes = 1e5;
+  EXPECT_THROW((void)excov::gen::build_table(configs[0], small), excov::tools::LimitError);
 }

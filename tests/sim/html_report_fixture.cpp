@@ -3,16 +3,18 @@
 //   html_report_fixture write DIR
 //     a small real report: a two-room box world, its exposed faces from the
 //     CoverageMetric with a few poses observed, two flown paths, a 3-row
-//     table and a PNG, as DIR/index.html, with DIR/results.csv holding the
+//     table and a PNG, as DIR/index.html, with DIR/results.md holding the
 //     same table; also checks that a missing picture is an error naming it.
 //   html_report_fixture write-office DIR
 //     the same on the default office (~100k faces), for the page's size and
 //     speed at full scale.
-//   html_report_fixture check DIR DOM SCREENSHOT
+//   html_report_fixture check DIR DOM SCREENSHOT 3d|no-3d
 //     what Chromium made of DIR/index.html: DOM is its --dump-dom, SCREENSHOT
-//     its --screenshot. The page drew (status, frames, lit pixels), logged no
-//     error, loaded nothing from outside, the screenshot is not one flat
-//     colour, and every cell of the HTML table equals results.csv's.
+//     its --screenshot. With 3d the page drew (status, frames, lit pixels,
+//     observed and unobserved faces on screen); with no-3d (three.js
+//     missing) it says why it has no 3D view and how to add it. Either way it
+//     logged no error, loaded nothing from outside, the screenshot is not one
+//     flat colour, and every cell of the HTML table equals results.md's.
 // Exit 0 when all holds, 1 otherwise (each check printed as ok:/FAIL:), 2 on
 // usage.
 #include <opencv2/imgcodecs.hpp>
@@ -61,42 +63,30 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-// RFC 4180: fields quoted when they hold a comma, quote or newline.
-std::string csv_line(const std::vector<std::string>& cells) {
-  std::string o;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const std::string& c = cells[i];
-    if (i) o += ',';
-    if (c.find_first_of(",\"\n") == std::string::npos) {
-      o += c;
+// The first table of a markdown file: its header and rows, cell by cell
+// (cells trimmed; the |---| line left out).
+std::vector<std::vector<std::string>> markdown_table(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("|", 0) != 0) {
+      if (!rows.empty()) break;
       continue;
     }
-    o += '"';
-    for (char ch : c) o += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-    o += '"';
+    if (line.find("---") != std::string::npos) continue;
+    std::vector<std::string> cells;
+    std::size_t b = 1;
+    for (std::size_t e; (e = line.find('|', b)) != std::string::npos; b = e + 1) {
+      std::string c = line.substr(b, e - b);
+      c.erase(0, c.find_first_not_of(' '));
+      c.erase(c.find_last_not_of(' ') + 1);
+      cells.push_back(c);
+    }
+    rows.push_back(cells);
   }
-  return o + "\n";
-}
-std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows(1, std::vector<std::string>(1));
-  bool quoted = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') rows.back().back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else rows.back().back() += c;
-    } else if (c == '"') quoted = true;
-    else if (c == ',') rows.back().emplace_back();
-    else if (c == '\n') rows.emplace_back(1);
-    else if (c != '\r') rows.back().back() += c;
-  }
-  if (rows.back().size() == 1 && rows.back()[0].empty()) rows.pop_back();
   return rows;
 }
 
-// Two rooms, 6 x 4 x 2.5 m at 0.1 m, joined by a 1.2 m door in the wall
-// at x = 3 m; a desk in the west room and a pillar in the east one.
 WorldGrid two_rooms() {
   WorldGrid w(100000, {0, 0, 0}, 60, 40, 25);
   w.fill({0, 0, 0}, {59, 39, 0});     // floor
@@ -158,10 +148,10 @@ int write(const std::string& dir, bool office) {
   report.notes_html = "<p>A synthetic report for the browser test: <code>" + world.name + "</code>, " +
                       std::to_string(world.size_x()) + " x " + std::to_string(world.size_y()) + " x " +
                       std::to_string(world.size_z()) + " voxels of 0.1 m; the faces observed are what path A's poses see.</p>";
-  report.table.header = {"planner", "runs", "observed %", "observed % sd", "path m", "replan ms (median)", "stop"};
-  report.table.rows = {{"frontier", "3", "41.27", "2.05", "112.4", "12", "no reachable goal, \"I(s) > 0\""},
-                       {"gain", "3", "55.80", "1.10", "98.6", "15", "no reachable goal"},
-                       {"coverage", "3", "71.03", "0.40", "104.9", "310", "finished"}};
+  report.table.header = {"planner", "runs", "% observed", "path length (m)", "replan ms (median)", "stop"};
+  report.table.rows = {{"frontier", "3", "41.27 ± 2.05", "112.4", "12", "no reachable goal, \"I(s) > 0\" <&>"},
+                       {"gain", "3", "55.80 ± 1.10", "98.6", "15", "no reachable goal"},
+                       {"coverage", "3", "71.03 ± 0.40", "104.9", "310", "finished"}};
   report.pictures = {{picture, "Top view of the world (occupied columns, darker is taller)"}};
   report.scene = scene;
 
@@ -177,9 +167,17 @@ int write(const std::string& dir, bool office) {
   }
 
   write_html_report(dir + "/index.html", report);
-  std::string csv = csv_line(report.table.header);
-  for (const auto& r : report.table.rows) csv += csv_line(r);
-  std::ofstream(dir + "/results.csv", std::ios::binary) << csv;
+  // The table as results.md holds it (the page's table must equal it).
+  std::string md = "# fixture\n\n";
+  for (const auto& c : report.table.header) md += "| " + c + " ";
+  md += "|\n";
+  for (std::size_t c = 0; c < report.table.header.size(); ++c) md += "| --- ";
+  md += "|\n";
+  for (const auto& r : report.table.rows) {
+    for (const auto& c : r) md += "| " + c + " ";
+    md += "|\n";
+  }
+  std::ofstream(dir + "/results.md", std::ios::binary) << md;
   const auto bytes = fs::file_size(dir + "/index.html");
   std::cout << "wrote " << dir << "/index.html (" << bytes << " bytes, " << scene.faces.size() << " faces)\n";
   return failures ? 1 : 0;
@@ -197,13 +195,23 @@ std::string unescape(std::string s) {
   return s;
 }
 
-int check_page(const std::string& dir, const std::string& dom_path, const std::string& shot_path) {
+// `view_3d`: whether the page must have its 3D view (three.js installed)
+// or must say why it has none.
+int check_page(const std::string& dir, const std::string& dom_path, const std::string& shot_path, bool view_3d) {
   const std::string dom = slurp(dom_path);
-  check(attr(dom, "data-report-status") == "drawn", "page status: " + attr(dom, "data-report-status"));
-  const std::string frames = attr(dom, "data-frames-drawn"), lit = attr(dom, "data-lit-percent");
-  check(std::atoi(frames.c_str()) > 0, "3D frames drawn: " + frames);
-  check(std::atof(lit.c_str()) > 10, "the first frame drew on " + lit + " % of the view");
-  check(attr(dom, "data-external-requests") == "0", "external requests: " + attr(dom, "data-external-requests"));
+  if (view_3d) {
+    check(attr(dom, "data-report-status") == "drawn", "page status: " + attr(dom, "data-report-status"));
+    const std::string frames = attr(dom, "data-frames-drawn"), lit = attr(dom, "data-lit-percent");
+    check(std::atoi(frames.c_str()) > 0, "3D frames drawn: " + frames);
+    check(std::atof(lit.c_str()) > 10, "the first frame drew on " + lit + " % of the view");
+    check(attr(dom, "data-external-requests") == "0", "external requests: " + attr(dom, "data-external-requests"));
+  } else {
+    check(attr(dom, "data-report-status") == "no-3d", "page status without three.js: " + attr(dom, "data-report-status"));
+    check(dom.find("<div id=\"view-missing\"") != std::string::npos && dom.find("npm ci --prefix tools/report") != std::string::npos,
+          "the page says why it has no 3D view and how to add it");
+    check(dom.find("id=\"three-module\"") == std::string::npos && dom.find("<canvas") == std::string::npos,
+          "no 3D view and no three.js in the page");
+  }
   {
     std::smatch m;
     const bool found = std::regex_search(dom, m, std::regex("<pre id=\"report-log\"[^>]*data-errors=\"([0-9]+)\"[^>]*>([^<]*)</pre>"));
@@ -214,8 +222,8 @@ int check_page(const std::string& dir, const std::string& dom_path, const std::s
   check(!std::regex_search(dom, std::regex("(src|href)\\s*=\\s*\"(https?:|//)", std::regex::icase)),
         "no src or href points outside the page");
 
-  // The table, cell for cell, against results.csv.
-  const auto csv = parse_csv(slurp(dir + "/results.csv"));
+  // The table, cell for cell, against results.md's (human headers, "mean ± sd").
+  const auto csv = markdown_table(slurp(dir + "/results.md"));
   std::smatch tm;
   const bool has_table = std::regex_search(dom, tm, std::regex("<table id=\"results\">([\\s\\S]*?)</table>"));
   check(has_table, "the page has table#results");
@@ -250,7 +258,7 @@ int check_page(const std::string& dir, const std::string& dom_path, const std::s
   // Not vacuous: a header and rows, and a number in every row (any report:
   // the fixture's 3 rows, or a table's row per planner).
   check(mismatches == 0 && csv.size() >= 2 && numbers >= csv.size() - 1,
-        "the HTML table equals results.csv: " + std::to_string(cells) + " cells, " + std::to_string(numbers) + " numbers, " +
+        "the HTML table equals results.md's: " + std::to_string(cells) + " cells, " + std::to_string(numbers) + " numbers, " +
             std::to_string(mismatches) + " differ");
 
   // The screenshot: not one flat colour, and the 3D view's area has many.
@@ -268,6 +276,7 @@ int check_page(const std::string& dir, const std::string& dom_path, const std::s
     check(colours.size() > 50 && sd[0] + sd[1] + sd[2] > 10,
           "screenshot is not blank: " + std::to_string(colours.size()) + " colours, sd " + std::to_string(sd[0] + sd[1] + sd[2]));
     // Green (observed) and red (unobserved) faces are both on screen.
+    if (!view_3d) return failures ? 1 : 0;
     std::size_t green = 0, red = 0;
     for (int y = 0; y < shot.rows; ++y)
       for (int x = 0; x < shot.cols; ++x) {
@@ -287,11 +296,12 @@ int main(int argc, char** argv) {
   try {
     const std::string mode = argc > 1 ? argv[1] : "";
     if ((mode == "write" || mode == "write-office") && argc == 3) return write(argv[2], mode == "write-office");
-    if (mode == "check" && argc == 5) return check_page(argv[2], argv[3], argv[4]);
+    if (mode == "check" && argc == 6 && (std::string(argv[5]) == "3d" || std::string(argv[5]) == "no-3d"))
+      return check_page(argv[2], argv[3], argv[4], std::string(argv[5]) == "3d");
   } catch (const std::exception& e) {
     std::cerr << "html_report_fixture: " << e.what() << "\n";
     return 1;
   }
-  std::cerr << "usage: html_report_fixture write|write-office DIR | check DIR DOM SCREENSHOT\n";
+  std::cerr << "usage: html_report_fixture write|write-office DIR | check DIR DOM SCREENSHOT 3d|no-3d\n";
   return 2;
 }

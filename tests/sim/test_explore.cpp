@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <map>
+#include <tuple>
 #include <memory>
 
 #include "config.hpp"
@@ -78,6 +79,45 @@ TEST(Explore, NoWallsAroundTheWorldNoFlightOutOfItsBox) {
   for (const auto& s : rep.steps) EXPECT_TRUE(w.inside(s.position));
   EXPECT_EQ(rep.observed_outside_bound, 0u);
   EXPECT_EQ(rep.collisions, 0u);
-  EXPECT_NE(rep.stop_reason, "step limit");
+  EXPECT_LT(rep.steps.size(), 1501u) << rep.stop_reason;  // it stopped by itself
+  EXPECT_EQ(rep.stop_reason.rfind("step limit", 0), std::string::npos) << rep.stop_reason;
   std::filesystem::remove(bound_cache(w.name));
+}
+
+// Without --steps a run's limit scales with the world: kAutoStepsPerPosition
+// moves per lattice position the MAV can reach in the flight volume (at the
+// start's height for a level-flight table), counted here voxel by voxel.
+TEST(Explore, TheSafetyStepLimitScalesWithTheFlightVolumeAndSaysSo) {
+  const auto& lat = fx().lattice;
+  const auto m = static_cast<int>(lat.tables().metadata().lattice_spacing_voxels);
+  bool climbs = false;
+  for (const auto& p : lat.tables().view().primitives()) climbs |= p.dz != 0;
+  ASSERT_FALSE(climbs);  // the reference table flies level
+  for (const auto& [nx, ny, start] : {std::tuple{32, 24, VoxelKey{5, 5, 10}}, std::tuple{64, 40, VoxelKey{7, 4, 10}}}) {
+    WorldGrid w(100000, {0, 0, 0}, nx, ny, 14);
+    w.start = start;
+    const excov::sim::TruthLattice truth(w, lat);
+    std::size_t positions = 0;
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) positions += (x - start.x) % m == 0 && (y - start.y) % m == 0;
+    EXPECT_EQ(excov::sim::auto_step_limit(truth), excov::sim::kAutoStepsPerPosition * positions) << nx << " x " << ny;
+  }
+  // A run that meets it says which limit it was and how to raise it.
+  WorldGrid w(100000, {0, 0, 0}, 12, 12, 14);
+  w.fill({0, 0, 0}, {11, 11, 0});
+  w.start = {6, 6, 10};
+  w.name = "small";
+  excov::sim::RunOptions o;
+  o.steps = 0;
+  o.bound = false;
+  const excov::sim::TruthLattice truth(w, lat);
+  const auto walk = excov::sim::run_random_walk(truth, fx().config, o);  // never stops by itself
+  EXPECT_EQ(walk.step_limit, excov::sim::auto_step_limit(truth));
+  EXPECT_TRUE(walk.step_limit_auto);
+  EXPECT_EQ(walk.steps.size(), walk.step_limit + 1);
+  EXPECT_EQ(walk.stop_reason, "step limit: " + std::to_string(walk.step_limit) +
+                                  " moves (the safety limit, 4 per lattice position of the flight volume); --steps N raises it");
+  EXPECT_NE(excov::sim::to_json(walk).find("\"step_limit\":{\"moves\":" + std::to_string(walk.step_limit) +
+                                           ",\"rule\":\"4 per lattice position of the flight volume\"}"),
+            std::string::npos);
 }

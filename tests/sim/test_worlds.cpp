@@ -12,7 +12,11 @@
 #include <set>
 
 #include "office_world.hpp"
+#include "tool_errors.hpp"
 #include "world_loader.hpp"
+
+#include <sys/stat.h>
+#include <chrono>
 
 #include <octomap/OcTree.h>
 
@@ -41,10 +45,27 @@ std::string tmp_file(const std::string& name, const std::string& content) {
   return p;
 }
 
-std::string error_of(const std::string& path, const excov::sim::LoadOptions& o = {}) {
+// The message of the error loading `path` throws ("" when it loads), with
+// its class: "world" (invalid content, exit 4), "limit" (over a size limit,
+// exit 4), "io" (cannot be read, exit 3) or "start" (exit 4).
+std::string error_of(const std::string& path, const excov::sim::LoadOptions& o = {}, std::string* kind = nullptr) {
+  auto set = [&](const char* k) {
+    if (kind) *kind = k;
+  };
+  set("");
   try {
     excov::sim::load_world(path, o);
   } catch (const excov::sim::WorldError& e) {
+    set("world");
+    return e.what();
+  } catch (const excov::tools::LimitError& e) {
+    set("limit");
+    return e.what();
+  } catch (const excov::tools::IoError& e) {
+    set("io");
+    return e.what();
+  } catch (const excov::sim::StartError& e) {
+    set("start");
     return e.what();
   }
   return "";
@@ -163,22 +184,33 @@ TEST(WorldLoader, BadFilesNameFileAndLine) {
   EXPECT_NE(e.find("f.bt:line 1: not an OctoMap binary (.bt) file"), std::string::npos) << e;
   e = error_of(tmp_file("g.stlx", "x"));
   EXPECT_NE(e.find("unknown world file type '.stlx'"), std::string::npos) << e;
-  EXPECT_NE(error_of("/nonexistent/w.pcd").find("/nonexistent/w.pcd: cannot open file"), std::string::npos);
+  std::string kind;
+  e = error_of("/nonexistent/w.pcd", {}, &kind);
+  EXPECT_NE(e.find("/nonexistent/w.pcd: cannot open world file: no such file"), std::string::npos) << e;
+  EXPECT_EQ(kind, "io");
 }
 
 TEST(WorldLoader, TransformFloorCeilingAndStart) {
   const auto path = tmp_file("t2.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1.05 0.05 0.55\n1.05 0.05 1.55\n");
   excov::sim::LoadOptions o;
-  o.yaw_deg = 90;  // (1.05, 0.05) -> (-0.05, 1.05)
-  o.translate = {0, 0, 1};
+  o.transform.yaw_deg = 90;  // (1.05, 0.05) -> (-0.05, 1.05)
+  o.transform.translate = {0, 0, 1};
   o.add_floor = o.add_ceiling = true;
   const auto w = excov::sim::load_world(path, o);
   EXPECT_TRUE(w.occupied({-1, 10, 15}));
   EXPECT_TRUE(w.occupied({-1, 10, 25}));
   EXPECT_TRUE(w.occupied({w.min().x, w.min().y, 14}));  // floor slab under the lowest point
   EXPECT_TRUE(w.occupied({w.max().x, w.max().y, 26}));  // ceiling slab above the highest
+  // A start in a wall or outside the box says which, and where.
+  std::string kind;
   o.start = {std::array<double, 3>{-0.05, 1.05, 1.55}};
-  EXPECT_NE(error_of(path, o).find("requested start is outside the world or occupied"), std::string::npos);
+  std::string e = error_of(path, o, &kind);
+  EXPECT_EQ(e, "--start (-0.05, 1.05, 1.55) m is in an occupied voxel of the world, (-1, 10, 15)");
+  EXPECT_EQ(kind, "start");
+  o.start = {std::array<double, 3>{50, 1.05, 1.55}};
+  e = error_of(path, o, &kind);
+  EXPECT_NE(e.find("--start (50, 1.05, 1.55) m is outside the world's box, ("), std::string::npos) << e;
+  EXPECT_EQ(kind, "start");
 }
 
 // --margin: free space around the points on every side but below the floor;
@@ -328,9 +360,11 @@ TEST(MeshLoaders, BadFilesNameFileAndPlace) {
 
 TEST(WorldLoader, StrayFarPointIsAClearErrorNotAnOutOfMemory) {
   const auto path = tmp_file("far.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n5000 5000 5000\n");
-  const auto e = error_of(path);
-  EXPECT_NE(e.find("far.pcd: the world's box is"), std::string::npos) << e;
-  EXPECT_NE(e.find("(at most 2000000000)"), std::string::npos) << e;
+  std::string kind;
+  const auto e = error_of(path, {}, &kind);
+  EXPECT_EQ(kind, "limit");
+  EXPECT_NE(e.find("far.pcd: its box is 50003 x 50003 x 50003 voxels of 0.1 m"), std::string::npos) << e;
+  EXPECT_NE(e.find("over the limit of 8.0 GiB"), std::string::npos) << e;
 }
 
 TEST(WorldLoader, FuzzRegressionPointsWithoutACount) {
@@ -381,8 +415,241 @@ TEST(WorldLoader, HugeOctreeLeavesAreAClearErrorNotAnOutOfMemory) {
   tree.updateNode(octomap::point3d(0, 0, 0), true);
   const auto path = (scratch_dir() / "km.bt").string();
   ASSERT_TRUE(tree.writeBinary(path));
-  const auto e = error_of(path);
-  EXPECT_NE(e.find("km.bt: its octree leaves expand to 1000000000000 voxels at this resolution (at most 2000000000)"),
+  std::string kind;
+  auto e = error_of(path, {}, &kind);
+  EXPECT_EQ(kind, "limit");
+  EXPECT_NE(e.find("km.bt: its box is 10003 x 10003 x 10003 voxels of 0.1 m"), std::string::npos) << e;
+  // A box within the limit whose leaves still expand beyond it.
+  excov::sim::LoadOptions o;
+  o.max_bytes = 4.1e12;
+  e = error_of(path, o, &kind);
+  EXPECT_EQ(kind, "limit");
+  EXPECT_NE(e.find("km.bt: its octree leaves expand to 1000000000000 voxels at this resolution (about 10.9 TiB)"),
             std::string::npos)
       << e;
+}
+
+// A building as a mesh in three frames: z up in metres (the original), y up
+// in metres (what glTF and most exporters write) and z up in millimetres
+// (a CAD export), and y up in millimetres as STL. Coordinates are whole
+// millimetres, so "1.234" and 1234 / 1000 are the same double: each copy
+// must load to the same world as the original, voxel for voxel.
+namespace {
+struct Mm {
+  long x, y, z;
+};
+// Boxes as 12 triangles each: walls, a floor, and a ramp that meets voxels
+// at angles (the exact voxeliser decides every cube it touches).
+std::vector<std::array<Mm, 3>> building_mm() {
+  std::vector<std::array<Mm, 3>> t;
+  auto box = [&](Mm a, Mm b) {
+    const Mm c[8] = {{a.x, a.y, a.z}, {b.x, a.y, a.z}, {b.x, b.y, a.z}, {a.x, b.y, a.z},
+                     {a.x, a.y, b.z}, {b.x, a.y, b.z}, {b.x, b.y, b.z}, {a.x, b.y, b.z}};
+    const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                          {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+    for (const auto& q : f) t.push_back({c[q[0]], c[q[1]], c[q[2]]});
+  };
+  box({0, 0, -100}, {6000, 4000, 0});         // floor
+  box({0, 0, 0}, {6000, 120, 2700});          // walls
+  box({0, 3880, 0}, {6000, 4000, 2700});
+  box({0, 0, 0}, {120, 4000, 2700});
+  box({5880, 0, 0}, {6000, 4000, 2700});
+  box({2950, 0, 0}, {3050, 2800, 2100});      // a partition with a gap
+  t.push_back({Mm{1234, 777, 0}, Mm{2345, 1777, 1333}, Mm{1234, 2777, 0}});  // a ramp
+  return t;
+}
+std::string fmt_m(long mm) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", static_cast<double>(mm) / 1000);
+  return b;
+}
+// The mesh as OBJ, each vertex mapped by `f` and printed by `num`.
+template <class F, class N>
+std::string obj_of(const std::vector<std::array<Mm, 3>>& tris, F f, N num) {
+  std::string s;
+  for (const auto& t : tris)
+    for (const auto& v : t) {
+      const Mm p = f(v);
+      s += "v " + num(p.x) + " " + num(p.y) + " " + num(p.z) + "\n";
+    }
+  for (std::size_t i = 0; i < tris.size(); ++i)
+    s += "f " + std::to_string(3 * i + 1) + " " + std::to_string(3 * i + 2) + " " + std::to_string(3 * i + 3) + "\n";
+  return s;
+}
+void expect_same_world(const WorldGrid& a, const WorldGrid& b, const std::string& what) {
+  SCOPED_TRACE(what);
+  ASSERT_EQ(a.min(), b.min());
+  ASSERT_EQ(a.size_x(), b.size_x());
+  ASSERT_EQ(a.size_y(), b.size_y());
+  ASSERT_EQ(a.size_z(), b.size_z());
+  std::size_t differ = 0;
+  for (int z = a.min().z; z <= a.max().z; ++z)
+    for (int y = a.min().y; y <= a.max().y; ++y)
+      for (int x = a.min().x; x <= a.max().x; ++x) differ += a.occupied({x, y, z}) != b.occupied({x, y, z});
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(a.start, b.start);
+}
+}  // namespace
+
+TEST(WorldTransform, YUpAndMillimetreCopiesLoadToTheSameVoxels) {
+  const auto tris = building_mm();
+  const auto id = [](Mm p) { return p; };
+  const auto to_y_up = [](Mm p) { return Mm{p.x, p.z, -p.y}; };  // the file's y is the world's z
+  const auto mm = [](long v) { return std::to_string(v); };
+  excov::sim::LoadOptions o;
+  o.voxel_size_um = 100000;
+  const WorldGrid ref = excov::sim::load_world(tmp_file("b-zup-m.obj", obj_of(tris, id, fmt_m)), o);
+  EXPECT_GT(ref.occupied_count(), 3000u);
+
+  excov::sim::LoadOptions y = o;
+  y.transform.up = "y";
+  expect_same_world(ref, excov::sim::load_world(tmp_file("b-yup-m.obj", obj_of(tris, to_y_up, fmt_m)), y), "y up, metres");
+
+  excov::sim::LoadOptions m = o;
+  ASSERT_TRUE(m.transform.set_units("mm"));
+  expect_same_world(ref, excov::sim::load_world(tmp_file("b-zup-mm.obj", obj_of(tris, id, mm)), m), "z up, millimetres");
+
+  // y up and millimetres at once, as an ascii STL.
+  std::string stl = "solid b\n";
+  for (const auto& t : tris) {
+    stl += "facet normal 0 0 0\nouter loop\n";
+    for (const auto& v : t) {
+      const Mm p = to_y_up(v);
+      stl += "vertex " + mm(p.x) + " " + mm(p.y) + " " + mm(p.z) + "\n";
+    }
+    stl += "endloop\nendfacet\n";
+  }
+  stl += "endsolid b\n";
+  excov::sim::LoadOptions ym = m;
+  ym.transform.up = "y";
+  expect_same_world(ref, excov::sim::load_world(tmp_file("b-yup-mm.stl", stl), ym), "y up, millimetres, STL");
+
+  // The other up axes, each written so that turning it up gives the original.
+  const std::pair<const char*, Mm (*)(Mm)> others[] = {
+      {"-y", [](Mm p) { return Mm{p.x, -p.z, p.y}; }},
+      {"x", [](Mm p) { return Mm{p.z, p.y, -p.x}; }},
+      {"-x", [](Mm p) { return Mm{-p.z, p.y, p.x}; }},
+      {"-z", [](Mm p) { return Mm{p.x, -p.y, -p.z}; }},
+  };
+  for (const auto& [up, f] : others) {
+    excov::sim::LoadOptions u = o;
+    u.transform.up = up;
+    expect_same_world(ref, excov::sim::load_world(tmp_file(std::string("b-") + up + ".obj", obj_of(tris, f, fmt_m)), u),
+                      std::string("up ") + up);
+  }
+}
+
+TEST(WorldTransform, RotateComposesRollPitchYawThenYawThenTranslate) {
+  // One point, worked out by hand: roll 90 about x takes (1, 2, 3) to
+  // (1, -3, 2); pitch 90 about y then takes it to (2, -3, -1); yaw 90 about
+  // z to (3, 2, -1); --yaw 90 to (-2, 3, -1); the translation adds (10, 20, 30).
+  excov::sim::WorldTransform t;
+  t.rotate_deg = {90, 90, 90};
+  t.yaw_deg = 90;
+  t.translate = {10, 20, 30};
+  const auto p = t.apply({1, 2, 3});
+  EXPECT_NEAR(p[0], 8, 1e-12);
+  EXPECT_NEAR(p[1], 23, 1e-12);
+  EXPECT_NEAR(p[2], 29, 1e-12);
+  EXPECT_TRUE(t.axis_aligned());
+  t.rotate_deg = {0, 0, 30};
+  EXPECT_FALSE(t.axis_aligned());
+  // Units: millimetres divide, so whole millimetres become the nearest
+  // double to their value in metres.
+  excov::sim::WorldTransform u;
+  ASSERT_TRUE(u.set_units("mm"));
+  EXPECT_EQ(u.apply({1234, 0, 0})[0], 1.234);
+  ASSERT_TRUE(u.set_units("in"));
+  EXPECT_EQ(u.apply({100, 0, 0})[0], 100 * 0.0254);
+  EXPECT_FALSE(u.set_units("furlong"));
+}
+
+TEST(WorldTransform, AnAbsurdSizeWarnsWithTheLikelyUnit) {
+  const auto tris = building_mm();
+  std::vector<std::string> warnings;
+  excov::sim::LoadOptions o;
+  o.voxel_size_um = 100000;
+  o.warn = [&](const std::string& w) { warnings.push_back(w); };
+  // In millimetres without --units: 6000 x 4000 x 2800 "metres", whose box
+  // at 0.1 m is over the default limit; the error carries the hint too.
+  std::string kind;
+  const auto path = tmp_file("big.obj", obj_of(tris, [](Mm p) { return p; }, [](long v) { return std::to_string(v); }));
+  const std::string e = error_of(path, o, &kind);
+  EXPECT_EQ(kind, "limit");
+  EXPECT_NE(e.find("over the limit of 8.0 GiB"), std::string::npos) << e;
+  EXPECT_NE(e.find("if the file is in millimetres, add --units mm (6 x 4 x 2.8 m)"), std::string::npos) << e;
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("over 1 km: if the file is in millimetres, add --units mm"), std::string::npos) << warnings[0];
+  // A building of metres: no warning.
+  warnings.clear();
+  (void)excov::sim::load_world(tmp_file("ok.obj", obj_of(tris, [](Mm p) { return p; }, fmt_m)), o);
+  EXPECT_TRUE(warnings.empty());
+  // Under half a metre: a warning, and the world still loads.
+  (void)excov::sim::load_world(tmp_file("tiny.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n0.2 0.1 0\n"), o);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("under 0.5 m"), std::string::npos) << warnings[0];
+}
+
+// Inputs that ask for more than they hold, or more memory than the limit:
+// refused within a second, before anything of their size is allocated.
+TEST(WorldLoader, ClaimsBeyondTheFileOrTheLimitAreRefusedAtOnce) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string kind;
+  // A binary PCD claiming 4e8 points in a 105-byte file.
+  const std::string bin = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 400000000\nHEIGHT 1\nPOINTS 400000000\nDATA binary\n";
+  std::string e = error_of(tmp_file("claim.pcd", bin + std::string(105 - bin.size(), '\0')), {}, &kind);
+  EXPECT_NE(e.find("truncated binary data: expected 4800000000 bytes for 400000000 points"), std::string::npos) << e;
+  EXPECT_EQ(kind, "world");
+  // An ascii PCD claiming 1e14 points.
+  e = error_of(tmp_file("claim2.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 100000000000000\nHEIGHT 1\n"
+                                      "POINTS 100000000000000\nDATA ascii\n0 0 0\n"),
+               {}, &kind);
+  EXPECT_NE(e.find("truncated: header says 100000000000000 points, file has 1"), std::string::npos) << e;
+  // More points than a small limit allows, in a file that holds them.
+  excov::sim::LoadOptions small;
+  small.max_bytes = 1000;
+  std::string rows;
+  for (int i = 0; i < 100; ++i) rows += "0 0 0\n";
+  e = error_of(tmp_file("many.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 100\nDATA ascii\n" + rows), small, &kind);
+  EXPECT_EQ(kind, "limit");
+  EXPECT_NE(e.find("the header asks for 100 points"), std::string::npos) << e;
+  EXPECT_NE(e.find("--max-memory"), std::string::npos) << e;
+  // The world's box over the limit (a 1 mm voxel over a 6 m building).
+  excov::sim::LoadOptions fine;
+  fine.voxel_size_um = 1000;
+  e = error_of(tmp_file("fine.obj", obj_of(building_mm(), [](Mm p) { return p; }, fmt_m)), fine, &kind);
+  EXPECT_EQ(kind, "limit");
+  EXPECT_NE(e.find("voxels of 0.001 m"), std::string::npos) << e;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  // The procedural office at 1 mm: the same check.
+  excov::sim::OfficeParams op;
+  op.voxel_size_um = 1000;
+  EXPECT_THROW(excov::sim::make_office(op), excov::tools::LimitError);
+}
+
+TEST(WorldLoader, RowsBeyondPointsAndAHeaderThatDisagreesAreRejected) {
+  const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n";
+  std::string e = error_of(tmp_file("extra.pcd", head + "0 0 0\n1 1 1\n2 2 2\n"));
+  EXPECT_NE(e.find("extra.pcd:line 10: a data row beyond the header's 2 points"), std::string::npos) << e;
+  EXPECT_EQ(error_of(tmp_file("trail.pcd", head + "0 0 0\n1 1 1\n\n  \n")), "");  // blank lines are no rows
+  e = error_of(tmp_file("wh.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 3\nHEIGHT 1\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n"));
+  EXPECT_NE(e.find("POINTS 2 is not WIDTH x HEIGHT = 3 x 1"), std::string::npos) << e;
+  // Binary: a whole row of bytes beyond POINTS.
+  const std::string bh = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA binary\n";
+  e = error_of(tmp_file("extrab.pcd", bh + std::string(24, '\0')));
+  EXPECT_NE(e.find("data beyond the header's 1 points"), std::string::npos) << e;
+}
+
+TEST(WorldLoader, ADirectoryOrAFifoIsAnIoErrorNotAHang) {
+  std::string kind;
+  const std::string e = error_of(scratch_dir().string() + "/", {}, &kind);
+  EXPECT_EQ(kind, "io");
+  const auto dir = scratch_dir() / "d.pcd";
+  std::filesystem::create_directories(dir);
+  EXPECT_NE(error_of(dir.string(), {}, &kind).find("expected a world file, got a directory"), std::string::npos);
+  EXPECT_EQ(kind, "io");
+  const auto fifo = (scratch_dir() / "f.pcd").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(error_of(fifo, {}, &kind).find("expected a regular world file, got a FIFO"), std::string::npos);
+  EXPECT_EQ(kind, "io");
 }

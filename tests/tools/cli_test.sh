@@ -1,16 +1,12 @@
 #!/usr/bin/env bash
-# End-to-end checks of excov-gen and excov-dump: exit codes, messages, outputs.
+# End-to-end checks of excov-gen, excov-dump and excov-sim: outputs, and each
+# class of error with its exit code (2 usage, 3 I/O, 4 invalid input) and
+# its one-line message naming the file or option, expected and found.
 set -u
 GEN=$1 DUMP=$2 SRC=$3 SIM=${4:-}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-fails=0
-check() {  # check DESCRIPTION EXPECTED_RC ACTUAL_RC
-  if [ "$2" != "$3" ]; then echo "FAIL: $1: exit $3, expected $2"; fails=$((fails + 1)); else echo "ok: $1"; fi
-}
-contains() {  # contains DESCRIPTION FILE PATTERN
-  if grep -q -- "$3" "$2"; then echo "ok: $1"; else echo "FAIL: $1: '$3' not in:"; cat "$2"; fails=$((fails + 1)); fi
-}
+source "$SRC/tests/tools/checks.sh"
 
 sed -n '/^inline const char\* kTinyYaml = R"(/,/^)";/p' "$SRC/tests/support/tiny_table.hpp" | sed '1s/.*R"(//; $d' > "$T/tiny.yaml"
 [ -s "$T/tiny.yaml" ] || { echo "FAIL: could not extract the tiny config"; exit 1; }
@@ -64,6 +60,40 @@ head -c 1000 "$T/a.excov" > "$T/d.excov"
 contains "truncation error" "$T/err" "file_size (truncated or extended file?)"
 "$DUMP" --verify "$T/missing.excov" 2> "$T/err"; check "missing file is an I/O error" 3 $?
 
+# excov-gen: each class of error.
+"$GEN" -q --config "$T/nope.yaml" --out "$T/x.excov" 2> "$T/err"; check "excov-gen: a missing config is an I/O error" 3 $?
+contains "it names the file" "$T/err" "nope.yaml: cannot open config file: no such file"
+"$GEN" -q --config "$T" --out "$T/x.excov" 2> "$T/err"; check "excov-gen: a directory as config is an I/O error" 3 $?
+contains "it says so" "$T/err" "expected a config file, got a directory"
+{ cat "$T/tiny.yaml"; echo "name: twice"; } > "$T/dup.yaml"
+"$GEN" -q --config "$T/dup.yaml" --out "$T/x.excov" 2> "$T/err"; check "excov-gen: a key given twice is invalid" 4 $?
+contains "it names both lines" "$T/err" "field 'name': expected each field once, got a second 'name' (the first is on line 1)"
+sed 's/width: 64/width: 16384/; s/height: 48/height: 16384/; s/cx: 31.5/cx: 8191.5/; s/cy: 23.5/cy: 8191.5/' "$T/tiny.yaml" > "$T/huge.yaml"
+timeout 20 "$GEN" -q --config "$T/huge.yaml" --out "$T/x.excov" 2> "$T/err"; check "excov-gen: a 16384-pixel camera over the memory limit" 4 $?
+contains "it names the estimate and the limit" "$T/err" "huge.yaml: the table would hold about .* over the limit of 8.0 GiB"
+"$GEN" -q --config "$T/tiny.yaml" --out "$T/nodir/x.excov" 2> "$T/err"; check "excov-gen: an unwritable output is an I/O error" 3 $?
+"$GEN" -q --config "$T/tiny.yaml" --out "$T/x.excov" --max-memory nan 2> "$T/err"; check "excov-gen: --max-memory nan" 2 $?
+"$GEN" -q --progress --config "$T/tiny.yaml" --out "$T/x.excov" 2> "$T/err"; check "excov-gen: --progress with -q" 2 $?
+
+# excov-dump: what is not a regular file, and options out of range.
+"$DUMP" "$T" 2> "$T/err"; check "excov-dump: a directory is an I/O error" 3 $?
+contains "it says so" "$T/err" "expected a table file, got a directory"
+mkfifo "$T/fifo"
+timeout 10 "$DUMP" "$T/fifo" 2> "$T/err"; check "excov-dump: a FIFO is an I/O error, not a hang" 3 $?
+"$DUMP" "$T/a.excov" --yaw 1 --voxel -1 > "$T/out" 2> "$T/err"; check "excov-dump: --voxel -1" 2 $?
+[ ! -s "$T/out" ]; check "nothing dumped for a bad --voxel" 0 $?
+"$DUMP" "$T/a.excov" --voxel 3 > /dev/null 2> "$T/err"; check "excov-dump: --voxel without --yaw" 2 $?
+"$DUMP" "$T/a.excov" --yaw 1 --png "$T/f.png" --wall nan 2> "$T/err"; check "excov-dump: --wall nan" 2 $?
+contains "it names the value" "$T/err" "expected a finite number, got 'nan'"
+"$DUMP" "$T/a.excov" --yaw 1 --png "$T/f.jpg" 2> "$T/err"; check "excov-dump: a picture not named .png" 2 $?
+[ ! -e "$T/f.jpg" ]; check "no .jpg written" 0 $?
+"$DUMP" --verify -q "$T/a.excov" > "$T/out"; check "excov-dump --verify -q" 0 $?
+[ ! -s "$T/out" ]; check "--verify -q prints nothing" 0 $?
+"$DUMP" -q "$T/a.excov" > "$T/out"; check "excov-dump -q" 0 $?
+[ ! -s "$T/out" ]; check "-q prints nothing" 0 $?
+"$DUMP" --verify -q "$T/c.excov" > "$T/out" 2> "$T/err"; check "excov-dump --verify -q on a corrupt file" 4 $?
+[ -s "$T/err" ]; check "errors still go to stderr with -q" 0 $?
+
 if [ -n "$SIM" ]; then
   "$SIM" --help > "$T/out" 2>&1; check "excov-sim --help" 0 $?
   "$SIM" world --out "$T/office.png" --ply "$T/office.ply" > "$T/out"; check "excov-sim world (office)" 0 $?
@@ -91,7 +121,9 @@ if [ -n "$SIM" ]; then
   "$SIM" run "${R[@]}" --steps 1 --no-bound --depth-step 0 --out "$T/run4" 2> "$T/err"; check "--depth-step 0 is a usage error" 2 $?
   contains "depth step error names the option" "$T/err" "depth-step"
   "$SIM" run --steps 1 --no-bound --start 0.05 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start in a wall rejected" 4 $?
-  contains "start error" "$T/err" "invalid start: the requested start is outside the office or in an occupied voxel"
+  contains "start error says where and why" "$T/err" "invalid start: --start (0.05, 7.55, 1.05) m is in an occupied voxel of the world, (0, 75, 10)"
+  "$SIM" run --steps 1 --no-bound --start 50 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start outside the world rejected" 4 $?
+  contains "start error names the box" "$T/err" "invalid start: --start (50, 7.55, 1.05) m is outside the world's box, (0, 0, 0) to (20, 15, 3) m"
   "$SIM" run "${R[@]}" --steps 1 --no-bound --start 0.15 7.55 1.05 --out "$T/run3" 2> "$T/err"; check "start where the body does not fit rejected" 4 $?
   contains "start error names the body" "$T/err" "the body (cylinder r = 0.30 m, h = 0.20 m) does not fit"
   printf 'not a bound file' > "$T/bad.bound"
@@ -112,11 +144,11 @@ if [ -n "$SIM" ]; then
     head -c 8 "$T/cov/$f.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "picture $f.png" 0 $?
   done
   ls "$T/cov" | grep -q partial && { echo "FAIL: a temporary file was left behind"; fails=$((fails + 1)); }
-  "$SIM" explore "${R[@]}" --steps 1 --no-bound --box 5 5 0 1 1 2 --out "$T/ex" 2> "$T/err"; check "inverted --box rejected" 4 $?
-  contains "box error" "$T/err" "invalid input: --box: the minimum corner must not exceed the maximum corner"
-  # A flight volume that leaves out the start: the start check says so.
+  "$SIM" explore "${R[@]}" --steps 1 --no-bound --box 5 5 0 1 1 2 --out "$T/ex" 2> "$T/err"; check "inverted --box is a usage error" 2 $?
+  contains "box error" "$T/err" "excov-sim: --box: the minimum corner must not exceed the maximum corner"
+  # A flight volume that leaves out the start: the start check says so, not the body.
   "$SIM" explore "${R[@]}" --steps 1 --no-bound --box 0 0 0 2 2 2 --start 10 7.5 1.05 --out "$T/ex" 2> "$T/err"; check "start outside --box rejected" 4 $?
-  contains "start error names the flight volume" "$T/err" "inside the flight volume"
+  contains "start error names the flight volume" "$T/err" "invalid start: the start (10.05, 7.55, 1.05) m is outside the flight volume --box 0 0 0 2 2 2"
   # An output that cannot be written is an I/O error naming the file, and no report is left half-written.
   mkdir -p "$T/io/report.json"
   "$SIM" run "${R[@]}" --steps 1 --no-bound --out "$T/io" > /dev/null 2> "$T/err"; check "unwritable report is an I/O error" 3 $?
@@ -128,7 +160,61 @@ if [ -n "$SIM" ]; then
   printf 'FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1 2 3\n' > "$T/bad.pcd"
   "$SIM" world --load "$T/bad.pcd" --out "$T/bad.png" 2> "$T/err"; check "truncated PCD rejected" 4 $?
   contains "PCD error names file and line" "$T/err" "bad.pcd:line 6: truncated"
+
+  # Each class of error of excov-sim, and the world transform options.
+  "$SIM" explore --config "$T/nope.yaml" --out "$T/ex" 2> "$T/err"; check "excov-sim: a missing config is an I/O error" 3 $?
+  contains "it names the file" "$T/err" "nope.yaml: cannot open config file: no such file"
+  "$SIM" explore --load "$T/nope.stl" --out "$T/ex" 2> "$T/err"; check "excov-sim: a missing world is an I/O error" 3 $?
+  contains "it names the file" "$T/err" "nope.stl: cannot open world file: no such file"
+  "$SIM" explore --table "$T/nope.excov" --out "$T/ex" 2> "$T/err"; check "excov-sim: a missing table is an I/O error" 3 $?
+  "$SIM" explore --table "$T/c.excov" --out "$T/ex" 2> "$T/err"; check "excov-sim: a corrupt table is invalid input" 4 $?
+  contains "it says the table is invalid" "$T/err" "invalid table file: "
+  "$SIM" explore "${R[@]}" --no-bound --bound-cache "$T/b.bound" --out "$T/ex" 2> "$T/err"; check "--bound-cache with --no-bound" 2 $?
+  "$SIM" explore "${R[@]}" --kappa nan --out "$T/ex" 2> "$T/err"; check "--kappa nan" 2 $?
+  "$SIM" world --out "$T/w.png" --start 1 nan 1 2> "$T/err"; check "--start nan" 2 $?
+  "$SIM" world --out "$T/w.jpg" 2> "$T/err"; check "a picture not named .png" 2 $?
+  "$SIM" world --out "$T/w.png" --translate 5 0 0 2> "$T/err"; check "--translate with the procedural office" 2 $?
+  contains "it says why" "$T/err" "--translate places a world file made by others"
+  timeout 20 "$SIM" world --out "$T/w.png" --voxel 0.001 2> "$T/err"; check "the office at 1 mm is over the memory limit" 4 $?
+  contains "it names the box and the limit" "$T/err" "office-seed1: its box is 20000 x 15000 x 3000 voxels of 0.001 m"
+  # --translate takes three numbers (it once took nine), and moves the world.
+  printf 'FIELDS x y z
+SIZE 4 4 4
+TYPE F F F
+POINTS 2
+DATA ascii
+0.05 0.05 0.05
+1.05 2.05 3.05
+' > "$T/two.pcd"
+  "$SIM" world --load "$T/two.pcd" --out "$T/w.png" --json > "$T/out"; check "a two-point world" 0 $?
+  contains "its box" "$T/out" '"size":\[13,23,33\],"min":\[-1,-1,-1\]'
+  "$SIM" world --load "$T/two.pcd" --translate 5 0 0 --out "$T/w.png" --json > "$T/out"; check "--translate 5 0 0" 0 $?
+  contains "the box moved 5 m in x" "$T/out" '"size":\[13,23,33\],"min":\[49,-1,-1\]'
+  # A y-up copy stands up with --up y: the file's y (3.05 m here) becomes the world's height.
+  printf 'FIELDS x y z
+SIZE 4 4 4
+TYPE F F F
+POINTS 2
+DATA ascii
+0.05 0.05 -0.05
+1.05 3.05 -2.05
+' > "$T/yup.pcd"
+  "$SIM" world --load "$T/yup.pcd" --up y --out "$T/w.png" --json > "$T/out"; check "--up y" 0 $?
+  contains "the same box as the z-up file" "$T/out" '"size":\[13,23,33\],"min":\[-1,-1,-1\]'
+  printf 'FIELDS x y z
+SIZE 4 4 4
+TYPE F F F
+POINTS 2
+DATA ascii
+50 50 50
+1050 2050 3050
+' > "$T/mm.pcd"
+  "$SIM" world --load "$T/mm.pcd" --units mm --out "$T/w.png" --json > "$T/out"; check "--units mm" 0 $?
+  contains "the same box as the metre file" "$T/out" '"size":\[13,23,33\],"min":\[-1,-1,-1\]'
+  printf 'FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n0 0 0\n1500 0 0\n' > "$T/mm2.pcd"
+  "$SIM" world --load "$T/mm2.pcd" --out "$T/w.png" 2> "$T/err" > /dev/null; check "millimetres without --units load" 0 $?
+  contains "with a warning naming the unit" "$T/err" "warning: .*mm2.pcd: the geometry spans 1500 x 0 x 0 m, over 1 km: if the file is in millimetres, add --units mm (1.5 x 0 x 0 m)"
+  "$SIM" world --load "$T/mm.pcd" --units mm --scale 0.001 --out "$T/w.png" 2> "$T/err"; check "--units with --scale" 2 $?
 fi
 
-echo "$fails failed"
-[ "$fails" -eq 0 ]
+finish cli_test

@@ -2,13 +2,14 @@
 # The HTML report in a real browser: html_report_fixture writes a small
 # report, headless Chromium (Debian's chromium, no network: every host name
 # fails to resolve) loads it from file://, dumps its DOM and takes a
-# screenshot, and the fixture checks them: the 3D view drew, no error was
-# logged, nothing was loaded from outside, the screenshot is not blank, and
-# the HTML table equals results.csv. Exits 77 (ctest SKIP) when chromium or
-# the vendored three.js is missing.
+# screenshot, and the fixture checks them: the 3D view drew (or, without
+# three.js in THREE_DIR, the page says why it has none and how to add it),
+# no error was logged, nothing was loaded from outside, the screenshot is not
+# blank, and the HTML table equals results.md's. Exits 77 (ctest SKIP) when
+# chromium is missing.
 # Usage: html_report_test.sh FIXTURE THREE_DIR [OUT_DIR [REPORT_DIR]]
 #   OUT_DIR is kept: screenshot, DOM, logs. With REPORT_DIR (a folder with
-#   index.html and results.csv, e.g. from excov-sim table), that report is
+#   index.html and results.md, e.g. from excov-sim table), that report is
 #   checked instead of the fixture's own.
 set -u
 FIXTURE=$1 THREE=$2 OUT=${3:-} REPORT=${4:-}
@@ -16,14 +17,16 @@ CHROMIUM=$(command -v chromium || command -v chromium-browser || true)
 if [ -z "$CHROMIUM" ]; then
   echo "SKIP: chromium not found (Debian package chromium; scripts/deps.sh installs it)"; exit 77
 fi
+VIEW=3d
 if [ ! -f "$THREE/build/three.module.js" ]; then
-  echo "SKIP: three.js not installed in $THREE (npm ci --prefix tools/report, or scripts/deps.sh)"; exit 77
+  echo "note: three.js not installed in $THREE: the page must say it has no 3D view (the 3D checks are left out)"; VIEW=no-3d
 fi
+export EXCOV_THREE_DIR=$THREE  # what the fixture writes with
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 if [ -n "$OUT" ]; then rm -rf "$OUT"; mkdir -p "$OUT"; D=$OUT; else D=$T/report; fi
 if [ -n "$REPORT" ]; then
-  mkdir -p "$D" && cp "$REPORT/index.html" "$REPORT/results.csv" "$D/" || { echo "FAIL: no report in $REPORT"; exit 1; }
+  mkdir -p "$D" && cp "$REPORT/index.html" "$REPORT/results.md" "$D/" || { echo "FAIL: no report in $REPORT"; exit 1; }
 else
   "$FIXTURE" write "$D" || { echo "FAIL: the fixture could not write the report"; exit 1; }
 fi
@@ -53,5 +56,5 @@ if [ -s "$T/console" ]; then
 else
   echo "ok: nothing in the console (chromium's log)"
 fi
-"$FIXTURE" check "$D" "$D/dom.html" "$D/screenshot.png" || fails=$((fails + 1))
+"$FIXTURE" check "$D" "$D/dom.html" "$D/screenshot.png" "$VIEW" || fails=$((fails + 1))
 [ "$fails" = 0 ] && echo "ok: html_report_browser" || { echo "FAIL: html_report_browser ($fails)"; exit 1; }

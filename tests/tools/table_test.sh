@@ -15,10 +15,7 @@
 set -u
 SIM=$1 REF=$2 OUT=$3
 shift 3
-fails=0
-check() {  # check NAME EXPECTED ACTUAL
-  if [ "$2" = "$3" ]; then echo "ok: $1"; else echo "FAIL: $1 (expected $2, got $3)"; fails=$((fails + 1)); fi
-}
+source "$(dirname "$0")/checks.sh"
 rm -rf "$OUT"
 P=frontier,gain,coverage,nbv
 "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > "$OUT.stdout" 2> "$OUT.stderr"
@@ -31,12 +28,11 @@ for p in frontier gain coverage nbv; do
   for s in $seeds; do
     d="$OUT/runs/$p-$s"
     [ -f "$d/run.csv" ] || { echo "FAIL: $d/run.csv missing"; fails=$((fails + 1)); continue; }
-    row=$(sed -n 2p "$d/run.csv")
-    # Fields: ...,collisions (9), ..., stop_reason (15, quoted).
-    check "$p-$s: collisions" 0 "$(echo "$row" | cut -d, -f9)"
-    case "$row" in *'"step limit"') echo "FAIL: $p-$s stopped at the step limit"; fails=$((fails + 1)) ;; *) echo "ok: $p-$s ended by itself" ;; esac
+    row=$(col "$d/run.csv" stop_reason)
+    check "$p-$s: collisions" 0 "$(col "$d/run.csv" collisions)"
+    case "$row" in 'step limit'*) echo "FAIL: $p-$s stopped at the step limit"; fails=$((fails + 1)) ;; *) echo "ok: $p-$s ended by itself" ;; esac
     check "$p-$s: observed faces outside the bound" 0 "$(grep -o '"observed_outside_bound":[0-9]*' "$d/report.json" | cut -d: -f2)"
-    far=$(awk -F, 'NR > 1 && $2 > 60 { n++ } END { print n + 0 }' "$d/steps.csv")
+    far=$(col "$d/steps.csv" x | awk '$1 > 60 { n++ } END { print n + 0 }')
     if [ "$far" -gt 0 ]; then echo "ok: $p-$s reached the east room"
     elif [ "$p" = nbv ] || [ "$p" = gain ]; then
       # nbv and gain may know the east room from the west one, through the
@@ -44,24 +40,26 @@ for p in frontier gain coverage nbv; do
       # (docs/runtime.md, "nbv"; the paper's stop rule for gain). Each must
       # then say it saw nothing more to explore.
       case "$p:$row" in
-        nbv:*'no branch of the tree'*) echo "ok: $p-$s stopped in the west room: its tree saw nothing more" ;;
-        gain:*'"no reachable candidate goal has I(s) > 0"') echo "ok: $p-$s stopped in the west room: no candidate has I(s) > 0" ;;
+        nbv:'no branch of the tree'*) echo "ok: $p-$s stopped in the west room: its tree saw nothing more" ;;
+        gain:'no reachable candidate goal has I(s) > 0') echo "ok: $p-$s stopped in the west room: no candidate has I(s) > 0" ;;
         *) echo "FAIL: $p-$s never reached x > 6 m and gave no exploration stop reason"; fails=$((fails + 1)) ;; esac
     else echo "FAIL: $p-$s never reached x > 6 m"; fails=$((fails + 1)); fi
   done
 done
 for s in 1 2; do
-  f=$(sed -n 2p "$OUT/runs/frontier-1/run.csv" | cut -d, -f6)
-  c=$(sed -n 2p "$OUT/runs/coverage-$s/run.csv" | cut -d, -f6)
+  f=$(col "$OUT/runs/frontier-1/run.csv" observed_faces)
+  c=$(col "$OUT/runs/coverage-$s/run.csv" observed_faces)
   if [ -n "$c" ] && [ -n "$f" ] && [ "$c" -gt "$f" ]; then echo "ok: seed $s: coverage observed $c faces, frontier $f"
   else echo "FAIL: seed $s: coverage observed $c faces, frontier $f"; fails=$((fails + 1)); fi
 done
 check "results.csv rows" 5 "$(wc -l < "$OUT/results.csv")"
-check "results.csv runs per planner" "frontier 1 gain 1 coverage 2 nbv 2" "$(awk -F, 'NR > 1 { printf "%s%s %s", (NR > 2 ? " " : ""), $1, $2 }' "$OUT/results.csv")"
+check "results.csv runs per planner" "frontier 1 gain 1 coverage 2 nbv 2" "$(paste -d' ' <(col "$OUT/results.csv" planner) <(col "$OUT/results.csv" runs) | tr '\n' ' ' | sed 's/ $//')"
 grep -q "frontier and gain, which draw no random numbers, give the same run for every seed: they are flown once, with seed 1" "$OUT/results.md"; check "results.md says which planners were flown once" 0 $?
 # The table's observed-faces mean for coverage equals the runs' own figures.
-want=$(awk -F, 'FNR == 2 { s += 100 * $8 / $7; n++ } END { printf "%.1f", s / n }' "$OUT"/runs/coverage-*/run.csv)
-check "coverage's % of observable in results.csv" "$want" "$(awk -F, '$1 == "coverage" { print $7 }' "$OUT/results.csv")"
+want=$(for f in "$OUT"/runs/coverage-*/run.csv; do paste -d' ' <(col "$f" observed_in_bound) <(col "$f" observable_faces); done |
+  awk '{ s += 100 * $1 / $2; n++ } END { printf "%.1f", s / n }')
+check "coverage's % of observable in results.csv" "$want" \
+  "$(paste -d' ' <(col "$OUT/results.csv" planner) <(col "$OUT/results.csv" observable_pct_mean) | awk '$1 == "coverage" { print $2 }')"
 for f in results.md index.html paths.png coverage-maps.png coverage-vs-length.png planning-time.png; do
   [ -s "$OUT/$f" ] && echo "ok: $f" || { echo "FAIL: $f missing"; fails=$((fails + 1)); }
 done
@@ -71,8 +69,10 @@ cp "$OUT/results.csv" "$OUT.first.csv"
 "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > /dev/null 2> "$OUT.stderr2"
 check "resumed table exit" 0 $?
 grep -q "kept 6 finished runs" "$OUT.stderr2"; check "resume keeps all 6 runs" 0 $?
-# Columns 1-12 (figures of the runs); 13-16 are times, which vary.
-same_figures() { cmp -s <(cut -d, -f1-12 "$OUT/results.csv") <(cut -d, -f1-12 "$OUT.first.csv"); }
+# The figures of the runs, not their times (which vary).
+figures() { for c in planner runs path_m_mean path_m_std exposed_pct_mean exposed_pct_std observable_pct_mean observable_pct_std \
+                     known_free_pct_mean known_free_pct_std collisions replans_mean; do col "$1" "$c"; done; }
+same_figures() { cmp -s <(figures "$OUT/results.csv") <(figures "$OUT.first.csv"); }
 cmp -s "$OUT/results.csv" "$OUT.first.csv"; check "resumed results.csv is the same, times included (no run was redone)" 0 $?
 # Resumed with other settings: refused before any run, naming the file and the setting.
 "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --depth-step 2 --out "$OUT" > /dev/null 2> "$OUT.stderr4"
@@ -88,10 +88,24 @@ check "table after a deleted run exit" 0 $?
 grep -q "kept 5 finished runs" "$OUT.stderr3"; check "only the deleted run runs again" 0 $?
 [ ! -e "$OUT/runs/nbv-2.partial" ] && [ -f "$OUT/runs/nbv-2/run.csv" ]; check "the partial run was replaced" 0 $?
 same_figures; check "the rerun gives the same figures in results.csv (nbv is deterministic per seed)" 0 $?
+# Without three.js (hidden here): the table still writes its results,
+# pictures and a page without the 3D view that says why, warns once, and
+# exits 0 (a copy of the finished table: only the report is rewritten).
+rm -rf "$OUT-no3d" && cp -r "$OUT" "$OUT-no3d"
+EXCOV_THREE_DIR=/nonexistent "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT-no3d" \
+  > /dev/null 2> "$OUT.stderr5"
+check "the table without three.js exit" 0 $?
+check "one warning says the page has no 3D view" 1 "$(grep -c 'warning: .*index.html has no 3D view: three.js is not installed' "$OUT.stderr5")"
+grep -q 'data-report-status="no-3d"' "$OUT-no3d/index.html"; check "the page is written without the 3D view" 0 $?
+cmp -s "$OUT/results.csv" "$OUT-no3d/results.csv"; check "the same results.csv without three.js" 0 $?
 if [ $# -ge 3 ]; then
   bash "$1" "$2" "$3" "$OUT/browser" "$OUT"
   rc=$?
-  if [ "$rc" = 77 ]; then echo "skipped: the report in a browser (chromium or three.js missing)"
+  if [ "$rc" = 77 ]; then echo "skipped: the report in a browser (chromium missing)"
   else check "the table's report in headless Chromium" 0 $rc; fi
+  bash "$1" "$2" /nonexistent "$OUT/browser-no3d" "$OUT-no3d"
+  rc=$?
+  if [ "$rc" = 77 ]; then echo "skipped: the page without three.js in a browser (chromium missing)"
+  else check "the table's page without three.js in headless Chromium" 0 $rc; fi
 fi
-[ "$fails" = 0 ] && echo "ok: table_test" || { echo "FAIL: table_test ($fails)"; exit 1; }
+finish table_test

@@ -31,10 +31,11 @@ for exe in "$A/tools/excov-sim" "$B/tools/excov-sim"; do
 done
 mkdir -p "$OUT"
 summary() {  # run directory, label
+  # Columns by name (each file's header): a new column moves nothing.
   awk -F, -v label="$2" '
-    FNR == 1 { file++; next }
-    file == 1 { r[++nr] = $8; rs += $8 }              # steps.csv: render_ms
-    file == 2 { g += $2; t += $7; w += $13; m[++nm] = $7 }  # replans.csv: goal_ms, total_ms, I(s) walks
+    FNR == 1 { file++; for (i = 1; i <= NF; i++) col[file, $i] = i; next }
+    file == 1 { v = $col[1, "render_ms"]; r[++nr] = v; rs += v }
+    file == 2 { g += $col[2, "goal_ms"]; t += $col[2, "total_ms"]; w += $col[2, "gain_queries"]; m[++nm] = $col[2, "total_ms"] }
     END {
       for (x = 2; x <= nm; x++) { v = m[x]; y = x - 1; while (y > 0 && m[y] > v) { m[y + 1] = m[y]; y-- } m[y + 1] = v }
       printf "%-4s goal %6.1f s  planning %6.1f s  render %6.1f s  goal/render %.3f  planning/render %.3f  replan median %6.1f ms  walks %d\n",
@@ -51,8 +52,11 @@ for round in $(seq 1 "$ROUNDS"); do
     summary "$run" "$side$round"
   done
 done
-if cmp -s <(cut -d, -f1-7 "$OUT/A-1/steps.csv") <(cut -d, -f1-7 "$OUT/B-1/steps.csv"); then
-  echo "same path (steps.csv columns 1-7)"
+# The path: steps.csv's step, x, y, z, yaw, path_m and faces_observed, by name.
+path_of() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+  { print $c["step"], $c["x"], $c["y"], $c["z"], $c["yaw"], $c["path_m"], $c["faces_observed"] }' "$1"; }
+if cmp -s <(path_of "$OUT/A-1/steps.csv") <(path_of "$OUT/B-1/steps.csv"); then
+  echo "same path (steps.csv: step, position, yaw, path length, faces observed)"
 else
-  echo "the paths differ (steps.csv columns 1-7)"
+  echo "the paths differ (steps.csv: step, position, yaw, path length, faces observed)"
 fi

@@ -11,10 +11,12 @@ set -eu
 BUILD=$1 OUT=$2
 shift 2
 "$BUILD/tools/excov-sim" explore --planner coverage --out "$OUT" --quiet "$@" > "$OUT.json"
-awk -F, 'NR > 1 { n++; for (i = 2; i <= NF; i++) v[n, i] = $i }
+awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) at[$i] = i; next }
+{ n++; for (i = 1; i <= NF; i++) v[n, i] = $i }
 END {
-  # replans.csv columns: the times (ms), then the work of goal selection (counts)
-  nc = split("2 3 4 5 6 7 11 12 13", col, " ")
+  # replans.csv columns by name: the times (ms), then the work of goal selection (counts)
+  nc = split("goal_ms sampling_ms weights_ms costs_ms solve_ms total_ms settled candidates gain_queries", names, " ")
+  for (c = 1; c <= nc; c++) col[c] = at[names[c]]
   split("goal sampling weights costs solve total settled candidates I(s)", name, " ")
   printf "%-8s %8s", "stage", "replans"
   for (c = 1; c <= nc; c++) printf " %18s", name[c] " med/p95"

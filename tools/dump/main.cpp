@@ -8,22 +8,31 @@
 #include <sstream>
 #include <vector>
 
+#include "cli_checks.hpp"
 #include "excov/format/verify.hpp"
 #include "footprint_image.hpp"
 #include "json_string.hpp"
 #include "provenance.hpp"
+#include "tool_errors.hpp"
 
 namespace fmt = excov::format;
 
 namespace {
 
-constexpr int kExitUsage = 2, kExitIo = 3, kExitInvalid = 4;
+using excov::tools::kExitInvalid, excov::tools::kExitIo, excov::tools::kExitUsage;
 
-// Reads the whole file into 8-byte aligned storage.
+// Reads the whole file into 8-byte aligned storage; only a regular file (a
+// directory or a FIFO is refused, never read or waited on).
 bool read_file(const std::string& path, std::vector<std::uint64_t>& words, std::size_t& size, std::string& err) {
+  try {
+    excov::tools::check_input_file(path, "table file");
+  } catch (const excov::tools::IoError& e) {
+    err = e.what();
+    return false;
+  }
   std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) {
-    err = path + ": cannot open file";
+    err = path + ": cannot open table file";
     return false;
   }
   size = static_cast<std::size_t>(f.tellg());
@@ -209,18 +218,31 @@ int main(int argc, char** argv) {
   long long voxel = -1;
   app.add_option("file", path, "table file")->required();
   app.add_flag("--verify", verify_only, "verify everything (structure and checksums); exit 0 only if sound");
-  app.add_option("--yaw", yaw, "yaw bin for --voxel and --png");
-  app.add_option("--voxel", voxel, "print this frustum voxel's offset, distance, whether it is an occluder, occlusion list and face spans");
-  app.add_option("--png", png, "write the face footprints (first visible layer) of --yaw over a floor + wall scene as a PNG");
+  auto* yaw_opt = app.add_option("--yaw", yaw, "yaw bin for --voxel and --png")->check(CLI::NonNegativeNumber);
+  auto* voxel_opt = app.add_option("--voxel", voxel, "print this frustum voxel's offset, distance, whether it is an occluder, occlusion list and face spans")
+                        ->check(CLI::NonNegativeNumber)
+                        ->needs(yaw_opt);
+  auto* png_opt = app.add_option("--png", png, "write the face footprints (first visible layer) of --yaw over a floor + wall scene as a PNG")
+                      ->check(excov::tools::extension(".png"))
+                      ->needs(yaw_opt);
   excov::dump::Scene scene;
-  app.add_option("--floor", scene.floor_drop_m, "--png scene: floor this far below the MAV, metres")->capture_default_str();
-  app.add_option("--wall", scene.wall_m, "--png scene: wall this far ahead, metres")->capture_default_str();
-  app.add_flag("--all-occupied", scene.all_occupied, "--png: every frustum voxel occupied instead of floor + wall");
+  app.add_option("--floor", scene.floor_drop_m, "--png scene: floor this far below the MAV, metres")
+      ->capture_default_str()
+      ->check(excov::tools::finite_number())
+      ->needs(png_opt);
+  app.add_option("--wall", scene.wall_m, "--png scene: wall this far ahead, metres")
+      ->capture_default_str()
+      ->check(excov::tools::finite_number())
+      ->needs(png_opt);
+  app.add_flag("--all-occupied", scene.all_occupied, "--png: every frustum voxel occupied instead of floor + wall")->needs(png_opt);
+  auto* verify_opt = app.get_option("--verify");
+  verify_opt->excludes(voxel_opt)->excludes(png_opt);
   app.add_flag("--json", json, "machine-readable output");
-  app.add_flag("-q,--quiet", quiet, "with --verify: print nothing, just the exit code");
+  app.add_flag("-q,--quiet", quiet, "print nothing on stdout (errors still go to stderr): with --verify, just the exit code");
   app.set_version_flag("--version", "excov-dump 0.2.0 (table format " + std::to_string(fmt::kFormatMajor) + "." +
                                         std::to_string(fmt::kFormatMinor) + ")");
-  app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error, 4 invalid table file.");
+  app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error (a file missing, unreadable, not a regular file, or not writable), "
+             "4 invalid table file.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -236,13 +258,14 @@ int main(int argc, char** argv) {
   const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(words.data()), size);
   fmt::TableView t;
   if (const auto e = fmt::TableView::open(bytes, t)) {
-    if (json) std::cout << "{\"file\":" << json_str(path) << ",\"valid\":false,\"error\":" << json_str(e->to_string()) << "}\n";
+    if (json && !quiet) std::cout << "{\"file\":" << json_str(path) << ",\"valid\":false,\"error\":" << json_str(e->to_string()) << "}\n";
     std::cerr << "excov-dump: " << path << ": invalid table file: " << e->to_string() << "\n";
     return kExitInvalid;
   }
   if (verify_only) {
+    if (quiet) return 0;
     if (json) std::cout << "{\"file\":" << json_str(path) << ",\"valid\":true}\n";
-    else if (!quiet) std::cout << path << ": OK (format " << t.header().major << "." << t.header().minor << ", "
+    else std::cout << path << ": OK (format " << t.header().major << "." << t.header().minor << ", "
                                 << t.sections().size() << " sections, all checksums match)\n";
     return 0;
   }
@@ -258,7 +281,7 @@ int main(int argc, char** argv) {
                 << voxel << "\n";
       return kExitUsage;
     }
-    print_voxel(t, static_cast<unsigned>(yaw), static_cast<std::uint32_t>(voxel), json);
+    if (!quiet) print_voxel(t, static_cast<unsigned>(yaw), static_cast<std::uint32_t>(voxel), json);
   }
   if (!png.empty()) {
     try {
@@ -267,8 +290,8 @@ int main(int argc, char** argv) {
       std::cerr << "excov-dump: " << e.what() << "\n";
       return kExitIo;
     }
-    if (!json) std::cout << "wrote " << png << "\n";
+    if (!json && !quiet) std::cout << "wrote " << png << "\n";
   }
-  if (!need_yaw) print_summary(t, path, size, json);
+  if (!need_yaw && !quiet) print_summary(t, path, size, json);
   return 0;
 }

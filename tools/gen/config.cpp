@@ -1,11 +1,14 @@
 #include "config.hpp"
 
+#include "tool_errors.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -75,6 +78,7 @@ class Reader {
   void check_map(const YAML::Node& n, const std::string& field, std::initializer_list<const char*> allowed) const {
     if (!n.IsMap()) fail(n, field.empty() ? "(top level)" : field, "a map", show(n));
     std::set<std::string> ok(allowed.begin(), allowed.end());
+    std::map<std::string, YAML::Mark> seen;  // a key given twice: YAML readers disagree on which wins
     for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       if (!ok.count(key)) {
@@ -82,6 +86,9 @@ class Reader {
         for (const auto* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
         fail(kv.first, join(field, key), "one of the known fields (" + list + ")", "unknown field '" + key + "'");
       }
+      if (const auto [it, fresh] = seen.emplace(key, kv.first.Mark()); !fresh)
+        fail(kv.first, join(field, key), "each field once", "a second '" + key + "' (the first is on line " +
+                                                                 std::to_string(it->second.line + 1) + ")");
     }
   }
 
@@ -404,8 +411,7 @@ Config parse_config(const std::string& text, const std::string& origin) {
 }
 
 Config load_config(const std::filesystem::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw ConfigError(path.string() + ": cannot open config file");
+  std::ifstream f = tools::open_input(path.string(), "config file");
   std::stringstream ss;
   ss << f.rdbuf();
   return parse_config(ss.str(), path.string());

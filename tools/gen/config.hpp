@@ -1,6 +1,7 @@
 // The camera + MAV configuration excov-gen builds a table from.
 // docs/config.md documents every field; load_config() enforces it and throws
-// ConfigError naming the file, line, field, what was expected and what was found.
+// ConfigError naming the file, line, field, what was expected and what was found;
+// a file that cannot be read throws tools::IoError.
 #pragma once
 
 #include <array>

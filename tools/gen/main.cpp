@@ -7,10 +7,13 @@
 #include <span>
 #include <unistd.h>
 
+#include "cli_checks.hpp"
 #include "config.hpp"
 #include "excov/format/verify.hpp"
 #include "excov/format/writer.hpp"
+#include "progress.hpp"
 #include "table_builder.hpp"
+#include "tool_errors.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"excov-gen: build the state-lattice and view-frustum tables of a camera + MAV config\n"
@@ -18,19 +21,28 @@ int main(int argc, char** argv) {
   std::string config_path, out_path;
   unsigned threads = 0;
   bool quiet = false, progress = false, json = false;
-  app.add_option("-c,--config", config_path, "YAML camera + MAV config")->required()->check(CLI::ExistingFile);
+  double max_memory_gib = 8;
+  app.add_option("-c,--config", config_path, "YAML camera + MAV config")->required();
   app.add_option("-o,--out", out_path, "table file to write (written atomically)")->required();
-  app.add_option("-j,--threads", threads, "worker threads, 0 = all cores")->default_val(0)->capture_default_str();
-  app.add_flag("-q,--quiet", quiet, "print nothing but errors");
-  app.add_flag("--progress", progress, "progress lines on stderr even when it is not a terminal");
+  app.add_option("-j,--threads", threads, "worker threads, 0 = all cores")->default_val(0)->capture_default_str()->check(CLI::Range(0u, 1024u));
+  app.add_option("--max-memory", max_memory_gib,
+                 "GiB the build may take (estimated from the config before anything is built; a config asking for more is refused)")
+      ->capture_default_str()
+      ->check(excov::tools::finite_number())
+      ->check(CLI::PositiveNumber);
+  auto* quiet_opt = app.add_flag("-q,--quiet", quiet, "print nothing but errors");
+  app.add_flag("--progress", progress,
+               "a line per quarter of each step on stderr, also when it is not a terminal (there, without it, a line every 10 s)")
+      ->excludes(quiet_opt);
   app.add_flag("--json", json, "print the table's figures as JSON on stdout");
   app.set_version_flag("--version", "excov-gen 0.2.0 (table format " + std::to_string(excov::format::kFormatMajor) + "." +
                                         std::to_string(excov::format::kFormatMinor) + ")");
-  app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error, 4 invalid config.");
+  app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error (the config missing or unreadable, the table not writable), 4 invalid config "
+             "(or one asking for more than --max-memory).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? 0 : excov::tools::kExitUsage;
   }
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -38,10 +50,15 @@ int main(int argc, char** argv) {
     const excov::gen::Config config = excov::gen::load_config(config_path);
     excov::gen::BuildOptions opt;
     opt.threads = threads;
-    // Progress only where someone watches: a terminal, or asked for.
+    opt.max_bytes = max_memory_gib * 1024 * 1024 * 1024;
+    // Lines per quarter step on a terminal or when asked; elsewhere a line
+    // every 10 s, so that a long build in a log is not silent.
     if (!quiet && (progress || ::isatty(2)))
       opt.progress = [](const std::string& line) { std::cerr << "excov-gen: " << line << "\n"; };
+    excov::tools::ProgressReporter reporter("excov-gen", !quiet && !progress && !::isatty(2), 0);
+    opt.fraction = [&](double f) { reporter.report(f, "building " + out_path); };
     const auto built = excov::gen::build_table(config, opt);
+    reporter.done("built " + out_path);
     const std::span<const std::byte> bytes(reinterpret_cast<const std::byte*>(built.image.data()),
                                            built.image.size() * 8);
     // Never write a file the runtime would reject.
@@ -84,10 +101,13 @@ static_cast<unsigned long long>(spans), built.primitives, secs);
     const std::string what = e.what();
     // Errors found after parsing (e.g. by the camera model) do not carry the file name yet.
     std::cerr << "excov-gen: invalid config: " << (what.rfind(config_path, 0) == 0 ? "" : config_path + ": ") << what << "\n";
-    return 4;
-  } catch (const std::exception& e) {
+    return excov::tools::kExitInvalid;
+  } catch (const excov::tools::LimitError& e) {
+    std::cerr << "excov-gen: " << config_path << ": " << e.what() << "\n";
+    return excov::tools::kExitInvalid;
+  } catch (const std::exception& e) {  // IoError and the writer's errors
     std::cerr << "excov-gen: " << e.what() << "\n";
-    return 3;
+    return excov::tools::kExitIo;
   }
   return 0;
 }

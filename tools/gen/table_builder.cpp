@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <thread>
 
@@ -14,6 +15,7 @@
 #include "occlusion.hpp"
 #include "provenance.hpp"
 #include "swath.hpp"
+#include "tool_errors.hpp"
 #include "view_frustum.hpp"
 #include "yaw_set.hpp"
 
@@ -51,14 +53,17 @@ std::int32_t udeg(double rad) {
   return v >= 360'000'000 ? v - 360'000'000 : v;
 }
 
-// Percent reporter: one line per 25% unless the sink wants more.
+// Percent reporter for one step: a line per 25% to `progress`, and the
+// whole build's fraction done to `fraction`, the step being [from, to) of it.
 class Progress {
  public:
-  Progress(const BuildOptions& o, std::string what, std::size_t total) : o_(o), what_(std::move(what)), total_(total) {}
+  Progress(const BuildOptions& o, std::string what, std::size_t total, double from, double to)
+      : o_(o), what_(std::move(what)), total_(total), from_(from), to_(to) {}
   void operator()(std::size_t done) {
-    if (!o_.progress || total_ == 0) return;
+    if (total_ == 0) return;
+    if (o_.fraction) o_.fraction(from_ + (to_ - from_) * static_cast<double>(done) / static_cast<double>(total_));
     const int q = static_cast<int>(done * 4 / total_);
-    if (q > last_) {
+    if (o_.progress && q > last_) {
       last_ = q;
       o_.progress(what_ + " " + std::to_string(q * 25) + "%");
     }
@@ -68,12 +73,55 @@ class Progress {
   const BuildOptions& o_;
   std::string what_;
   std::size_t total_;
+  double from_, to_;
   int last_ = 0;
 };
 }  // namespace
 
+BuildEstimate estimate_build(const Config& c, unsigned threads) {
+  BuildEstimate e;
+  const double s = c.voxel_size, near = c.camera.depth_near, far = c.camera.depth_far;
+  const double w = c.camera.width, h = c.camera.height;
+  // V_psi: the pinhole pyramid from the near to the far plane, and about a
+  // tenth more for the occluder shell.
+  const double volume = w * h / (c.camera.fx * c.camera.fy) * (far * far * far - near * near * near) / 3;
+  e.frustum_voxels = 1.1 * volume / (s * s * s);
+  // Each voxel hides about one voxel a layer behind it; the faces put about
+  // 1.5 pixels a layer on every image pixel, in spans as long as a voxel's
+  // image at three quarters of the range.
+  const double layers = std::max(1.0, (far - near) / s);
+  e.occlusion_pairs = 1.1 * e.frustum_voxels * layers;
+  const double pixels = 1.5 * w * h * layers;
+  e.spans = pixels / std::max(1.0, c.camera.fx * s / (0.75 * far));
+  e.stored_frustums = static_cast<double>(make_yaw_set(c.yaws).canonical.size());
+  const double faces = 2.3 * e.frustum_voxels;
+  e.file_bytes = e.stored_frustums * (sizeof(fmt::VoxelRecord) * e.frustum_voxels + 4 * e.occlusion_pairs +
+                                      sizeof(fmt::FaceRecord) * faces + sizeof(fmt::SpanRecord) * e.spans);
+  // The build holds the sections, their image and the writer's copy, the
+  // camera's rays (40 bytes a pixel) and each worker's (64 bytes a pixel).
+  e.ram_bytes = 3 * e.file_bytes + w * h * (40 + 64.0 * std::max(1u, threads));
+  return e;
+}
+
 BuildResult build_table(const Config& c, const BuildOptions& opt) {
   const unsigned threads = opt.threads ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
+  {
+    // Before the camera model, which alone holds 40 bytes a pixel.
+    const BuildEstimate e = estimate_build(c, threads);
+    if (!(e.ram_bytes <= opt.max_bytes) || !(e.frustum_voxels < 2e9) || !(e.occlusion_pairs < 4e9) || !(e.spans < 4e9)) {
+      char b[600];
+      std::snprintf(b, sizeof b,
+                    "the table would hold about %s voxels, %s occlusion pairs and %s spans a stored frustum (%g frustums, "
+                    "a file of about %s) and take about %s of RAM to build on %u threads, over the limit of %s "
+                    "(and the format's 32-bit counts): a coarser voxel_size, a smaller image or depth range, or "
+                    "--max-memory GIB",
+                    tools::human_count(e.frustum_voxels).c_str(),
+                    tools::human_count(e.occlusion_pairs).c_str(), tools::human_count(e.spans).c_str(), e.stored_frustums,
+                    tools::human_bytes(e.file_bytes).c_str(), tools::human_bytes(e.ram_bytes).c_str(), threads,
+                    tools::human_bytes(opt.max_bytes).c_str());
+      throw tools::LimitError(b);
+    }
+  }
   const CameraModel cam(c.camera);
   const YawSet ys = make_yaw_set(c.yaws);
   const double s = c.voxel_size;
@@ -117,7 +165,8 @@ BuildResult build_table(const Config& c, const BuildOptions& opt) {
 
     std::vector<std::vector<std::uint32_t>> occ(all.size());
     {
-      Progress p(opt, tag + " occlusion", all.size());
+      Progress p(opt, tag + " occlusion", all.size(), 0.95 * static_cast<double>(fi) / static_cast<double>(nf),
+                 0.95 * (static_cast<double>(fi) + 0.5) / static_cast<double>(nf));
       parallel_chunks(all.size(), 512, threads, [&](std::size_t b, std::size_t e) {
         auto part = occluder_sets(all, pose.centre, b, e);
         for (std::size_t i = b; i < e; ++i) occ[i] = std::move(part[i - b]);
@@ -125,7 +174,8 @@ BuildResult build_table(const Config& c, const BuildOptions& opt) {
     }
     std::vector<std::vector<FaceFootprint>> all_faces(all_cov);
     {
-      Progress p(opt, tag + " faces", all_cov);
+      Progress p(opt, tag + " faces", all_cov, 0.95 * (static_cast<double>(fi) + 0.5) / static_cast<double>(nf),
+                 0.95 * static_cast<double>(fi + 1) / static_cast<double>(nf));
       parallel_chunks(all_cov, 256, threads, [&](std::size_t b, std::size_t e) {
         auto part = face_footprints(all, b, e, pose, cam, c);
         for (std::size_t i = b; i < e; ++i) all_faces[i] = std::move(part[i - b]);
@@ -224,7 +274,7 @@ BuildResult build_table(const Config& c, const BuildOptions& opt) {
   // Primitives and swaths.
   auto prims = make_primitives(c, cam, ys);
   {
-    Progress p(opt, "primitives: swaths", prims.size());
+    Progress p(opt, "primitives: swaths", prims.size(), 0.95, 1.0);
     parallel_chunks(prims.size(), 4, threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i)
         prims[i].swath = swath_voxels(c, ys.yaws[static_cast<std::size_t>(prims[i].start_yaw)], prims[i]);

@@ -1,4 +1,5 @@
 #include "experiment_table.hpp"
+#include "tool_errors.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -48,7 +49,7 @@ void check_table_settings(const TableSpec& spec, const std::string& settings) {
       runs = runs || (e.is_directory() && e.path().extension() != ".partial");
   if (!fs::exists(file)) {
     if (runs)
-      throw std::invalid_argument(file + " is missing, but " + spec.out_dir +
+      throw tools::InputError(file + " is missing, but " + spec.out_dir +
                                   "/runs holds finished runs (of an older excov-sim?): give another --out or remove " +
                                   spec.out_dir + "/runs");
     tools::write_file(file, settings);
@@ -66,13 +67,14 @@ void check_table_settings(const TableSpec& spec, const std::string& settings) {
   std::size_t i = 0;
   while (i < was.size() && i < now.size() && was[i] == now[i]) ++i;
   auto line = [i](const std::vector<std::string>& v) { return i < v.size() ? v[i] : std::string("(nothing)"); };
-  throw std::invalid_argument(spec.out_dir + " holds runs made with other settings (" + file + "): they had '" + line(was) +
+  throw tools::InputError(spec.out_dir + " holds runs made with other settings (" + file + "): they had '" + line(was) +
                               "', this table has '" + line(now) + "': give another --out, or remove " + spec.out_dir +
                               " to start it anew");
 }
 
 std::size_t run_table_jobs(const TableSpec& spec, const std::function<int(const TableJob&, const std::string&)>& run_one,
-                           const std::function<void(const TableJob&, std::size_t, std::size_t)>& done) {
+                           const std::function<void(const TableJob&, std::size_t, std::size_t)>& done,
+                           const std::function<void(std::size_t, std::size_t, std::size_t)>& waiting) {
   const auto jobs = table_jobs(spec);
   std::vector<TableJob> todo;
   for (const auto& j : jobs)
@@ -83,7 +85,12 @@ std::size_t run_table_jobs(const TableSpec& spec, const std::function<int(const 
   std::string failure;
   auto reap = [&] {
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    pid_t pid = 0;
+    // Polled once a second, so that the parent can say how far it is.
+    for (int tick = 0; (pid = ::waitpid(-1, &status, waiting ? WNOHANG : 0)) == 0; ++tick) {
+      ::usleep(100000);
+      if (tick % 10 == 9) waiting(finished, jobs.size(), running.size());
+    }
     if (pid < 0) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
     const TableJob job = running.at(pid);
     running.erase(pid);
@@ -322,21 +329,66 @@ std::vector<std::pair<std::string, std::string>> write_table_pictures(const Tabl
   return written;
 }
 
+const std::string& ResultsTable::cell(const std::vector<std::string>& row, const std::string& name) const {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end() || static_cast<std::size_t>(it - header.begin()) >= row.size())
+    throw std::logic_error("results table: no column '" + name + "'");
+  return row[static_cast<std::size_t>(it - header.begin())];
+}
+
+namespace {
+// A column people read: its header, and the results.csv columns it shows
+// (the mean, and the sample standard deviation after " ± " when there is one).
+struct DisplayColumn {
+  const char* header;
+  const char* value;
+  const char* sd;
+};
+constexpr DisplayColumn kDisplay[] = {
+    {"planner", "planner", nullptr},
+    {"runs", "runs", nullptr},
+    {"path length (m)", "path_m_mean", "path_m_std"},
+    {"% exposed faces observed", "exposed_pct_mean", "exposed_pct_std"},
+    {"% observable faces observed", "observable_pct_mean", "observable_pct_std"},
+    {"% reachable free space known", "known_free_pct_mean", "known_free_pct_std"},
+    {"collisions", "collisions", nullptr},
+    {"replans", "replans_mean", nullptr},
+    {"plan ms/replan median", "plan_ms_median", nullptr},
+    {"plan ms/replan p95", "plan_ms_p95", nullptr},
+    {"compute s/run", "compute_s_mean", nullptr},
+    {"run s", "run_s_mean", nullptr},
+};
+}  // namespace
+
+ResultsTable results_display(const ResultsTable& csv) {
+  ResultsTable d;
+  for (const auto& c : kDisplay) d.header.push_back(c.header);
+  for (const auto& row : csv.rows) {
+    d.rows.emplace_back();
+    for (const auto& c : kDisplay) {
+      std::string v = csv.cell(row, c.value);
+      if (c.sd && !csv.cell(row, c.sd).empty()) v += " ± " + csv.cell(row, c.sd);
+      d.rows.back().push_back(v);
+    }
+  }
+  return d;
+}
+
 std::string results_markdown(const ResultsTable& t, const std::vector<PlannerResult>& results, const std::string& about,
                              const std::vector<std::pair<std::string, std::string>>& pictures) {
   std::ostringstream o;
   o << "# Exploration and coverage: Table I on our world\n\n" << about << "\n\n";
-  o << "| planner | runs | path length (m) | % exposed faces observed | % observable faces observed | % reachable free space known | "
-       "collisions | replans | plan ms/replan median | p95 | compute s/run | run s |\n";
-  o << "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
-  auto pm = [](const std::string& m, const std::string& sd) { return sd.empty() ? m : m + " ± " + sd; };
-  for (const auto& r : t.rows)
-    o << "| " << r[0] << " | " << r[1] << " | " << pm(r[2], r[3]) << " | " << pm(r[4], r[5]) << " | " << pm(r[6], r[7]) << " | "
-      << pm(r[8], r[9]) << " | " << r[10] << " | " << r[11] << " | " << r[12] << " | " << r[13] << " | " << r[14] << " | " << r[15]
-      << " |\n";
+  for (const auto& h : t.header) o << "| " << h << " ";
+  o << "|\n";
+  for (std::size_t c = 0; c < t.header.size(); ++c) o << (c == 0 ? "| --- " : "| ---: ");
+  o << "|\n";
+  for (const auto& r : t.rows) {
+    for (const auto& v : r) o << "| " << v << " ";
+    o << "|\n";
+  }
   o << "\nMean ± sample standard deviation over the runs (the mean alone for one run); planning time per replan pooled over all runs of a planner; compute: "
        "the planner's time per run; run: the whole simulated run (rendering, mapping, metric, planning) on one core.";
-  if (std::any_of(t.rows.begin(), t.rows.end(), [](const auto& r) { return r[6].empty(); }))
+  if (std::any_of(t.rows.begin(), t.rows.end(), [&](const auto& r) { return t.cell(r, "% observable faces observed").empty(); }))
     o << " An empty % of observable faces: the upper bound was not computed (--no-bound).";
   o << "\n\n";
   o << "The paper's Table I, **measured on another world and simulator** (v-rep office, 10 runs each):\n\n"

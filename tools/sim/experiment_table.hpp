@@ -49,7 +49,7 @@ std::string job_dir(const TableSpec& spec, const TableJob& job);
 // flight volume, depth, planner options, commit: the caller writes them).
 // DIR/table-settings.txt keeps the settings of the runs in DIR/runs: the
 // first call writes it; a later call with other settings, or a DIR with
-// runs and no settings file, throws std::invalid_argument naming the file
+// runs and no settings file, throws tools::InputError naming the file
 // and the first line that differs, before any run starts, so a resumed
 // table never mixes runs of different settings or binaries.
 void check_table_settings(const TableSpec& spec, const std::string& settings);
@@ -62,8 +62,11 @@ void check_table_settings(const TableSpec& spec, const std::string& settings);
 // no new runs start, and std::runtime_error names the run and its log.
 // `done(job, finished, total)` is called in the parent as each run ends.
 // Returns how many runs were already there.
+// `waiting(finished, total, running)` is called in the parent about once a
+// second while runs are under way (progress for a log).
 std::size_t run_table_jobs(const TableSpec& spec, const std::function<int(const TableJob&, const std::string&)>& run_one,
-                           const std::function<void(const TableJob&, std::size_t, std::size_t)>& done);
+                           const std::function<void(const TableJob&, std::size_t, std::size_t)>& done,
+                           const std::function<void(std::size_t, std::size_t, std::size_t)>& waiting = {});
 
 // Per planner, what its runs measured.
 struct PlannerResult {
@@ -77,13 +80,19 @@ struct PlannerResult {
 // one is missing or malformed.
 std::vector<PlannerResult> read_table_results(const TableSpec& spec);
 
-// The table as text: the header and a row per planner, the same strings in
-// results.csv, results.md and the HTML report.
+// The table as text: the header and a row per planner. results.csv holds
+// it with machine column names (path_m_mean, path_m_std, ...);
+// results_display gives what people read in results.md and the HTML report:
+// human headers with units, and "mean ± sd" in one cell, the same numbers.
 struct ResultsTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  // The cell of `row` in the column named `name`; throws std::logic_error
+  // for a name the header lacks.
+  [[nodiscard]] const std::string& cell(const std::vector<std::string>& row, const std::string& name) const;
 };
 ResultsTable results_table(const std::vector<PlannerResult>& results);
+ResultsTable results_display(const ResultsTable& csv);
 std::string to_csv(const ResultsTable& t);
 
 // The pictures, into spec.out_dir: paths.png (run 1 of each planner over
@@ -94,10 +103,10 @@ std::string to_csv(const ResultsTable& t);
 std::vector<std::pair<std::string, std::string>> write_table_pictures(const TableSpec& spec,
                                                                       const std::vector<PlannerResult>& results);
 
-// results.md: the table, the paper's Table I beside it, why runs stopped,
+// results.md: the display table, the paper's Table I beside it, why runs stopped,
 // `about` (world, commands, config, seeds, commit, the metric's definition:
 // given by the caller) and the pictures.
-std::string results_markdown(const ResultsTable& table, const std::vector<PlannerResult>& results, const std::string& about,
+std::string results_markdown(const ResultsTable& display, const std::vector<PlannerResult>& results, const std::string& about,
                              const std::vector<std::pair<std::string, std::string>>& pictures);
 
 }  // namespace excov::sim

@@ -1,4 +1,4 @@
-// The experiment's report as one self-contained HTML page (issue 11): the
+// The experiment's report as one self-contained HTML page: the
 // results table, the PNG pictures and an interactive 3D view of the world's
 // exposed faces (observed green, unobserved red) with the flown paths.
 //
@@ -7,11 +7,16 @@
 // Int16/Int32 array, 8 or 16 bytes a face), and three.js (npm package
 // `three`, pinned in tools/report/package.json) is copied into the page when
 // it is written and loaded from Blob URLs. The three.js folder is baked in at
-// build time (EXCOV_THREE_DIR, tools/report/node_modules/three by default);
-// `npm ci --prefix tools/report` (or scripts/deps.sh) fills it.
+// build time (EXCOV_THREE_DIR, tools/report/node_modules/three by default;
+// the environment variable EXCOV_THREE_DIR overrides it when the page is
+// written); `npm ci --prefix tools/report` (or scripts/deps.sh) fills it.
+// Without it the page is written without the 3D view and says why and how
+// to add it. The page's style, scripts and 3D view's markup are the files
+// in tools/report/, embedded at build time.
 //
 // The page reports on itself for tests: <body data-report-status> is
-// "loading", then "drawn" (or "blank", or "error"); data-frames-drawn counts
+// "loading", then "drawn" (or "blank", or "error"), or "no-3d" from the
+// start when three.js was missing; data-frames-drawn counts
 // the 3D frames drawn, data-lit-percent how much of the first frame is not
 // background, data-external-requests the resources loaded that were not
 // data: or blob: URLs; uncaught errors, failed loads and console.error calls
@@ -20,6 +25,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,11 +74,19 @@ struct HtmlReport {
 // observed set from the metric; `paths` empty.
 Scene scene_faces(const CoverageMetric& metric, double voxel_size);
 
+// Why the 3D view cannot be drawn (three.js not configured or not
+// installed), or nothing when it can.
+std::optional<std::string> three_js_missing();
+
+struct HtmlReportWritten {
+  std::optional<std::string> missing;  // set: written without the 3D view, and why
+};
+
 // Writes the page to `path` atomically (tools/common/report_file.hpp).
 // Throws std::runtime_error naming the file on any error: a picture that is
-// missing or not a PNG, three.js not installed (the message says to run
-// `npm ci --prefix tools/report`), a table row of the wrong length, faces and
-// observed of different lengths, the page not writable.
-void write_html_report(const std::string& path, const HtmlReport& report);
+// missing or not a PNG, a table row of the wrong length, faces and observed
+// of different lengths, the page not writable. Without three.js it writes
+// the page without the 3D view and says so in the result.
+HtmlReportWritten write_html_report(const std::string& path, const HtmlReport& report);
 
 }  // namespace excov::sim

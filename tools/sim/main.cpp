@@ -17,6 +17,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cli_checks.hpp"
 #include "config.hpp"
 #include "excov/runtime/lattice.hpp"
 #include "excov/runtime/orienteering.hpp"
@@ -33,7 +34,9 @@
 #include "coverage_metric.hpp"
 #include "table_builder.hpp"
 #include "report_file.hpp"
+#include "progress.hpp"
 #include "solvers.hpp"
+#include "tool_errors.hpp"
 #include "truth_lattice.hpp"
 #include "world_loader.hpp"
 #include "world_view.hpp"
@@ -46,76 +49,128 @@ std::string join(const std::vector<std::string>& items, const std::string& sep) 
   for (const auto& x : items) out += (out.empty() ? "" : sep) + x;
   return out;
 }
-// Runs a subcommand and maps its errors to exit codes: 4 for a bad input
-// file (config or world), 3 for anything else (I/O).
+// Runs a subcommand and maps its errors to the exit codes (tool_errors.hpp):
+// 2 usage, 3 a file that cannot be read or written, 4 invalid input.
 template <class Fn>
 int guarded(Fn&& fn) {
+  namespace t = excov::tools;
   try {
     return fn();
+  } catch (const t::UsageError& e) {
+    std::cerr << "excov-sim: " << e.what() << "\n";
+    return t::kExitUsage;
+  } catch (const t::IoError& e) {
+    std::cerr << "excov-sim: " << e.what() << "\n";
+    return t::kExitIo;
+  } catch (const t::InputError& e) {  // LimitError too
+    std::cerr << "excov-sim: " << e.what() << "\n";
+    return t::kExitInvalid;
   } catch (const excov::gen::ConfigError& e) {
     std::cerr << "excov-sim: invalid config: " << e.what() << "\n";
-    return 4;
+    return t::kExitInvalid;
   } catch (const excov::sim::WorldError& e) {
     std::cerr << "excov-sim: invalid world file: " << e.what() << "\n";
-    return 4;
+    return t::kExitInvalid;
   } catch (const excov::sim::StartError& e) {
     std::cerr << "excov-sim: invalid start: " << e.what() << "\n";
-    return 4;
+    return t::kExitInvalid;
   } catch (const excov::sim::BoundFileError& e) {
     std::cerr << "excov-sim: invalid bound file: " << e.what() << " (delete it to recompute)\n";
-    return 4;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "excov-sim: invalid input: " << e.what() << "\n";
-    return 4;
+    return t::kExitInvalid;
   } catch (const std::exception& e) {
     std::cerr << "excov-sim: " << e.what() << "\n";
-    return 3;
+    return t::kExitIo;
   }
 }
-// The options that place a world file made by others, for both subcommands.
-void add_load_options(CLI::App* cmd, excov::sim::LoadOptions& lo, std::vector<double>& start) {
-  cmd->add_flag("--floor", lo.add_floor, "--load: close the scan with a floor slab");
-  cmd->add_flag("--ceiling", lo.add_ceiling, "--load: close the scan with a ceiling slab");
-  cmd->add_option("--margin", lo.margin_m,
+
+// Which world to fly or draw, and for a file made by others how its
+// coordinates become the world frame (world_transform.hpp).
+struct WorldArgs {
+  CLI::App* cmd = nullptr;
+  std::string load;  // a world file, or a procedural world: office (the default), two-rooms
+  excov::sim::LoadOptions lo;
+  std::string up = "z", units;
+  double scale = 0;  // 0: not given
+  std::vector<double> rotate, translate, start;
+  double max_memory_gib = excov::sim::kDefaultMaxWorldBytes / (1024.0 * 1024 * 1024);
+  [[nodiscard]] bool procedural() const { return load.empty() || load == "office" || load == "two-rooms"; }
+};
+
+void add_world_options(CLI::App* cmd, WorldArgs& w) {
+  using excov::tools::finite_number;
+  w.cmd = cmd;
+  cmd->add_flag("--floor", w.lo.add_floor, "--load: close the scan with a floor slab");
+  cmd->add_flag("--ceiling", w.lo.add_ceiling, "--load: close the scan with a ceiling slab");
+  cmd->add_option("--margin", w.lo.margin_m,
                   "--load: free space around the scan, metres, on every side but below a --floor (to fly around a structure "
                   "seen from outside; the world's box, and so the default flight volume, grows with it)")
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1000.0));
-  cmd->add_option("--yaw", lo.yaw_deg, "--load: rotate the world about z, degrees")->capture_default_str();
-  cmd->add_option("--translate", lo.translate, "--load: then translate it, metres (x y z)")->expected(3);
-  cmd->add_option("--start", start,
+  cmd->add_option("--up", w.up, "--load: the file's up axis, turned to +z first (most mesh tools and glTF write y up)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(excov::sim::kUpAxes));
+  auto* units = cmd->add_option("--units", w.units, "--load: the file's length unit (m, cm, mm, in); default m")
+                    ->check(CLI::IsMember(excov::sim::kLengthUnits));
+  cmd->add_option("--scale", w.scale, "--load: metres per file unit, instead of --units")
+      ->check(finite_number())
+      ->check(CLI::PositiveNumber)
+      ->excludes(units);
+  cmd->add_option("--rotate", w.rotate, "--load: then rotate it, roll pitch yaw in degrees (about x, then y, then z)")
+      ->expected(3)
+      ->check(finite_number());
+  cmd->add_option("--yaw", w.lo.transform.yaw_deg, "--load: then rotate it about z, degrees")
+      ->capture_default_str()
+      ->check(finite_number());
+  cmd->add_option("--translate", w.translate, "--load: then translate it, metres (x y z)")->expected(3)->check(finite_number());
+  cmd->add_option("--start", w.start,
                   "start position, metres (x y z; after the --load transform); default: the office's start, or near the box "
                   "centre 1 m above its floor")
-      ->expected(3);
+      ->expected(3)
+      ->check(finite_number());
+  cmd->add_option("--max-memory", w.max_memory_gib,
+                  "GiB a world may ask for (its points and voxels while loading, its box for the run); larger worlds are refused "
+                  "before anything is allocated")
+      ->capture_default_str()
+      ->check(finite_number())
+      ->check(CLI::PositiveNumber);
 }
-// The world both subcommands fly or draw: the procedural office, or a file
-// made by others, at `voxel_um`, with the optional --start (metres).
-excov::sim::WorldGrid make_world(const std::string& load, excov::sim::OfficeParams office, excov::sim::LoadOptions lo,
-                                 const std::vector<double>& start, std::uint32_t voxel_um) {
-  if (!load.empty() && load != "office" && load != "two-rooms") {
+
+// The world to fly or draw, at `voxel_um`, with the optional --start
+// (metres). Transform options with a procedural world are a usage error:
+// they place files made by others.
+excov::sim::WorldGrid make_world(const WorldArgs& a, excov::sim::OfficeParams office, std::uint32_t voxel_um, bool quiet) {
+  const double max_bytes = a.max_memory_gib * 1024.0 * 1024 * 1024;
+  if (!a.procedural()) {
+    excov::sim::LoadOptions lo = a.lo;
     lo.voxel_size_um = voxel_um;
-    if (!start.empty()) lo.start = std::array<double, 3>{start[0], start[1], start[2]};
-    return excov::sim::load_world(load, lo);
+    lo.max_bytes = max_bytes;
+    lo.transform.up = a.up;
+    if (!a.units.empty()) lo.transform.set_units(a.units);
+    if (a.scale > 0) lo.transform.unit_scale = a.scale;
+    if (!a.rotate.empty()) lo.transform.rotate_deg = {a.rotate[0], a.rotate[1], a.rotate[2]};
+    if (!a.translate.empty()) lo.transform.translate = {a.translate[0], a.translate[1], a.translate[2]};
+    if (!a.start.empty()) lo.start = std::array<double, 3>{a.start[0], a.start[1], a.start[2]};
+    if (!quiet) lo.warn = [](const std::string& w) { std::cerr << "excov-sim: warning: " << w << "\n"; };
+    return excov::sim::load_world(a.load, lo);
   }
+  for (const char* opt : {"--floor", "--ceiling", "--margin", "--up", "--units", "--scale", "--rotate", "--yaw", "--translate"})
+    if (a.cmd->count(opt))
+      throw excov::tools::UsageError(std::string(opt) + " places a world file made by others (--load FILE), not the procedural " +
+                                     (a.load.empty() ? "office" : a.load));
   office.voxel_size_um = voxel_um;
-  excov::sim::WorldGrid w = load == "two-rooms" ? excov::sim::make_two_rooms(voxel_um) : excov::sim::make_office(office);
-  if (!start.empty()) {
-    // Checked: a huge or non-finite --start must not reach an int conversion.
-    const auto k = excov::VoxelGrid(voxel_um).key(start[0], start[1], start[2]);
-    if (!k || !w.inside(*k) || w.occupied(*k))
-      throw excov::sim::StartError("the requested start is outside the " + std::string(load == "two-rooms" ? "two rooms" : "office") +
-                                   " or in an occupied voxel");
-    w.start = *k;
-  }
+  office.max_bytes = max_bytes;
+  excov::sim::WorldGrid w = a.load == "two-rooms" ? excov::sim::make_two_rooms(voxel_um, max_bytes) : excov::sim::make_office(office);
+  if (!a.start.empty()) w.set_start({a.start[0], a.start[1], a.start[2]});
   return w;
 }
 
 // The options of `run` and `explore` (the same run loop, different pilots).
 struct RunArgs {
   CLI::App* cmd = nullptr;
-  std::string config_path = std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml", load, out_dir, pilot, table;
+  std::string config_path = std::string(EXCOV_SOURCE_DIR) + "/data/configs/reference.yaml", out_dir, pilot, table;
   excov::sim::RunOptions ro;
-  excov::sim::LoadOptions lo;
-  std::vector<double> start, box;
+  WorldArgs world;
+  std::vector<double> box;
   std::uint32_t office_seed = 1;
   bool no_bound = false, quiet = false, no_gain_cache = false, no_edge_cache = false, no_gain_bound = false,
        no_frontier_cache = false, no_far_goals = false;
@@ -139,17 +194,19 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   a.pilot = pilot;
   a.ro.steps = steps;
   a.out_dir = "out/" + name;
-  run->add_option("--config", a.config_path, "camera + MAV config")->capture_default_str()->check(CLI::ExistingFile);
-  run->add_option("--load", a.load,
+  run->add_option("--config", a.config_path, "camera + MAV config")->capture_default_str();
+  auto* load = run->add_option("--load", a.world.load,
                   "world file (.bt, .ot, .pcd, .ply, .stl, .obj), or a procedural world: office (the default) or two-rooms");
   // --world as in `table` (the same option: a user who just ran a table
   // reruns one of its runs with the same words).
-  run->add_option("--world", a.load, "world file (as --load), or a procedural world: office (the default) or two-rooms");
-  add_load_options(run, a.lo, a.start);
+  run->add_option("--world", a.world.load, "world file (as --load), or a procedural world: office (the default) or two-rooms")
+      ->excludes(load);
+  add_world_options(run, a.world);
   run->add_option("--box", a.box,
                   "flight volume, metres (xmin ymin zmin xmax ymax zmax; after the --load transform): states outside are "
                   "unreachable for the pilot, the planner and the upper bound (default: the world's box)")
-      ->expected(6);
+      ->expected(6)
+      ->check(excov::tools::finite_number());
   const std::string planners_help =
       "random (the scripted test pilot), frontier (nearest frontier goal, shortest path), gain (best U1 goal, "
       "shortest path), coverage (best U1 goal, coverage path: the paper's algorithm) or nbv (an NBVP-style "
@@ -168,11 +225,14 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_option("--table", a.table, "the config's table file (default: generated in memory, a few seconds)");
   run->add_option("--lambda", a.planner.goal.lambda_per_s,
                   "goal selection's lambda, per second of flight (U1 = I exp(-lambda l)); default: the config's planner.lambda")
+      ->check(excov::tools::finite_number())
       ->check(CLI::NonNegativeNumber);
   run->add_option("--replan-fraction", a.planner.replan_gain_fraction,
                   "replan when the goal's I(s) drops below this fraction of its value at selection (planner.replan_fraction)")
+      ->check(excov::tools::finite_number())
       ->check(CLI::Range(0.0, 1.0));
   run->add_option("--kappa", a.planner.coverage.kappa, "coverage path budget B = kappa * l_min(a, b) (planner.kappa)")
+      ->check(excov::tools::finite_number())
       ->check(CLI::Range(1.0, 100.0));
   run->add_option("--samples", a.planner.coverage.samples, "states sampled for the coverage path, N (planner.samples)")
       ->check(CLI::Range(1u, 1000u));
@@ -180,6 +240,7 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
                   "coverage path's orienteering solver: heuristic (ours), or cbc (the MIP, warm-started from it) (planner.solver)")
       ->check(CLI::IsMember({"heuristic", "cbc"}));
   run->add_option("--time-limit", a.time_limit_s, "the MIP solver's time limit per replan, seconds (planner.time_limit_s)")
+      ->check(excov::tools::finite_number())
       ->check(CLI::PositiveNumber);
   run->add_option("--finish-samples", a.planner.finish_samples,
                   "coverage: once exploration is done, go on to states that see unobserved good faces, drawing this many "
@@ -195,7 +256,12 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
       ->capture_default_str();
   run->add_option("--seed", a.ro.seed, "pilot, sampling (and depth noise) seed (planner.seed)");
   run->add_option("--office-seed", a.office_seed, "procedural office seed (without --load)")->capture_default_str();
-  run->add_option("--steps", a.ro.steps, "most moves to fly")->capture_default_str();
+  run->add_option("--steps", a.ro.steps,
+                  steps ? "most moves to fly"
+                        : "most moves to fly; 0: until the planner stops by itself, with a safety limit of " +
+                              std::to_string(excov::sim::kAutoStepsPerPosition) +
+                              " moves per lattice position of the flight volume (report.json's step_limit)")
+      ->capture_default_str();
   run->add_flag("--noise", a.ro.noise, "Kinect-like depth noise");
   run->add_option("--depth-step", a.ro.depth_step,
                   "the depth camera measures every K-th pixel row and column (1: all; 2: a quarter of the beams, about 3x "
@@ -220,10 +286,11 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_flag("--no-edge-cache", a.no_edge_cache, "check every swath afresh at each replan (for benchmarks: the choices are the same)");
   run->add_flag("--no-frontier-cache", a.no_frontier_cache,
                 "test each candidate position for frontier voxels voxel by voxel, not through the per-block counts (for benchmarks: the choices are the same)");
-  run->add_flag("--no-bound", a.no_bound, "skip the observable-faces upper bound (it renders every reachable lattice state once)");
+  auto* no_bound = run->add_flag("--no-bound", a.no_bound, "skip the observable-faces upper bound (it renders every reachable lattice state once)");
   run->add_option("--bound-cache", a.bound_cache,
                   "reuse the upper bound from this file when it is of the same world, start, volume and config, else compute "
-                  "and save it there");
+                  "and save it there")
+      ->excludes(no_bound);
   run->add_flag("--quiet", a.quiet, "no progress on stderr");
 }
 
@@ -232,28 +299,43 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
 excov::Tables open_tables(const RunArgs& a, const excov::gen::Config& cfg, std::vector<std::uint64_t>& image) {
   if (!a.table.empty()) {
     auto t = excov::Tables::open(a.table);
-    if (!t) throw excov::gen::ConfigError(t.error().message);
+    if (!t && t.error().code == excov::ErrorCode::kIo) throw excov::tools::IoError(t.error().message);
+    if (!t) throw excov::tools::InputError("invalid table file: " + t.error().message);
     if (t->view().header().config_signature != excov::gen::config_signature(cfg))
       throw excov::gen::ConfigError(a.table + ": the table was made from another config than " + a.config_path +
                                     " (config signatures differ)");
     return std::move(t.value());
   }
   if (!a.quiet) std::cerr << "excov-sim: building the table for " << a.config_path << " (use --table to reuse a file)\n";
-  image = excov::gen::build_table(cfg, {}).image;
+  try {
+    image = excov::gen::build_table(cfg, {}).image;
+  } catch (const excov::tools::LimitError& e) {
+    throw excov::tools::LimitError(a.config_path + ": " + e.what());
+  }
   auto t = excov::Tables::from_memory({reinterpret_cast<const std::byte*>(image.data()), image.size() * 8}, cfg.name);
   if (!t) throw std::runtime_error(t.error().message);
   return std::move(t.value());
 }
 
-// --box in metres to a key box, checked: inside the key range, min <= max.
+// --box in metres to a key box, checked: inside the key range, min <= max,
+// and holding the start.
 excov::KeyBox flight_volume(const RunArgs& a, const excov::sim::WorldGrid& w) {
   if (a.box.empty()) return excov::sim::world_volume(w);
   const excov::VoxelGrid g(w.voxel_size_um());
   const auto lo = g.key(a.box[0], a.box[1], a.box[2]), hi = g.key(a.box[3], a.box[4], a.box[5]);
-  if (!lo || !hi) throw std::invalid_argument("--box: a corner is outside the addressable key range");
+  if (!lo || !hi) throw excov::tools::UsageError("--box: a corner is outside the addressable key range (|coordinate| < 2^20 voxels)");
   if (lo->x > hi->x || lo->y > hi->y || lo->z > hi->z)
-    throw std::invalid_argument("--box: the minimum corner must not exceed the maximum corner in any axis");
-  return {*lo, *hi};
+    throw excov::tools::UsageError("--box: the minimum corner must not exceed the maximum corner in any axis");
+  const excov::KeyBox box{*lo, *hi};
+  if (!box.contains(w.start)) {
+    const double s = w.voxel_size();
+    char b[240];
+    std::snprintf(b, sizeof b, "the start (%.2f, %.2f, %.2f) m is outside the flight volume --box %g %g %g %g %g %g",
+                  (w.start.x + 0.5) * s, (w.start.y + 0.5) * s, (w.start.z + 0.5) * s, a.box[0], a.box[1], a.box[2], a.box[3],
+                  a.box[4], a.box[5]);
+    throw excov::sim::StartError(b);
+  }
+  return box;
 }
 
 // The config's planner: section gives the planner settings; an option on
@@ -278,7 +360,7 @@ void apply_planner_config(RunArgs& a, const excov::gen::PlannerConfig& pc) {
 // `table` forks its runs from it.
 struct RunSetup {
   explicit RunSetup(RunArgs& a)
-      : cfg(load_config_with_planner(a)), world(make_world(a.load, office_params(a), a.lo, a.start, voxel_um(cfg))),
+      : cfg(load_config_with_planner(a)), world(make_world(a.world, office_params(a), voxel_um(cfg), a.quiet)),
         tables(open_tables(a, cfg, image)), table_lattice(tables), volume(flight_volume(a, world)),
         lattice(world, table_lattice, volume) {
     place_start(a);
@@ -323,8 +405,8 @@ struct RunSetup {
     const std::string why = std::string("the body (") + body +
                             ") does not fit at every heading, or has no collision-free move inside the flight volume, at " +
                             where(w.start);
-    const auto moved = a.start.empty() ? lattice.nearest_start(w.start) : std::nullopt;
-    if (!moved) throw excov::sim::StartError(why + (a.start.empty() ? " nor anywhere at that height" : "") + "; choose another with --start x y z");
+    const auto moved = a.world.start.empty() ? lattice.nearest_start(w.start) : std::nullopt;
+    if (!moved) throw excov::sim::StartError(why + (a.world.start.empty() ? " nor anywhere at that height" : "") + "; choose another with --start x y z");
     if (!a.quiet) std::cerr << "excov-sim: " << why << "; starting at " << where(*moved) << " instead\n";
     w.start = *moved;
   }
@@ -391,9 +473,14 @@ std::string write_run_outputs(const RunSetup& s, const excov::sim::RunReport& re
   return files;
 }
 
-// A progress line for the upper bound (on a tty).
-void bound_progress_line(std::size_t done, std::size_t total) {
-  std::fprintf(stderr, "\rexcov-sim: upper bound: %zu / %zu lattice states rendered%s", done, total, done == total ? "\n" : "");
+// The upper bound's progress (progress.hpp: in place on a terminal, a line
+// every 10 s elsewhere); `reporter` must outlive the bound's computation.
+excov::sim::BoundProgress bound_progress(excov::tools::ProgressReporter& reporter) {
+  return [&reporter](std::size_t done, std::size_t total) {
+    const std::string what = std::to_string(done) + " / " + std::to_string(total) + " lattice states rendered";
+    if (done == total) reporter.done(what);
+    else reporter.report(total ? static_cast<double>(done) / static_cast<double>(total) : -1, what);
+  };
 }
 
 // Flies the pilot `name` with `seed`, writes the run's files into `dir`
@@ -423,17 +510,15 @@ int do_run(RunArgs& a) {
   ro.snapshot_dir = a.out_dir;
   ro.bound = !a.no_bound;
   ro.bound_cache = a.bound_cache;
-  const bool tty = !a.quiet && ::isatty(2);
-  if (tty) {
-    ro.bound_progress = bound_progress_line;
-    ro.progress = [](const excov::sim::RunProgress& p) {
-      std::fprintf(stderr, "\rexcov-sim: %zu states, %.1f m, %.1f %% of exposed faces observed, %zu replans   ", p.states, p.path_m,
-                   p.observed_percent, p.replans);
-    };
-  }
-  const auto rep = fly(a, s, ro, a.pilot, a.out_dir, [tty] {
-    if (tty) std::fprintf(stderr, "\n");
-  });
+  excov::tools::ProgressReporter bound_reporter("excov-sim: upper bound", !a.quiet), run_reporter("excov-sim", !a.quiet);
+  ro.bound_progress = bound_progress(bound_reporter);
+  ro.progress = [&run_reporter](const excov::sim::RunProgress& p) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%zu states, %.1f m, %.1f %% of exposed faces observed, %zu replans", p.states, p.path_m,
+                  p.observed_percent, p.replans);
+    run_reporter.report(-1, b);
+  };
+  const auto rep = fly(a, s, ro, a.pilot, a.out_dir, [&run_reporter] { run_reporter.done("flown"); });
   std::cout << excov::sim::to_json(rep);
   return invariant_exit(rep);
 }
@@ -504,13 +589,12 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   std::filesystem::create_directories(spec.out_dir + "/runs");
   // The upper bound once, on every thread, before the runs share it.
   const std::string bound_cache = a.bound_cache.empty() ? spec.out_dir + "/bound.cache" : a.bound_cache;
-  const bool tty = !a.quiet && ::isatty(2);
   // One metric for the bound and the report's faces (its exposed faces are
   // the truth's; the runs' observations come from their own files).
   const excov::sim::CoverageMetric metric(s.world, s.cfg);
   if (!a.no_bound) {
-    (void)excov::sim::observable_bound(s.lattice, s.cfg, metric, a.ro.threads, bound_cache,
-                                       tty ? excov::sim::BoundProgress(bound_progress_line) : excov::sim::BoundProgress());
+    excov::tools::ProgressReporter reporter("excov-sim: upper bound", !a.quiet);
+    (void)excov::sim::observable_bound(s.lattice, s.cfg, metric, a.ro.threads, bound_cache, bound_progress(reporter));
   }
   const std::size_t total = excov::sim::table_jobs(spec).size();
   if (!a.quiet) {
@@ -537,7 +621,11 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
     if (r.observable_faces) std::fprintf(stderr, ", %.1f %% of observable", r.observed_of_observable_percent());
     std::fprintf(stderr, ", %zu collisions, %.0f s (%s)\n", r.collisions, r.run_s, r.stop_reason.c_str());
   };
-  const std::size_t kept = excov::sim::run_table_jobs(spec, run_one, done);
+  excov::tools::ProgressReporter reporter("excov-sim: table", !a.quiet && !::isatty(2));  // a terminal sees each run end
+  const std::size_t kept = excov::sim::run_table_jobs(spec, run_one, done, [&](std::size_t finished, std::size_t all, std::size_t running) {
+    reporter.report(all ? static_cast<double>(finished) / static_cast<double>(all) : -1,
+                    std::to_string(finished) + " of " + std::to_string(all) + " runs finished, " + std::to_string(running) + " running");
+  });
   if (kept && !a.quiet) std::cerr << "excov-sim: kept " << kept << (kept == 1 ? " finished run" : " finished runs") << " from before\n";
   const auto results = excov::sim::read_table_results(spec);
   const auto table = excov::sim::results_table(results);
@@ -564,12 +652,13 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
            "hidden by nearer truth geometry in at least one of those pixels. Observable faces: the exposed faces some "
            "reachable lattice state in the flight volume observes (the upper bound).\n"
         << "- nbv is our re-implementation of the idea of NBVP (Bircher et al. 2016) on our lattice and queries, not its code.";
-  excov::tools::write_file(spec.out_dir + "/results.md", excov::sim::results_markdown(table, results, about.str(), pictures));
+  const auto display = excov::sim::results_display(table);
+  excov::tools::write_file(spec.out_dir + "/results.md", excov::sim::results_markdown(display, results, about.str(), pictures));
   // index.html: the table, the pictures, and a 3D view of the world with
   // each planner's first path and the faces coverage's first run observed.
   excov::sim::HtmlReport html;
   html.title = "excov: exploration and coverage on " + s.world.name;
-  html.table = {table.header, table.rows};
+  html.table = {display.header, display.rows};
   for (const auto& [file, caption] : pictures) html.pictures.push_back({spec.out_dir + "/" + file, caption});
   html.scene = excov::sim::scene_faces(metric, s.world.voxel_size());
   const std::string shown = std::find(spec.planners.begin(), spec.planners.end(), "coverage") != spec.planners.end()
@@ -587,7 +676,9 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   }
   html.notes_html = "<p>Faces in the 3D view: observed (green) and not (red) by " + shown + "'s run with seed " +
                     std::to_string(spec.first_seed) + ".</p>" + markdown_list_to_html(about.str());
-  excov::sim::write_html_report(spec.out_dir + "/index.html", html);
+  if (const auto written = excov::sim::write_html_report(spec.out_dir + "/index.html", html); written.missing && !a.quiet)
+    std::cerr << "excov-sim: warning: " << spec.out_dir << "/index.html has no 3D view: " << *written.missing
+              << "; `npm ci --prefix tools/report` in the source tree adds it (then run the same command again)\n";
   std::size_t collisions = 0;
   for (const auto& r : results) collisions += r.collisions();
   std::cout << excov::sim::to_csv(table);
@@ -603,22 +694,26 @@ int main(int argc, char** argv) {
   CLI::App app{"excov-sim: simulated exploration and coverage (worlds, depth camera, mapping, metric)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "excov-sim 0.2.0");
-  app.footer("Exit codes: 0 ok, 1 a run broke an invariant (a collision, or a face observed outside the upper bound), 2 usage, 3 I/O error, 4 invalid input (config, world, bound file, start).");
+  app.footer("Exit codes: 0 ok, 1 a run broke an invariant (a collision, or a face observed outside the upper bound), 2 usage, "
+             "3 I/O error (a file missing, unreadable or not writable), 4 invalid input (config, world, table or bound file, start, "
+             "or a world over --max-memory).");
 
   auto* world = app.add_subcommand("world", "build or load a world and draw it (top view PNG, PLY)");
-  std::string load, png, ply;
+  std::string png, ply;
   excov::sim::OfficeParams office;
-  excov::sim::LoadOptions lo;
+  WorldArgs world_args;
   double voxel = 0.1;
-  world->add_option("--load", load,
+  world->add_option("--load", world_args.load,
                     "world file made by others: .bt, .ot, .pcd, .ply, .stl or .obj; or a procedural world: office (the default) "
                     "or two-rooms");
   world->add_option("--seed", office.seed, "procedural office seed")->capture_default_str();
-  world->add_option("--voxel", voxel, "voxel size, metres")->capture_default_str()->check(CLI::PositiveNumber);
-  std::vector<double> world_start;
-  add_load_options(world, lo, world_start);
-  world->add_option("--out", png, "top view PNG to write")->required();
-  world->add_option("--ply", ply, "also write the occupied voxel centres as an ASCII PLY");
+  world->add_option("--voxel", voxel, "voxel size, metres, 0.001 to 10")
+      ->capture_default_str()
+      ->check(excov::tools::finite_number())
+      ->check(CLI::Range(0.001, 10.0));
+  add_world_options(world, world_args);
+  world->add_option("--out", png, "top view PNG to write")->required()->check(excov::tools::extension(".png"));
+  world->add_option("--ply", ply, "also write the occupied voxel centres as an ASCII PLY")->check(excov::tools::extension(".ply"));
   bool world_json = false, world_quiet = false;
   world->add_flag("--json", world_json, "print the world's summary as JSON");
   world->add_flag("--quiet", world_quiet, "print nothing");
@@ -628,19 +723,19 @@ int main(int argc, char** argv) {
                   200, run_args);
   add_run_command(app, "explore",
                   "explore a world with a planner until it stops by itself (frontier, gain or coverage: the paper's three)",
-                  "coverage", 5000, explore_args);
+                  "coverage", 0, explore_args);
 
   RunArgs table_args;
   TableArgs table;
   add_run_command(app, "table",
                   "the paper's Table I: seeded runs of several planners, in parallel processes, resumable; results.md, "
                   "results.csv and pictures",
-                  "coverage", 20000, table_args, &table);
+                  "coverage", 0, table_args, &table);
   table_args.out_dir = "out/table";
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return app.exit(e) == 0 ? 0 : excov::tools::kExitUsage;
   }
   for (RunArgs* a : {&run_args, &explore_args})
     if (a->cmd->parsed()) return guarded([&] { return do_run(*a); });
@@ -651,7 +746,7 @@ int main(int argc, char** argv) {
   }
   return guarded([&] {
     const auto um = static_cast<std::uint32_t>(std::llround(voxel * 1e6));
-    const excov::sim::WorldGrid w = make_world(load, office, lo, world_start, um);
+    const excov::sim::WorldGrid w = make_world(world_args, office, um, world_quiet || world_json);
     excov::sim::write_top_view_png(w, png);
     if (!ply.empty()) excov::sim::write_ply(w, ply);
     if (world_json) {

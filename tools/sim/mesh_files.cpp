@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tool_errors.hpp"
 #include "world_loader.hpp"
 
 namespace excov::sim {
@@ -14,8 +15,7 @@ namespace {
   throw WorldError(path + (where.empty() ? "" : ":" + where) + ": " + what);
 }
 std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) fail(path, "", "cannot open file");
+  std::ifstream f = tools::open_input(path, "world file");
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();

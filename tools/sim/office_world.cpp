@@ -9,8 +9,10 @@ WorldGrid make_office(const OfficeParams& p) {
   const double s = p.voxel_size_um / 1e6;
   auto vox = [&](double metres) { return static_cast<std::int32_t>(std::lround(metres / s)); };
   const std::int32_t X = vox(p.length_m), Y = vox(p.width_m), Z = vox(p.height_m);
-  WorldGrid w(p.voxel_size_um, {0, 0, 0}, X, Y, Z);
-  w.name = "office-seed" + std::to_string(p.seed);
+  const std::string name = "office-seed" + std::to_string(p.seed);
+  check_world_box(X, Y, Z, s, p.max_bytes, name);
+  WorldGrid w(p.voxel_size_um, {0, 0, 0}, X, Y, Z, p.max_bytes);
+  w.name = name;
   std::mt19937 rng(p.seed);
   auto pick = [&](std::int32_t lo, std::int32_t hi) {  // uniform integer in [lo, hi], platform independent
     return lo + static_cast<std::int32_t>(rng() % static_cast<std::uint32_t>(hi - lo + 1));

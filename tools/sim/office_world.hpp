@@ -18,6 +18,7 @@ struct OfficeParams {
   double door_width_m = 1.2;
   std::uint32_t voxel_size_um = 100000;
   std::uint32_t seed = 1;
+  double max_bytes = kDefaultMaxWorldBytes;  // WorldGrid's size check
 };
 
 // Start: the corridor centre at 1 m (the paper's flight height).

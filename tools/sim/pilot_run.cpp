@@ -95,6 +95,24 @@ void draw_picture(const WorldGrid& w, const CoverageMetric& m, const ObservableB
 }
 }  // namespace
 
+std::size_t auto_step_limit(const TruthLattice& lattice) {
+  const Lattice& lat = lattice.lattice();
+  const auto m = static_cast<std::int32_t>(std::max<std::uint32_t>(1, lat.tables().metadata().lattice_spacing_voxels));
+  bool climbs = false;
+  for (const auto& p : lat.tables().view().primitives()) climbs |= p.dz != 0;
+  const VoxelKey s = lattice.truth().start;
+  const KeyBox v = lattice.volume();
+  // Positions s + m k inside [lo, hi] along one axis.
+  auto along = [m](std::int32_t start, std::int32_t lo, std::int32_t hi) -> std::size_t {
+    if (lo > hi) return 0;
+    const auto floor_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
+    const std::int64_t first = -floor_div(start - std::int64_t{lo}, m), last = floor_div(std::int64_t{hi} - start, m);
+    return last >= first ? static_cast<std::size_t>(last - first + 1) : 0;
+  };
+  const std::size_t nz = climbs ? along(s.z, v.min.z, v.max.z) : 1;
+  return std::max<std::size_t>(1, kAutoStepsPerPosition * along(s.x, v.min.x, v.max.x) * along(s.y, v.min.y, v.max.y) * nz);
+}
+
 RunReport run_random_walk(const TruthLattice& lattice, const gen::Config& config, const RunOptions& o,
                           const std::string& picture_path) {
   RandomWalkPilot pilot(lattice, o.seed);
@@ -123,14 +141,19 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   rep.seed = o.seed;
   rep.depth_step = o.depth_step;
   rep.config_signature = gen::config_signature(config);
-  rep.stop_reason = "step limit";
+  rep.step_limit_auto = o.steps == 0;
+  rep.step_limit = rep.step_limit_auto ? auto_step_limit(lattice) : o.steps;
+  rep.stop_reason = rep.step_limit_auto ? "step limit: " + std::to_string(rep.step_limit) + " moves (the safety limit, " +
+                                              std::to_string(kAutoStepsPerPosition) +
+                                              " per lattice position of the flight volume); --steps N raises it"
+                                        : "step limit: " + std::to_string(rep.step_limit) + " moves (--steps)";
   VoxelKey pos = truth.start;
   int yaw = 0;
   double path = 0;
   // What the body swept to get here (at the start: the body standing there).
   std::span<const format::VoxelOffset> swept = lattice.lattice().body();
   VoxelKey swept_from = pos;
-  for (std::size_t step = 0; step <= o.steps; ++step) {
+  for (std::size_t step = 0; step <= rep.step_limit; ++step) {
     const CameraPose pose = lattice_camera_pose(config, pos, static_cast<std::size_t>(yaw));
     auto t0 = std::chrono::steady_clock::now();
     const DepthImage img = camera.render(clearance, pose, o.threads, static_cast<std::uint32_t>(step));
@@ -150,7 +173,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
       write_depth_png(img, config.camera.depth_far, o.snapshot_dir + "/depth-" + name + ".png");
       write_map_slice_png(map, truth, pos, o.snapshot_dir + "/map-" + name + ".png");
     }
-    if (step == o.steps) break;
+    if (step == rep.step_limit) break;
     const std::size_t replans_before = pilot.replans();
     const auto next = pilot.next(map, {pos, YawBin(static_cast<std::uint16_t>(yaw))});
     if (pilot.replans() > replans_before) rep.replan_steps.push_back(step);
@@ -227,6 +250,10 @@ std::string to_json(const RunReport& r) {
                                     : "null")
     << ",\"observed_outside_bound\":" << or_null(r.observed_outside_bound) << ",\"path_m\":" << r.path_m
     << ",\"collisions\":" << r.collisions << ",\"stop_reason\":" << tools::json_str(r.stop_reason)
+    << ",\"step_limit\":{\"moves\":" << r.step_limit << ",\"rule\":"
+    << tools::json_str(r.step_limit_auto ? std::to_string(kAutoStepsPerPosition) + " per lattice position of the flight volume"
+                                         : std::string("--steps"))
+    << "}"
     << ",\"replans\":" << r.replans;
   // Planning time per replan: the whole, and its parts (median, p95, total).
   auto stats = [&](auto part) {

@@ -26,7 +26,9 @@ struct RunProgress {
 };
 
 struct RunOptions {
-  std::size_t steps = 200;  // most moves flown (a planner usually stops by itself before)
+  // Most moves flown; 0: the safety limit auto_step_limit() (a planner
+  // usually stops by itself long before either).
+  std::size_t steps = 200;
   std::uint32_t seed = 1;
   bool noise = false;
   // The depth camera measures every this-many-th pixel row and column
@@ -56,7 +58,9 @@ struct RunStep {
 
 struct RunReport {
   std::string world, pilot;
-  std::string stop_reason;        // why the pilot stopped, or "step limit"
+  std::string stop_reason;        // why the pilot stopped, or which step limit it hit
+  std::size_t step_limit = 0;     // the most moves the run could fly
+  bool step_limit_auto = false;   // step_limit is auto_step_limit() (no --steps)
   std::size_t replans = 0;
   std::vector<ReplanTiming> timings;  // where each replan's time went
   std::size_t scratch_bytes = 0;      // the planner's working memory at the end
@@ -82,6 +86,13 @@ struct RunReport {
   std::vector<std::uint64_t> observed_face_keys;  // CoverageMetric::key()s of the observed faces, ascending
   double run_s = 0;                               // wall time of the whole run
 };
+
+// The safety limit on a run's moves when none is given: kAutoStepsPerPosition
+// moves per lattice position the MAV can reach in the flight volume (at
+// its start's height when no primitive climbs). It scales with the world,
+// and a planner that stops by itself never meets it.
+inline constexpr std::size_t kAutoStepsPerPosition = 4;
+std::size_t auto_step_limit(const TruthLattice& lattice);
 
 // Flies `pilot` through the lattice's world from its start (yaw 0); the
 // lattice's flight volume bounds the upper bound's states.

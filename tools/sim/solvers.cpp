@@ -1,4 +1,5 @@
 #include "solvers.hpp"
+#include "tool_errors.hpp"
 
 #include <stdexcept>
 
@@ -22,7 +23,7 @@ OrienteeringSolver cbc_solver(double time_limit_s) {
 #else
 bool have_cbc() { return false; }
 OrienteeringSolver cbc_solver(double) {
-  throw std::invalid_argument("--solver cbc: this excov-sim was built without CBC (install coinor-libcbc-dev and rebuild)");
+  throw tools::UsageError("--solver cbc: this excov-sim was built without CBC (install coinor-libcbc-dev and rebuild)");
 }
 #endif
 

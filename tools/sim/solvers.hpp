@@ -10,7 +10,7 @@ namespace excov::sim {
 
 // Whether this excov-sim was built with CBC.
 bool have_cbc();
-// The MIP with `time_limit_s` per instance. Throws std::invalid_argument
+// The MIP with `time_limit_s` per instance. Throws tools::UsageError
 // when CBC was not built in.
 OrienteeringSolver cbc_solver(double time_limit_s);
 

@@ -1,4 +1,5 @@
 #include "truth_lattice.hpp"
+#include "tool_errors.hpp"
 
 #include <algorithm>
 
@@ -9,7 +10,7 @@ namespace excov::sim {
 TruthLattice::TruthLattice(const WorldGrid& truth, const Lattice& lattice, KeyBox volume)
     : truth_(truth), lattice_(lattice), volume_(volume), map_{truth} {
   if (lattice.voxel_size_um() != truth.voxel_size_um())
-    throw std::invalid_argument("the table is for " + std::to_string(lattice.voxel_size_um()) + " um voxels, the world has " +
+    throw tools::InputError("the table is for " + std::to_string(lattice.voxel_size_um()) + " um voxels, the world has " +
                                 std::to_string(truth.voxel_size_um()) + " um");
 }
 TruthLattice::TruthLattice(const WorldGrid& truth, const Lattice& lattice) : TruthLattice(truth, lattice, world_volume(truth)) {}

@@ -17,11 +17,6 @@
 
 namespace excov::sim {
 
-// A start the body cannot use (names the position and why).
-struct StartError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 // The truth as an OccupancyMap: occupied where the world is, free elsewhere
 // (outside the grid too: a move there is kept out by the flight volume, not
 // by imagined walls). It has no observed faces: nothing is recorded on it.

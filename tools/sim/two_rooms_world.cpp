@@ -4,11 +4,12 @@
 
 namespace excov::sim {
 
-WorldGrid make_two_rooms(std::uint32_t voxel_size_um) {
+WorldGrid make_two_rooms(std::uint32_t voxel_size_um, double max_bytes) {
   const double s = voxel_size_um / 1e6;
   auto v = [&](double metres) { return static_cast<std::int32_t>(std::lround(metres / s)); };
   const std::int32_t X = v(10), Y = v(4), Z = v(2);
-  WorldGrid w(voxel_size_um, {0, 0, 0}, X, Y, Z);
+  check_world_box(X, Y, Z, s, max_bytes, "two-rooms");
+  WorldGrid w(voxel_size_um, {0, 0, 0}, X, Y, Z, max_bytes);
   w.fill({0, 0, 0}, {X - 1, Y - 1, 0});          // floor
   w.fill({0, 0, Z - 1}, {X - 1, Y - 1, Z - 1});  // ceiling
   w.fill({0, 0, 0}, {0, Y - 1, Z - 1});

@@ -11,6 +11,6 @@
 namespace excov::sim {
 
 // At `voxel_size_um` (the geometry is in metres, rounded to voxels).
-WorldGrid make_two_rooms(std::uint32_t voxel_size_um = 100000);
+WorldGrid make_two_rooms(std::uint32_t voxel_size_um = 100000, double max_bytes = kDefaultMaxWorldBytes);
 
 }  // namespace excov::sim

@@ -1,12 +1,48 @@
 #include "world_grid.hpp"
 
 #include <algorithm>
+#include <cstdio>
+
+#include "tool_errors.hpp"
 
 namespace excov::sim {
 
-WorldGrid::WorldGrid(std::uint32_t voxel_size_um, VoxelKey min, std::int32_t nx, std::int32_t ny, std::int32_t nz)
+void check_world_box(double nx, double ny, double nz, double voxel_m, double max_bytes, const std::string& what) {
+  const double cells = nx * ny * nz, bytes = cells * kRunBytesPerCell;
+  if (nx >= 1 && ny >= 1 && nz >= 1 && bytes <= max_bytes) return;
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "%s: its box is %s x %s x %s voxels of %g m (%s voxels, about %s for a run), over the limit of %s: "
+                "a coarser voxel or a smaller world, or --max-memory GIB to raise the limit",
+                what.c_str(), tools::human_count(nx).c_str(), tools::human_count(ny).c_str(), tools::human_count(nz).c_str(), voxel_m,
+                tools::human_count(cells).c_str(), tools::human_bytes(bytes).c_str(), tools::human_bytes(max_bytes).c_str());
+  throw tools::LimitError(b);
+}
+
+WorldGrid::WorldGrid(std::uint32_t voxel_size_um, VoxelKey min, std::int32_t nx, std::int32_t ny, std::int32_t nz, double max_bytes)
     : voxel_um_(voxel_size_um), min_(min), nx_(nx), ny_(ny), nz_(nz),
-      cells_(static_cast<std::size_t>(nx) * ny * nz, 0) {}
+      cells_((check_world_box(nx, ny, nz, voxel_size_um / 1e6, max_bytes, "world"), static_cast<std::size_t>(nx) * ny * nz), 0) {}
+
+void WorldGrid::set_start(const std::array<double, 3>& m) {
+  const double s = voxel_size();
+  char at[160];
+  std::snprintf(at, sizeof at, "--start (%g, %g, %g) m", m[0], m[1], m[2]);
+  // Checked: a huge or non-finite start must not reach an int conversion.
+  const auto k = VoxelGrid(voxel_um_).key(m[0], m[1], m[2]);
+  if (!k || !inside(*k)) {
+    const VoxelKey hi = max();
+    char b[400];
+    std::snprintf(b, sizeof b, "%s is outside the world's box, (%g, %g, %g) to (%g, %g, %g) m", at, min_.x * s, min_.y * s, min_.z * s,
+                  (hi.x + 1) * s, (hi.y + 1) * s, (hi.z + 1) * s);
+    throw StartError(b);
+  }
+  if (occupied(*k)) {
+    char b[400];
+    std::snprintf(b, sizeof b, "%s is in an occupied voxel of the world, (%d, %d, %d)", at, k->x, k->y, k->z);
+    throw StartError(b);
+  }
+  start = *k;
+}
 
 void WorldGrid::fill(VoxelKey a, VoxelKey b, bool occ) {
   const VoxelKey hi = max();

@@ -4,7 +4,9 @@
 // space that no one can reach (worlds are closed by their walls).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -12,10 +14,29 @@
 
 namespace excov::sim {
 
+// The memory a run holds per truth cell (the grid, its clearance, the
+// metric's reachability, the upper bound's bookkeeping): what the size
+// check estimates a world's box at.
+inline constexpr double kRunBytesPerCell = 4;
+// The default limit on that estimate (excov-sim --max-memory).
+inline constexpr double kDefaultMaxWorldBytes = 8.0 * 1024 * 1024 * 1024;
+
+// Throws tools::LimitError when a box of nx x ny x nz cells of `voxel_m`
+// would need more than `max_bytes` (kRunBytesPerCell a cell): the message
+// names `what`, the box, the estimate and how to raise the limit.
+void check_world_box(double nx, double ny, double nz, double voxel_m, double max_bytes, const std::string& what);
+
+// A start that cannot be used: the message names the position and why (exit 4).
+struct StartError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class WorldGrid {
  public:
   WorldGrid() = default;
-  WorldGrid(std::uint32_t voxel_size_um, VoxelKey min, std::int32_t nx, std::int32_t ny, std::int32_t nz);
+  // Throws tools::LimitError (check_world_box) for a box over `max_bytes`.
+  WorldGrid(std::uint32_t voxel_size_um, VoxelKey min, std::int32_t nx, std::int32_t ny, std::int32_t nz,
+            double max_bytes = kDefaultMaxWorldBytes);
 
   [[nodiscard]] std::uint32_t voxel_size_um() const { return voxel_um_; }
   [[nodiscard]] double voxel_size() const { return voxel_um_ / 1e6; }  // nearest double to the size
@@ -44,6 +65,11 @@ class WorldGrid {
     return (static_cast<std::size_t>(k.z - min_.z) * ny_ + (k.y - min_.y)) * nx_ + (k.x - min_.x);
   }
   [[nodiscard]] std::size_t cell_count() const { return static_cast<std::size_t>(nx_) * ny_ * nz_; }
+
+  // Sets the start to the voxel holding `metres` (the --start option, in the
+  // world frame), or throws StartError saying whether it lies outside the
+  // world's box (and where that is) or in an occupied voxel.
+  void set_start(const std::array<double, 3>& metres);
 
   // FNV-1a of the dimensions and cells: equal for equal worlds.
   [[nodiscard]] std::uint64_t fingerprint() const;

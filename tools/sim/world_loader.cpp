@@ -1,6 +1,7 @@
 #include "world_loader.hpp"
 
 #include "mesh_files.hpp"
+#include "tool_errors.hpp"
 
 #include <octomap/OcTree.h>
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -23,6 +25,7 @@ using P3 = std::array<double, 3>;
 [[noreturn]] void fail(const std::string& path, const std::string& where, const std::string& what) {
   throw WorldError(path + (where.empty() ? "" : ":" + where) + ": " + what);
 }
+[[noreturn]] void fail_limit(const std::string& path, const std::string& what) { throw tools::LimitError(path + ": " + what); }
 
 std::string extension(const std::string& path) {
   const auto dot = path.find_last_of('.');
@@ -32,9 +35,19 @@ std::string extension(const std::string& path) {
 }
 
 // Points of a PCD file (v0.7 / v0.6 header; DATA ascii or binary; x y z as F4 or F8).
-std::vector<P3> read_pcd(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) fail(path, "", "cannot open file");
+// Bytes held per point while loading (the point, its cube, its key).
+constexpr double kBytesPerPoint = sizeof(P3) + sizeof(std::pair<P3, double>) + sizeof(VoxelKey);
+
+void check_points(const std::string& path, double points, double max_bytes) {
+  if (points * kBytesPerPoint <= max_bytes) return;
+  fail_limit(path, "the header asks for " + tools::human_count(points) + " points (about " +
+                       tools::human_bytes(points * kBytesPerPoint) + " to load), over the limit of " +
+                       tools::human_bytes(max_bytes) + ": --max-memory GIB raises it");
+}
+
+std::vector<P3> read_pcd(const std::string& path, double max_bytes) {
+  std::ifstream f = tools::open_input(path, "world file");
+  const double file_bytes = static_cast<double>(std::filesystem::file_size(path));
   std::vector<std::string> fields;
   std::vector<int> sizes, counts;
   std::vector<char> types;
@@ -92,6 +105,9 @@ std::vector<P3> read_pcd(const std::string& path) {
   if (sizes.size() != fields.size() || types.size() != fields.size() || counts.size() != fields.size())
     fail(path, "", "PCD header: FIELDS, SIZE, TYPE and COUNT have different lengths");
   if (!have_points) points = width * height;
+  else if (width * height != points && width != 0)
+    fail(path, "", "PCD header: POINTS " + std::to_string(points) + " is not WIDTH x HEIGHT = " + std::to_string(width) + " x " +
+                       std::to_string(height));
   int ix = -1, iy = -1, iz = -1;
   for (std::size_t i = 0; i < fields.size(); ++i) {
     if (fields[i] == "x") ix = static_cast<int>(i);
@@ -103,11 +119,28 @@ std::vector<P3> read_pcd(const std::string& path) {
     if (types[static_cast<std::size_t>(i)] != 'F' || (sizes[static_cast<std::size_t>(i)] != 4 && sizes[static_cast<std::size_t>(i)] != 8))
       fail(path, "", "PCD field '" + fields[static_cast<std::size_t>(i)] + "': expected type F size 4 or 8");
   if (points == 0) fail(path, "", "PCD has no points (empty cloud)");
+  const std::streamoff header_end = f.tellg() < 0 ? static_cast<std::streamoff>(file_bytes) : static_cast<std::streamoff>(f.tellg());
+  const double data_bytes = file_bytes - static_cast<double>(header_end);
+  std::size_t columns = 0, stride = 0;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    columns += static_cast<std::size_t>(counts[i]);
+    stride += static_cast<std::size_t>(sizes[i]) * static_cast<std::size_t>(counts[i]);
+  }
+  // What the header claims, against the file's size, before any
+  // allocation: an ascii row takes at least a character and a separator a
+  // value (so a claim beyond that is found truncated by reading), a binary
+  // one exactly `stride` bytes (checked here, at once).
+  const double least = data == "ascii" ? 2.0 * static_cast<double>(columns) : static_cast<double>(stride);
+  const auto start = static_cast<std::size_t>(header_end);
+  if (data == "binary" && static_cast<double>(points) * least > data_bytes)
+    fail(path, "byte " + std::to_string(start + static_cast<std::size_t>(data_bytes)),
+         "truncated binary data: expected " + tools::human_count(static_cast<double>(points) * least) + " bytes for " +
+             std::to_string(points) + " points, got " + tools::human_count(data_bytes));
+  const double possible = std::min(static_cast<double>(points), std::floor(data_bytes / least));
+  check_points(path, possible, max_bytes);
   std::vector<P3> out;
-  out.reserve(points);
+  out.reserve(static_cast<std::size_t>(possible));
   if (data == "ascii") {
-    std::size_t columns = 0;
-    for (int c : counts) columns += static_cast<std::size_t>(c);
     std::vector<std::size_t> col(fields.size());
     for (std::size_t i = 0, c = 0; i < fields.size(); c += static_cast<std::size_t>(counts[i]), ++i) col[i] = c;
     while (out.size() < points && std::getline(f, line)) {
@@ -137,14 +170,19 @@ std::vector<P3> read_pcd(const std::string& path) {
     if (out.size() < points)
       fail(path, "line " + std::to_string(line_no),
            "truncated: header says " + std::to_string(points) + " points, file has " + std::to_string(out.size()));
-  } else if (data == "binary") {
-    std::size_t stride = 0;
-    std::vector<std::size_t> off(fields.size());
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      off[i] = stride;
-      stride += static_cast<std::size_t>(sizes[i]) * static_cast<std::size_t>(counts[i]);
+    while (std::getline(f, line)) {
+      ++line_no;
+      if (line.find_first_not_of(" \t\r") != std::string::npos)
+        fail(path, "line " + std::to_string(line_no), "a data row beyond the header's " + std::to_string(points) + " points");
     }
-    const auto start = static_cast<std::size_t>(f.tellg());
+  } else if (data == "binary") {
+    std::vector<std::size_t> off(fields.size());
+    for (std::size_t i = 0, o = 0; i < fields.size(); o += static_cast<std::size_t>(sizes[i]) * static_cast<std::size_t>(counts[i]), ++i)
+      off[i] = o;
+    if (data_bytes >= static_cast<double>(points + 1) * least)
+      fail(path, "byte " + std::to_string(start + points * stride),
+           "data beyond the header's " + std::to_string(points) + " points (" + tools::human_count(data_bytes) + " bytes, expected " +
+               std::to_string(points * stride) + ")");
     std::vector<char> buf(points * stride);
     f.read(buf.data(), static_cast<std::streamsize>(buf.size()));
     if (static_cast<std::size_t>(f.gcount()) != buf.size())
@@ -177,9 +215,9 @@ std::vector<P3> read_pcd(const std::string& path) {
 // Occupied cubes of an octree: centre and edge length.
 std::vector<std::pair<P3, double>> read_octree(const std::string& path) {
   std::unique_ptr<octomap::OcTree> tree;
+  tools::check_input_file(path, "world file");
   if (extension(path) == "bt") {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) fail(path, "", "cannot open file");
+    std::ifstream f = tools::open_input(path, "world file");
     std::string first;
     std::getline(f, first);
     if (first.rfind("# Octomap OcTree binary file", 0) != 0) fail(path, "line 1", "not an OctoMap binary (.bt) file");
@@ -207,19 +245,45 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   std::vector<std::pair<P3, double>> cubes;  // edge 0: a point
   MeshData mesh;
   if (ext == "pcd") {
-    for (const auto& p : read_pcd(path)) cubes.push_back({p, 0.0});
+    for (const auto& p : read_pcd(path, o.max_bytes)) cubes.push_back({p, 0.0});
   } else if (ext == "bt" || ext == "ot") {
     cubes = read_octree(path);
   } else if (ext == "stl" || ext == "obj" || ext == "ply") {
     mesh = ext == "stl" ? read_stl(path) : ext == "obj" ? read_obj(path) : read_ply(path);
     for (const auto& p : mesh.points) cubes.push_back({p, 0.0});
   } else {
+    tools::check_input_file(path, "world file");
     fail(path, "", "unknown world file type '." + ext + "' (expected .bt, .ot, .pcd, .ply, .stl or .obj)");
   }
-  const double s = o.voxel_size_um / 1e6, c = std::cos(o.yaw_deg * M_PI / 180), sn = std::sin(o.yaw_deg * M_PI / 180);
-  auto transform = [&](const P3& p) {
-    return P3{c * p[0] - sn * p[1] + o.translate[0], sn * p[0] + c * p[1] + o.translate[1], p[2] + o.translate[2]};
+  const double s = o.voxel_size_um / 1e6;
+  const WorldTransform& tf = o.transform;
+  // Everything in the world frame first: the box and the unit hint come
+  // from the transformed geometry.
+  for (auto& cube : cubes) cube = {tf.apply(cube.first), tf.scale_length(cube.second)};
+  for (auto& t : mesh.triangles)
+    for (auto& v : t) v = tf.apply(v);
+  std::array<double, 3> lo_m{INFINITY, INFINITY, INFINITY}, hi_m{-INFINITY, -INFINITY, -INFINITY};
+  auto extend = [&](const P3& p, double h) {
+    for (int a = 0; a < 3; ++a) lo_m[a] = std::min(lo_m[a], p[a] - h), hi_m[a] = std::max(hi_m[a], p[a] + h);
   };
+  for (const auto& [p, edge] : cubes) extend(p, edge / 2);
+  for (const auto& t : mesh.triangles)
+    for (const auto& v : t) extend(v, 0);
+  const std::array<double, 3> sides{hi_m[0] - lo_m[0], hi_m[1] - lo_m[1], hi_m[2] - lo_m[2]};
+  const std::optional<std::string> hint = cubes.empty() && mesh.triangles.empty() ? std::nullopt : unit_hint(sides);
+  if (hint && o.warn) o.warn(path + ": " + *hint);
+  // The box in voxels, checked before anything is allocated by it: a wrong
+  // unit or a stray far point would otherwise ask for terabytes.
+  auto check_box = [&](double nx, double ny, double nz) {
+    try {
+      check_world_box(nx, ny, nz, s, o.max_bytes, path);
+    } catch (const tools::LimitError& e) {
+      throw tools::LimitError(std::string(e.what()) + (hint ? " (" + *hint + ")" : ""));
+    }
+  };
+  if (!cubes.empty() || !mesh.triangles.empty())
+    check_box(std::floor(hi_m[0] / s) - std::floor(lo_m[0] / s) + 3, std::floor(hi_m[1] / s) - std::floor(lo_m[1] / s) + 3,
+              std::floor(hi_m[2] / s) - std::floor(lo_m[2] / s) + 3);
   // Checked: a coordinate beyond the key range (or not finite) is an error
   // here, before any conversion to int could overflow.
   const VoxelGrid grid(o.voxel_size_um);
@@ -239,46 +303,28 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
     double expanded = 0;
     for (const auto& cube : cubes)
       if (cube.second > s) expanded += std::pow(std::ceil(cube.second / s), 3);
-    if (!(expanded <= o.max_voxels))
-      fail(path, "", "its octree leaves expand to " + std::to_string(static_cast<long long>(std::min(expanded, 9e18))) +
-                         " voxels at this resolution (at most " + std::to_string(static_cast<long long>(o.max_voxels)) + ")");
+    if (!(expanded * sizeof(VoxelKey) <= o.max_bytes))
+      fail_limit(path, "its octree leaves expand to " + tools::human_count(expanded) + " voxels at this resolution (about " +
+                           tools::human_bytes(expanded * sizeof(VoxelKey)) + "), over the limit of " +
+                           tools::human_bytes(o.max_bytes) + ": --max-memory GIB raises it");
   }
   // Keys of the voxels each point (or cube) occupies.
   std::vector<VoxelKey> keys;
-  for (const auto& [p0, edge] : cubes) {
-    const P3 p = transform(p0);
+  for (const auto& [p, edge] : cubes) {
     if (edge <= s) {
       keys.push_back(key_of(p));
       continue;
     }
-    // A large leaf: every voxel whose centre lies inside it (rotation ignored
-    // for the cube's extent: exact for yaw multiples of 90 degrees).
+    // A large leaf: every voxel whose centre lies inside it (a rotation that
+    // is not a quarter turn is ignored for the cube's extent).
     const double h = edge / 2;
     for (double z = p[2] - h + s / 2; z < p[2] + h; z += s)
       for (double y = p[1] - h + s / 2; y < p[1] + h; y += s)
         for (double x = p[0] - h + s / 2; x < p[0] + h; x += s) keys.push_back(key_of({x, y, z}));
   }
   // Triangles: every voxel whose closed cube meets one (exact predicates).
-  for (auto& t : mesh.triangles)
-    for (auto& v : t) {
-      v = transform(v);
-      (void)key_of(v);  // the voxeliser converts vertex coordinates to keys
-    }
-  {
-    // Size the box before voxelising: a huge triangle must fail fast, not loop.
-    double lo3[3] = {INFINITY, INFINITY, INFINITY}, hi3[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (const auto& t : mesh.triangles)
-      for (const auto& v : t)
-        for (int a = 0; a < 3; ++a) lo3[a] = std::min(lo3[a], v[a]), hi3[a] = std::max(hi3[a], v[a]);
-    if (!mesh.triangles.empty()) {
-      const double vol = (std::floor(hi3[0] / s) - std::floor(lo3[0] / s) + 3) * (std::floor(hi3[1] / s) - std::floor(lo3[1] / s) + 3) *
-                         (std::floor(hi3[2] / s) - std::floor(lo3[2] / s) + 3);
-      if (!(vol <= o.max_voxels))
-        fail(path, "", "the mesh's box is " + std::to_string(static_cast<long long>(std::min(vol, 9e18))) +
-                           " voxels at this resolution (at most " + std::to_string(static_cast<long long>(o.max_voxels)) +
-                           "): a coarser --voxel is needed");
-    }
-  }
+  for (const auto& t : mesh.triangles)
+    for (const auto& v : t) (void)key_of(v);  // the voxeliser converts vertex coordinates to keys
   const auto tri_keys = voxelize_triangles(mesh.triangles, s);
   keys.insert(keys.end(), tri_keys.begin(), tri_keys.end());
   if (keys.empty()) fail(path, "", "nothing to voxelise (empty)");
@@ -295,25 +341,18 @@ WorldGrid load_world(const std::string& path, const LoadOptions& o) {
   const std::int32_t floor_z = lo.z - 1, ceiling_z = hi.z + 1 + m;
   const VoxelKey gmin{lo.x - 1 - m, lo.y - 1 - m, o.add_floor ? floor_z - 1 : lo.z - 1 - m};
   const VoxelKey gmax{hi.x + 1 + m, hi.y + 1 + m, o.add_ceiling ? ceiling_z + 1 : hi.z + 1 + m};
-  const double volume = double(gmax.x - gmin.x + 1) * double(gmax.y - gmin.y + 1) * double(gmax.z - gmin.z + 1);
-  if (volume > o.max_voxels)
-    fail(path, "", "the world's box is " + std::to_string(static_cast<long long>(volume)) + " voxels at this resolution (at most " +
-                       std::to_string(static_cast<long long>(o.max_voxels)) + "): stray points far away, or a coarser --voxel needed");
-  WorldGrid w(o.voxel_size_um, gmin, gmax.x - gmin.x + 1, gmax.y - gmin.y + 1, gmax.z - gmin.z + 1);
+  check_box(double(gmax.x - gmin.x + 1), double(gmax.y - gmin.y + 1), double(gmax.z - gmin.z + 1));
+  WorldGrid w(o.voxel_size_um, gmin, gmax.x - gmin.x + 1, gmax.y - gmin.y + 1, gmax.z - gmin.z + 1, o.max_bytes);
   w.name = path.substr(path.find_last_of('/') + 1);
   for (const auto& k : keys) w.set_occupied(k);
   if (o.add_floor) w.fill({gmin.x, gmin.y, floor_z}, {gmax.x, gmax.y, floor_z});
   if (o.add_ceiling) w.fill({gmin.x, gmin.y, ceiling_z}, {gmax.x, gmax.y, ceiling_z});
   // Start: as asked, or the free voxel nearest to the box centre at 1 m above its floor.
-  VoxelKey want;
   if (o.start) {
-    const auto k = grid.key((*o.start)[0], (*o.start)[1], (*o.start)[2]);
-    if (!k || !w.inside(*k) || w.occupied(*k)) fail(path, "", "the requested start is outside the world or occupied");
-    want = *k;
-    w.start = want;
+    w.set_start(*o.start);
     return w;
   }
-  want = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2, std::min(hi.z, lo.z + static_cast<std::int32_t>(std::lround(1.0 / s)))};
+  const VoxelKey want = {(lo.x + hi.x) / 2, (lo.y + hi.y) / 2, std::min(hi.z, lo.z + static_cast<std::int32_t>(std::lround(1.0 / s)))};
   long best = std::numeric_limits<long>::max();
   for (std::int32_t z = gmin.z; z <= gmax.z; ++z)
     for (std::int32_t y = gmin.y; y <= gmax.y; ++y)
