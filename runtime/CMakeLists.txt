@@ -1,29 +1,33 @@
-# The on-board library: standard library only (plus formats/, header-only).
+# The on-board queries and maps: tables, I(s) and C(s|S), VoxelMap and the
+# map concept. Standard library only (plus formats/, header-only).
 add_library(excov_query_core OBJECT src/query_core.cpp)
 target_link_libraries(excov_query_core PUBLIC excov::format)
 target_include_directories(excov_query_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  # No SSE/x87 registers in the query cores: "integer only" is enforced by the compiler.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # No SSE/x87 registers in the query cores: "integer only" is enforced by
+  # the compiler (GCC's; clang's flag refuses the standard headers' long
+  # double, and the fuzz build's clang needs none of it).
   target_compile_options(excov_query_core PRIVATE -mgeneral-regs-only)
 endif()
 set_target_properties(excov_query_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(excov_runtime STATIC
-  src/mapped_file.cpp
-  src/tables.cpp
-  src/lattice.cpp
-  src/budget_region.cpp
-  src/orienteering.cpp
-  src/voxel_map.cpp
-  $<TARGET_OBJECTS:excov_query_core>)
+# The runtime's sources: this list is their one owner (the sanitizer
+# variants below and the fuzz build use these targets).
+set(EXCOV_RUNTIME_SOURCES src/mapped_file.cpp src/tables.cpp src/voxel_map.cpp)
+add_library(excov_runtime STATIC ${EXCOV_RUNTIME_SOURCES} $<TARGET_OBJECTS:excov_query_core>)
 add_library(excov::runtime ALIAS excov_runtime)
 target_include_directories(excov_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(excov_runtime PUBLIC excov::format)
 set_target_properties(excov_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME runtime OUTPUT_NAME excov_runtime)
-# The same orienteering route on every platform: no fused multiply-add
-# (GCC contracts a*b+c in C++ by default, and aarch64 has fmadd).
-set_source_files_properties(src/orienteering.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
+# The same under sanitizers, for tests/ (EXCOV_SANITIZE): one library per set
+# of flags, from the same list.
+foreach(variant IN LISTS EXCOV_SANITIZER_VARIANTS)
+  add_library(excov_runtime_${variant} STATIC ${EXCOV_RUNTIME_SOURCES} src/query_core.cpp)
+  target_include_directories(excov_runtime_${variant} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(excov_runtime_${variant} PUBLIC excov::format excov_sanitize_${variant})
+endforeach()
 
 # Optional: queries on an octomap::OcTree (Debian liboctomap-dev).
 find_package(octomap QUIET)
@@ -33,23 +37,4 @@ if(octomap_FOUND)
   target_include_directories(excov_octomap INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/octomap/include ${OCTOMAP_INCLUDE_DIRS})
   target_link_libraries(excov_octomap INTERFACE excov::runtime ${OCTOMAP_LIBRARIES})
   message(STATUS "excov: OctoMap adapter enabled")
-endif()
-
-# Optional: the orienteering MIP on COIN-OR CBC (Debian coinor-libcbc-dev),
-# for the ground only: never cross-compiled, not installed with the runtime.
-option(EXCOV_CBC "Build the CBC MIP orienteering solver when pkg-config finds cbc" ON)
-find_package(PkgConfig QUIET)
-if(EXCOV_CBC AND PKG_CONFIG_FOUND AND NOT CMAKE_CROSSCOMPILING)
-  pkg_check_modules(CBC QUIET cbc)
-endif()
-if(EXCOV_CBC AND CBC_FOUND)  # CBC_FOUND is cached: EXCOV_CBC=OFF must win
-  add_library(excov_cbc STATIC cbc/src/cbc_orienteering.cpp)
-  add_library(excov::cbc ALIAS excov_cbc)
-  target_include_directories(excov_cbc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cbc/include)
-  target_include_directories(excov_cbc SYSTEM PRIVATE ${CBC_INCLUDE_DIRS})  # its headers are not -Wextra clean
-  target_compile_options(excov_cbc PRIVATE ${CBC_CFLAGS_OTHER})
-  target_link_libraries(excov_cbc PUBLIC excov::runtime PRIVATE ${CBC_LINK_LIBRARIES})
-  message(STATUS "excov: CBC ${CBC_VERSION} found: the MIP orienteering solver is built (excov::cbc)")
-else()
-  message(STATUS "excov: CBC not found (coinor-libcbc-dev): the MIP orienteering solver is skipped")
 endif()

@@ -39,7 +39,7 @@ endfunction()
 set(EXCOV_TEST_TABLES "" CACHE PATH "Without excov-gen: the folder of tiny tables the table tests read (tests/tools/tiny_tables.sh)")
 function(excov_runtime_test name)  # needs no table
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE excov::runtime GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE excov::planner GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES})
   target_compile_definitions(${name} PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
@@ -47,10 +47,10 @@ endfunction()
 function(excov_table_test name)  # reads the tiny tables
   if(EXCOV_TOOLS)
     excov_test(${name} ${ARGN})
-    target_link_libraries(${name} PRIVATE excov::runtime)
+    target_link_libraries(${name} PRIVATE excov::planner)
   elseif(EXCOV_TEST_TABLES)
     add_executable(${name} ${ARGN})
-    target_link_libraries(${name} PRIVATE excov::runtime GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE excov::planner GTest::gtest_main)
     target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES})
     target_compile_definitions(${name} PRIVATE EXCOV_PREBUILT_TABLES EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "EXCOV_TEST_TABLES=${EXCOV_TEST_TABLES}")
@@ -69,8 +69,9 @@ if(TARGET excov::cbc)
   excov_runtime_test(test_cbc_orienteering runtime/test_cbc_orienteering.cpp)
   target_link_libraries(test_cbc_orienteering PRIVATE excov::cbc)
 else()
-  add_test(NAME test_cbc_orienteering COMMAND ${CMAKE_COMMAND} -E echo
-           "SKIP: CBC not found (coinor-libcbc-dev): the MIP orienteering solver and its test are not built")
+  add_test(NAME test_cbc_orienteering COMMAND bash -c
+           "echo 'SKIP: CBC not found (coinor-libcbc-dev): the MIP orienteering solver and its test are not built'; exit 77")
+  set_tests_properties(test_cbc_orienteering PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 excov_table_test(test_coverage_path runtime/test_coverage_path.cpp)
 excov_table_test(test_nbv_planner runtime/test_nbv_planner.cpp)
@@ -103,12 +104,11 @@ excov_test(test_config gen/test_config.cpp)
 excov_test(test_bruteforce gen/test_bruteforce.cpp)
 excov_test(test_roundtrip gen/test_roundtrip.cpp)
 
-# The runtime under sanitizers: its sources are compiled into the test
-# binaries with the sanitizer flags (the generator that builds the test
-# tables is not instrumented; it runs before any thread starts).
-set(EXCOV_RUNTIME_SOURCES ${PROJECT_SOURCE_DIR}/runtime/src/mapped_file.cpp ${PROJECT_SOURCE_DIR}/runtime/src/tables.cpp
-    ${PROJECT_SOURCE_DIR}/runtime/src/lattice.cpp ${PROJECT_SOURCE_DIR}/runtime/src/budget_region.cpp ${PROJECT_SOURCE_DIR}/runtime/src/orienteering.cpp
-    ${PROJECT_SOURCE_DIR}/runtime/src/voxel_map.cpp ${PROJECT_SOURCE_DIR}/runtime/src/query_core.cpp)
+# The runtime and planner under sanitizers: the test binaries link their
+# instrumented variants (excov_planner_asan, ..._tsan: runtime/ and
+# planner/ build them from their own source lists) and are instrumented
+# themselves (the generator that builds the test tables is not; it runs
+# before any thread starts).
 # Large random sweeps, run in full by the normal suite: under a sanitizer or
 # qemu they would take 30-76 s each to re-run code paths the other cases of
 # their suites also run there (the queries' literal Alg. 2, whole explorations
@@ -117,16 +117,12 @@ set(EXCOV_RUNTIME_SOURCES ${PROJECT_SOURCE_DIR}/runtime/src/mapped_file.cpp ${PR
 set(EXCOV_LARGE_SWEEPS Queries.CoverageMatchesLiteralAlg2ExactlyAndZBufferClosely
     GainCache.PlannerWithTheCacheChoosesExactlyAsWithout GainBound.LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries)
 list(JOIN EXCOV_LARGE_SWEEPS ":" EXCOV_LARGE_SWEEPS_FILTER)
-function(excov_sanitized_test name flags)
-  add_executable(${name} ${ARGN} ${EXCOV_RUNTIME_SOURCES})
-  target_link_libraries(${name} PRIVATE excov_gen_lib GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES} ${PROJECT_SOURCE_DIR}/runtime/include)
+function(excov_sanitized_test name variant)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE excov_planner_${variant} excov_gen_lib GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${EXCOV_TEST_INCLUDES})
   target_compile_definitions(${name} PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # -g1 (line tables) is all a sanitizer report needs for file:line, and
-  # compiles in 2/3 of the time of -g: these builds are the suite's largest.
-  target_compile_options(${name} PRIVATE ${flags} -fno-omit-frame-pointer -O1 -g1)
   target_compile_definitions(${name} PRIVATE EXCOV_REDUCED_SWEEPS)  # a quarter of each random sweep (support/sweep.hpp)
-  target_link_options(${name} PRIVATE ${flags})
   add_test(NAME ${name} COMMAND ${name} --gtest_filter=-${EXCOV_LARGE_SWEEPS_FILTER})
 endfunction()
 if(EXCOV_SANITIZE_TOOLS)
@@ -140,11 +136,11 @@ if(EXCOV_SANITIZE_TOOLS)
 endif()
 if(EXCOV_SANITIZE)
   # The runtime (queries, lattice, planner) under ASan + UBSan, and under TSan.
-  excov_sanitized_test(test_runtime_asan "-fsanitize=address,undefined;-fno-sanitize-recover=all"
+  excov_sanitized_test(test_runtime_asan asan
                        runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp runtime/test_orienteering.cpp runtime/test_coverage_path.cpp
                        runtime/test_nbv_planner.cpp runtime/test_gain_cache.cpp runtime/test_gain_bound.cpp runtime/test_gain_view.cpp
                        runtime/test_frontier_index.cpp)
-  excov_sanitized_test(test_concurrency_tsan "-fsanitize=thread" runtime/test_concurrency.cpp)
+  excov_sanitized_test(test_concurrency_tsan tsan runtime/test_concurrency.cpp)
 endif()
 
 # The verifier under ASan + UBSan: formats/ is header-only, so sanitising the
@@ -173,10 +169,11 @@ add_test(NAME cli_end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:excov-gen> $<TARGET_FILE:excov-dump>
           ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-sim>)
 
-# The runtime alone: headers + libexcov_runtime.a, no heavy dependency.
+# The runtime and the planner alone: their headers and two static
+# libraries, no heavy dependency; the queries without the planner too.
 add_test(NAME runtime_links_only_std
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/embed_test.sh ${CMAKE_CXX_COMPILER} $<TARGET_FILE:excov_runtime>
-          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen> $<TARGET_FILE:excov-dump>)
+          $<TARGET_FILE:excov_planner> ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen> $<TARGET_FILE:excov-dump>)
 
 if(TARGET excov::octomap)
   excov_test(test_octomap runtime/test_octomap.cpp)
@@ -196,7 +193,7 @@ set(EXCOV_FUZZ_SECONDS 30 CACHE STRING "Seconds the fuzz test runs the table tar
 add_test(NAME fuzz_table_and_config
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen> ${EXCOV_FUZZ_SECONDS}
           ${PROJECT_BINARY_DIR}/fuzz)
-set_tests_properties(fuzz_table_and_config PROPERTIES TIMEOUT 600)
+set_tests_properties(fuzz_table_and_config PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 # The runtime-only build (-DEXCOV_TOOLS=OFF), as a flight computer builds it
 # first: cross-compiled for aarch64, its ctest suite (the runtime and format
@@ -205,7 +202,7 @@ set_tests_properties(fuzz_table_and_config PROPERTIES TIMEOUT 600)
 add_test(NAME runtime_on_aarch64_under_qemu
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cross/run_aarch64.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-gen>
           $<TARGET_FILE:runtime_golden> ${PROJECT_BINARY_DIR}/aarch64 "${EXCOV_LARGE_SWEEPS}")
-set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES TIMEOUT 900)
+set_tests_properties(runtime_on_aarch64_under_qemu PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 
 excov_test(test_tool_common tools/test_tool_common.cpp)
 excov_test(test_worlds sim/test_worlds.cpp)

@@ -25,10 +25,14 @@ if(NOT CLI11_FOUND)
   target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
 endif()
 
+# The config reader, alone (the config fuzzer links it without the generator).
+add_library(excov_gen_config STATIC gen/config.cpp)
+target_include_directories(excov_gen_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gen ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(excov_gen_config PUBLIC yaml-cpp)
+
 # The generator's pieces. CGAL is confined to occlusion, face_footprint and
 # swath: its headers are slow to compile.
 set(EXCOV_GEN_SOURCES
-  gen/config.cpp
   gen/camera_model.cpp
   gen/yaw_set.cpp
   gen/view_frustum.cpp
@@ -40,14 +44,14 @@ set(EXCOV_GEN_SOURCES
   gen/table_builder.cpp)
 add_library(excov_gen_lib STATIC ${EXCOV_GEN_SOURCES})
 target_include_directories(excov_gen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gen ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(excov_gen_lib PUBLIC excov::format Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
+target_link_libraries(excov_gen_lib PUBLIC excov_gen_config excov::format Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
   Boost::serialization PRIVATE CGAL::CGAL)
 find_package(Threads REQUIRED)
 target_link_libraries(excov_gen_lib PUBLIC Threads::Threads)
 
 # The same generator under ASan + UBSan, for tests/ (test_generator_asan).
 if(EXCOV_TESTS AND EXCOV_SANITIZE_TOOLS)
-  add_library(excov_gen_lib_asan STATIC ${EXCOV_GEN_SOURCES})
+  add_library(excov_gen_lib_asan STATIC ${EXCOV_GEN_SOURCES} gen/config.cpp)
   target_include_directories(excov_gen_lib_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gen)
   target_link_libraries(excov_gen_lib_asan PUBLIC excov::format Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp
     Boost::serialization Threads::Threads PRIVATE CGAL::CGAL)
@@ -65,19 +69,26 @@ target_link_libraries(excov-dump PRIVATE excov_gen_lib CLI11::CLI11)
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(bench_queries bench/bench_queries.cpp)
-  target_link_libraries(bench_queries PRIVATE excov_gen_lib excov::runtime benchmark::benchmark)
+  target_link_libraries(bench_queries PRIVATE excov_gen_lib excov::planner benchmark::benchmark)
   target_compile_definitions(bench_queries PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # excov-sim: worlds, depth camera, beam-model mapping, the metric and its
-# upper bound, the run loop.
-set(EXCOV_SIM_SOURCES sim/world_grid.cpp sim/world_transform.cpp sim/clearance.cpp sim/office_world.cpp sim/two_rooms_world.cpp sim/world_loader.cpp sim/world_view.cpp
-  sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp
-  sim/mesh_files.cpp sim/mesh_voxelizer.cpp sim/truth_lattice.cpp sim/observable_bound.cpp sim/pilot.cpp sim/solvers.cpp sim/plan_pictures.cpp
-  sim/run_files.cpp sim/experiment_table.cpp sim/line_plot.cpp)
+# upper bound, the run loop. The tools need OctoMap (they read .bt/.ot
+# worlds and benchmark its mapping); only the runtime's adapter is optional.
 if(NOT TARGET excov::octomap)
-  message(FATAL_ERROR "excov-sim needs liboctomap-dev (scripts/deps.sh installs it)")
+  message(FATAL_ERROR "excov-sim needs liboctomap-dev (scripts/deps.sh installs it; -DEXCOV_TOOLS=OFF builds the runtime and "
+                      "planner without it)")
 endif()
+# The world files and the ground truth's grid, alone (the world fuzzer links them).
+set(EXCOV_WORLD_IO_SOURCES sim/world_grid.cpp sim/world_transform.cpp sim/world_loader.cpp sim/mesh_files.cpp sim/mesh_voxelizer.cpp)
+add_library(excov_world_io STATIC ${EXCOV_WORLD_IO_SOURCES})
+target_include_directories(excov_world_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(excov_world_io PUBLIC excov::runtime excov::octomap PRIVATE CGAL::CGAL)
+set(EXCOV_SIM_SOURCES sim/clearance.cpp sim/office_world.cpp sim/two_rooms_world.cpp sim/world_view.cpp
+  sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp
+  sim/truth_lattice.cpp sim/observable_bound.cpp sim/pilot.cpp sim/solvers.cpp sim/plan_pictures.cpp
+  sim/run_files.cpp sim/experiment_table.cpp sim/line_plot.cpp)
 # The HTML report (html_report.cpp) copies three.js into each page it writes,
 # from npm's tools/report/node_modules (npm ci --prefix tools/report, or
 # scripts/deps.sh); without it write_html_report throws saying so.
@@ -107,32 +118,37 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hp
 list(APPEND EXCOV_SIM_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hpp)
 add_library(excov_sim_lib STATIC ${EXCOV_SIM_SOURCES})
 target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(excov_sim_lib PUBLIC excov::runtime excov_gen_lib ${OpenCV_LIBS} excov::octomap PRIVATE CGAL::CGAL)
+target_link_libraries(excov_sim_lib PUBLIC excov_world_io excov::planner excov_gen_lib ${OpenCV_LIBS} excov::octomap PRIVATE CGAL::CGAL)
 # The coverage planner's MIP solver (--solver cbc), when CBC was found (runtime/).
 if(TARGET excov::cbc)
   target_link_libraries(excov_sim_lib PRIVATE excov::cbc)
-  target_compile_definitions(excov_sim_lib PRIVATE EXCOV_HAVE_CBC)
 endif()
 # The same simulator under ASan + UBSan, on the sanitized generator (test_sim_asan).
 if(EXCOV_TESTS AND EXCOV_SANITIZE_TOOLS)
-  add_library(excov_sim_lib_asan STATIC ${EXCOV_SIM_SOURCES})
+  add_library(excov_sim_lib_asan STATIC ${EXCOV_SIM_SOURCES} ${EXCOV_WORLD_IO_SOURCES})
   target_include_directories(excov_sim_lib_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/common
     PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  target_link_libraries(excov_sim_lib_asan PUBLIC excov::runtime excov_gen_lib_asan ${OpenCV_LIBS} excov::octomap
+  target_link_libraries(excov_sim_lib_asan PUBLIC excov::planner excov_gen_lib_asan ${OpenCV_LIBS} excov::octomap
     PRIVATE CGAL::CGAL)
 endif()
+# The commit a report names: `git describe` at build time (cmake/source_commit.cmake).
+add_custom_target(excov_source_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/excov/source_commit.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/source_commit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/excov/source_commit.hpp VERBATIM)
 add_executable(excov-sim sim/main.cpp)
+add_dependencies(excov-sim excov_source_commit)
+target_include_directories(excov-sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(excov-sim PRIVATE excov_sim_lib CLI11::CLI11)
 target_compile_definitions(excov-sim PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # bench_orienteering: the orienteering solvers on instance files (docs/benchmarks.md,
 # "Orienteering"); no Google Benchmark: one solve is the unit measured.
 add_executable(bench_orienteering bench/bench_orienteering.cpp)
-target_link_libraries(bench_orienteering PRIVATE excov::runtime CLI11::CLI11)
+target_link_libraries(bench_orienteering PRIVATE excov::planner CLI11::CLI11)
 target_include_directories(bench_orienteering PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 if(TARGET excov::cbc)
   target_link_libraries(bench_orienteering PRIVATE excov::cbc)
-  target_compile_definitions(bench_orienteering PRIVATE EXCOV_HAVE_CBC)
 endif()
 
 if(benchmark_FOUND)

@@ -2,6 +2,6 @@
 #   cmake -S examples/embed -B build-embed -DCMAKE_PREFIX_PATH=/where/excov/is/installed
 cmake_minimum_required(VERSION 3.18)
 project(excov_embed_example CXX)
-find_package(excov 0.1 REQUIRED)
+find_package(excov 0.2 REQUIRED)
 add_executable(embed main.cpp)
-target_link_libraries(embed PRIVATE excov::runtime)
+target_link_libraries(embed PRIVATE excov::planner)

@@ -6,7 +6,7 @@
 //   embed TABLE.excov
 #include <cstdio>
 
-#include "excov/runtime/exploration_planner.hpp"
+#include "excov/planner/exploration_planner.hpp"
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/voxel_map.hpp"
 

@@ -9,7 +9,7 @@
 set -eu
 SRC=$1 GEN=$2 HOST=$3 W=$4 HOST_ONLY_LIST=${5:-}
 command -v aarch64-linux-gnu-g++ >/dev/null && command -v qemu-aarch64 >/dev/null ||
-  { echo "SKIP: g++-aarch64-linux-gnu or qemu-user not installed"; exit 0; }
+  { echo "SKIP: g++-aarch64-linux-gnu or qemu-user not installed"; exit 77; }
 # The bare configure must start afresh (a cached EXCOV_TEST_TABLES would
 # hide what it checks); the build folder is reused, every option set below.
 rm -rf "$W/bare"

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang + ASan + UBSan and runs each for a
-# bounded time on a seed corpus of small generated tables / shipped configs.
+# Builds the libFuzzer targets (tests/fuzz/CMakeLists.txt, on the libraries'
+# own CMake targets) in a clang build of this tree with ASan + UBSan, and
+# runs each for a bounded time on a seed corpus of small generated tables /
+# shipped configs / world files.
 #   run_fuzz.sh SRC GEN SECONDS [OUT_DIR]
 # Prints executions and exits non-zero on any crash (the crashing input is
 # kept in OUT_DIR: turn it into a regression test).
 set -eu
 SRC=$1 GEN=$2 SECS=$3 OUT=${4:-$(mktemp -d)}
 CXX=${CLANGXX:-clang++}
-command -v "$CXX" >/dev/null || { echo "SKIP: $CXX not installed"; exit 0; }
+command -v "$CXX" >/dev/null || { echo "SKIP: $CXX not installed"; exit 77; }
 mkdir -p "$OUT/corpus-table" "$OUT/corpus-config" "$OUT/corpus-world" "$OUT/crashes"
 # World seeds: one small file per format, the first byte picking the loader,
 # the second the transform (up axis, unit, a rotation).
@@ -16,12 +18,12 @@ printf '\001\007ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nprope
 printf '\002\201solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n' > "$OUT/corpus-world/c"
 printf '\003\023v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n' > "$OUT/corpus-world/d"
 # Line tables only: enough for file:line in a crash report, and a faster compile.
-FLAGS="-std=c++20 -O1 -gline-tables-only -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
-INC="-I$SRC/formats/include -I$SRC/runtime/include -I$SRC/tools/gen -I$SRC/tools/common"
-$CXX $FLAGS $INC "$SRC/tests/fuzz/fuzz_table.cpp" "$SRC"/runtime/src/*.cpp -o "$OUT/fuzz_table"
-$CXX $FLAGS $INC "$SRC/tests/fuzz/fuzz_config.cpp" "$SRC/tools/gen/config.cpp" -lyaml-cpp -o "$OUT/fuzz_config"
-$CXX $FLAGS $INC -I"$SRC/tools/sim" -I/usr/include/eigen3 "$SRC/tests/fuzz/fuzz_world.cpp" "$SRC"/tools/sim/{world_loader,world_grid,world_transform,mesh_files,mesh_voxelizer}.cpp \
-  -loctomap -loctomath -lgmp -lmpfr -o "$OUT/fuzz_world"
+FLAGS="-O1 -gline-tables-only -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all"
+cmake -S "$SRC" -B "$OUT/build" -DCMAKE_CXX_COMPILER="$CXX" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="$FLAGS" \
+  -DEXCOV_FUZZ=ON -DEXCOV_TESTS=OFF -DEXCOV_CBC=OFF > "$OUT/configure.log" 2>&1 || { tail -30 "$OUT/configure.log"; echo "FAIL: fuzz configure"; exit 1; }
+cmake --build "$OUT/build" -j 2 --target fuzz_table fuzz_config fuzz_world > "$OUT/build.log" 2>&1 ||
+  { tail -40 "$OUT/build.log"; echo "FAIL: fuzz build"; exit 1; }
+for t in table config world; do cp "$OUT/build/tests/fuzz/fuzz_$t" "$OUT/fuzz_$t"; done
 # Seeds: two micro tables (few voxels, so mutations hit every section).
 for v in 1 2; do
   cat > "$OUT/micro$v.yaml" <<YAML

@@ -1,4 +1,4 @@
-// The CBC MIP (runtime/cbc/) against an exhaustive search written here (the
+// The CBC MIP (planner/cbc/) against an exhaustive search written here (the
 // same definition as test_orienteering.cpp's: every start -> end path, every
 // subset in every order, cost summed left to right <= budget * (1 + 1e-9)):
 // equal and proven optimal on tiny instances; never worse than its warm
@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <random>
 
-#include "excov/runtime/cbc_orienteering.hpp"
-#include "excov/runtime/orienteering.hpp"
+#include "excov/planner/cbc_orienteering.hpp"
+#include "excov/planner/orienteering.hpp"
 
 using excov::CbcOptions;
 using excov::OrienteeringProblem;

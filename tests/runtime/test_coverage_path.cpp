@@ -17,9 +17,9 @@
 #include <map>
 #include <random>
 
-#include "excov/runtime/coverage_path.hpp"
-#include "excov/runtime/exploration_planner.hpp"
-#include "excov/runtime/observed_overlay.hpp"
+#include "excov/planner/coverage_path.hpp"
+#include "excov/planner/exploration_planner.hpp"
+#include "excov/planner/observed_overlay.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "support/plain_map.hpp"
 #include "support/tiny_lattice.hpp"

@@ -12,8 +12,8 @@
 #include <random>
 #include <vector>
 
-#include "excov/runtime/frontier_index.hpp"
-#include "excov/runtime/goal_selection.hpp"
+#include "excov/planner/frontier_index.hpp"
+#include "excov/planner/goal_selection.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "support/sweep.hpp"
 

@@ -20,8 +20,8 @@
 #include <random>
 #include <vector>
 
-#include "excov/runtime/gain_bound.hpp"
-#include "excov/runtime/goal_selection.hpp"
+#include "excov/planner/gain_bound.hpp"
+#include "excov/planner/goal_selection.hpp"
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "support/plain_map.hpp"

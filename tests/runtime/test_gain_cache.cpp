@@ -26,11 +26,11 @@
 #include <utility>
 #include <vector>
 
-#include "excov/runtime/detail/flat_state_map.hpp"
-#include "excov/runtime/exploration_planner.hpp"
-#include "excov/runtime/edge_cache.hpp"
-#include "excov/runtime/frustum_footprint.hpp"
-#include "excov/runtime/gain_cache.hpp"
+#include "excov/planner/detail/flat_state_map.hpp"
+#include "excov/planner/exploration_planner.hpp"
+#include "excov/planner/edge_cache.hpp"
+#include "excov/planner/frustum_footprint.hpp"
+#include "excov/planner/gain_cache.hpp"
 #include "support/synthetic_halls.hpp"
 #include "support/tiny_lattice.hpp"
 

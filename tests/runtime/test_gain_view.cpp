@@ -16,8 +16,8 @@
 #include <random>
 #include <vector>
 
-#include "excov/runtime/gain_bound.hpp"
-#include "excov/runtime/gain_view.hpp"
+#include "excov/planner/gain_bound.hpp"
+#include "excov/planner/gain_view.hpp"
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "support/plain_map.hpp"

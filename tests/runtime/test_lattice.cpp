@@ -10,11 +10,11 @@
 #include <random>
 #include <set>
 
-#include "excov/runtime/detail/bucket_queue.hpp"
-#include "excov/runtime/exploration_planner.hpp"
-#include "excov/runtime/goal_selection.hpp"
-#include "excov/runtime/lattice.hpp"
-#include "excov/runtime/lattice_search.hpp"
+#include "excov/planner/detail/bucket_queue.hpp"
+#include "excov/planner/exploration_planner.hpp"
+#include "excov/planner/goal_selection.hpp"
+#include "excov/planner/lattice.hpp"
+#include "excov/planner/lattice_search.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "support/plain_map.hpp"
 #include "support/tiny_lattice.hpp"

@@ -23,7 +23,7 @@
 #include <tuple>
 #include <vector>
 
-#include "excov/runtime/nbv_planner.hpp"
+#include "excov/planner/nbv_planner.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "support/synthetic_halls.hpp"
 #include "support/tiny_lattice.hpp"

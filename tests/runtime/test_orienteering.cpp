@@ -19,7 +19,7 @@
 
 #include <unistd.h>
 
-#include "excov/runtime/orienteering.hpp"
+#include "excov/planner/orienteering.hpp"
 
 using excov::OrienteeringOptions;
 using excov::OrienteeringProblem;

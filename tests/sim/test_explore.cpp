@@ -13,8 +13,8 @@
 #include <memory>
 
 #include "config.hpp"
-#include "excov/runtime/goal_selection.hpp"
-#include "excov/runtime/lattice.hpp"
+#include "excov/planner/goal_selection.hpp"
+#include "excov/planner/lattice.hpp"
 #include "pilot.hpp"
 #include "pilot_run.hpp"
 #include "support/built_tables.hpp"

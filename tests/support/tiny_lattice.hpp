@@ -4,7 +4,7 @@
 
 #include <utility>
 
-#include "excov/runtime/lattice.hpp"
+#include "excov/planner/lattice.hpp"
 #include "excov/runtime/tables.hpp"
 #include "support/tiny_table.hpp"
 

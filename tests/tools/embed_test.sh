@@ -1,15 +1,24 @@
 #!/usr/bin/env bash
-# The runtime links nothing beyond the C++ standard library: build the embed
-# example with only the runtime's and formats' headers and libexcov_runtime.a,
-# check what the binary needs at run time, and run it on a generated table.
+# The runtime and the planner link nothing beyond the C++ standard library:
+# build the embed example with only their and the formats' headers and
+# libexcov_planner.a + libexcov_runtime.a, check what the binary needs at run
+# time, and run it on a generated table. The floors run one way: the
+# runtime includes nothing of the planner, and a program that uses only the
+# queries builds from the runtime's headers and library alone.
 set -eu
-CXX=$1 LIB=$2 SRC=$3 GEN=$4 DUMP=$5
+CXX=$1 LIB=$2 PLANNER=$3 SRC=$4 GEN=$5 DUMP=$6
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-if grep -rEn '#include <(CGAL|boost|opencv2|Eigen|yaml-cpp|CLI)/' "$SRC/runtime" "$SRC/formats"; then
-  echo "FAIL: runtime/ or formats/ includes a heavy dependency"; exit 1
+if grep -rEn '#include <(CGAL|boost|opencv2|Eigen|yaml-cpp|CLI)/' "$SRC/runtime" "$SRC/planner/include" "$SRC/planner/src" "$SRC/formats"; then
+  echo "FAIL: runtime/, planner/ or formats/ includes a heavy dependency"; exit 1
 fi
-"$CXX" -std=c++20 -O2 -I"$SRC/runtime/include" -I"$SRC/formats/include" "$SRC/examples/embed/main.cpp" "$LIB" -o "$T/embed"
+if grep -rn 'excov/planner/' "$SRC/runtime"; then
+  echo "FAIL: the runtime includes the planner (the planner depends on the runtime, never the other way)"; exit 1
+fi
+"$CXX" -std=c++20 -O2 -I"$SRC/runtime/include" -I"$SRC/planner/include" -I"$SRC/formats/include" "$SRC/examples/embed/main.cpp" \
+  "$PLANNER" "$LIB" -o "$T/embed"
+# The queries alone: tests/cross/runtime_golden.cpp uses no planner header.
+"$CXX" -std=c++20 -O2 -I"$SRC/runtime/include" -I"$SRC/formats/include" -fsyntax-only "$SRC/tests/cross/runtime_golden.cpp"
 if ldd "$T/embed" | grep -Ev 'linux-vdso|ld-linux|libc\.so|libm\.so|libstdc\+\+|libgcc_s' | grep -q .; then
   echo "FAIL: the runtime pulled in other libraries:"; ldd "$T/embed"; exit 1
 fi
@@ -27,4 +36,4 @@ get() { sed "s/.*$1=\([0-9]*\).*/\1/" <<< "$out"; }
 [ "$(get marked)" = "$(get C)" ] || { echo "FAIL: mark_observed returned $(get marked), coverage_gain $(get C)"; exit 1; }
 [ "$(get C_after)" = 0 ] || { echo "FAIL: coverage after mark_observed should be 0"; exit 1; }
 [ "$(get planned)" = 1 ] || { echo "FAIL: the planner found no first move"; exit 1; }
-echo "ok: embed example built against the runtime alone and ran"
+echo "ok: embed example built against the runtime and planner alone and ran"

@@ -22,12 +22,13 @@
 #include <string>
 #include <vector>
 
-#include "excov/runtime/orienteering.hpp"
+#include "excov/config.hpp"
+#include "excov/planner/orienteering.hpp"
 #include "cli_checks.hpp"
 #include "json_string.hpp"
 #include "tool_errors.hpp"
-#ifdef EXCOV_HAVE_CBC
-#include "excov/runtime/cbc_orienteering.hpp"
+#if EXCOV_HAVE_CBC
+#include "excov/planner/cbc_orienteering.hpp"
 #endif
 
 namespace {
@@ -118,7 +119,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : excov::tools::kExitUsage;
   }
-#ifndef EXCOV_HAVE_CBC
+#if !EXCOV_HAVE_CBC
   if (solver == "cbc") {
     std::fprintf(stderr, "bench_orienteering: --solver cbc: this bench_orienteering was built without CBC (install coinor-libcbc-dev and reconfigure)\n");
     return 2;
@@ -145,7 +146,7 @@ int main(int argc, char** argv) {
     for (unsigned r = 0; r < repeat; ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       route = excov::solve_orienteering(*p, ho);
-#ifdef EXCOV_HAVE_CBC
+#if EXCOV_HAVE_CBC
       if (solver == "cbc") {
         excov::CbcOptions co;
         const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "excov/config.hpp"
 #include "cli_checks.hpp"
 #include "excov/format/verify.hpp"
 #include "footprint_image.hpp"
@@ -239,7 +240,7 @@ int main(int argc, char** argv) {
   verify_opt->excludes(voxel_opt)->excludes(png_opt);
   app.add_flag("--json", json, "machine-readable output");
   app.add_flag("-q,--quiet", quiet, "print nothing on stdout (errors still go to stderr): with --verify, just the exit code");
-  app.set_version_flag("--version", "excov-dump 0.2.0 (table format " + std::to_string(fmt::kFormatMajor) + "." +
+  app.set_version_flag("--version", "excov-dump " EXCOV_VERSION " (table format " + std::to_string(fmt::kFormatMajor) + "." +
                                         std::to_string(fmt::kFormatMinor) + ")");
   app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error (a file missing, unreadable, not a regular file, or not writable), "
              "4 invalid table file.");

@@ -7,6 +7,7 @@
 #include <span>
 #include <unistd.h>
 
+#include "excov/config.hpp"
 #include "cli_checks.hpp"
 #include "config.hpp"
 #include "excov/format/verify.hpp"
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
                "a line per quarter of each step on stderr, also when it is not a terminal (there, without it, a line every 10 s)")
       ->excludes(quiet_opt);
   app.add_flag("--json", json, "print the table's figures as JSON on stdout");
-  app.set_version_flag("--version", "excov-gen 0.2.0 (table format " + std::to_string(excov::format::kFormatMajor) + "." +
+  app.set_version_flag("--version", "excov-gen " EXCOV_VERSION " (table format " + std::to_string(excov::format::kFormatMajor) + "." +
                                         std::to_string(excov::format::kFormatMinor) + ")");
   app.footer("Exit codes: 0 ok, 2 usage, 3 I/O error (the config missing or unreadable, the table not writable), 4 invalid config "
              "(or one asking for more than --max-memory).");

@@ -7,10 +7,11 @@
 #include <string>
 
 #include "config.hpp"
+#include "excov/config.hpp"
 
 namespace excov::gen {
 
-inline constexpr const char* kGeneratorVersion = "excov-gen 0.2.0";
+inline constexpr const char* kGeneratorVersion = "excov-gen " EXCOV_VERSION;
 
 struct Provenance {
   std::string generator_version;

@@ -17,10 +17,11 @@
 #include <optional>
 #include <sstream>
 
+#include "excov/config.hpp"
 #include "cli_checks.hpp"
 #include "config.hpp"
-#include "excov/runtime/lattice.hpp"
-#include "excov/runtime/orienteering.hpp"
+#include "excov/planner/lattice.hpp"
+#include "excov/planner/orienteering.hpp"
 #include "excov/runtime/tables.hpp"
 #include "json_string.hpp"
 #include "office_world.hpp"
@@ -693,7 +694,7 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
 int main(int argc, char** argv) {
   CLI::App app{"excov-sim: simulated exploration and coverage (worlds, depth camera, mapping, metric)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "excov-sim 0.2.0");
+  app.set_version_flag("--version", "excov-sim " EXCOV_VERSION);
   app.footer("Exit codes: 0 ok, 1 a run broke an invariant (a collision, or a face observed outside the upper bound), 2 usage, "
              "3 I/O error (a file missing, unreadable or not writable), 4 invalid input (config, world, table or bound file, start, "
              "or a world over --max-memory).");

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "excov/runtime/exploration_planner.hpp"
-#include "excov/runtime/lattice.hpp"
-#include "excov/runtime/nbv_planner.hpp"
+#include "excov/planner/exploration_planner.hpp"
+#include "excov/planner/lattice.hpp"
+#include "excov/planner/nbv_planner.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "plan_pictures.hpp"
 #include "truth_lattice.hpp"

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "excov/runtime/exploration_planner.hpp"
+#include "excov/planner/exploration_planner.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "world_grid.hpp"
 

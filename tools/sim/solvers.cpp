@@ -1,15 +1,17 @@
 #include "solvers.hpp"
+
+#include "excov/config.hpp"
 #include "tool_errors.hpp"
 
 #include <stdexcept>
 
-#ifdef EXCOV_HAVE_CBC
-#include "excov/runtime/cbc_orienteering.hpp"
+#if EXCOV_HAVE_CBC
+#include "excov/planner/cbc_orienteering.hpp"
 #endif
 
 namespace excov::sim {
 
-#ifdef EXCOV_HAVE_CBC
+#if EXCOV_HAVE_CBC
 bool have_cbc() { return true; }
 OrienteeringSolver cbc_solver(double time_limit_s) {
   return [time_limit_s](const OrienteeringProblem& p, const OrienteeringRoute& warm) {

@@ -1,10 +1,10 @@
 // The second orienteering solver of the coverage planner, for excov-sim:
-// the CBC MIP (runtime/cbc/, optional: built only when coinor-libcbc-dev is
+// the CBC MIP (planner/cbc/, optional: built only when coinor-libcbc-dev is
 // installed; never part of the flight build), warm-started from the
 // heuristic's route.
 #pragma once
 
-#include "excov/runtime/coverage_path.hpp"
+#include "excov/planner/coverage_path.hpp"
 
 namespace excov::sim {
 

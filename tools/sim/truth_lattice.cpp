@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "excov/runtime/lattice_search.hpp"
+#include "excov/planner/lattice_search.hpp"
 
 namespace excov::sim {
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "excov/runtime/lattice.hpp"
+#include "excov/planner/lattice.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "world_grid.hpp"
 

@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "excov/runtime/budget_region.hpp"
-#include "excov/runtime/detail/split_mix.hpp"
-#include "excov/runtime/observed_overlay.hpp"
-#include "excov/runtime/orienteering.hpp"
+#include "excov/planner/budget_region.hpp"
+#include "excov/planner/detail/split_mix.hpp"
+#include "excov/planner/observed_overlay.hpp"
+#include "excov/planner/orienteering.hpp"
 #include "excov/runtime/queries.hpp"
 
 namespace excov {

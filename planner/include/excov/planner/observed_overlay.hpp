@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <unordered_map>
 
-#include "excov/runtime/lattice.hpp"  // std::hash<VoxelKey>
+#include "excov/planner/lattice.hpp"  // std::hash<VoxelKey>
 #include "excov/runtime/occupancy_map.hpp"
 
 namespace excov {

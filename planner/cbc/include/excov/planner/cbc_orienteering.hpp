@@ -18,7 +18,7 @@
 #include <cstddef>
 #include <string>
 
-#include "excov/runtime/orienteering.hpp"
+#include "excov/planner/orienteering.hpp"
 #include "excov/runtime/result.hpp"
 
 namespace excov {

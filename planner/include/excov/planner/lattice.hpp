@@ -15,7 +15,7 @@
 
 #include "excov/format/records.hpp"
 #include "excov/format/strong_id.hpp"
-#include "excov/runtime/detail/split_mix.hpp"
+#include "excov/planner/detail/split_mix.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "excov/runtime/occupancy_map.hpp"
 #include "excov/runtime/tables.hpp"
@@ -201,4 +201,4 @@ inline std::uint16_t slot_tag(const LatticeState& s) {
 
 // FreeSpace's optional cache: defined after the lattice it reads, so every
 // user of FreeSpace sees cached_usable's definition.
-#include "excov/runtime/edge_cache.hpp"
+#include "excov/planner/edge_cache.hpp"

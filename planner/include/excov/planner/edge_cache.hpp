@@ -33,9 +33,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "excov/runtime/detail/block_id.hpp"
-#include "excov/runtime/detail/hashed_bytes.hpp"
-#include "excov/runtime/lattice.hpp"
+#include "excov/planner/detail/block_id.hpp"
+#include "excov/planner/detail/hashed_bytes.hpp"
+#include "excov/planner/lattice.hpp"
 
 namespace excov {
 

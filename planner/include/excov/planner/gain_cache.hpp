@@ -19,10 +19,10 @@
 #include <span>
 #include <vector>
 
-#include "excov/runtime/detail/erase_meeting.hpp"
-#include "excov/runtime/detail/flat_state_map.hpp"
-#include "excov/runtime/frustum_footprint.hpp"
-#include "excov/runtime/lattice.hpp"
+#include "excov/planner/detail/erase_meeting.hpp"
+#include "excov/planner/detail/flat_state_map.hpp"
+#include "excov/planner/frustum_footprint.hpp"
+#include "excov/planner/lattice.hpp"
 #include "excov/runtime/tables.hpp"
 
 namespace excov {

@@ -15,7 +15,7 @@
 #include <iterator>
 #include <vector>
 
-#include "excov/runtime/lattice.hpp"
+#include "excov/planner/lattice.hpp"
 
 namespace excov::detail {
 

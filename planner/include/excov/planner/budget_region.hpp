@@ -14,8 +14,8 @@
 #include <unordered_map>
 #include <vector>
 
-#include "excov/runtime/detail/hashed_bytes.hpp"
-#include "excov/runtime/lattice_search.hpp"
+#include "excov/planner/detail/hashed_bytes.hpp"
+#include "excov/planner/lattice_search.hpp"
 
 namespace excov {
 

@@ -1,4 +1,4 @@
-#include "excov/runtime/lattice.hpp"
+#include "excov/planner/lattice.hpp"
 
 #include <algorithm>
 

@@ -63,10 +63,10 @@
 #include <unordered_set>
 #include <vector>
 
-#include "excov/runtime/detail/hashed_bytes.hpp"
-#include "excov/runtime/detail/split_mix.hpp"
-#include "excov/runtime/exploration_planner.hpp"
-#include "excov/runtime/planner_caches.hpp"
+#include "excov/planner/detail/hashed_bytes.hpp"
+#include "excov/planner/detail/split_mix.hpp"
+#include "excov/planner/exploration_planner.hpp"
+#include "excov/planner/planner_caches.hpp"
 
 namespace excov {
 

@@ -1,4 +1,4 @@
-#include "excov/runtime/budget_region.hpp"
+#include "excov/planner/budget_region.hpp"
 
 #include <algorithm>
 

@@ -30,8 +30,8 @@
 #include <optional>
 #include <vector>
 
-#include "excov/runtime/detail/bucket_queue.hpp"
-#include "excov/runtime/lattice.hpp"
+#include "excov/planner/detail/bucket_queue.hpp"
+#include "excov/planner/lattice.hpp"
 
 namespace excov {
 

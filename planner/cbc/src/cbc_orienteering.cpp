@@ -3,7 +3,7 @@
 // the warm start given by column name (CbcModel::setMIPStart, what CBC's C
 // interface and python-mip use), then CbcMain0/CbcMain1, the stand-alone
 // solver's defaults (preprocessing, cuts, heuristics) driven by arguments.
-#include "excov/runtime/cbc_orienteering.hpp"
+#include "excov/planner/cbc_orienteering.hpp"
 
 #include <CbcModel.hpp>
 #include <CbcSolver.hpp>

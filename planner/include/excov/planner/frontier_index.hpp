@@ -21,9 +21,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "excov/runtime/detail/block_id.hpp"
-#include "excov/runtime/detail/erase_meeting.hpp"
-#include "excov/runtime/detail/hashed_bytes.hpp"
+#include "excov/planner/detail/block_id.hpp"
+#include "excov/planner/detail/erase_meeting.hpp"
+#include "excov/planner/detail/hashed_bytes.hpp"
 #include "excov/runtime/occupancy_map.hpp"
 #include "excov/runtime/voxel_key.hpp"
 

@@ -14,11 +14,11 @@
 #include <span>
 #include <vector>
 
-#include "excov/runtime/edge_cache.hpp"
-#include "excov/runtime/frontier_index.hpp"
-#include "excov/runtime/gain_bound.hpp"
-#include "excov/runtime/gain_cache.hpp"
-#include "excov/runtime/lattice.hpp"
+#include "excov/planner/edge_cache.hpp"
+#include "excov/planner/frontier_index.hpp"
+#include "excov/planner/gain_bound.hpp"
+#include "excov/planner/gain_cache.hpp"
+#include "excov/planner/lattice.hpp"
 
 namespace excov {
 

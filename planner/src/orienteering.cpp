@@ -1,8 +1,8 @@
 // Orienteering: checks, the iterated-local-search heuristic, and the two file
 // formats (orienteering.hpp). Standard library only.
-#include "excov/runtime/orienteering.hpp"
+#include "excov/planner/orienteering.hpp"
 
-#include "excov/runtime/detail/split_mix.hpp"
+#include "excov/planner/detail/split_mix.hpp"
 
 #include <algorithm>
 #include <cerrno>

@@ -3,7 +3,7 @@
 // a path from `start` to `end` whose cost is within `budget` and whose score
 // (the sum of the scores of the nodes it visits, start and end included) is
 // as large as possible. NP-hard; solve_orienteering is our heuristic (the one
-// that flies), runtime/cbc/ has an exact MIP for the ground (not on board).
+// that flies), planner/cbc/ has an exact MIP for the ground (not on board).
 //
 // Units are the caller's (the planner uses milliseconds). Nothing here
 // throws on bad input: problem_error / route_error say what is wrong, the

@@ -21,10 +21,10 @@
 #include <unordered_set>
 #include <vector>
 
-#include "excov/runtime/coverage_path.hpp"
-#include "excov/runtime/detail/hashed_bytes.hpp"
-#include "excov/runtime/goal_selection.hpp"
-#include "excov/runtime/planner_caches.hpp"
+#include "excov/planner/coverage_path.hpp"
+#include "excov/planner/detail/hashed_bytes.hpp"
+#include "excov/planner/goal_selection.hpp"
+#include "excov/planner/planner_caches.hpp"
 
 namespace excov {
 

@@ -37,12 +37,12 @@
 #include <unordered_set>
 #include <vector>
 
-#include "excov/runtime/detail/split_mix.hpp"
-#include "excov/runtime/frontier_index.hpp"
-#include "excov/runtime/gain_bound.hpp"
-#include "excov/runtime/gain_cache.hpp"
-#include "excov/runtime/gain_view.hpp"
-#include "excov/runtime/lattice_search.hpp"
+#include "excov/planner/detail/split_mix.hpp"
+#include "excov/planner/frontier_index.hpp"
+#include "excov/planner/gain_bound.hpp"
+#include "excov/planner/gain_cache.hpp"
+#include "excov/planner/gain_view.hpp"
+#include "excov/planner/lattice_search.hpp"
 #include "excov/runtime/queries.hpp"
 
 namespace excov {
