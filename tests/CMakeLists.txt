@@ -63,22 +63,25 @@ excov_runtime_test(test_crc32c format/test_crc32c.cpp)
 excov_table_test(test_corruption format/test_corruption.cpp)
 excov_table_test(test_queries runtime/test_queries.cpp)
 excov_table_test(test_concurrency runtime/test_concurrency.cpp)
-excov_table_test(test_lattice runtime/test_lattice.cpp)
-excov_runtime_test(test_orienteering runtime/test_orienteering.cpp)
+excov_runtime_test(test_voxel_map runtime/test_voxel_map.cpp)
+excov_table_test(test_lattice planner/test_lattice.cpp)
+excov_runtime_test(test_orienteering planner/test_orienteering.cpp)
 if(TARGET excov::cbc)
-  excov_runtime_test(test_cbc_orienteering runtime/test_cbc_orienteering.cpp)
+  excov_runtime_test(test_cbc_orienteering planner/test_cbc_orienteering.cpp)
   target_link_libraries(test_cbc_orienteering PRIVATE excov::cbc)
 else()
   add_test(NAME test_cbc_orienteering COMMAND bash -c
            "echo 'SKIP: CBC not found (coinor-libcbc-dev): the MIP orienteering solver and its test are not built'; exit 77")
   set_tests_properties(test_cbc_orienteering PROPERTIES SKIP_RETURN_CODE 77)
 endif()
-excov_table_test(test_coverage_path runtime/test_coverage_path.cpp)
-excov_table_test(test_nbv_planner runtime/test_nbv_planner.cpp)
-excov_table_test(test_gain_cache runtime/test_gain_cache.cpp)
-excov_table_test(test_gain_bound runtime/test_gain_bound.cpp)
-excov_table_test(test_gain_view runtime/test_gain_view.cpp)
-excov_runtime_test(test_frontier_index runtime/test_frontier_index.cpp)
+excov_table_test(test_coverage_path planner/test_coverage_path.cpp)
+excov_table_test(test_nbv_planner planner/test_nbv_planner.cpp)
+excov_table_test(test_gain_cache planner/test_gain_cache.cpp)
+excov_table_test(test_edge_cache planner/test_edge_cache.cpp)
+excov_table_test(test_state_index planner/test_state_index.cpp)
+excov_table_test(test_gain_bound planner/test_gain_bound.cpp)
+excov_table_test(test_gain_view planner/test_gain_view.cpp)
+excov_runtime_test(test_frontier_index planner/test_frontier_index.cpp)
 
 # "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -137,9 +140,9 @@ endif()
 if(EXCOV_SANITIZE)
   # The runtime (queries, lattice, planner) under ASan + UBSan, and under TSan.
   excov_sanitized_test(test_runtime_asan asan
-                       runtime/test_queries.cpp runtime/test_concurrency.cpp runtime/test_lattice.cpp runtime/test_orienteering.cpp runtime/test_coverage_path.cpp
-                       runtime/test_nbv_planner.cpp runtime/test_gain_cache.cpp runtime/test_gain_bound.cpp runtime/test_gain_view.cpp
-                       runtime/test_frontier_index.cpp)
+                       runtime/test_queries.cpp runtime/test_concurrency.cpp planner/test_lattice.cpp planner/test_orienteering.cpp planner/test_coverage_path.cpp
+                       planner/test_nbv_planner.cpp planner/test_gain_cache.cpp planner/test_edge_cache.cpp planner/test_state_index.cpp
+                       planner/test_gain_bound.cpp planner/test_gain_view.cpp planner/test_frontier_index.cpp runtime/test_voxel_map.cpp)
   excov_sanitized_test(test_concurrency_tsan tsan runtime/test_concurrency.cpp)
 endif()
 

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "excov/planner/free_space.hpp"
 #include "excov/planner/lattice.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "world_grid.hpp"

@@ -6,16 +6,16 @@
 // re-checking swaths against the map for each search.
 //
 // Node ids follow the forward search's settled order from a (a is node 0),
-// so everything built on them is deterministic.
+// so everything built on them is deterministic. A state's node is found
+// through its id in the StateIndex the searches ran on.
 #pragma once
 
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 #include <vector>
 
-#include "excov/planner/detail/hashed_bytes.hpp"
 #include "excov/planner/lattice_search.hpp"
+#include "excov/planner/state_index.hpp"
 
 namespace excov {
 
@@ -37,15 +37,12 @@ class BudgetRegion {
   [[nodiscard]] std::uint64_t to_end(std::uint32_t n) const { return to_b_[n]; }        // l(n, b)
   [[nodiscard]] std::uint32_t start() const { return 0; }
   [[nodiscard]] std::uint32_t end() const { return end_; }
-  [[nodiscard]] std::uint32_t find(LatticeState s) const {
-    const auto it = index_.find(s);
-    return it == index_.end() ? kNone : it->second;
-  }
+  [[nodiscard]] std::uint32_t find(LatticeState s) const { return index_ ? node_at(index_->find(s)) : kNone; }
 
-  // Memory held (capacity, the index's nodes estimated), bytes.
+  // Memory held (capacity), bytes.
   [[nodiscard]] std::size_t bytes() const {
     return states_.capacity() * sizeof(LatticeState) + (from_a_.capacity() + to_b_.capacity()) * 8 +
-           detail::hashed_bytes(index_, sizeof(LatticeState) + 4) +
+           (ids_.capacity() + node_of_id_.capacity()) * 4 +
            (first_.capacity() + source_.capacity() + target_.capacity() + cost_.capacity()) * 4 + via_.capacity() * sizeof(PrimitiveId) +
            heap_.capacity() * sizeof(HeapItem);
   }
@@ -63,7 +60,11 @@ class BudgetRegion {
  private:
   std::vector<LatticeState> states_;
   std::vector<std::uint64_t> from_a_, to_b_;
-  std::unordered_map<LatticeState, std::uint32_t> index_;
+  // The node of the state with id `id` in index_, or kNone.
+  [[nodiscard]] std::uint32_t node_at(std::uint32_t id) const { return id < node_of_id_.size() ? node_of_id_[id] : kNone; }
+  const StateIndex* index_ = nullptr;      // the searches' (the planner's)
+  std::vector<std::uint32_t> ids_;         // by node: the state's id in index_
+  std::vector<std::uint32_t> node_of_id_;  // by id: its node, kNone when not in the region
   // Edges in CSR form: node n's edges are [first_[n], first_[n + 1]).
   std::vector<std::uint32_t> first_, source_, target_, cost_;
   std::vector<PrimitiveId> via_;
@@ -80,34 +81,45 @@ class BudgetRegion {
 template <OccupancyMap M>
 void BudgetRegion::build(const FreeSpace<M>& space, LatticeState a, LatticeState b, std::uint64_t budget_ms, SearchScratch& fwd,
                          SearchScratch& bwd) {
-  states_.clear(), from_a_.clear(), to_b_.clear(), index_.clear();
+  for (const std::uint32_t id : ids_) node_of_id_[id] = kNone;  // the last region's
+  states_.clear(), from_a_.clear(), to_b_.clear(), ids_.clear();
   first_.clear(), source_.clear(), target_.clear(), cost_.clear(), via_.clear();
   end_ = kNone;
   budget_ = budget_ms;
   // Both searches stay inside the ellipse's straight-line hull instead of
   // filling two balls of radius B (docs/benchmarks.md has the saving).
   dijkstra_toward(space, a, b, budget_ms, fwd);
+  index_ = fwd.index();
   if (fwd.cost(b) > budget_ms) return;
   backward_toward(space, b, a, budget_ms, bwd);
+  // Both searches ran on the space's index (or the forward scratch's own,
+  // when the space has none: then look the backward costs up by state).
+  const bool same_ids = bwd.index() == index_;
   for (const std::uint32_t i : fwd.settled_order()) {
     const SearchNode& n = fwd.node(i);
-    const std::uint64_t back = bwd.cost(n.state);
+    const std::uint64_t back = same_ids ? bwd.cost_of_id(i) : bwd.cost(n.state);
     if (back == kUnreachable || n.cost + back > budget_ms) continue;
-    index_.emplace(n.state, static_cast<std::uint32_t>(states_.size()));
+    if (n.id >= node_of_id_.size()) node_of_id_.resize(std::max<std::size_t>(std::size_t{n.id} + 1, index_->size()), kNone);
+    node_of_id_[n.id] = static_cast<std::uint32_t>(states_.size());
+    ids_.push_back(n.id);
     states_.push_back(n.state);
     from_a_.push_back(n.cost);
     to_b_.push_back(back);
   }
   end_ = find(b);
   const Lattice& lat = space.lattice;
+  // The space's own ids (the planner's index): usability without finding them.
+  StateIndex* const ids = space.ids() == index_ ? space.ids() : nullptr;
   first_.reserve(states_.size() + 1);
   for (std::uint32_t n = 0; n < states_.size(); ++n) {
     first_.push_back(static_cast<std::uint32_t>(target_.size()));
     const auto [lo, hi] = lat.moves_from(states_[n].yaw);
     for (std::uint32_t p = lo.value(); p < hi.value(); ++p) {
       const PrimitiveId id(p);
-      const std::uint32_t t = find(lat.apply(states_[n], id));
-      if (t == kNone || !space.usable(states_[n], id)) continue;
+      const LatticeState to = lat.apply(states_[n], id);
+      const std::uint32_t t = ids ? node_at(ids->successor(ids_[n], p - lo.value(), to)) : find(to);
+      if (t == kNone) continue;
+      if (!(ids ? space.usable_move(ids_[n], states_[n], p - lo.value()) : space.usable(states_[n], id))) continue;
       source_.push_back(n);
       target_.push_back(t);
       cost_.push_back(lat.primitive(id).cost_ms);

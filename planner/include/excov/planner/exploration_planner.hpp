@@ -18,11 +18,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 #include "excov/planner/coverage_path.hpp"
-#include "excov/planner/detail/hashed_bytes.hpp"
 #include "excov/planner/goal_selection.hpp"
 #include "excov/planner/planner_caches.hpp"
 
@@ -103,7 +101,7 @@ struct ReplanTiming {
 class ExplorationPlanner {
  public:
   ExplorationPlanner(const Lattice& lattice, PlannerOptions options)
-      : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice, options.volume) {}
+      : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice, options.volume), looked_(caches_.index) {}
 
   // Records in the map the faces the scan from `state` has observed (the
   // history S of C(s|S)); call it after integrating each scan. Only the
@@ -123,8 +121,13 @@ class ExplorationPlanner {
   // exploration is over (stop_reason() says why).
   template <OccupancyMap M>
   std::optional<PrimitiveId> next(const M& map, LatticeState state) {
-    const FreeSpace<M> space{map, options_.volume, lattice_, body_needs_exemption(map, lattice_, state.position), state.position,
-                             options_.cache_edges ? &caches_.edges : nullptr};
+    const FreeSpace<M> space{map,
+                             options_.volume,
+                             lattice_,
+                             body_needs_exemption(map, lattice_, state.position),
+                             state.position,
+                             options_.cache_edges ? &caches_.edges : nullptr,
+                             &caches_.index};
     looked_.insert(state);  // the caller has just scanned from here
     if (!needs_replan(space, state)) return path_[step_++];
     const auto t0 = std::chrono::steady_clock::now();
@@ -223,7 +226,7 @@ class ExplorationPlanner {
   // scratch), bytes: what a flight computer must set aside.
   [[nodiscard]] std::size_t scratch_bytes() const {
     return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + caches_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
-           detail::hashed_bytes(looked_, sizeof(LatticeState));
+           looked_.bytes();
   }
   // The last replan in detail, when options.trace is set (replan 0: none yet).
   [[nodiscard]] const ReplanTrace& trace() const { return trace_; }
@@ -286,7 +289,7 @@ class ExplorationPlanner {
   CoverageScratch coverage_scratch_;
   ReplanTrace trace_;
   std::string stop_reason_;
-  std::unordered_set<LatticeState> looked_;  // every state next() was called at
+  StateSet looked_;  // every state next() was called at
 };
 
 }  // namespace excov

@@ -10,6 +10,9 @@
 // so most of its I(s) calls (the planner's largest cost) become lookups.
 // An entry is I(s) itself or an upper bound on it (a floored evaluation
 // that stopped early); both depend on the same labels.
+//
+// Layout: one word per state id of the planner's StateIndex; an
+// invalidation visits only the ids of the index's blocks near the change.
 // Standard library only.
 #pragma once
 
@@ -19,32 +22,35 @@
 #include <span>
 #include <vector>
 
-#include "excov/planner/detail/erase_meeting.hpp"
-#include "excov/planner/detail/flat_state_map.hpp"
 #include "excov/planner/frustum_footprint.hpp"
-#include "excov/planner/lattice.hpp"
+#include "excov/planner/state_index.hpp"
 #include "excov/runtime/tables.hpp"
 
 namespace excov {
 
 class GainCache {
  public:
-  explicit GainCache(const Tables& tables) : tables_(&tables), footprints_(tables) {}
+  GainCache(const Tables& tables, StateIndex& index);
+
+  [[nodiscard]] const StateIndex& index() const { return *index_; }
 
   // What is known of I(s): its value, or (exact false) an upper bound, as
-  // information_gain_above answers at or below its floor.
+  // information_gain_above answers at or below its floor. By the state's
+  // id in index(), or by the state.
   struct Known {
     std::uint32_t value;
     bool exact;
   };
-  [[nodiscard]] std::optional<Known> find(LatticeState s) const {
-    const auto* e = gains_.find(s);
-    if (!e) return std::nullopt;
-    return Known{e->second & ~kAtMost, (e->second & kAtMost) == 0};
+  [[nodiscard]] std::optional<Known> find(std::uint32_t id) const {
+    if (id >= values_.size() || values_[id] == kNone) return std::nullopt;
+    return Known{values_[id] & ~kAtMost, (values_[id] & kAtMost) == 0};
   }
-  void store(LatticeState s, std::uint32_t gain) { gains_.assign(s, gain & ~kAtMost); }
+  [[nodiscard]] std::optional<Known> find(LatticeState s) const { return find(index_->find(s)); }
+  void store(std::uint32_t id, std::uint32_t gain) { set(id, gain & ~kAtMost); }
   // I(s) <= bound.
-  void store_at_most(LatticeState s, std::uint32_t bound) { gains_.assign(s, (bound & ~kAtMost) | kAtMost); }
+  void store_at_most(std::uint32_t id, std::uint32_t bound) { set(id, (bound & ~kAtMost) | kAtMost); }
+  void store(LatticeState s, std::uint32_t gain) { store(index_->id_of(s), gain); }
+  void store_at_most(LatticeState s, std::uint32_t bound) { store_at_most(index_->id_of(s), bound); }
 
   // The map's labels may have changed inside `changed`, and the voxels
   // `opened` (in key order, inside `changed`) may have stopped being
@@ -52,49 +58,37 @@ class GainCache {
   // an opened voxel (FrustumFootprints::reads, exact) is dropped; one that
   // may read `changed` otherwise is kept as an upper bound: there voxels
   // only turned known or occupied, which counts fewer unknown voxels and
-  // hides more, so I(s) can only have fallen. One pass over the entries;
-  // `opened` is searched only for those meeting `changed`, and only within
-  // their frustum box's x range.
-  void invalidate(std::span<const KeyBox> changed, std::span<const VoxelKey> opened) {
-    visit_reading(changed, [&](auto& entry, const KeyBox& f) {
-      const auto first = std::lower_bound(opened.begin(), opened.end(), VoxelKey{f.min.x, kKeyRange.min.y, kKeyRange.min.z});
-      for (auto v = first; v != opened.end() && v->x <= f.max.x; ++v)
-        if (f.contains(*v) && footprints_.reads(entry.first, *v)) return true;  // drop
-      entry.second |= kAtMost;
-      return false;
-    });
-  }
+  // hides more, so I(s) can only have fallen. `opened` is searched only for
+  // the entries meeting `changed`, and only within their frustum box's x
+  // range.
+  void invalidate(std::span<const KeyBox> changed, std::span<const VoxelKey> opened);
   // Any change inside `changed`: every entry that may read it is dropped.
-  void invalidate(std::span<const KeyBox> changed) {
-    visit_reading(changed, [](const auto&, const KeyBox&) { return true; });
-  }
+  void invalidate(std::span<const KeyBox> changed);
   void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
-  void clear() { gains_.clear(); }
 
-  [[nodiscard]] std::size_t size() const { return gains_.size(); }
-  [[nodiscard]] std::size_t bytes() const {
-    return gains_.bytes() + footprints_.bytes();
-  }
+  [[nodiscard]] std::size_t size() const { return live_; }
+  [[nodiscard]] std::size_t bytes() const { return values_.capacity() * sizeof(std::uint32_t) + footprints_.bytes(); }
 
  private:
   static constexpr std::uint32_t kAtMost = 1u << 31;  // above any frustum's voxel count
-  // Values are I(s) <= |V_psi| (far below 2^30: a frustum's voxels fit in
-  // memory), so with kAtMost they stay below FlatStateMap's markers.
-  static_assert((kAtMost | ((1u << 30) - 1)) < detail::FlatStateMap::kErased);
-  // act(entry, frustum box) for each entry that may read a changed box (its
-  // frustum box meets it, and a cell of its footprint); true erases it.
-  template <class Act>
-  void visit_reading(std::span<const KeyBox> changed, Act act) {
-    const auto box_of = [&](LatticeState st) {
-      const KeyBox& b = tables_->yaw(st.yaw).box;
-      return KeyBox{st.position + b.min, st.position + b.max};
-    };
-    const auto reads = [&](LatticeState st, const KeyBox& c) { return footprints_.may_meet(st, c); };
-    detail::visit_meeting(gains_, changed, box_of, reads, act);
+  static constexpr std::uint32_t kNone = ~0u;         // nothing known (kAtMost with every value bit: no real entry)
+  void set(std::uint32_t id, std::uint32_t word) {
+    if (id >= values_.size()) values_.resize(std::max<std::size_t>(std::size_t{id} + 1, index_->size()), kNone);
+    live_ += values_[id] == kNone;
+    values_[id] = word;
   }
+  // act(id, its state, its frustum box) for each entry that may read a
+  // changed box (its frustum box meets it, and a cell of its footprint);
+  // true drops it.
+  template <class Act>
+  void visit_reading(std::span<const KeyBox> changed, Act act);
+
   const Tables* tables_;
+  StateIndex* index_;
   FrustumFootprints footprints_;
-  detail::FlatStateMap gains_;  // values below kErased: a frustum's voxel count, with kAtMost
+  KeyBox reach_{};  // the hull of every yaw's frustum box (offsets)
+  std::vector<std::uint32_t> values_;  // by id: I(s), with kAtMost an upper bound; kNone nothing
+  std::size_t live_ = 0;
 };
 
 }  // namespace excov

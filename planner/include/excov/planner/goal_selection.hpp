@@ -34,7 +34,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <optional>
-#include <unordered_set>
 #include <vector>
 
 #include "excov/planner/detail/split_mix.hpp"
@@ -43,6 +42,7 @@
 #include "excov/planner/gain_cache.hpp"
 #include "excov/planner/gain_view.hpp"
 #include "excov/planner/lattice_search.hpp"
+#include "excov/planner/state_index.hpp"
 #include "excov/runtime/queries.hpp"
 
 namespace excov {
@@ -72,7 +72,7 @@ struct GoalOptions {
   std::uint64_t max_cost_ms = kUnreachable - 1;  // search horizon
   // States the MAV has already looked from: no candidates (a voxel a scan
   // could not resolve must not draw the MAV back forever). Optional.
-  const std::unordered_set<LatticeState>* looked_from = nullptr;
+  const StateSet* looked_from = nullptr;
   // When set, every candidate evaluated is appended here. Optional.
   std::vector<CandidateScore>* trace = nullptr;
   // When set, I(s) is looked up here first and stored after evaluation; the
@@ -207,11 +207,19 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
       best_order = at;
     }
   };
+  // The caches are asked by state id when the search runs on their index
+  // (the planner's), else by state.
+  const bool gains_by_id = o.gains && space.ids() == &o.gains->index();
+  const bool looked_by_id = o.looked_from && space.ids() == &o.looked_from->index();
+  const auto looked = [&](const SearchNode& n) {
+    return o.looked_from && (looked_by_id ? o.looked_from->contains(n.id) : o.looked_from->contains(n.state));
+  };
   // A candidate waiting for its walk: `key` = its bound * discount.
   struct Deferred {
     double key, discount;
     std::uint64_t cost;
     LatticeState state;
+    std::uint32_t id;
     std::uint32_t order;
     std::optional<std::uint32_t> bound;  // I(s) <= bound
     bool cached_bound;                   // the cache had a bound: walk to the end
@@ -237,8 +245,13 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     const bool exact = gain && (gain.value() > walk_floor || gain.value() == 0);
     ++best.gain_queries;
     if (o.gains && gain) {
-      if (exact) o.gains->store(d.state, gain.value());
-      else o.gains->store_at_most(d.state, gain.value());
+      if (gains_by_id) {
+        if (exact) o.gains->store(d.id, gain.value());
+        else o.gains->store_at_most(d.id, gain.value());
+      } else {
+        if (exact) o.gains->store(d.state, gain.value());
+        else o.gains->store_at_most(d.state, gain.value());
+      }
     }
     if (gain && !exact) {  // a bound that cannot win
       ++best.gain_floored;
@@ -276,12 +289,13 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
       if (!last_near) return true;
     }
     // After the frontier test, which rules out most states for less than a hash lookup.
-    if (o.looked_from && o.looked_from->count(n.state)) return true;
+    if (looked(n)) return true;
     ++best.candidates_seen;
     const std::uint32_t at = order++;
     // What the cache knows: I(s), or (a floored evaluation of an earlier
     // replan) an upper bound on it.
-    const std::optional<GainCache::Known> cached = o.gains ? o.gains->find(n.state) : std::nullopt;
+    const std::optional<GainCache::Known> cached =
+        !o.gains ? std::nullopt : gains_by_id ? o.gains->find(n.id) : o.gains->find(n.state);
     if (cached && cached->exact) {
       ++best.gain_lookups;
       if (o.trace) o.trace->push_back({n.state, cached->value, n.cost, cached->value * discount});
@@ -300,7 +314,7 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
         }
       }
       const double key = (bound ? std::min<double>(*bound, max_gain) : max_gain) * discount;
-      const Deferred d{key, discount, n.cost, n.state, at, bound, cached.has_value()};
+      const Deferred d{key, discount, n.cost, n.state, n.id, at, bound, cached.has_value()};
       if (defer) {
         queue.push_back(d);
         std::push_heap(queue.begin(), queue.end());
@@ -353,7 +367,9 @@ GoalChoice select_coverage_goal_among(const FreeSpace<M>& space, const GoalOptio
   std::vector<std::uint32_t> pool;
   for (std::uint32_t k = 0; k < order.size(); ++k) {
     const SearchNode& node = settled.node(order[k]);
-    if (node.parent == SearchNode::kNoParent || (o.looked_from && o.looked_from->count(node.state))) continue;
+    const bool looked = o.looked_from && (settled.index() == &o.looked_from->index() ? o.looked_from->contains(node.id)
+                                                                                      : o.looked_from->contains(node.state));
+    if (node.parent == SearchNode::kNoParent || looked) continue;
     pool.push_back(k);
   }
   best.states_settled = order.size();

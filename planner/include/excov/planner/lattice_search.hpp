@@ -14,12 +14,13 @@
 // Ties are broken by the state's key order, so every search is
 // deterministic. Searches without a goal keep their open states in a
 // bucket queue (detail/bucket_queue.hpp: integer costs, every move > 0 ms),
-// A* in a binary heap; both settle in (cost, state) order. The caller owns
-// the SearchScratch (like QueryScratch): after it has grown to the size of
-// a search, a search allocates nothing. Given an
-// EdgeCache (FreeSpace::edges), the forward searches run on its state ids:
-// a state's moves and its successors come from the cache without a hash
-// probe, and the nodes are kept by id (the same states, costs and order).
+// A* in a binary heap; both settle in (cost, state) order. Every search
+// runs on state ids (state_index.hpp): the FreeSpace's index when it has
+// one (the planner's, shared with its caches), else one the scratch keeps;
+// its nodes are kept by id, and a state's successors and predecessors come
+// from the index without a probe once the index has seen them. The caller
+// owns the SearchScratch (like QueryScratch): after it has grown to the
+// size of a search, a search allocates nothing.
 #pragma once
 
 #include <algorithm>
@@ -27,11 +28,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "excov/planner/detail/bucket_queue.hpp"
-#include "excov/planner/lattice.hpp"
+#include "excov/planner/free_space.hpp"
+#include "excov/planner/state_index.hpp"
 
 namespace excov {
 
@@ -42,36 +45,39 @@ inline constexpr std::uint64_t kUnreachable = std::numeric_limits<std::uint64_t>
 struct SearchNode {
   LatticeState state;
   std::uint64_t cost = kUnreachable;
-  std::uint32_t parent = kNoParent;  // node index
+  std::uint32_t parent = kNoParent;  // the parent's node (its state id)
   PrimitiveId via{};                 // the primitive from parent to this state (to child, backward)
+  std::uint32_t id = 0;              // the state's id in the index the search ran on
   bool settled = false;
-  std::uint16_t stamp = 0;  // the search of its scratch that wrote it, when kept by id (internal)
+  std::uint16_t stamp = 0;  // the search of its scratch that wrote it (internal)
   static constexpr std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
 };
 
 class SearchScratch {
  public:
+  SearchScratch() = default;
+  SearchScratch(const SearchScratch&) = delete;
+  SearchScratch& operator=(const SearchScratch&) = delete;
+  SearchScratch(SearchScratch&&) = default;
+  SearchScratch& operator=(SearchScratch&&) = default;
+
   // The node of `s` in the last search, or nullptr when it was never reached.
-  // After a search on an edge cache's ids this asks the cache for s's id:
-  // the cache must still exist (find, cost and path).
+  // It asks the index that search ran on, which must still exist (find,
+  // cost and path).
   [[nodiscard]] const SearchNode* find(LatticeState s) const {
-    if (ids_) {
-      const std::uint32_t id = ids_->find_id(s);
-      if (id >= nodes_.size()) return nullptr;  // kNoId too
-      const SearchNode& n = nodes_[id];
-      return n.stamp == stamp_ && n.state == s ? &n : nullptr;
-    }
-    if (slots_.empty()) return nullptr;
-    const std::uint16_t tag = detail::slot_tag(s);
-    for (std::size_t i = slot_of(s);; i = (i + 1) & (slots_.size() - 1)) {
-      const Slot& sl = slots_[i];
-      if (sl.stamp != stamp_) return nullptr;
-      if (sl.tag == tag && nodes_[sl.node].state == s) return &nodes_[sl.node];
-    }
+    if (!index_) return nullptr;
+    const std::uint32_t id = index_->find(s);
+    if (id >= nodes_.size()) return nullptr;  // kNoId too
+    const SearchNode& n = nodes_[id];
+    return n.stamp == stamp_ ? &n : nullptr;
   }
   [[nodiscard]] std::uint64_t cost(LatticeState s) const {
     const SearchNode* n = find(s);
     return n && n->settled ? n->cost : kUnreachable;
+  }
+  // The same for the state with id `id` in the index the last search ran on.
+  [[nodiscard]] std::uint64_t cost_of_id(std::uint32_t id) const {
+    return id < nodes_.size() && nodes_[id].stamp == stamp_ && nodes_[id].settled ? nodes_[id].cost : kUnreachable;
   }
   // The primitives from the source to `s` (forward search) or from `s` to
   // the goal (backward search), in the order they are flown.
@@ -83,15 +89,17 @@ class SearchScratch {
     if (!backward_) std::reverse(out.begin(), out.end());
     return out;
   }
-  // Settled nodes of the last search, in the order they were settled (node
-  // indices: opaque, for node()).
+  // Settled nodes of the last search, in the order they were settled (their
+  // state ids in the index it ran on, for node()).
   [[nodiscard]] const std::vector<std::uint32_t>& settled_order() const { return order_; }
   [[nodiscard]] const SearchNode& node(std::uint32_t i) const { return nodes_[i]; }
   [[nodiscard]] std::size_t expanded() const { return order_.size(); }
-  // Memory held (capacity), bytes.
+  // The index the last search ran on (nullptr before the first).
+  [[nodiscard]] const StateIndex* index() const { return index_; }
+  // Memory held (capacity, the scratch's own index included), bytes.
   [[nodiscard]] std::size_t bytes() const {
-    return slots_.capacity() * sizeof(Slot) + nodes_.capacity() * sizeof(SearchNode) + heap_.capacity() * sizeof(HeapItem) +
-           buckets_.bytes() + order_.capacity() * sizeof(std::uint32_t);
+    return nodes_.capacity() * sizeof(SearchNode) + heap_.capacity() * sizeof(HeapItem) + buckets_.bytes() +
+           order_.capacity() * sizeof(std::uint32_t) + (own_ ? own_->bytes() : 0);
   }
   // Searches without a goal keep their open states in a bucket queue when
   // the table's largest move cost is below this (a ring of that many
@@ -104,11 +112,6 @@ class SearchScratch {
   friend void search(const FreeSpace<M>&, LatticeState, bool, std::uint64_t, SearchScratch&, Visit&&,
                      std::optional<LatticeState>, std::optional<LatticeState>);
 
-  struct Slot {
-    std::uint32_t node = 0;
-    std::uint16_t stamp = 0;  // the search that wrote it (older: empty)
-    std::uint16_t tag = 0;    // detail::slot_tag of nodes_[node].state
-  };
   struct HeapItem {
     std::uint64_t key;  // cost + heuristic
     LatticeState state;
@@ -122,65 +125,49 @@ class SearchScratch {
     bool operator<(const BucketItem& o) const { return state < o.state; }
   };
 
-  [[nodiscard]] std::size_t slot_of(LatticeState s) const { return detail::local_slot(s, slots_.size() - 1); }
-  // A search by state (ids == nullptr: nodes in order of discovery, found
-  // through slots_) or by the ids of `ids` (node index = id, a node is of
-  // this search when its stamp is).
-  void reset(bool backward, const EdgeCache* ids) {
+  // The index a search on `space` runs on: the space's, else the scratch's
+  // own (made for the space's lattice).
+  template <class Space>
+  StateIndex& index_for(const Space& space) {
+    if (StateIndex* i = space.ids()) return *i;
+    if (!own_ || own_lattice_ != &space.lattice) {
+      own_ = std::make_unique<StateIndex>(space.lattice);
+      own_lattice_ = &space.lattice;
+    }
+    return *own_;
+  }
+  void reset(bool backward, const StateIndex* index) {
     backward_ = backward;
-    ids_ = ids;
-    if (!ids) nodes_.clear();
+    index_ = index;
     heap_.clear();
     order_.clear();
-    if (slots_.empty()) slots_.resize(1u << 12);
     if (++stamp_ == 0) {  // wrapped: clear the stamps once
-      for (auto& s : slots_) s.stamp = 0;
       for (auto& n : nodes_) n.stamp = 0;
       stamp_ = 1;
     }
   }
   // The node of the state with id `id` (which is s), created unreached if
   // not of this search.
-  std::uint32_t node_of_id(std::uint32_t id, LatticeState s) {
+  std::uint32_t node_of(std::uint32_t id, LatticeState s) {
     if (id >= nodes_.size()) nodes_.resize(std::size_t{id} + 1);  // stamp 0: of no search
     SearchNode& n = nodes_[id];
     if (n.stamp != stamp_) {
       n = SearchNode{s};
+      n.id = id;
       n.stamp = stamp_;
     }
     return id;
   }
-  // The node of s, created unreached if new.
-  std::uint32_t node_of(LatticeState s) {
-    if (2 * (nodes_.size() + 1) > slots_.size()) grow();
-    const std::uint16_t tag = detail::slot_tag(s);
-    std::size_t i = slot_of(s);
-    for (;; i = (i + 1) & (slots_.size() - 1)) {
-      Slot& sl = slots_[i];
-      if (sl.stamp != stamp_) break;
-      if (sl.tag == tag && nodes_[sl.node].state == s) return sl.node;
-    }
-    slots_[i] = {static_cast<std::uint32_t>(nodes_.size()), stamp_, tag};
-    nodes_.push_back({s});
-    return slots_[i].node;
-  }
-  void grow() {
-    slots_.assign(slots_.size() * 2, Slot{});
-    for (std::uint32_t n = 0; n < nodes_.size(); ++n) {
-      std::size_t i = slot_of(nodes_[n].state);
-      while (slots_[i].stamp == stamp_) i = (i + 1) & (slots_.size() - 1);
-      slots_[i] = {n, stamp_, detail::slot_tag(nodes_[n].state)};
-    }
-  }
 
-  std::vector<Slot> slots_;
-  std::vector<SearchNode> nodes_;
+  std::vector<SearchNode> nodes_;  // by state id
   std::vector<HeapItem> heap_;
   detail::BucketQueue<BucketItem> buckets_;
   std::vector<std::uint32_t> order_;
   std::uint16_t stamp_ = 0;
   bool backward_ = false;
-  const EdgeCache* ids_ = nullptr;  // the last search ran on its ids
+  const StateIndex* index_ = nullptr;  // the last search ran on its ids
+  std::unique_ptr<StateIndex> own_;    // for spaces without an index
+  const Lattice* own_lattice_ = nullptr;
 };
 
 // The one search loop behind dijkstra, backward and astar. `visit(node)`
@@ -192,10 +179,10 @@ class SearchScratch {
 template <OccupancyMap M, class Visit>
 void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::uint64_t max_cost, SearchScratch& sc,
             Visit&& visit, std::optional<LatticeState> goal, std::optional<LatticeState> toward) {
-  // Forward searches given a cache run on its ids (the same states, costs
-  // and order; edge_cache.hpp).
-  EdgeCache* const ids = !backward && space.edges && space.edges->numbers_states() ? space.edges : nullptr;
-  sc.reset(backward, ids);
+  StateIndex& index = sc.index_for(space);
+  // Usability through the cache where it can hold a state's moves in a mask.
+  EdgeCache* const edges = space.edges && space.edges->enabled() ? space.edges : nullptr;
+  sc.reset(backward, &index);
   const Lattice& lat = space.lattice;
   if (!space.volume.contains(source.position) || source.yaw.value() >= lat.yaw_count()) return;
   const double vmax = lat.max_speed_um_per_ms(), s_um = lat.voxel_size_um();
@@ -226,7 +213,7 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
     sc.heap_.pop_back();
     return top;
   };
-  const std::uint32_t n0 = ids ? sc.node_of_id(ids->id_of(source), source) : sc.node_of(source);
+  const std::uint32_t n0 = sc.node_of(index.id_of(source), source);
   sc.nodes_[n0].cost = 0;
   push(h(source), source, n0);
   while (buckets ? !sc.buckets_.empty() : !sc.heap_.empty()) {
@@ -242,7 +229,7 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
     auto pruned = [&](LatticeState t, std::uint64_t c) {
       return c > max_cost || (toward && c + straight(t.position, toward->position) > max_cost);
     };
-    // `m` is t's node (node_of or node_of_id may grow nodes_: no references held across them).
+    // `m` is t's node (node_of and the index may grow: no references held across them).
     auto relax = [&](std::uint32_t m, LatticeState t, PrimitiveId p, std::uint64_t c) {
       SearchNode& tn = sc.nodes_[m];
       if (tn.settled || c >= tn.cost) return;
@@ -251,26 +238,33 @@ void search(const FreeSpace<M>& space, LatticeState source, bool backward, std::
       tn.via = p;
       push(c + h(t), t, m);
     };
-    if (ids) {
+    if (!backward) {
       const std::uint32_t first = lat.moves_from(s.yaw).first.value();
-      for (std::uint32_t mask = ids->usable_moves(space, top.node); mask; mask &= mask - 1) {
-        const auto k = static_cast<std::uint32_t>(std::countr_zero(mask));
+      auto expand = [&](std::uint32_t k) {
         const PrimitiveId p(first + k);
         const LatticeState t = lat.apply(s, p);
         const std::uint64_t c = cost + lat.primitive(p).cost_ms;
-        if (!pruned(t, c)) relax(sc.node_of_id(ids->successor(top.node, k, t), t), t, p, c);
+        if (!pruned(t, c)) relax(sc.node_of(index.successor(top.node, k, t), t), t, p, c);
+      };
+      if (edges) {
+        for (std::uint32_t mask = edges->usable_moves(space, top.node, s); mask; mask &= mask - 1)
+          expand(static_cast<std::uint32_t>(std::countr_zero(mask)));
+      } else {
+        const std::uint32_t last = lat.moves_from(s.yaw).second.value();
+        for (std::uint32_t k = 0; first + k < last; ++k)
+          if (space.usable_uncached(s, PrimitiveId(first + k))) expand(k);
       }
-    } else if (!backward) {
-      space.for_each_usable(s, [&](PrimitiveId p) {
-        const LatticeState t = lat.apply(s, p);
-        const std::uint64_t c = cost + lat.primitive(p).cost_ms;
-        if (!pruned(t, c)) relax(sc.node_of(t), t, p, c);
-      });
     } else {
-      for (const PrimitiveId p : lat.moves_into(s.yaw)) {
+      const auto into = lat.moves_into(s.yaw);
+      for (std::uint32_t j = 0; j < into.size(); ++j) {
+        const PrimitiveId p = into[j];
         const LatticeState from = lat.unapply(s, p);
         const std::uint64_t c = cost + lat.primitive(p).cost_ms;
-        if (space.volume.contains(from.position) && space.usable(from, p) && !pruned(from, c)) relax(sc.node_of(from), from, p, c);
+        if (!space.volume.contains(from.position) || pruned(from, c)) continue;
+        const std::uint32_t f = index.predecessor(top.node, j, from);
+        const bool usable = edges ? edges->usable_move(space, f, from, p.value() - lat.moves_from(from.yaw).first.value())
+                                  : space.usable_uncached(from, p);
+        if (usable) relax(sc.node_of(f, from), from, p, c);
       }
     }
   }

@@ -60,10 +60,8 @@
 #include <limits>
 #include <optional>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
-#include "excov/planner/detail/hashed_bytes.hpp"
 #include "excov/planner/detail/split_mix.hpp"
 #include "excov/planner/exploration_planner.hpp"
 #include "excov/planner/planner_caches.hpp"
@@ -136,9 +134,9 @@ class NbvPlanner {
   // Per replan: the tree's time in goal_ms and total_ms, solver "nbv".
   [[nodiscard]] const std::vector<ReplanTiming>& timings() const { return timings_; }
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return tree_.capacity() * sizeof(NbvNode) + slots_.capacity() * sizeof(std::uint32_t) + tried_.capacity() +
-           untried_.capacity() * sizeof(std::uint16_t) + branch_.capacity() * sizeof(PrimitiveId) + queries_.bytes() +
-           caches_.bytes() + detail::hashed_bytes(looked_, sizeof(LatticeState));
+    return tree_.capacity() * sizeof(NbvNode) + (node_of_id_.capacity() + tree_ids_.capacity()) * sizeof(std::uint32_t) +
+           tried_.capacity() + untried_.capacity() * sizeof(std::uint16_t) + branch_.capacity() * sizeof(PrimitiveId) +
+           queries_.bytes() + caches_.bytes() + looked_.bytes();
   }
   // Over all replans: I(s) evaluated, and taken from the cache.
   [[nodiscard]] std::size_t gain_queries_total() const { return gain_queries_; }
@@ -152,12 +150,11 @@ class NbvPlanner {
   // The last tree holds every state it could reach (no move left to try).
   [[nodiscard]] bool exhausted() const { return exhausted_; }
   // Every state next() was called at: the states that gain 0 in a tree.
-  [[nodiscard]] const std::unordered_set<LatticeState>& looked_from() const { return looked_; }
+  [[nodiscard]] const StateSet& looked_from() const { return looked_; }
 
  private:
-  // Node of `s` in the tree, or kNoParent.
-  [[nodiscard]] std::uint32_t find(LatticeState s) const;
-  void index(std::uint32_t node);
+  // Enters tree node `node`, whose state has id `id` in caches_.index.
+  void index(std::uint32_t node, std::uint32_t id);
   void reset(LatticeState root);
   // Marks move k of `node` tried (k indexes its yaw's primitives).
   void mark_tried(std::uint32_t node, std::uint32_t k) {
@@ -166,7 +163,7 @@ class NbvPlanner {
   }
   // I(t) for a new node (through GainView: inside the flight volume), through the caches when on.
   template <OccupancyMap M>
-  std::uint32_t gain_of(const M& map, LatticeState t);
+  std::uint32_t gain_of(const M& map, std::uint32_t id, LatticeState t);
   // Tries edge `p` (move k of its yaw) from `node`; true when it joined.
   template <OccupancyMap M>
   bool try_edge(const FreeSpace<M>& space, std::uint32_t node, std::uint32_t k);
@@ -182,12 +179,13 @@ class NbvPlanner {
   PlannerCaches caches_;
   std::size_t gain_queries_ = 0, gain_lookups_ = 0;
   std::vector<NbvNode> tree_;
-  std::vector<std::uint32_t> slots_;  // open addressing: node + 1, 0 empty
+  std::vector<std::uint32_t> node_of_id_;  // by state id (caches_.index): its tree node, kNoParent when not in the tree
+  std::vector<std::uint32_t> tree_ids_;    // by tree node: its state's id
   std::vector<std::uint8_t> tried_;   // node * moves_per_yaw_ + k
   std::vector<std::uint16_t> untried_;
   std::vector<PrimitiveId> branch_;
   std::optional<LatticeState> expected_;  // where the last first edge leads
-  std::unordered_set<LatticeState> looked_;  // every state next() was called at
+  StateSet looked_;  // every state next() was called at
   std::uint32_t best_ = 0;
   bool exhausted_ = false;
   std::size_t replans_ = 0;
@@ -198,37 +196,29 @@ class NbvPlanner {
 // ---------------------------------------------------------------------------
 
 inline NbvPlanner::NbvPlanner(const Lattice& lattice, NbvOptions options)
-    : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice, options.volume) {
+    : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice, options.volume), looked_(caches_.index) {
   options_.max_tree_nodes = std::max(options_.max_tree_nodes, options_.tree_nodes);
   capacity_ = options_.max_tree_nodes + 1;
   for (std::size_t y = 0; y < lattice.yaw_count(); ++y) {
     const auto [first, last] = lattice.moves_from(YawBin(static_cast<std::uint16_t>(y)));
     moves_per_yaw_ = std::max(moves_per_yaw_, last.value() - first.value());
   }
-  std::size_t slots = 16;
-  while (slots < 2 * static_cast<std::size_t>(capacity_)) slots *= 2;  // at most half full
-  slots_.assign(slots, 0);
   tree_.reserve(capacity_);
+  tree_ids_.reserve(capacity_);
   tried_.reserve(static_cast<std::size_t>(capacity_) * moves_per_yaw_);
   untried_.reserve(capacity_);
   branch_.reserve(capacity_);
 }
 
-inline std::uint32_t NbvPlanner::find(LatticeState s) const {
-  for (std::size_t i = std::hash<LatticeState>{}(s) & (slots_.size() - 1);; i = (i + 1) & (slots_.size() - 1)) {
-    if (slots_[i] == 0) return NbvNode::kNoParent;
-    if (tree_[slots_[i] - 1].state == s) return slots_[i] - 1;
-  }
-}
-
-inline void NbvPlanner::index(std::uint32_t node) {
-  std::size_t i = std::hash<LatticeState>{}(tree_[node].state) & (slots_.size() - 1);
-  while (slots_[i] != 0) i = (i + 1) & (slots_.size() - 1);
-  slots_[i] = node + 1;
+inline void NbvPlanner::index(std::uint32_t node, std::uint32_t id) {
+  if (id >= node_of_id_.size()) node_of_id_.resize(std::max<std::size_t>(std::size_t{id} + 1, caches_.index.size()), NbvNode::kNoParent);
+  node_of_id_[id] = node;
+  tree_ids_.push_back(id);
 }
 
 inline void NbvPlanner::reset(LatticeState root) {
-  std::fill(slots_.begin(), slots_.end(), 0u);
+  for (const std::uint32_t id : tree_ids_) node_of_id_[id] = NbvNode::kNoParent;  // the last tree's
+  tree_ids_.clear();
   tree_.clear();
   tried_.clear();
   untried_.clear();
@@ -236,13 +226,13 @@ inline void NbvPlanner::reset(LatticeState root) {
   tried_.resize(moves_per_yaw_, 0);
   const auto [first, last] = lattice_.moves_from(root.yaw);
   untried_.push_back(static_cast<std::uint16_t>(last.value() - first.value()));
-  index(0);
+  index(0, caches_.index.id_of(root));
 }
 
 template <OccupancyMap M>
-std::uint32_t NbvPlanner::gain_of(const M& map, LatticeState t) {
+std::uint32_t NbvPlanner::gain_of(const M& map, std::uint32_t id, LatticeState t) {
   if (options_.caches) {
-    if (const auto cached = caches_.gains.find(t); cached && cached->exact) {
+    if (const auto cached = caches_.gains.find(id); cached && cached->exact) {
       ++gain_lookups_;
       return cached->value;
     }
@@ -250,7 +240,7 @@ std::uint32_t NbvPlanner::gain_of(const M& map, LatticeState t) {
   ++gain_queries_;
   const auto gain = information_gain(map, lattice_.tables(), t, queries_);
   if (!gain) return 0;  // a frustum leaving the map's key range: nothing to learn there
-  if (options_.caches) caches_.gains.store(t, gain.value());
+  if (options_.caches) caches_.gains.store(id, gain.value());
   return gain.value();
 }
 
@@ -259,18 +249,19 @@ bool NbvPlanner::try_edge(const FreeSpace<M>& space, std::uint32_t node, std::ui
   mark_tried(node, k);
   const LatticeState s = tree_[node].state;
   const PrimitiveId p(lattice_.moves_from(s.yaw).first.value() + k);
-  if (!space.usable(s, p)) return false;
+  if (!space.usable_move(tree_ids_[node], s, k)) return false;
   const LatticeState t = lattice_.apply(s, p);
-  if (find(t) != NbvNode::kNoParent) return false;
+  const std::uint32_t tid = caches_.index.successor(tree_ids_[node], k, t);  // no probe once the index has been here
+  if (tid < node_of_id_.size() && node_of_id_[tid] != NbvNode::kNoParent) return false;
   NbvNode n{t, node, p, tree_[node].cost_ms + lattice_.primitive(p).cost_ms};
-  n.gain = looked_.count(t) ? 0 : gain_of(GainView<M>{space.map, space.volume}, t);
+  n.gain = looked_.contains(tid) ? 0 : gain_of(GainView<M>{space.map, space.volume}, tid, t);
   n.score = tree_[node].score + n.gain * std::exp(-options_.lambda_per_s * static_cast<double>(n.cost_ms) / 1000.0);
   const auto id = static_cast<std::uint32_t>(tree_.size());
   tree_.push_back(n);
   tried_.resize(tried_.size() + moves_per_yaw_, 0);  // within the reserved capacity
   const auto [first, last] = lattice_.moves_from(t.yaw);
   untried_.push_back(static_cast<std::uint16_t>(last.value() - first.value()));
-  index(id);
+  index(id, tid);
   return true;
 }
 
@@ -306,8 +297,13 @@ bool NbvPlanner::grow_once(const FreeSpace<M>& space, detail::SplitMix64& rng) {
 template <OccupancyMap M>
 std::optional<PrimitiveId> NbvPlanner::next(const M& map, LatticeState state) {
   const auto t0 = std::chrono::steady_clock::now();
-  const FreeSpace<M> space{map, options_.volume, lattice_, body_needs_exemption(map, lattice_, state.position), state.position,
-                           options_.caches ? &caches_.edges : nullptr};
+  const FreeSpace<M> space{map,
+                           options_.volume,
+                           lattice_,
+                           body_needs_exemption(map, lattice_, state.position),
+                           state.position,
+                           options_.caches ? &caches_.edges : nullptr,
+                           &caches_.index};
   detail::SplitMix64 rng{options_.seed + replans_};
   ++replans_;
   looked_.insert(state);  // the caller has just scanned from here

@@ -1,7 +1,8 @@
-// What a planner keeps between replans: I(s) per state (GainCache), the
-// unknown voxels per cell behind the bound on I(s) (GainBound), edge
-// usability per state (EdgeCache) and the frontier voxels per block
-// (FrontierIndex). Each is exact as long as every change
+// What a planner keeps between replans: the state ids every search and
+// cache of the planner uses (StateIndex: one numbering of the lattice's
+// states), I(s) per state (GainCache), the unknown voxels per cell behind
+// the bound on I(s) (GainBound), edge usability per state (EdgeCache) and
+// the frontier voxels per block (FrontierIndex). Each is exact as long as every change
 // of the map's labels is reported here: after each scan, map_observed()
 // (from the map itself when it tracks its label changes, as VoxelMap does;
 // else everything within the camera's range + 0.5 m of the scan's state),
@@ -19,6 +20,7 @@
 #include "excov/planner/gain_bound.hpp"
 #include "excov/planner/gain_cache.hpp"
 #include "excov/planner/lattice.hpp"
+#include "excov/planner/state_index.hpp"
 
 namespace excov {
 
@@ -26,10 +28,12 @@ class PlannerCaches {
  public:
   // `volume`: the planner's flight volume (where GainBound counts).
   PlannerCaches(const Lattice& lattice, const KeyBox& volume)
-      : gains(lattice.tables()), bounds(lattice.tables(), volume), edges(lattice),
+      : index(lattice), gains(lattice.tables(), index), bounds(lattice.tables(), volume), edges(lattice, index),
         scan_reach_(static_cast<std::int32_t>((std::uint64_t{lattice.tables().metadata().depth_far_um} + kScanMarginUm +
                                                lattice.tables().voxel_size_um() - 1) /
                                               lattice.tables().voxel_size_um())) {}
+  PlannerCaches(const PlannerCaches&) = delete;
+  PlannerCaches& operator=(const PlannerCaches&) = delete;
 
   // The map after a scan from `state` has been integrated into it.
   template <OccupancyMap M>
@@ -54,8 +58,13 @@ class PlannerCaches {
     frontier.invalidate(changed);
   }
 
-  [[nodiscard]] std::size_t bytes() const { return gains.bytes() + bounds.bytes() + edges.bytes() + frontier.bytes(); }
+  [[nodiscard]] std::size_t bytes() const {
+    return index.bytes() + gains.bytes() + bounds.bytes() + edges.bytes() + frontier.bytes();
+  }
 
+  // Declared first: the caches hold references to it. Not movable: they
+  // point into it.
+  StateIndex index;
   GainCache gains;
   GainBound bounds;
   EdgeCache edges;

@@ -1,7 +1,8 @@
-// What both replan caches (gain_cache.hpp, edge_cache.hpp) do when the map
-// changed: one pass over their entries, dropping (or otherwise updating)
-// each whose box (what the cached value read) meets a changed box. A hull
-// of the changed boxes rejects most entries with one test.
+// What a cache keyed by something other than a state id does when the map
+// changed (frontier_index.hpp's blocks): one pass over its entries, dropping
+// (or otherwise updating) each whose box (what the cached value read) meets
+// a changed box. A hull of the changed boxes rejects most entries with one
+// test.
 #pragma once
 
 #include <algorithm>

@@ -13,6 +13,7 @@
 #include "excov/planner/detail/bucket_queue.hpp"
 #include "excov/planner/exploration_planner.hpp"
 #include "excov/planner/goal_selection.hpp"
+#include "excov/planner/free_space.hpp"
 #include "excov/planner/lattice.hpp"
 #include "excov/planner/lattice_search.hpp"
 #include "excov/runtime/voxel_map.hpp"
@@ -227,27 +228,29 @@ TEST(Lattice, PathsReplayAndBackwardAndAStarAgreeWithDijkstra) {
   for (std::uint32_t i : fwd.settled_order()) EXPECT_LE(fwd.node(i).cost, 500u);
 }
 
-// A scratch tells its searches apart by a 16-bit stamp in each slot (in each
-// node, when a search runs on an edge cache's ids), and clears the stamps
-// when theirs wraps: across the wrap, what a search 65,536 searches earlier
-// left must not read as reached, and a full search must answer as in a
-// fresh scratch. Both ways of keeping nodes.
+// A scratch tells its searches apart by a 16-bit stamp in each node, and
+// clears the stamps when theirs wraps: across the wrap, what a search 65,536
+// searches earlier left must not read as reached, and a full search must
+// answer as in a fresh scratch. On the scratch's own index and on a shared
+// one (the planner's, with its edge cache).
 TEST(Lattice, ScratchReusedPastItsStampWrapForgetsEarlierSearches) {
   const auto& lat = fx().lattice;
   const KeyBox volume{{-6, -6, -1}, {6, 6, 2}};
   const VoxelMap m = random_map(1, {{-9, -9, -4}, {9, 9, 5}}, 1.0, 0.0);  // all free
-  for (const bool on_ids : {false, true}) {
-    SCOPED_TRACE(on_ids ? "nodes by the edge cache's ids" : "nodes by state");
-    excov::EdgeCache cache(lat);
-    const FreeSpace<VoxelMap> space{m, volume, lat, false, {}, on_ids ? &cache : nullptr};
+  for (const bool shared : {false, true}) {
+    SCOPED_TRACE(shared ? "on a shared index, through its edge cache" : "on the scratch's own index");
+    excov::StateIndex index(lat);
+    excov::EdgeCache cache(lat, index);
+    const FreeSpace<VoxelMap> space{m, volume, lat, false, {}, shared ? &cache : nullptr};
     const LatticeState a{{0, 0, 0}, YawBin(0)}, b{{2, 0, 0}, YawBin(3)};
     excov::SearchScratch sc, fresh;
     excov::dijkstra(space, a, excov::kUnreachable - 1, sc);
+    EXPECT_EQ(sc.index() == &index, shared);
     std::vector<LatticeState> reached;
     for (std::uint32_t i : sc.settled_order())
       if (sc.node(i).state != b) reached.push_back(sc.node(i).state);
     ASSERT_GT(reached.size(), 1000u);
-    EXPECT_EQ(cache.size(), on_ids ? sc.settled_order().size() : 0u);  // every settled state's moves are known
+    EXPECT_EQ(cache.size(), shared ? sc.settled_order().size() : 0u);  // every settled state's moves are known
     // Searches of b alone (cost bound 0), past the wrap of the stamp.
     std::size_t checked = 0;
     for (std::uint32_t k = 1; k <= 65536 + 8; ++k) {
@@ -272,20 +275,23 @@ TEST(Lattice, ScratchReusedPastItsStampWrapForgetsEarlierSearches) {
   }
 }
 
-// Given an edge cache, the forward searches run on its state ids (nodes by
-// id, successors from the cache). Against the same searches by state, over
-// maps that change between rounds (the cache invalidated as the planner
-// does, so its ids and their successors outlive the changes) with the MAV's
-// body exempt somewhere each round (states near it bypass the cached
-// answers, not the ids): the same settled states in the same order, costs,
-// parents and moves, and find() for every state of the volume, reached or
-// not. One scratch alternates between the two ways.
-TEST(Lattice, SearchesOnAnEdgeCachesIdsEqualSearchesByState) {
+// Searches on a shared StateIndex through its EdgeCache (the planner's
+// way: successors and predecessors from the index, usability from the
+// cache) against the same searches on a scratch's own index without a
+// cache, over maps that change between rounds (the cache invalidated as the
+// planner does, so its ids and their neighbours outlive the changes) with
+// the MAV's body exempt somewhere each round (states near it bypass the
+// cached answers, not the ids): the same settled states in the same order,
+// costs, parents and moves, and find() for every state of the volume,
+// reached or not; forward, backward, toward a second state, A*. One scratch
+// alternates between the two ways.
+TEST(Lattice, SearchesOnASharedIndexAndItsEdgeCacheEqualSearchesWithout) {
   const auto& lat = fx().lattice;
   const KeyBox area{{-12, -12, -4}, {12, 12, 4}}, volume{{-8, -8, -2}, {8, 8, 2}};
   VoxelMap m = random_map(11, area, 0.97, 0.02);
   (void)m.take_label_changes();
-  excov::EdgeCache cache(lat);
+  excov::StateIndex index(lat);
+  excov::EdgeCache cache(lat, index);
   excov::SearchScratch by_state, on_ids, mixed;
   std::mt19937 rng(21);
   auto coord = [&](int lo, int hi) { return lo + static_cast<int>(rng() % static_cast<unsigned>(hi - lo + 1)); };
@@ -332,17 +338,24 @@ TEST(Lattice, SearchesOnAnEdgeCachesIdsEqualSearchesByState) {
     excov::dijkstra(cached, a, bound, on_ids);
     same(by_state, on_ids, "dijkstra");
     excov::dijkstra(plain, a, bound, mixed);
-    same(by_state, mixed, "dijkstra by state, the mixed scratch");
+    same(by_state, mixed, "dijkstra on its own index, the mixed scratch");
     excov::dijkstra(cached, a, bound, mixed);
-    same(by_state, mixed, "dijkstra on ids, the mixed scratch");
+    same(by_state, mixed, "dijkstra on the shared index, the mixed scratch");
     settled += by_state.settled_order().size();
-    for (const std::uint32_t i : on_ids.settled_order()) numbered += cache.find_id(on_ids.node(i).state) == i;
+    for (const std::uint32_t i : on_ids.settled_order()) numbered += index.find(on_ids.node(i).state) == i && on_ids.node(i).id == i;
+    excov::backward(plain, a, bound, by_state);
+    excov::backward(cached, a, bound, on_ids);
+    same(by_state, on_ids, "backward");
     if (by_state.settled_order().size() > 1) {
+      excov::dijkstra(plain, a, bound, by_state);
       const LatticeState b = by_state.node(by_state.settled_order()[by_state.settled_order().size() / 2]).state;
       const std::uint64_t budget = by_state.cost(b) * 3 / 2;
       excov::dijkstra_toward(plain, a, b, budget, by_state);
       excov::dijkstra_toward(cached, a, b, budget, on_ids);
       same(by_state, on_ids, "dijkstra_toward");
+      excov::backward_toward(plain, b, a, budget, by_state);
+      excov::backward_toward(cached, b, a, budget, on_ids);
+      same(by_state, on_ids, "backward_toward");
       const std::uint64_t l = excov::astar(plain, a, b, by_state);
       EXPECT_EQ(excov::astar(cached, a, b, on_ids), l);
       EXPECT_EQ(on_ids.path(b), by_state.path(b));
@@ -356,7 +369,7 @@ TEST(Lattice, SearchesOnAnEdgeCachesIdsEqualSearchesByState) {
     cache.invalidate(m.take_label_changes());
   }
   EXPECT_GT(settled, 2000u) << "the searches go somewhere";
-  EXPECT_EQ(numbered, settled) << "the cached searches ran on the cache's ids";
+  EXPECT_EQ(numbered, settled) << "the cached searches ran on the shared index's ids";
 }
 
 // dijkstra_toward and backward_toward (the budget region's searches) against

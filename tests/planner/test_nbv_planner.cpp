@@ -103,7 +103,7 @@ std::uint32_t check_tree(const NbvPlanner& p, const VoxelMap& m, const NbvOption
     const auto gain = excov::information_gain(excov::GainView<VoxelMap>{m, o.volume}, fx().tables, n.state, qs);
     EXPECT_TRUE(gain);
     // A state looked from before gains nothing.
-    EXPECT_EQ(n.gain, p.looked_from().count(n.state) ? 0u : gain ? gain.value() : 0u);
+    EXPECT_EQ(n.gain, p.looked_from().contains(n.state) ? 0u : gain ? gain.value() : 0u);
     const double want = par.score + n.gain * std::exp(-o.lambda_per_s * static_cast<double>(n.cost_ms) / 1000.0);
     EXPECT_DOUBLE_EQ(n.score, want);
     if (n.score > tree[best].score) best = i;
