@@ -65,6 +65,9 @@ excov_table_test(test_queries runtime/test_queries.cpp)
 excov_table_test(test_concurrency runtime/test_concurrency.cpp)
 excov_runtime_test(test_voxel_map runtime/test_voxel_map.cpp)
 excov_table_test(test_lattice planner/test_lattice.cpp)
+excov_table_test(test_goal_selection planner/test_goal_selection.cpp)
+excov_table_test(test_exploration_planner planner/test_exploration_planner.cpp)
+excov_table_test(test_planners planner/test_planners.cpp)
 excov_runtime_test(test_orienteering planner/test_orienteering.cpp)
 if(TARGET excov::cbc)
   excov_runtime_test(test_cbc_orienteering planner/test_cbc_orienteering.cpp)
@@ -118,7 +121,7 @@ excov_test(test_roundtrip gen/test_roundtrip.cpp)
 # replayed with and without caches, the lazy goal choice against the
 # exhaustive one).
 set(EXCOV_LARGE_SWEEPS Queries.CoverageMatchesLiteralAlg2ExactlyAndZBufferClosely
-    GainCache.PlannerWithTheCacheChoosesExactlyAsWithout GainBound.LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries)
+    GainBound.LazySelectionWithItChoosesAsTheExhaustiveOneWithFewerQueries)
 list(JOIN EXCOV_LARGE_SWEEPS ":" EXCOV_LARGE_SWEEPS_FILTER)
 function(excov_sanitized_test name variant)
   add_executable(${name} ${ARGN})
@@ -140,7 +143,8 @@ endif()
 if(EXCOV_SANITIZE)
   # The runtime (queries, lattice, planner) under ASan + UBSan, and under TSan.
   excov_sanitized_test(test_runtime_asan asan
-                       runtime/test_queries.cpp runtime/test_concurrency.cpp planner/test_lattice.cpp planner/test_orienteering.cpp planner/test_coverage_path.cpp
+                       runtime/test_queries.cpp runtime/test_concurrency.cpp planner/test_lattice.cpp planner/test_goal_selection.cpp
+                       planner/test_exploration_planner.cpp planner/test_planners.cpp planner/test_orienteering.cpp planner/test_coverage_path.cpp
                        planner/test_nbv_planner.cpp planner/test_gain_cache.cpp planner/test_edge_cache.cpp planner/test_state_index.cpp
                        planner/test_gain_bound.cpp planner/test_gain_view.cpp planner/test_frontier_index.cpp runtime/test_voxel_map.cpp)
   excov_sanitized_test(test_concurrency_tsan tsan runtime/test_concurrency.cpp)
@@ -239,7 +243,8 @@ endfunction()
 excov_sim_test(test_bound sim/test_bound.cpp)
 excov_sim_test(test_agreement sim/test_agreement.cpp)
 excov_sim_test(test_visibility sim/test_visibility.cpp)
-excov_sim_test(test_explore sim/test_explore.cpp COST 100)
+excov_sim_test(test_explore sim/test_explore.cpp COST 60)
+excov_sim_test(test_planners_in_sim sim/test_planners_in_sim.cpp COST 150)
 
 # The HTML report in headless Chromium (tools/html_report_test.sh): the page
 # draws its 3D view offline with no error and its table equals results.csv.

@@ -116,8 +116,14 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hp
   DEPENDS ${EXCOV_REPORT_ASSET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/report/embed.cmake
   COMMENT "Embedding the report's page, style and scripts" VERBATIM)
 list(APPEND EXCOV_SIM_SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.hpp)
+# The commit a report names: `git describe` at build time (cmake/source_commit.cmake).
+add_custom_target(excov_source_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/excov/source_commit.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/source_commit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/excov/source_commit.hpp VERBATIM)
 add_library(excov_sim_lib STATIC ${EXCOV_SIM_SOURCES})
 target_include_directories(excov_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(excov_sim_lib excov_source_commit)
 target_link_libraries(excov_sim_lib PUBLIC excov_world_io excov::planner excov_gen_lib ${OpenCV_LIBS} excov::octomap PRIVATE CGAL::CGAL)
 # The coverage planner's MIP solver (--solver cbc), when CBC was found (runtime/).
 if(TARGET excov::cbc)
@@ -128,17 +134,11 @@ if(EXCOV_TESTS AND EXCOV_SANITIZE_TOOLS)
   add_library(excov_sim_lib_asan STATIC ${EXCOV_SIM_SOURCES} ${EXCOV_WORLD_IO_SOURCES})
   target_include_directories(excov_sim_lib_asan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/common
     PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  add_dependencies(excov_sim_lib_asan excov_source_commit)
   target_link_libraries(excov_sim_lib_asan PUBLIC excov::planner excov_gen_lib_asan ${OpenCV_LIBS} excov::octomap
     PRIVATE CGAL::CGAL)
 endif()
-# The commit a report names: `git describe` at build time (cmake/source_commit.cmake).
-add_custom_target(excov_source_commit
-  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/excov/source_commit.hpp
-          -P ${PROJECT_SOURCE_DIR}/cmake/source_commit.cmake
-  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/excov/source_commit.hpp VERBATIM)
 add_executable(excov-sim sim/main.cpp)
-add_dependencies(excov-sim excov_source_commit)
-target_include_directories(excov-sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(excov-sim PRIVATE excov_sim_lib CLI11::CLI11)
 target_compile_definitions(excov-sim PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

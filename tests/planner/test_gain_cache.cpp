@@ -154,68 +154,6 @@ TEST(GainCache, InvalidateDropsExactlyTheStatesWhoseFrustumCellsMeetTheRegion) {
   EXPECT_EQ(c.size(), all.size() - dropped);
 }
 
-TEST(GainCache, PlannerWithTheCacheChoosesExactlyAsWithout) {
-  const auto& lat = fx().lattice;
-  std::size_t all_cached = 0, all_plain = 0;
-  for (auto [rule, path] : {std::pair{excov::GoalRule::kUtility, excov::PathRule::kShortest},
-                            std::pair{excov::GoalRule::kNearest, excov::PathRule::kShortest},
-                            std::pair{excov::GoalRule::kUtility, excov::PathRule::kCoverage}})
-    {
-      const std::uint32_t seed = 1;
-      SCOPED_TRACE("rule " + std::to_string(static_cast<int>(rule)) + ", path " + std::to_string(static_cast<int>(path)));
-      const Corridor h;
-      excov::PlannerOptions po;
-      po.volume = kCorridorVolume;
-      po.goal.rule = rule;
-      po.path = path;
-      po.coverage.seed = seed;
-      po.coverage.samples = 12;
-      po.finish_samples = 0;
-      excov::PlannerOptions plain = po;
-      plain.cache_gains = false;
-      plain.cache_edges = false;
-      plain.bound_gains = false;
-      plain.cache_frontier = false;
-      excov::ExplorationPlanner cached(lat, po), uncached(lat, plain);
-      // Two maps built by the same scans: the planners write S into theirs.
-      excov::VoxelMap m1(fx().tables.voxel_size_um()), m2(fx().tables.voxel_size_um());
-      LatticeState s{{-28, 0, 0}, YawBin(0)};
-      for (const auto& b : lat.body())
-        for (auto* m : {&m1, &m2}) m->set_label(s.position + VoxelKey{b.dx, b.dy, b.dz}, excov::Label::kFree);
-      std::vector<std::uint8_t> hidden;
-      std::size_t steps = 0, queries_cached = 0, queries_plain = 0, lookups = 0;
-      for (; steps < 1000; ++steps) {
-        excov::test::scan(m1, h, s, hidden);
-        excov::test::scan(m2, h, s, hidden);
-        cached.observe(m1, s);
-        uncached.observe(m2, s);
-        const auto a = cached.next(std::as_const(m1), s), b = uncached.next(std::as_const(m2), s);
-        ASSERT_EQ(a, b) << "step " << steps;
-        ASSERT_EQ(cached.goal(), uncached.goal()) << "step " << steps;
-        ASSERT_EQ(cached.replans(), uncached.replans()) << "step " << steps;
-        const auto& c = cached.last_choice();
-        if (c.gain_queries + c.gain_lookups + c.gain_skipped != uncached.last_choice().gain_queries)
-          FAIL() << "the two searches evaluated different candidates at step " << steps;
-        if (!a) break;
-        s = lat.apply(s, *a);
-      }
-      queries_cached = cached.gain_queries_total();
-      queries_plain = uncached.gain_queries_total();
-      lookups = cached.gain_lookups_total();
-      const std::size_t skipped = cached.gain_skipped_total();
-      std::printf("%zu steps, %zu replans: I(s) evaluated %zu times with the caches and the bound (%zu looked up, %zu "
-                  "ruled out by the bound), %zu without\n",
-                  steps, cached.replans(), queries_cached, lookups, skipped, queries_plain);
-      EXPECT_LT(steps, 1000u) << "the loop ends by itself";
-      EXPECT_EQ(queries_cached + lookups + skipped, queries_plain);
-      all_cached += queries_cached;
-      all_plain += queries_plain;
-    }
-  // The savings are the office's (docs/benchmarks.md); this world is a few
-  // map blocks long, so most scans change every block a candidate reads.
-  EXPECT_LT(all_cached, all_plain);
-}
-
 // Where voxels opened, the cache drops exactly the entries whose frustum
 // holds one of them (V_psi or an occluder, from the records), and keeps
 // every other entry that may read the changed region as an upper bound.

@@ -170,7 +170,7 @@ TEST(NbvPlanner, TreeIsUsablePrimitivesScoresRecomputeAndTheMoveIsTheBestBranchs
     if (p.tree().size() - 1 > o.tree_nodes) ++grew_past_horizon;
     if (!best) {
       EXPECT_FALSE(move);
-      EXPECT_FALSE(p.stop_reason().empty());
+      EXPECT_FALSE(p.stop().text.empty());
       continue;
     }
     ASSERT_TRUE(move);
@@ -264,7 +264,7 @@ TEST(NbvPlanner, StopsWhenEverythingReachableIsKnown) {
   EXPECT_TRUE(p.exhausted());
   EXPECT_GT(p.tree().size(), 16u);  // it did reach states: turns in place at least
   for (const auto& n : p.tree()) EXPECT_EQ(n.gain, 0u);
-  EXPECT_NE(p.stop_reason().find("every state it could reach"), std::string::npos) << p.stop_reason();
+  EXPECT_NE(p.stop().text.find("every state it could reach"), std::string::npos) << p.stop().text;
   EXPECT_TRUE(p.branch().empty());
   // The same with a smaller cut-off: it stops at the largest tree.
   o.tree_nodes = 10;
@@ -273,7 +273,7 @@ TEST(NbvPlanner, StopsWhenEverythingReachableIsKnown) {
   EXPECT_FALSE(small.next(m, a));
   EXPECT_EQ(small.tree().size(), 31u);
   EXPECT_FALSE(small.exhausted());
-  EXPECT_NE(small.stop_reason().find("max_tree_nodes"), std::string::npos) << small.stop_reason();
+  EXPECT_NE(small.stop().text.find("max_tree_nodes"), std::string::npos) << small.stop().text;
 }
 
 TEST(NbvPlanner, ExplorationLoopMakesProgressWithUsableMovesOnlyAndEndsByItself) {
@@ -328,7 +328,7 @@ TEST(NbvPlanner, ExplorationLoopMakesProgressWithUsableMovesOnlyAndEndsByItself)
     const double second = static_cast<double>(known_free(1)) / static_cast<double>(truth_free_second);
     std::printf("seed %u: %zu steps, %zu positions, %.1f %% of the free volume known (first scan %.1f %%, second hall %.1f %%), %s\n",
                 seed, steps, visited.size(), 100 * share, 100 * first_share, 100 * second,
-                steps < 600 ? p.stop_reason().c_str() : "(step limit)");
+                steps < 600 ? p.stop().text.c_str() : "(step limit)");
     // Measured: 100 % of both for seeds 2 and 3; seed 1 ends at 99.2 % and
     // 98.4 % of the second hall (voxels behind its pillars that no state
     // the tree reaches sees). I(s) counts unknown space inside the volume
@@ -339,7 +339,7 @@ TEST(NbvPlanner, ExplorationLoopMakesProgressWithUsableMovesOnlyAndEndsByItself)
     EXPECT_GT(visited.size(), 1u);
     if (steps < 600) {
       ++stopped;
-      EXPECT_NE(p.stop_reason().find("gain above 0"), std::string::npos);
+      EXPECT_NE(p.stop().text.find("gain above 0"), std::string::npos);
     }
   }
   EXPECT_EQ(stopped, 3u);  // each exploration ended by itself
@@ -372,52 +372,6 @@ TEST(NbvPlanner, AStateLookedFromGainsNothingSoTheMavDoesNotTurnBackToIt) {
   EXPECT_LT(steps, 2000u) << "no end by itself";
   EXPECT_EQ(p.looked_from().size(), looked.size());
   EXPECT_LE(looked.size(), 5u * 5u * 16u);
-  std::printf("%zu steps, %zu states looked from: %s\n", steps, looked.size(), p.stop_reason().c_str());
+  std::printf("%zu steps, %zu states looked from: %s\n", steps, looked.size(), p.stop().text.c_str());
 }
 
-TEST(NbvPlanner, CachesChangeNoTreeAndNoMove) {
-  // Two planners fly the same exploration, one with the caches (I(s), edge
-  // usability) and one without: every tree and every move must be the
-  // same, while the cached one queries I(s) less.
-  const auto& lat = fx().lattice;
-  std::size_t with = 0, without = 0, lookups = 0;
-  for (std::uint32_t seed = 1; seed <= 2; ++seed) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    const Halls h(seed);
-    NbvOptions o;
-    o.volume = kVolume;
-    o.seed = seed;
-    NbvOptions plain = o;
-    plain.caches = false;
-    NbvPlanner cached(lat, o), uncached(lat, plain);
-    VoxelMap m1(fx().tables.voxel_size_um()), m2(fx().tables.voxel_size_um());
-    LatticeState s{{-5, 0, 0}, YawBin(0)};
-    for (const auto& b : lat.body())
-      for (auto* m : {&m1, &m2}) m->set_label(s.position + VoxelKey{b.dx, b.dy, b.dz}, Label::kFree);
-    std::vector<std::uint8_t> hidden;
-    std::size_t steps = 0;
-    for (; steps < 600; ++steps) {
-      scan(m1, h, s, hidden);
-      scan(m2, h, s, hidden);
-      cached.observe(m1, s);
-      uncached.observe(m2, s);
-      const auto a = cached.next(std::as_const(m1), s), b = uncached.next(std::as_const(m2), s);
-      ASSERT_EQ(a, b) << "step " << steps;
-      ASSERT_EQ(cached.tree().size(), uncached.tree().size()) << "step " << steps;
-      for (std::size_t i = 0; i < cached.tree().size(); ++i) {
-        ASSERT_EQ(cached.tree()[i].state, uncached.tree()[i].state) << "step " << steps << " node " << i;
-        ASSERT_EQ(cached.tree()[i].gain, uncached.tree()[i].gain) << "step " << steps << " node " << i;
-      }
-      if (!a) break;
-      s = lat.apply(s, *a);
-    }
-    EXPECT_LT(steps, 600u);
-    EXPECT_EQ(cached.gain_queries_total() + cached.gain_lookups_total(), uncached.gain_queries_total());
-    EXPECT_EQ(uncached.gain_lookups_total(), 0u);
-    with += cached.gain_queries_total();
-    without += uncached.gain_queries_total();
-    lookups += cached.gain_lookups_total();
-  }
-  std::printf("I(s) queried %zu times with the caches (%zu looked up), %zu without\n", with, lookups, without);
-  EXPECT_LT(with, without);
-}

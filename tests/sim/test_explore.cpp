@@ -1,8 +1,7 @@
-// A world without walls around it keeps every pilot inside its box, and
-// the planner's run ends by itself with zero collisions inside the upper
-// bound. (Whole explorations of the two rooms by every planner, through the
-// door, with coverage beating frontier, are the experiment_table test:
-// tests/tools/table_test.sh.)
+// The run loop: a world without walls around it keeps the scripted random
+// walk inside its box, and the safety step limit scales with the flight
+// volume. (Whole explorations by every planner, of the two rooms and of
+// that world, are the planner harness: test_planners_in_sim.cpp.)
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -17,7 +16,8 @@
 #include "excov/planner/lattice.hpp"
 #include "pilot.hpp"
 #include "pilot_run.hpp"
-#include "support/built_tables.hpp"
+#include "support/pillars_world.hpp"
+#include "support/reference_lattice.hpp"
 #include "support/reference_config.hpp"
 
 using excov::VoxelKey;
@@ -25,45 +25,13 @@ using excov::sim::WorldGrid;
 
 namespace {
 
-struct Fixture {
-  const excov::test::BuiltTables& built = excov::test::reference_tables();
-  const excov::gen::Config& config = built.config;
-  excov::Lattice lattice{built.tables};
-};
-Fixture& fx() {
-  static Fixture f;
-  return f;
-}
-
-// One bound cache per test binary: the runs of one world share its bound.
-std::string bound_cache(const std::string& world) {
-  return (std::filesystem::temp_directory_path() / ("excov-test-explore-" + std::to_string(::getpid()) + "-" + world + ".bound")).string();
-}
-
-excov::sim::RunReport explore(const WorldGrid& w, const std::string& planner, std::size_t max_steps, excov::PlannerOptions po = {}) {
-  const excov::sim::TruthLattice truth(w, fx().lattice);
-  po.volume = truth.volume();
-  po.goal.rule = planner == "frontier" ? excov::GoalRule::kNearest : excov::GoalRule::kUtility;
-  po.path = planner == "coverage" ? excov::PathRule::kCoverage : excov::PathRule::kShortest;
-  excov::sim::PlannerPilot pilot(planner, fx().lattice, po);
-  excov::sim::RunOptions o;
-  o.steps = max_steps;
-  o.bound = true;
-  o.bound_cache = bound_cache(w.name);
-  return excov::sim::run_pilot(truth, fx().config, o, pilot);
-}
+excov::test::ReferenceLattice& fx() { return excov::test::reference_lattice(); }
+using excov::test::bound_cache;
 
 }  // namespace
 
-TEST(Explore, NoWallsAroundTheWorldNoFlightOutOfItsBox) {
-  // Free-standing pillars on a floor, nothing around them: the box of the
-  // world is the flight volume, for the random walk, the planner and the bound.
-  WorldGrid w(100000, {0, 0, 0}, 32, 24, 14);
-  w.fill({0, 0, 0}, {31, 23, 0});
-  for (int x = 10; x < 32; x += 12)
-    for (int y = 8; y < 24; y += 12) w.fill({x, y, 1}, {x + 2, y + 2, 13});
-  w.start = {5, 5, 10};
-  w.name = "pillars";
+TEST(Explore, TheRandomWalkNeverLeavesTheBoxOfAWorldWithoutWalls) {
+  const WorldGrid w = excov::test::pillars_world();
   excov::sim::RunOptions o;
   o.steps = 200;
   o.bound_cache = bound_cache(w.name);
@@ -72,15 +40,6 @@ TEST(Explore, NoWallsAroundTheWorldNoFlightOutOfItsBox) {
   for (const auto& s : walk.steps) EXPECT_TRUE(w.inside(s.position)) << s.position.x << "," << s.position.y << "," << s.position.z;
   EXPECT_EQ(walk.observed_outside_bound, 0u);
   EXPECT_EQ(walk.collisions, 0u);
-  // The frontier planner: the flight volume is what is tested here, and its
-  // replans are the cheapest (docs/benchmarks.md: 54 ms against gain's 0.7 s).
-  const auto rep = explore(w, "frontier", 1500);
-  std::printf("pillars: %zu states, %zu replans: %s\n", rep.steps.size(), rep.replans, rep.stop_reason.c_str());
-  for (const auto& s : rep.steps) EXPECT_TRUE(w.inside(s.position));
-  EXPECT_EQ(rep.observed_outside_bound, 0u);
-  EXPECT_EQ(rep.collisions, 0u);
-  EXPECT_LT(rep.steps.size(), 1501u) << rep.stop_reason;  // it stopped by itself
-  EXPECT_EQ(rep.stop_reason.rfind("step limit", 0), std::string::npos) << rep.stop_reason;
   std::filesystem::remove(bound_cache(w.name));
 }
 

@@ -1,5 +1,5 @@
 // The queries see what the camera sees, at the two places the format-1
-// tables did not (issue 9), built by hand with the shipped configs:
+// tables did not (before format 2.0), built by hand with the shipped configs:
 //  - a wall nearer than the near plane hides everything behind it (I, C, the
 //    metric and the depth camera agree: nothing is measured, nothing counts);
 //  - a voxel whose centre lies just outside the image but whose cube reaches

@@ -130,7 +130,7 @@ if [ -n "$SIM" ]; then
   "$SIM" run "${R[@]}" --steps 1 --bound-cache "$T/bad.bound" --out "$T/run2" 2> "$T/err"; check "damaged bound cache rejected" 4 $?
   contains "bound error names the file" "$T/err" "bad.bound: not a valid bound file"
   "$SIM" explore --help > "$T/out" 2>&1; check "excov-sim explore --help" 0 $?
-  contains "explore names its planners" "$T/out" "coverage (best U1 goal, coverage path: the paper's algorithm)"
+  contains "explore names its planners" "$T/out" "coverage (best U1 goal, coverage path: the paper's algorithm"
   "$SIM" explore "${R[@]}" --world two-rooms --planner frontier --steps 2 --no-bound --out "$T/w2" > "$T/w2.out" 2> "$T/err"; check "explore --world two-rooms, as table takes it" 0 $?
   grep -q '"world":"two-rooms"' "$T/w2/report.json"; check "explore --world: the two rooms flown" 0 $?
   "$SIM" explore "${R[@]}" --steps 6 --no-bound --save-instances "$T/inst" --out "$T/cov" > "$T/out" 2> "$T/err"; check "explore --planner coverage (6 moves)" 0 $?

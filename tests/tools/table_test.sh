@@ -1,29 +1,31 @@
 #!/usr/bin/env bash
-# The experiment in small (issue 11): `excov-sim table` on the two rooms,
-# two runs of each planner, from a reference table. Checks what the
-# experiment must show on any world: every run ends by itself (no step
-# limit), zero collisions, no face observed outside the upper bound, every
-# planner flew through the door into the east room beyond the camera's
-# reach from the west (x > 6 m), the coverage planner observes more faces
-# than frontier in every run, frontier and gain (no random numbers, exact
-# depth) are flown once instead of once per seed, results.csv has a row per planner with the
+# The experiment in small: `excov-sim table` on the two rooms, frontier and
+# coverage, two seeds, from a reference table. Checks what the experiment
+# must show on any world: every run ends by itself (no step limit), zero
+# collisions, no face observed outside the upper bound, both planners flew
+# through the door into the east room beyond the camera's reach from the
+# west (x > 6 m), the coverage planner observes more faces than frontier in
+# every run, frontier (no random numbers, exact depth) is flown once
+# instead of once per seed, results.csv has a row per planner with the
 # figures of the runs' run.csv, the report and pictures exist; then the
 # table is resumed (every run kept, the same results.csv), refused with
-# other settings, and one deleted run is run again. The report is then checked in headless Chromium by
-# html_report_test.sh when that is available.
+# other settings, and one deleted run is run again; then written again
+# with three.js hidden. The report is checked in headless Chromium by
+# html_report_test.sh when that is available. (Every planner's whole
+# exploration is the planner harness, tests/sim/test_planners_in_sim.cpp.)
 # Usage: table_test.sh EXCOV_SIM REFERENCE_TABLE OUT_DIR [HTML_TEST FIXTURE THREE_DIR]
 set -u
 SIM=$1 REF=$2 OUT=$3
 shift 3
 source "$(dirname "$0")/checks.sh"
 rm -rf "$OUT"
-P=frontier,gain,coverage,nbv
+P=frontier,coverage
 "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > "$OUT.stdout" 2> "$OUT.stderr"
 check "excov-sim table exit" 0 $?
 cat "$OUT.stderr"
-for p in frontier gain coverage nbv; do
+for p in frontier coverage; do
   seeds="1 2"
-  case $p in frontier|gain) seeds=1 ;; esac
+  case $p in frontier) seeds=1 ;; esac
   [ ! -e "$OUT/runs/$p-2" ] || [ "$seeds" != 1 ]; check "$p: flown once when no seed changes its run" 0 $?
   for s in $seeds; do
     d="$OUT/runs/$p-$s"
@@ -34,15 +36,6 @@ for p in frontier gain coverage nbv; do
     check "$p-$s: observed faces outside the bound" 0 "$(grep -o '"observed_outside_bound":[0-9]*' "$d/report.json" | cut -d: -f2)"
     far=$(col "$d/steps.csv" x | awk '$1 > 60 { n++ } END { print n + 0 }')
     if [ "$far" -gt 0 ]; then echo "ok: $p-$s reached the east room"
-    elif [ "$p" = nbv ] || [ "$p" = gain ]; then
-      # nbv and gain may know the east room from the west one, through the
-      # door, and stop without flying there: exploration is their only aim
-      # (docs/runtime.md, "nbv"; the paper's stop rule for gain). Each must
-      # then say it saw nothing more to explore.
-      case "$p:$row" in
-        nbv:'no branch of the tree'*) echo "ok: $p-$s stopped in the west room: its tree saw nothing more" ;;
-        gain:'no reachable candidate goal has I(s) > 0') echo "ok: $p-$s stopped in the west room: no candidate has I(s) > 0" ;;
-        *) echo "FAIL: $p-$s never reached x > 6 m and gave no exploration stop reason"; fails=$((fails + 1)) ;; esac
     else echo "FAIL: $p-$s never reached x > 6 m"; fails=$((fails + 1)); fi
   done
 done
@@ -52,9 +45,9 @@ for s in 1 2; do
   if [ -n "$c" ] && [ -n "$f" ] && [ "$c" -gt "$f" ]; then echo "ok: seed $s: coverage observed $c faces, frontier $f"
   else echo "FAIL: seed $s: coverage observed $c faces, frontier $f"; fails=$((fails + 1)); fi
 done
-check "results.csv rows" 5 "$(wc -l < "$OUT/results.csv")"
-check "results.csv runs per planner" "frontier 1 gain 1 coverage 2 nbv 2" "$(paste -d' ' <(col "$OUT/results.csv" planner) <(col "$OUT/results.csv" runs) | tr '\n' ' ' | sed 's/ $//')"
-grep -q "frontier and gain, which draw no random numbers, give the same run for every seed: they are flown once, with seed 1" "$OUT/results.md"; check "results.md says which planners were flown once" 0 $?
+check "results.csv rows" 3 "$(wc -l < "$OUT/results.csv")"
+check "results.csv runs per planner" "frontier 1 coverage 2" "$(paste -d' ' <(col "$OUT/results.csv" planner) <(col "$OUT/results.csv" runs) | tr '\n' ' ' | sed 's/ $//')"
+grep -q "frontier, which draws no random numbers, gives the same run for every seed: it is flown once, with seed 1" "$OUT/results.md"; check "results.md says which planners were flown once" 0 $?
 # The table's observed-faces mean for coverage equals the runs' own figures.
 want=$(for f in "$OUT"/runs/coverage-*/run.csv; do paste -d' ' <(col "$f" observed_in_bound) <(col "$f" observable_faces); done |
   awk '{ s += 100 * $1 / $2; n++ } END { printf "%.1f", s / n }')
@@ -68,7 +61,7 @@ cp "$OUT/results.csv" "$OUT.first.csv"
 # Resumed: every run kept, nothing run again, the same figures.
 "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > /dev/null 2> "$OUT.stderr2"
 check "resumed table exit" 0 $?
-grep -q "kept 6 finished runs" "$OUT.stderr2"; check "resume keeps all 6 runs" 0 $?
+grep -q "kept 3 finished runs" "$OUT.stderr2"; check "resume keeps all 3 runs" 0 $?
 # The figures of the runs, not their times (which vary).
 figures() { for c in planner runs path_m_mean path_m_std exposed_pct_mean exposed_pct_std observable_pct_mean observable_pct_std \
                      known_free_pct_mean known_free_pct_std collisions replans_mean; do col "$1" "$c"; done; }
@@ -81,13 +74,13 @@ grep -q "table-settings.txt): they had 'depth: exact, pixel step 1', this table 
 check "the refusal names the file and the setting that differs" 0 $?
 cmp -s "$OUT/results.csv" "$OUT.first.csv"; check "a refused table leaves results.csv alone" 0 $?
 # A run deleted, one left half-written: only that one runs again.
-rm -rf "$OUT/runs/nbv-2"
-mkdir -p "$OUT/runs/nbv-2.partial" && echo junk > "$OUT/runs/nbv-2.partial/run.csv"
+rm -rf "$OUT/runs/coverage-2"
+mkdir -p "$OUT/runs/coverage-2.partial" && echo junk > "$OUT/runs/coverage-2.partial/run.csv"
 "$SIM" table --world two-rooms --table "$REF" --planners $P --runs 2 --jobs 2 --out "$OUT" > /dev/null 2> "$OUT.stderr3"
 check "table after a deleted run exit" 0 $?
-grep -q "kept 5 finished runs" "$OUT.stderr3"; check "only the deleted run runs again" 0 $?
-[ ! -e "$OUT/runs/nbv-2.partial" ] && [ -f "$OUT/runs/nbv-2/run.csv" ]; check "the partial run was replaced" 0 $?
-same_figures; check "the rerun gives the same figures in results.csv (nbv is deterministic per seed)" 0 $?
+grep -q "kept 2 finished runs" "$OUT.stderr3"; check "only the deleted run runs again" 0 $?
+[ ! -e "$OUT/runs/coverage-2.partial" ] && [ -f "$OUT/runs/coverage-2/run.csv" ]; check "the partial run was replaced" 0 $?
+same_figures; check "the rerun gives the same figures in results.csv (coverage is deterministic per seed)" 0 $?
 # Without three.js (hidden here): the table still writes its results,
 # pictures and a page without the 3D view that says why, warns once, and
 # exits 0 (a copy of the finished table: only the report is rewritten).

@@ -3,7 +3,7 @@
 // all in the same run. Figures go to docs/benchmarks.md.
 //
 //   ./build/tools/bench_queries [--benchmark_repetitions=5 ...]
-// The reference table is generated into a temporary file on start (~4 s).
+// The reference table is generated into a temporary file on start.
 #include <benchmark/benchmark.h>
 #include <sys/mman.h>
 #include <unistd.h>

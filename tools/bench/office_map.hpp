@@ -1,5 +1,5 @@
-// A procedural, half-explored office for benchmarks (until the simulator's
-// worlds exist): 20 x 15 x 3 m of 0.1 m voxels with outer walls, floor and
+// A procedural, half-explored office for the query benchmarks (a map alone,
+// without the simulator): 20 x 15 x 3 m of 0.1 m voxels with outer walls, floor and
 // ceiling, a corridor wall with doors, rooms, desks and pillars; the west
 // half (x < 10 m) is mapped (free/occupied as in the ground truth, 30% of its
 // occupied faces already observed), the east half unknown.

@@ -126,9 +126,9 @@ std::size_t BeamIntegrator::integrate_reference(VoxelMap& map, const DepthImage&
 //  - marks are bits OR-ed in (1 free, 2 occupied: occupied wins, as in the
 //    reference), with no "first touch" branch: the touched cells are found
 //    afterwards by one scan of the cube, 8 bytes at a time.
-// Tried and dropped (bench_mapping): branch-free axis steps, alone (2x
-// slower: one long dependency chain per beam) and with four beams
-// interleaved (1.6x slower); the branchy step is well predicted because
+// Tried and dropped (bench_mapping, docs/benchmarks.md): branch-free axis
+// steps, alone (one long dependency chain per beam) and with four beams
+// interleaved, were slower; the branchy step is well predicted because
 // neighbouring beams step alike.
 std::size_t BeamIntegrator::integrate(VoxelMap& map, const DepthImage& img, const CameraPose& pose, unsigned threads) {
   const MarkCube cube(map, pose, model_);

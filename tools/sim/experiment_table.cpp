@@ -1,5 +1,4 @@
 #include "experiment_table.hpp"
-#include "tool_errors.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -19,15 +18,24 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "coverage_metric.hpp"
+#include "excov/planner/planner_registry.hpp"
+#include "excov/source_commit.hpp"
+#include "html_report.hpp"
 #include "line_plot.hpp"
+#include "observable_bound.hpp"
+#include "progress.hpp"
+#include "provenance.hpp"
 #include "report_file.hpp"
+#include "tool_errors.hpp"
 
 namespace excov::sim {
 
 namespace fs = std::filesystem;
 
 bool seed_changes_run(const std::string& planner, bool depth_noise) {
-  return depth_noise || (planner != "frontier" && planner != "gain");
+  const PlannerInfo* p = find_planner(planner);
+  return depth_noise || !p || p->draws_random;  // the random walk, or a planner that draws random numbers
 }
 
 std::vector<TableJob> table_jobs(const TableSpec& spec) {
@@ -404,6 +412,174 @@ std::string results_markdown(const ResultsTable& t, const std::vector<PlannerRes
   o << "\n## Pictures\n\n";
   for (const auto& [file, caption] : pictures) o << "![" << file << "](" << file << ")\n\n" << caption << "\n\n";
   return o.str();
+}
+
+namespace {
+
+// "a, b and c"-style lists for messages: the items with `sep` between.
+std::string join(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (const auto& x : items) out += (out.empty() ? "" : sep) + x;
+  return out;
+}
+
+// "- a\n- b `c`" to "<ul><li>a</li><li>b <code>c</code></li></ul>", escaped.
+std::string markdown_list_to_html(const std::string& md) {
+  std::string out = "<ul>";
+  bool code = false;
+  std::istringstream in(md);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("- ", 0) != 0) continue;
+    out += "<li>";
+    for (char c : line.substr(2)) {
+      if (c == '`') out += (code = !code) ? "<code>" : "</code>";
+      else if (c == '<') out += "&lt;";
+      else if (c == '>') out += "&gt;";
+      else if (c == '&') out += "&amp;";
+      else out += c;
+    }
+    if (code) out += "</code>", code = false;
+    out += "</li>";
+  }
+  return out + "</ul>";
+}
+
+std::string hex16(std::uint64_t v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
+// The lines of table-settings.txt: what the runs depend on (not the jobs or
+// threads, which change only the times).
+std::string settings_text(const TableSpec& spec, const TableSettings& t, const WorldGrid& w, const KeyBox& v, const gen::Config& c) {
+  const auto& p = t.planner;
+  std::ostringstream k;
+  k << "world: " << w.name << " " << hex16(w.fingerprint()) << ", start voxel " << w.start.x << " " << w.start.y << " " << w.start.z
+    << "\nflight volume: " << v.min.x << " " << v.min.y << " " << v.min.z << " to " << v.max.x << " " << v.max.y << " " << v.max.z
+    << "\nconfig signature: " << hex16(gen::config_signature(c)) << "\ndepth: " << (t.noise ? "noisy" : "exact") << ", pixel step "
+    << t.depth_step << "\nfirst seed: " << spec.first_seed << "\nstep limit: "
+    << (t.step_limit ? std::to_string(t.step_limit) : std::string("the safety limit")) << "\nupper bound: " << (t.bound ? "yes" : "no")
+    << "\nplanner: lambda " << p.goal.lambda_per_s << ", min_gain " << p.goal.min_gain << ", replan fraction " << p.replan_gain_fraction
+    << ", kappa " << p.coverage.kappa << ", samples " << p.coverage.samples << ", solver " << t.solver << " (time limit "
+    << t.time_limit_s << " s), finish " << p.finish_samples << " / " << p.finish_min_faces << ", far goals "
+    << (p.far_goals ? "on" : "off") << " / " << p.far_min_gain << "\ncommit: " << EXCOV_SOURCE_COMMIT << "\n";
+  return k.str();
+}
+
+// results.md's list of what the table is: world, config, seeds, commit,
+// command, the metric's definition.
+std::string about_text(const TableSpec& spec, const TableSettings& t, const WorldGrid& w, const gen::Config& c) {
+  std::ostringstream about;
+  about << "- World: " << w.name << " (fingerprint " << hex16(w.fingerprint()) << "), start voxel (" << w.start.x << ", " << w.start.y
+        << ", " << w.start.z << ")\n"
+        << "- Config: " << t.config_path << " (signature " << hex16(gen::config_signature(c)) << ")\n"
+        << "- Seeds: " << spec.first_seed << " to " << spec.first_seed + spec.runs - 1
+        << (t.noise ? "; Kinect-like depth noise on" : "; exact depth")
+        << (t.depth_step > 1 ? ", measured at one pixel in " + std::to_string(t.depth_step) + " x " + std::to_string(t.depth_step) +
+                                   " (--depth-step " + std::to_string(t.depth_step) + ")"
+                             : std::string())
+        << (spec.seedless.empty() || spec.runs == 1
+                ? std::string()
+                : ", so " + join(spec.seedless, " and ") +
+                      (spec.seedless.size() == 1 ? ", which draws no random numbers, gives the same run for every seed: it is"
+                                                 : ", which draw no random numbers, give the same run for every seed: they are") +
+                      " flown once, with seed " + std::to_string(spec.first_seed))
+        << "\n"
+        << "- Commit: " << EXCOV_SOURCE_COMMIT << "\n"
+        << "- Command: `" << t.command_line << "`\n"
+        << "- Metric: the simulator's independent renderer (tools/sim/coverage_metric.hpp), never the planner's bookkeeping. "
+           "Exposed faces: faces of occupied truth voxels whose neighbour is free and connected to the start. A face is "
+           "observed from a flown pose when it is within the coverage range and beyond the near plane, faces the camera "
+           "under the config's maximum viewing angle, projects onto at least the config's minimum pixel area, and is not "
+           "hidden by nearer truth geometry in at least one of those pixels. Observable faces: the exposed faces some "
+           "reachable lattice state in the flight volume observes (the upper bound).\n"
+        << "- nbv is our re-implementation of the idea of NBVP (Bircher et al. 2016) on our lattice and queries, not its code.";
+  return about.str();
+}
+
+}  // namespace
+
+std::string run_experiment(const TableSpec& spec, const TableSettings& settings, const TruthLattice& lattice,
+                           const gen::Config& config, unsigned threads, const std::string& bound_cache, bool quiet,
+                           const std::function<int(const TableJob&, const std::string&)>& run_one, std::size_t& collisions) {
+  const WorldGrid& world = lattice.truth();
+  fs::create_directories(spec.out_dir);
+  check_table_settings(spec, settings_text(spec, settings, world, lattice.volume(), config));
+  fs::create_directories(spec.out_dir + "/runs");
+  // One metric for the bound and the report's faces (its exposed faces are
+  // the truth's; the runs' observations come from their own files).
+  const CoverageMetric metric(world, config);
+  if (settings.bound) {  // once, on every thread, before the runs share it
+    tools::ProgressReporter reporter("excov-sim: upper bound", !quiet);
+    (void)observable_bound(lattice, config, metric, threads, bound_cache, [&](std::size_t done, std::size_t total) {
+      const std::string what = std::to_string(done) + " / " + std::to_string(total) + " lattice states rendered";
+      if (done == total) reporter.done(what);
+      else reporter.report(total ? static_cast<double>(done) / static_cast<double>(total) : -1, what);
+    });
+  }
+  const std::size_t total = table_jobs(spec).size();
+  if (!quiet) {
+    std::cerr << "excov-sim: table of " << world.name << ": " << total << (total == 1 ? " run" : " runs") << " (" << spec.runs
+              << " per planner";
+    if (!spec.seedless.empty() && spec.runs > 1) std::cerr << "; one of " << join(spec.seedless, ", ") << ", which no seed changes";
+    std::cerr << "), " << spec.jobs << " at once, into " << spec.out_dir << "\n";
+  }
+  auto done = [&](const TableJob& job, std::size_t finished, std::size_t all) {
+    if (quiet) return;
+    const std::string f = job_dir(spec, job) + "/run.csv";
+    const auto r = parse_run_csv(read_text_file(f), f);
+    std::fprintf(stderr, "excov-sim: [%zu/%zu] %s: %zu states, %.1f m, %.1f %% of exposed faces", finished, all, job.name().c_str(),
+                 r.states, r.path_m, r.observed_percent());
+    if (r.observable_faces) std::fprintf(stderr, ", %.1f %% of observable", r.observed_of_observable_percent());
+    std::fprintf(stderr, ", %zu collisions, %.0f s (%s)\n", r.collisions, r.run_s, r.stop_reason.c_str());
+  };
+  tools::ProgressReporter reporter("excov-sim: table", !quiet && !::isatty(2));  // a terminal sees each run end
+  const std::size_t kept = run_table_jobs(spec, run_one, done, [&](std::size_t finished, std::size_t all, std::size_t running) {
+    reporter.report(all ? static_cast<double>(finished) / static_cast<double>(all) : -1,
+                    std::to_string(finished) + " of " + std::to_string(all) + " runs finished, " + std::to_string(running) + " running");
+  });
+  if (kept && !quiet) std::cerr << "excov-sim: kept " << kept << (kept == 1 ? " finished run" : " finished runs") << " from before\n";
+  const auto results = read_table_results(spec);
+  const auto table = results_table(results);
+  const std::string csv = to_csv(table);
+  tools::write_file(spec.out_dir + "/results.csv", csv);
+  const auto pictures = write_table_pictures(spec, results);
+  const std::string about = about_text(spec, settings, world, config);
+  const auto display = results_display(table);
+  tools::write_file(spec.out_dir + "/results.md", results_markdown(display, results, about, pictures));
+  // index.html: the table, the pictures, and a 3D view of the world with
+  // each planner's first path and the faces coverage's first run observed.
+  HtmlReport html;
+  html.title = "excov: exploration and coverage on " + world.name;
+  html.table = {display.header, display.rows};
+  for (const auto& [file, caption] : pictures) html.pictures.push_back({spec.out_dir + "/" + file, caption});
+  html.scene = scene_faces(metric, world.voxel_size());
+  const std::string shown =
+      std::find(spec.planners.begin(), spec.planners.end(), "coverage") != spec.planners.end() ? "coverage" : spec.planners.front();
+  const auto seen = read_observed_faces(job_dir(spec, {shown, spec.first_seed}) + "/observed-faces.bin");
+  for (std::size_t i = 0; i < html.scene.faces.size(); ++i)
+    html.scene.observed[i] = std::binary_search(seen.begin(), seen.end(), CoverageMetric::key(html.scene.faces[i]));
+  const double s = world.voxel_size();
+  for (const auto& p : spec.planners) {
+    const TableJob job{p, spec.first_seed};
+    ScenePath path{job.name(), {}};
+    for (const auto& k : read_steps_positions(job_dir(spec, job) + "/steps.csv"))
+      path.points.push_back({(k.x + 0.5) * s, (k.y + 0.5) * s, (k.z + 0.5) * s});
+    html.scene.paths.push_back(std::move(path));
+  }
+  html.notes_html = "<p>Faces in the 3D view: observed (green) and not (red) by " + shown + "'s run with seed " +
+                    std::to_string(spec.first_seed) + ".</p>" + markdown_list_to_html(about);
+  if (const auto written = write_html_report(spec.out_dir + "/index.html", html); written.missing && !quiet)
+    std::cerr << "excov-sim: warning: " << spec.out_dir << "/index.html has no 3D view: " << *written.missing
+              << "; `npm ci --prefix tools/report` in the source tree adds it (then run the same command again)\n";
+  for (const auto& r : results) collisions += r.collisions();
+  if (!quiet) {
+    std::cerr << "excov-sim: wrote " << spec.out_dir << "/index.html, results.md, results.csv";
+    for (const auto& [file, caption] : pictures) std::cerr << ", " << file;
+    std::cerr << "\n";
+  }
+  return csv;
 }
 
 }  // namespace excov::sim

@@ -13,7 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "config.hpp"
+#include "excov/planner/exploration_planner.hpp"
 #include "run_files.hpp"
+#include "truth_lattice.hpp"
 
 namespace excov::sim {
 
@@ -29,8 +32,8 @@ struct TableSpec {
 };
 
 // Whether the seed changes a run of `planner`: it does for the random walk,
-// coverage (its samples) and nbv (its tree), and for every planner with
-// depth noise; frontier and gain draw no random numbers.
+// for the planners of the registry that draw random numbers
+// (PlannerInfo::draws_random), and for every planner with depth noise.
 bool seed_changes_run(const std::string& planner, bool depth_noise);
 
 struct TableJob {
@@ -108,5 +111,34 @@ std::vector<std::pair<std::string, std::string>> write_table_pictures(const Tabl
 // given by the caller) and the pictures.
 std::string results_markdown(const ResultsTable& display, const std::vector<PlannerResult>& results, const std::string& about,
                              const std::vector<std::pair<std::string, std::string>>& pictures);
+
+// What a table's runs depend on beyond the planners and seeds (the lines of
+// table-settings.txt) and what its report says of them, filled by the
+// caller from its config and options.
+struct TableSettings {
+  std::string config_path;
+  bool noise = false;
+  int depth_step = 1;
+  std::size_t step_limit = 0;  // --steps; 0: the safety limit
+  bool bound = true;           // the upper bound is computed
+  PlannerOptions planner;
+  std::string solver = "heuristic";
+  double time_limit_s = 3;
+  std::string command_line;  // the command as typed, for the report
+};
+
+// The whole experiment on `lattice`'s world: checks (or writes) the
+// table's settings, computes the upper bound once (on `threads`, cached in
+// `bound_cache`) when settings.bound, runs every job not kept from before
+// through run_one (run_table_jobs), then writes results.csv, results.md
+// (results_markdown: the world, config, seeds, commit, command and the
+// metric's definition), the pictures and index.html (the table, the
+// pictures, the world in 3D with each planner's first path and the faces
+// coverage's first run observed). Progress and what was written go to
+// stderr unless `quiet`; results.csv's text is returned, and the executed
+// moves that collided are added to `collisions`.
+std::string run_experiment(const TableSpec& spec, const TableSettings& settings, const TruthLattice& lattice,
+                           const gen::Config& config, unsigned threads, const std::string& bound_cache, bool quiet,
+                           const std::function<int(const TableJob&, const std::string&)>& run_one, std::size_t& collisions);
 
 }  // namespace excov::sim

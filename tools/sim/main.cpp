@@ -22,6 +22,7 @@
 #include "config.hpp"
 #include "excov/planner/lattice.hpp"
 #include "excov/planner/orienteering.hpp"
+#include "excov/planner/planner_registry.hpp"
 #include "excov/runtime/tables.hpp"
 #include "json_string.hpp"
 #include "office_world.hpp"
@@ -44,12 +45,6 @@
 
 namespace {
 
-// "a, b and c"-style lists for messages: the items with `sep` between.
-std::string join(const std::vector<std::string>& items, const std::string& sep) {
-  std::string out;
-  for (const auto& x : items) out += (out.empty() ? "" : sep) + x;
-  return out;
-}
 // Runs a subcommand and maps its errors to the exit codes (tool_errors.hpp):
 // 2 usage, 3 a file that cannot be read or written, 4 invalid input.
 template <class Fn>
@@ -208,11 +203,14 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
                   "unreachable for the pilot, the planner and the upper bound (default: the world's box)")
       ->expected(6)
       ->check(excov::tools::finite_number());
-  const std::string planners_help =
-      "random (the scripted test pilot), frontier (nearest frontier goal, shortest path), gain (best U1 goal, "
-      "shortest path), coverage (best U1 goal, coverage path: the paper's algorithm) or nbv (an NBVP-style "
-      "receding-horizon tree, not in the paper)";
-  const auto planner_names = CLI::IsMember({"random", "frontier", "gain", "coverage", "nbv"});
+  // The planners of the registry, and the scripted random walk.
+  std::string planners_help = "random (the scripted test pilot)";
+  std::vector<std::string> names{"random"};
+  for (const auto& p : excov::planner_registry()) {
+    planners_help += ", " + std::string(p.name) + " (" + std::string(p.description) + ")";
+    names.emplace_back(p.name);
+  }
+  const auto planner_names = CLI::IsMember(names);
   if (table) {
     run->add_option("--planners", table->planners, "comma-separated planners, a row each: " + planners_help)
         ->delimiter(',')
@@ -413,25 +411,15 @@ struct RunSetup {
   }
 };
 
-// The pilot named `name` (random, frontier, gain, coverage, nbv) with the
-// run's planner options and `seed`.
-std::unique_ptr<excov::sim::Pilot> make_pilot(const RunArgs& a, const RunSetup& s, const std::string& name, std::uint32_t seed) {
-  if (name == "random") return std::make_unique<excov::sim::RandomWalkPilot>(s.lattice, seed);
-  if (name == "nbv") {
-    excov::NbvOptions no;
-    no.lambda_per_s = a.planner.goal.lambda_per_s;  // planner.lambda or --lambda
-    no.min_gain = a.planner.goal.min_gain;
-    no.seed = seed;
-    no.volume = s.volume;
-    no.caches = !a.no_gain_cache && !a.no_edge_cache;  // nbv's are one switch
-    return std::make_unique<excov::sim::NbvPilot>(s.table_lattice, no);
-  }
-  auto po = a.planner;
-  po.volume = s.volume;
-  po.goal.rule = name == "frontier" ? excov::GoalRule::kNearest : excov::GoalRule::kUtility;
-  po.path = name == "coverage" ? excov::PathRule::kCoverage : excov::PathRule::kShortest;
-  po.coverage.seed = seed;
-  po.trace = true;
+// The run's planner settings (the config's planner section, then the
+// command line) for planner `name` and `seed`.
+excov::PlannerSettings planner_settings(const RunArgs& a, const RunSetup& s, const std::string& name, std::uint32_t seed) {
+  excov::PlannerSettings ps;
+  ps.exploration = a.planner;
+  ps.volume = s.volume;
+  ps.seed = seed;
+  ps.trace = true;
+  auto& po = ps.exploration;
   po.cache_gains = !a.no_gain_cache;
   po.cache_edges = !a.no_edge_cache;
   po.cache_frontier = !a.no_frontier_cache;
@@ -446,7 +434,16 @@ std::unique_ptr<excov::sim::Pilot> make_pilot(const RunArgs& a, const RunSetup& 
       excov::tools::write_file(dir + file, excov::write_orienteering(p));
     };
   }
-  auto pp = std::make_unique<excov::sim::PlannerPilot>(name, s.table_lattice, po);
+  return ps;
+}
+
+// The pilot named `name`: the scripted random walk, or a planner of the
+// registry with the run's settings and `seed`.
+std::unique_ptr<excov::sim::Pilot> make_pilot(const RunArgs& a, const RunSetup& s, const std::string& name, std::uint32_t seed) {
+  if (name == "random") return std::make_unique<excov::sim::RandomWalkPilot>(s.lattice, seed);
+  const excov::PlannerInfo* info = excov::find_planner(name);
+  if (!info) throw excov::tools::UsageError("--planner: no planner named '" + name + "'");
+  auto pp = std::make_unique<excov::sim::PlannerPilot>(name, info->make(s.table_lattice, planner_settings(a, s, name, seed)), s.volume);
   pp->set_picture_replan(a.trace_replan);
   return pp;
 }
@@ -466,7 +463,7 @@ std::string write_run_outputs(const RunSetup& s, const excov::sim::RunReport& re
     const auto& tr = pp->traced();
     excov::sim::write_candidates_png(*pp->traced_map(), tr, dir + "/candidates.png");
     files += ", candidates.png";
-    if (pp->name() == "coverage" && tr.goal) {
+    if (!tr.coverage.path.empty() && tr.goal) {  // a coverage path was planned
       excov::sim::write_coverage_path_png(*pp->traced_map(), tr, s.table_lattice, dir + "/coverage-path.png");
       files += ", coverage-path.png";
     }
@@ -523,39 +520,8 @@ int do_run(RunArgs& a) {
   std::cout << excov::sim::to_json(rep);
   return invariant_exit(rep);
 }
-// The source tree's commit, for the report ("unknown" outside a git clone).
-std::string source_commit() {
-  std::string out;
-  if (FILE* p = ::popen("git -C " EXCOV_SOURCE_DIR " describe --always --dirty --abbrev=12 2>/dev/null", "r")) {
-    char b[128];
-    while (std::fgets(b, sizeof b, p)) out += b;
-    ::pclose(p);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out.empty() ? "unknown" : out;
-}
-
-// "- a\n- b `c`" to "<ul><li>a</li><li>b <code>c</code></li></ul>", escaped.
-std::string markdown_list_to_html(const std::string& md) {
-  std::string out = "<ul>";
-  bool code = false;
-  std::istringstream in(md);
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("- ", 0) != 0) continue;
-    out += "<li>";
-    for (char c : line.substr(2)) {
-      if (c == '`') out += (code = !code) ? "<code>" : "</code>";
-      else if (c == '<') out += "&lt;";
-      else if (c == '>') out += "&gt;";
-      else if (c == '&') out += "&amp;";
-      else out += c;
-    }
-    if (code) out += "</code>", code = false;
-    out += "</li>";
-  }
-  return out + "</ul>";
-}
-
+// `table`: the experiment (experiment_table.hpp) with the run's settings,
+// each job flown by fly() in its process.
 int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   RunSetup s(a);
   excov::sim::TableSpec spec;
@@ -566,44 +532,17 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
   spec.first_seed = a.ro.seed;
   for (const auto& p : spec.planners)
     if (!excov::sim::seed_changes_run(p, a.ro.noise)) spec.seedless.push_back(p);
-  // The world's fingerprint and the config's signature, for the settings and the report.
-  char fp[32], sig[32];
-  std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(s.world.fingerprint()));
-  std::snprintf(sig, sizeof sig, "%016llx", static_cast<unsigned long long>(excov::gen::config_signature(s.cfg)));
-  {
-    // What the runs depend on (not --jobs or --threads, which change only
-    // the times): a resumed table keeps runs only of the same settings.
-    std::filesystem::create_directories(spec.out_dir);
-    const auto& p = a.planner;
-    std::ostringstream k;
-    k << "world: " << s.world.name << " " << fp << ", start voxel " << s.world.start.x << " " << s.world.start.y << " "
-      << s.world.start.z << "\nflight volume: " << s.volume.min.x << " " << s.volume.min.y << " " << s.volume.min.z << " to "
-      << s.volume.max.x << " " << s.volume.max.y << " " << s.volume.max.z << "\nconfig signature: " << sig
-      << "\ndepth: " << (a.ro.noise ? "noisy" : "exact") << ", pixel step " << a.ro.depth_step << "\nfirst seed: " << a.ro.seed
-      << "\nstep limit: " << a.ro.steps << "\nupper bound: " << (a.no_bound ? "no" : "yes") << "\nplanner: lambda "
-      << p.goal.lambda_per_s << ", min_gain " << p.goal.min_gain << ", replan fraction " << p.replan_gain_fraction << ", kappa "
-      << p.coverage.kappa << ", samples " << p.coverage.samples << ", solver " << a.solver << " (time limit " << a.time_limit_s
-      << " s), finish " << p.finish_samples << " / " << p.finish_min_faces << ", far goals " << (p.far_goals ? "on" : "off")
-      << " / " << p.far_min_gain << "\ncommit: " << source_commit() << "\n";
-    excov::sim::check_table_settings(spec, k.str());
-  }
-  std::filesystem::create_directories(spec.out_dir + "/runs");
-  // The upper bound once, on every thread, before the runs share it.
+  excov::sim::TableSettings settings;
+  settings.config_path = a.config_path;
+  settings.noise = a.ro.noise;
+  settings.depth_step = a.ro.depth_step;
+  settings.step_limit = a.ro.steps;
+  settings.bound = !a.no_bound;
+  settings.planner = a.planner;
+  settings.solver = a.solver;
+  settings.time_limit_s = a.time_limit_s;
+  settings.command_line = command_line;
   const std::string bound_cache = a.bound_cache.empty() ? spec.out_dir + "/bound.cache" : a.bound_cache;
-  // One metric for the bound and the report's faces (its exposed faces are
-  // the truth's; the runs' observations come from their own files).
-  const excov::sim::CoverageMetric metric(s.world, s.cfg);
-  if (!a.no_bound) {
-    excov::tools::ProgressReporter reporter("excov-sim: upper bound", !a.quiet);
-    (void)excov::sim::observable_bound(s.lattice, s.cfg, metric, a.ro.threads, bound_cache, bound_progress(reporter));
-  }
-  const std::size_t total = excov::sim::table_jobs(spec).size();
-  if (!a.quiet) {
-    std::cerr << "excov-sim: table of " << s.world.name << ": " << total << (total == 1 ? " run" : " runs") << " (" << spec.runs
-              << " per planner";
-    if (!spec.seedless.empty() && spec.runs > 1) std::cerr << "; one of " << join(spec.seedless, ", ") << ", which no seed changes";
-    std::cerr << "), " << spec.jobs << " at once, into " << spec.out_dir << "\n";
-  }
   auto run_one = [&](const excov::sim::TableJob& job, const std::string& dir) {
     excov::sim::RunOptions ro = a.ro;
     ro.seed = job.seed;
@@ -613,79 +552,8 @@ int do_table(RunArgs& a, const TableArgs& t, const std::string& command_line) {
     ro.snapshot_dir = dir;
     return invariant_exit(fly(a, s, ro, job.planner, dir));
   };
-  auto done = [&](const excov::sim::TableJob& job, std::size_t finished, std::size_t all) {
-    if (a.quiet) return;
-    const std::string f = excov::sim::job_dir(spec, job) + "/run.csv";
-    const auto r = excov::sim::parse_run_csv(excov::sim::read_text_file(f), f);
-    std::fprintf(stderr, "excov-sim: [%zu/%zu] %s: %zu states, %.1f m, %.1f %% of exposed faces", finished, all, job.name().c_str(),
-                 r.states, r.path_m, r.observed_percent());
-    if (r.observable_faces) std::fprintf(stderr, ", %.1f %% of observable", r.observed_of_observable_percent());
-    std::fprintf(stderr, ", %zu collisions, %.0f s (%s)\n", r.collisions, r.run_s, r.stop_reason.c_str());
-  };
-  excov::tools::ProgressReporter reporter("excov-sim: table", !a.quiet && !::isatty(2));  // a terminal sees each run end
-  const std::size_t kept = excov::sim::run_table_jobs(spec, run_one, done, [&](std::size_t finished, std::size_t all, std::size_t running) {
-    reporter.report(all ? static_cast<double>(finished) / static_cast<double>(all) : -1,
-                    std::to_string(finished) + " of " + std::to_string(all) + " runs finished, " + std::to_string(running) + " running");
-  });
-  if (kept && !a.quiet) std::cerr << "excov-sim: kept " << kept << (kept == 1 ? " finished run" : " finished runs") << " from before\n";
-  const auto results = excov::sim::read_table_results(spec);
-  const auto table = excov::sim::results_table(results);
-  excov::tools::write_file(spec.out_dir + "/results.csv", excov::sim::to_csv(table));
-  const auto pictures = excov::sim::write_table_pictures(spec, results);
-  std::ostringstream about;
-  about << "- World: " << s.world.name << " (fingerprint " << fp << "), start voxel (" << s.world.start.x << ", " << s.world.start.y
-        << ", " << s.world.start.z << ")\n"
-        << "- Config: " << a.config_path << " (signature " << sig << ")\n"
-        << "- Seeds: " << spec.first_seed << " to " << spec.first_seed + spec.runs - 1
-        << (a.ro.noise ? "; Kinect-like depth noise on" : "; exact depth")
-        << (a.ro.depth_step > 1 ? ", measured at one pixel in " + std::to_string(a.ro.depth_step) + " x " + std::to_string(a.ro.depth_step) + " (--depth-step " + std::to_string(a.ro.depth_step) + ")" : std::string())
-        << (spec.seedless.empty() || spec.runs == 1 ? std::string()
-                                  : ", so " + join(spec.seedless, " and ") +
-                                        ", which draw no random numbers, give the same run for every seed: they are flown once, "
-                                        "with seed " + std::to_string(spec.first_seed))
-        << "\n"
-        << "- Commit: " << source_commit() << "\n"
-        << "- Command: `" << command_line << "`\n"
-        << "- Metric: the simulator's independent renderer (tools/sim/coverage_metric.hpp), never the planner's bookkeeping. "
-           "Exposed faces: faces of occupied truth voxels whose neighbour is free and connected to the start. A face is "
-           "observed from a flown pose when it is within the coverage range and beyond the near plane, faces the camera "
-           "under the config's maximum viewing angle, projects onto at least the config's minimum pixel area, and is not "
-           "hidden by nearer truth geometry in at least one of those pixels. Observable faces: the exposed faces some "
-           "reachable lattice state in the flight volume observes (the upper bound).\n"
-        << "- nbv is our re-implementation of the idea of NBVP (Bircher et al. 2016) on our lattice and queries, not its code.";
-  const auto display = excov::sim::results_display(table);
-  excov::tools::write_file(spec.out_dir + "/results.md", excov::sim::results_markdown(display, results, about.str(), pictures));
-  // index.html: the table, the pictures, and a 3D view of the world with
-  // each planner's first path and the faces coverage's first run observed.
-  excov::sim::HtmlReport html;
-  html.title = "excov: exploration and coverage on " + s.world.name;
-  html.table = {display.header, display.rows};
-  for (const auto& [file, caption] : pictures) html.pictures.push_back({spec.out_dir + "/" + file, caption});
-  html.scene = excov::sim::scene_faces(metric, s.world.voxel_size());
-  const std::string shown = std::find(spec.planners.begin(), spec.planners.end(), "coverage") != spec.planners.end()
-                                ? "coverage"
-                                : spec.planners.front();
-  const auto seen = excov::sim::read_observed_faces(excov::sim::job_dir(spec, {shown, spec.first_seed}) + "/observed-faces.bin");
-  for (std::size_t i = 0; i < html.scene.faces.size(); ++i)
-    html.scene.observed[i] = std::binary_search(seen.begin(), seen.end(), excov::sim::CoverageMetric::key(html.scene.faces[i]));
-  for (const auto& p : spec.planners) {
-    const excov::sim::TableJob job{p, spec.first_seed};
-    excov::sim::ScenePath path{job.name(), {}};
-    for (const auto& k : excov::sim::read_steps_positions(excov::sim::job_dir(spec, job) + "/steps.csv"))
-      path.points.push_back({(k.x + 0.5) * s.world.voxel_size(), (k.y + 0.5) * s.world.voxel_size(), (k.z + 0.5) * s.world.voxel_size()});
-    html.scene.paths.push_back(std::move(path));
-  }
-  html.notes_html = "<p>Faces in the 3D view: observed (green) and not (red) by " + shown + "'s run with seed " +
-                    std::to_string(spec.first_seed) + ".</p>" + markdown_list_to_html(about.str());
-  if (const auto written = excov::sim::write_html_report(spec.out_dir + "/index.html", html); written.missing && !a.quiet)
-    std::cerr << "excov-sim: warning: " << spec.out_dir << "/index.html has no 3D view: " << *written.missing
-              << "; `npm ci --prefix tools/report` in the source tree adds it (then run the same command again)\n";
   std::size_t collisions = 0;
-  for (const auto& r : results) collisions += r.collisions();
-  std::cout << excov::sim::to_csv(table);
-  std::cerr << "excov-sim: wrote " << spec.out_dir << "/index.html, results.md, results.csv";
-  for (const auto& [file, caption] : pictures) std::cerr << ", " << file;
-  std::cerr << "\n";
+  std::cout << excov::sim::run_experiment(spec, settings, s.lattice, s.cfg, a.ro.threads, bound_cache, a.quiet, run_one, collisions);
   if (collisions) std::cerr << "excov-sim: " << collisions << " executed moves collided with the truth\n";
   return collisions == 0 ? 0 : 1;
 }

@@ -22,9 +22,11 @@ std::optional<PrimitiveId> RandomWalkPilot::next(VoxelMap& /*map*/, LatticeState
 }
 
 std::optional<PrimitiveId> PlannerPilot::next(VoxelMap& map, LatticeState state) {
-  planner_.observe(map, state);
-  const auto step = planner_.next(std::as_const(map), state);
-  const ReplanTrace& t = planner_.trace();
+  planner_->observe(map, state);
+  const auto step = planner_->next(std::as_const(map), state);
+  const ReplanTrace* tr = planner_->trace();
+  if (!tr) return step;
+  const ReplanTrace& t = *tr;
   if (t.replan && t.replan != traced_.replan && t.goal) {
     // A new replan: keep it when it is the one asked for, or tells more.
     auto telling = [](const ReplanTrace& r) {
@@ -37,11 +39,6 @@ std::optional<PrimitiveId> PlannerPilot::next(VoxelMap& map, LatticeState state)
     }
   }
   return step;
-}
-
-std::optional<PrimitiveId> NbvPilot::next(VoxelMap& map, LatticeState state) {
-  planner_.observe(map, state);
-  return planner_.next(std::as_const(map), state);
 }
 
 }  // namespace excov::sim

@@ -6,14 +6,14 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "excov/planner/exploration_planner.hpp"
 #include "excov/planner/lattice.hpp"
-#include "excov/planner/nbv_planner.hpp"
+#include "excov/planner/planner.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "plan_pictures.hpp"
 #include "truth_lattice.hpp"
@@ -58,60 +58,39 @@ class RandomWalkPilot final : public Pilot {
   std::string reason_;
 };
 
-// The planners: ExplorationPlanner on the runtime's lattice over the run's
-// map. "frontier" flies the shortest path to the nearest candidate goal,
-// "gain" the shortest path to the best U1, "coverage" the coverage path to
-// the best U1. After each scan the pilot records the observed faces in the
-// map (the history S), as the MAV's own software does.
+// A planner of the registry (planner_registry.hpp) on the run's map. After
+// each scan the pilot records the observed faces in the map (the history
+// S), as the MAV's own software does, then asks for the next move.
 class PlannerPilot final : public Pilot {
  public:
-  PlannerPilot(std::string name, const Lattice& lattice, PlannerOptions options)
-      : name_(std::move(name)), planner_(lattice, options), volume_(options.volume) {}
+  PlannerPilot(std::string name, std::unique_ptr<Planner> planner, KeyBox volume)
+      : name_(std::move(name)), planner_(std::move(planner)), volume_(volume) {}
   [[nodiscard]] std::string name() const override { return name_; }
   std::optional<PrimitiveId> next(VoxelMap& map, LatticeState state) override;
-  [[nodiscard]] std::string stop_reason() const override { return planner_.stop_reason(); }
-  [[nodiscard]] const ExplorationPlanner& planner() const { return planner_; }
-  // With PlannerOptions::trace: the replan to draw, and the map as it was
-  // then (at the MAV's height over the flight volume). `picture_replan`
-  // picks it (1 = the first); 0 picks the most telling one: the coverage
-  // path visiting the most sampled states, else the longest path to a goal.
+  [[nodiscard]] std::string stop_reason() const override { return planner_->stop().text; }
+  [[nodiscard]] const Planner& planner() const { return *planner_; }
+  // When the planner keeps a trace (PlannerSettings::trace): the replan to
+  // draw, and the map as it was then (at the MAV's height over the flight
+  // volume). `picture_replan` picks it (1 = the first); 0 picks the most
+  // telling one: the coverage path visiting the most sampled states, else
+  // the longest path to a goal.
   void set_picture_replan(std::size_t n) { picture_replan_ = n; }
   [[nodiscard]] const std::optional<MapSlice>& traced_map() const { return traced_map_; }
   [[nodiscard]] const ReplanTrace& traced() const { return traced_; }
-  [[nodiscard]] std::size_t replans() const override { return planner_.replans(); }
-  [[nodiscard]] std::vector<ReplanTiming> timings() const override { return planner_.timings(); }
-  [[nodiscard]] std::size_t scratch_bytes() const override { return planner_.scratch_bytes(); }
-  [[nodiscard]] std::size_t gain_queries() const override { return planner_.gain_queries_total(); }
-  [[nodiscard]] std::size_t gain_lookups() const override { return planner_.gain_lookups_total(); }
-  [[nodiscard]] std::size_t gain_skipped() const override { return planner_.gain_skipped_total(); }
+  [[nodiscard]] std::size_t replans() const override { return planner_->replans(); }
+  [[nodiscard]] std::vector<ReplanTiming> timings() const override { return planner_->timings(); }
+  [[nodiscard]] std::size_t scratch_bytes() const override { return planner_->scratch_bytes(); }
+  [[nodiscard]] std::size_t gain_queries() const override { return planner_->gain_work().queries; }
+  [[nodiscard]] std::size_t gain_lookups() const override { return planner_->gain_work().lookups; }
+  [[nodiscard]] std::size_t gain_skipped() const override { return planner_->gain_work().skipped; }
 
  private:
   std::string name_;
-  ExplorationPlanner planner_;
+  std::unique_ptr<Planner> planner_;
   KeyBox volume_;
   std::optional<MapSlice> traced_map_;
   ReplanTrace traced_;
   std::size_t picture_replan_ = 0;
-};
-
-// "nbv": NbvPlanner, the NBVP-style receding-horizon tree (not in the
-// paper; no global fallback). Like PlannerPilot it records the observed
-// faces after each scan, then plans.
-class NbvPilot final : public Pilot {
- public:
-  NbvPilot(const Lattice& lattice, NbvOptions options) : planner_(lattice, options) {}
-  [[nodiscard]] std::string name() const override { return "nbv"; }
-  std::optional<PrimitiveId> next(VoxelMap& map, LatticeState state) override;
-  [[nodiscard]] std::string stop_reason() const override { return planner_.stop_reason(); }
-  [[nodiscard]] const NbvPlanner& planner() const { return planner_; }
-  [[nodiscard]] std::size_t replans() const override { return planner_.replans(); }
-  [[nodiscard]] std::vector<ReplanTiming> timings() const override { return planner_.timings(); }
-  [[nodiscard]] std::size_t scratch_bytes() const override { return planner_.scratch_bytes(); }
-  [[nodiscard]] std::size_t gain_queries() const override { return planner_.gain_queries_total(); }
-  [[nodiscard]] std::size_t gain_lookups() const override { return planner_.gain_lookups_total(); }
-
- private:
-  NbvPlanner planner_;
 };
 
 }  // namespace excov::sim

@@ -215,9 +215,8 @@ Result<CbcResult> solve_orienteering_cbc(const OrienteeringProblem& p, const Cbc
   CbcMain0(model, data);
   // Wall-clock limit, no threads, and no CglPreProcess: with a MIP start and
   // a short limit, CBC 2.10.8 crashes in CglPreProcess::postProcess (seen
-  // on Tsiligirides 3, budget 50, at 0.5 and 1 s), and without it the
-  // Tsiligirides instances solve faster (3/50: 0.9 s to optimal, against
-  // no proof in 3 s) and the limit is kept to ~0.1 s.
+  // on a Tsiligirides instance), and without it the Tsiligirides instances
+  // solve faster and the limit is kept closely (docs/benchmarks.md).
   const std::string seconds = std::to_string(o.time_limit_s);
   const char* argv[] = {"excov",   "-log", o.log ? "1" : "0", "-timeMode", "elapsed", "-seconds", seconds.c_str(),
                         "-threads", "0",    "-preprocess",     "off",       "-solve",  "-quit"};

@@ -8,9 +8,11 @@
 //    selection (the map learned what was to be seen there).
 // It stops when no reachable candidate has I(s) above the threshold (and,
 // for the coverage path, when neither a far goal nor a finishing goal is
-// left: PlannerOptions), and says why. States it has looked from are no candidates again, so an
-// exploration of a finite space always ends. It reads only the map the MAV builds, never any ground truth.
-// Standard library only: it runs on the flight computer.
+// left: PlannerOptions), and says why (StopReason::kNothingToExplore). States
+// it has looked from are no candidates again, so an exploration of a finite
+// space always ends. It keeps the planner contract (planner.hpp) and reads
+// only the map the MAV builds, never any ground truth. Standard library
+// only: it runs on the flight computer.
 #pragma once
 
 #include <algorithm>
@@ -22,7 +24,7 @@
 
 #include "excov/planner/coverage_path.hpp"
 #include "excov/planner/goal_selection.hpp"
-#include "excov/planner/planner_caches.hpp"
+#include "excov/planner/planner.hpp"
 
 namespace excov {
 
@@ -72,55 +74,15 @@ struct PlannerOptions {
   bool cache_frontier = true;
 };
 
-// One replan in detail, for pictures (paper Figs. 2 and 4).
-struct ReplanTrace {
-  std::size_t replan = 0;                  // 0: nothing recorded
-  LatticeState from;
-  std::vector<CandidateScore> candidates;  // every candidate goal evaluated
-  std::optional<LatticeState> goal;
-  std::uint64_t goal_cost_ms = 0;          // l_min(from, goal)
-  std::vector<PrimitiveId> shortest;       // the shortest path to the goal
-  std::vector<PrimitiveId> flown;          // the path chosen (shortest or coverage)
-  CoveragePlan coverage;                   // PathRule::kCoverage only
-};
-
-// Where one replan's time went, milliseconds (coverage parts 0 for the
-// shortest path).
-struct ReplanTiming {
-  double goal_ms = 0, sampling_ms = 0, weights_ms = 0, costs_ms = 0, solve_ms = 0, total_ms = 0;
-  // The parts of goal_ms spent choosing a far goal (after U1 over the
-  // frontier candidates found none) and a finishing goal (after that).
-  double far_ms = 0, finish_ms = 0;
-  std::string solver;  // "shortest", "heuristic" or the second solver's name
-  // The U1 selection's work: states settled, candidates reached, I(s)
-  // evaluated, taken from the cache, and ruled out by the bound; and of
-  // those evaluated, how many stopped at their floor (information_gain_above).
-  std::size_t settled = 0, candidates = 0, gain_queries = 0, gain_lookups = 0, gain_skipped = 0, gain_floored = 0;
-};
-
-class ExplorationPlanner {
+class ExplorationPlanner : public PlannerCore {
  public:
-  ExplorationPlanner(const Lattice& lattice, PlannerOptions options)
-      : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice, options.volume), looked_(caches_.index) {}
-
-  // Records in the map the faces the scan from `state` has observed (the
-  // history S of C(s|S)); call it after integrating each scan. Only the
-  // coverage path uses S, but the bookkeeping is the same for every rule.
-  // It also tells the caches where the map's labels changed
-  // (PlannerCaches::map_observed).
-  template <OccupancyMap M>
-  void observe(M& map, LatticeState state) {
-    (void)mark_observed(map, lattice_.tables(), state, queries_);
-    caches_.map_observed(map, state);
-  }
-  // The map's labels may have changed inside `box` by other means than a
-  // scan passed to observe() (say, a scan from off the lattice).
-  void map_changed(const KeyBox& box) { caches_.map_changed(box); }
+  ExplorationPlanner(const Lattice& lattice, PlannerOptions options) : PlannerCore(lattice, options.volume), options_(options) {}
 
   // The next move from `state` with the map as it is now, or nothing: the
-  // exploration is over (stop_reason() says why).
+  // exploration is over (stop() says why).
   template <OccupancyMap M>
   std::optional<PrimitiveId> next(const M& map, LatticeState state) {
+    if (!accepts(state, options_.volume)) return std::nullopt;
     const FreeSpace<M> space{map,
                              options_.volume,
                              lattice_,
@@ -177,12 +139,12 @@ class ExplorationPlanner {
       goal_.reset();
       timing.total_ms = detail::ms_since(t0);
       timings_.push_back(timing);
-      stop_reason_ = "no reachable candidate goal has I(s) > " + std::to_string(options_.goal.min_gain);
+      std::string why = "no reachable candidate goal has I(s) > " + std::to_string(options_.goal.min_gain);
       if (options_.path == PathRule::kCoverage && options_.far_goals)
-        stop_reason_ += ", no reachable state has I(s) > " + std::to_string(far_min_gain());
+        why += ", no reachable state has I(s) > " + std::to_string(far_min_gain());
       if (options_.path == PathRule::kCoverage && options_.finish_samples)
-        stop_reason_ += ", and no sampled reachable state sees " + std::to_string(options_.finish_min_faces) +
-                        " unobserved good faces";
+        why += ", and no sampled reachable state sees " + std::to_string(options_.finish_min_faces) + " unobserved good faces";
+      stop_with(StopReason::kNothingToExplore, std::move(why));
       return std::nullopt;
     }
     goal_ = g.goal;
@@ -212,27 +174,24 @@ class ExplorationPlanner {
       trace_.flown = path_;
     }
     if (path_.empty()) {  // cannot happen: the current state is never a candidate
-      stop_reason_ = "internal: empty path to the goal";
+      stop_with(StopReason::kInternal, "internal: empty path to the goal");
       return std::nullopt;
     }
     return path_[step_++];
   }
 
-  [[nodiscard]] const std::string& stop_reason() const { return stop_reason_; }
-  [[nodiscard]] std::size_t replans() const { return replans_; }
-  // Per replan: its total time, where it went, and whose route it flew.
-  [[nodiscard]] const std::vector<ReplanTiming>& timings() const { return timings_; }
-  // Memory of the planner's working state (searches, queries, coverage
-  // scratch), bytes: what a flight computer must set aside.
+  // Memory of the planner's working state (searches, queries, caches,
+  // coverage scratch), bytes: what a flight computer must set aside.
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return search_.bytes() + queries_.bytes() + coverage_scratch_.bytes() + caches_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
-           looked_.bytes();
+    return core_bytes() + search_.bytes() + coverage_scratch_.bytes() + path_.capacity() * sizeof(PrimitiveId);
   }
   // The last replan in detail, when options.trace is set (replan 0: none yet).
   [[nodiscard]] const ReplanTrace& trace() const { return trace_; }
+  [[nodiscard]] const ReplanTrace* trace_if_any() const { return options_.trace ? &trace_ : nullptr; }
   // The path of the last replan, from the state it was made at.
   [[nodiscard]] const std::vector<PrimitiveId>& path() const { return path_; }
   [[nodiscard]] const std::optional<LatticeState>& goal() const { return goal_; }
+  [[nodiscard]] GainWork gain_work() const { return {gain_queries_total(), gain_lookups_total(), gain_skipped_total()}; }
   [[nodiscard]] const GoalChoice& last_choice() const { return last_; }
   // Over all replans' goal selections: I(s) evaluated, taken from the cache,
   // and not needed (the candidate's bound could not win).
@@ -273,23 +232,16 @@ class ExplorationPlanner {
            static_cast<double>(gain.value()) < options_.replan_gain_fraction * static_cast<double>(goal_gain_);
   }
 
-  const Lattice& lattice_;
   PlannerOptions options_;
   SearchScratch search_;
-  QueryScratch queries_;
-  PlannerCaches caches_;
   std::vector<PrimitiveId> path_;
   std::size_t step_ = 0;
   std::optional<LatticeState> goal_;
   std::uint32_t goal_gain_ = 0;
   GoalChoice last_;
-  std::size_t replans_ = 0;
   bool finishing_ = false;  // the current goal is a coverage goal (its value is C, not I)
-  std::vector<ReplanTiming> timings_;
   CoverageScratch coverage_scratch_;
   ReplanTrace trace_;
-  std::string stop_reason_;
-  StateSet looked_;  // every state next() was called at
 };
 
 }  // namespace excov

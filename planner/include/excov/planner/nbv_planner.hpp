@@ -1,8 +1,9 @@
 // A receding-horizon next-best-view planner in the style of NBVP (Bircher,
 // Kamel, Alexis, Oleynikova, Siegwart, "Receding Horizon Next-Best-View
-// Planner for 3D Exploration", ICRA 2016): a fourth exploration planner,
-// beside the paper's three (issue 11). It is our re-implementation of
-// NBVP's idea on our lattice and our I(s), not NBVP's code.
+// Planner for 3D Exploration", ICRA 2016): an exploration planner beside
+// the paper's three, for comparison. It is our re-implementation of NBVP's
+// idea on our lattice and our I(s), not NBVP's code; it keeps the planner
+// contract (planner.hpp).
 //
 // Every call to next() plans afresh from the current state a (the root):
 //  1. Best branch seeding (NBVP's): when the MAV flew the first edge of the
@@ -35,7 +36,7 @@
 //     `max_tree_nodes` (NBVP's initial and cut-off iterations).
 //  5. The first edge of the branch to the best-scoring node (ties to the
 //     earlier node) is flown; the rest is kept for step 1.
-// It stops (nothing, with stop_reason()) when even the largest tree has no
+// It stops (nothing, with StopReason::kNoBranch) when even the largest tree has no
 // node scoring above min_gain. Like NBVP it has no global fallback: when the
 // unexplored space is farther than the tree reaches, the exploration ends
 // there (ExplorationPlanner instead searches every reachable state for a
@@ -63,8 +64,8 @@
 #include <vector>
 
 #include "excov/planner/detail/split_mix.hpp"
-#include "excov/planner/exploration_planner.hpp"
-#include "excov/planner/planner_caches.hpp"
+#include "excov/planner/gain_view.hpp"
+#include "excov/planner/planner.hpp"
 
 namespace excov {
 
@@ -73,19 +74,14 @@ struct NbvOptions {
   // planners' default, so that the four planners weigh distance alike.
   double lambda_per_s = 0.25;
   // States a tree holds besides the root before its best branch is taken.
-  // A reference-table move is a 0.2-0.45 m step or a 22.5-degree turn in
-  // place, much shorter than NBVP's 1 m edges, and a position holds 16
-  // states (yaws). Measured on the reference table: 60 states are 30-36
-  // positions, whose farthest lies 2.7 m away when the known free space
-  // ends at 3 m, 5.5 m on open floor (the sampling's Voronoi bias stretches
-  // the tree), about the depth camera's 4 m range; 60 I(s) queries, 20-30
-  // ms a replan (an I(s) costs 0.05-0.35 ms with how much occupied space
-  // hides).
+  // A reference-table move is a short step or a turn in place, much shorter
+  // than NBVP's 1 m edges, and a position holds 16 states (yaws): 60 states
+  // reach about the depth camera's range (the sampling's Voronoi bias
+  // stretches the tree; docs/runtime.md, "nbv").
   std::uint32_t tree_nodes = 60;
   // When no node of the tree scores above min_gain, it grows on to this
   // many before the planner gives up (NBVP's cut-off): ten times the
-  // horizon, 200-340 positions, every corner of an 8 m open floor, so a
-  // dead end of a few metres is looked past; 0.13-0.35 s for such a replan.
+  // horizon, so that a dead end of a few metres is looked past.
   std::uint32_t max_tree_nodes = 600;
   // A branch is worth flying when its score exceeds this (NBVP's g_zero).
   std::uint32_t min_gain = 0;
@@ -107,40 +103,31 @@ struct NbvNode {
   double score = 0;                  // the branch's: parent's + gain exp(-lambda cost)
 };
 
-class NbvPlanner {
+class NbvPlanner : public PlannerCore {
  public:
   NbvPlanner(const Lattice& lattice, NbvOptions options);
 
-  // Records in the map the faces the scan from `state` has observed, as
-  // ExplorationPlanner::observe does (NBVP does not use them; the
-  // bookkeeping is the same for every planner), and tells the caches where
-  // the map changed.
-  template <OccupancyMap M>
-  void observe(M& map, LatticeState state) {
-    (void)mark_observed(map, lattice_.tables(), state, queries_);
-    caches_.map_observed(map, state);
-  }
-  // The map's labels may have changed inside `box` by other means than a
-  // scan passed to observe().
-  void map_changed(const KeyBox& box) { caches_.map_changed(box); }
-
   // The first edge of the best branch of a new tree from `state`, or
-  // nothing: the exploration is over (stop_reason() says why).
+  // nothing: the exploration is over (stop() says why). Its timings put the
+  // tree's time in goal_ms and total_ms, solver "nbv"; observe() records
+  // the faces observed as for every planner (NBVP does not use them).
   template <OccupancyMap M>
   std::optional<PrimitiveId> next(const M& map, LatticeState state);
 
-  [[nodiscard]] const std::string& stop_reason() const { return stop_reason_; }
-  [[nodiscard]] std::size_t replans() const { return replans_; }
-  // Per replan: the tree's time in goal_ms and total_ms, solver "nbv".
-  [[nodiscard]] const std::vector<ReplanTiming>& timings() const { return timings_; }
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return tree_.capacity() * sizeof(NbvNode) + (node_of_id_.capacity() + tree_ids_.capacity()) * sizeof(std::uint32_t) +
-           tried_.capacity() + untried_.capacity() * sizeof(std::uint16_t) + branch_.capacity() * sizeof(PrimitiveId) +
-           queries_.bytes() + caches_.bytes() + looked_.bytes();
+    return core_bytes() + tree_.capacity() * sizeof(NbvNode) + (node_of_id_.capacity() + tree_ids_.capacity()) * sizeof(std::uint32_t) +
+           tried_.capacity() + untried_.capacity() * sizeof(std::uint16_t) + branch_.capacity() * sizeof(PrimitiveId);
   }
   // Over all replans: I(s) evaluated, and taken from the cache.
   [[nodiscard]] std::size_t gain_queries_total() const { return gain_queries_; }
   [[nodiscard]] std::size_t gain_lookups_total() const { return gain_lookups_; }
+  [[nodiscard]] GainWork gain_work() const { return {gain_queries_, gain_lookups_, 0}; }
+  // The moves of the best branch of the last tree, from its root; its end.
+  [[nodiscard]] const std::vector<PrimitiveId>& path() const { return branch_; }
+  [[nodiscard]] std::optional<LatticeState> goal() const {
+    return branch_.empty() ? std::nullopt : std::optional<LatticeState>(tree_[best_].state);
+  }
+  [[nodiscard]] const ReplanTrace* trace_if_any() const { return nullptr; }
   // The last tree (node 0 is the root; a parent precedes its children).
   [[nodiscard]] const std::vector<NbvNode>& tree() const { return tree_; }
   // The best node of the last tree (0 when none scored above min_gain).
@@ -149,8 +136,6 @@ class NbvPlanner {
   [[nodiscard]] const std::vector<PrimitiveId>& branch() const { return branch_; }
   // The last tree holds every state it could reach (no move left to try).
   [[nodiscard]] bool exhausted() const { return exhausted_; }
-  // Every state next() was called at: the states that gain 0 in a tree.
-  [[nodiscard]] const StateSet& looked_from() const { return looked_; }
 
  private:
   // Enters tree node `node`, whose state has id `id` in caches_.index.
@@ -171,12 +156,9 @@ class NbvPlanner {
   template <OccupancyMap M>
   bool grow_once(const FreeSpace<M>& space, detail::SplitMix64& rng);
 
-  const Lattice& lattice_;
   NbvOptions options_;
   std::uint32_t capacity_ = 0;       // most nodes a tree holds, root included
   std::uint32_t moves_per_yaw_ = 0;  // most primitives any yaw has
-  QueryScratch queries_;
-  PlannerCaches caches_;
   std::size_t gain_queries_ = 0, gain_lookups_ = 0;
   std::vector<NbvNode> tree_;
   std::vector<std::uint32_t> node_of_id_;  // by state id (caches_.index): its tree node, kNoParent when not in the tree
@@ -185,18 +167,14 @@ class NbvPlanner {
   std::vector<std::uint16_t> untried_;
   std::vector<PrimitiveId> branch_;
   std::optional<LatticeState> expected_;  // where the last first edge leads
-  StateSet looked_;  // every state next() was called at
   std::uint32_t best_ = 0;
   bool exhausted_ = false;
-  std::size_t replans_ = 0;
-  std::vector<ReplanTiming> timings_;
-  std::string stop_reason_;
 };
 
 // ---------------------------------------------------------------------------
 
 inline NbvPlanner::NbvPlanner(const Lattice& lattice, NbvOptions options)
-    : lattice_(lattice), options_(options), queries_(lattice.tables()), caches_(lattice, options.volume), looked_(caches_.index) {
+    : PlannerCore(lattice, options.volume), options_(options) {
   options_.max_tree_nodes = std::max(options_.max_tree_nodes, options_.tree_nodes);
   capacity_ = options_.max_tree_nodes + 1;
   for (std::size_t y = 0; y < lattice.yaw_count(); ++y) {
@@ -296,6 +274,7 @@ bool NbvPlanner::grow_once(const FreeSpace<M>& space, detail::SplitMix64& rng) {
 
 template <OccupancyMap M>
 std::optional<PrimitiveId> NbvPlanner::next(const M& map, LatticeState state) {
+  if (!accepts(state, options_.volume)) return std::nullopt;
   const auto t0 = std::chrono::steady_clock::now();
   const FreeSpace<M> space{map,
                            options_.volume,
@@ -345,9 +324,9 @@ std::optional<PrimitiveId> NbvPlanner::next(const M& map, LatticeState state) {
     expected_ = lattice_.apply(state, branch_.front());
   } else {
     best_ = 0;
-    stop_reason_ = "no branch of the tree (" + std::to_string(tree_.size() - 1) + " states" +
-                   (exhausted_ ? ", every state it could reach" : ", the most max_tree_nodes allows") +
-                   ") has a gain above " + std::to_string(options_.min_gain);
+    stop_with(StopReason::kNoBranch, "no branch of the tree (" + std::to_string(tree_.size() - 1) + " states" +
+                                         (exhausted_ ? ", every state it could reach" : ", the most max_tree_nodes allows") +
+                                         ") has a gain above " + std::to_string(options_.min_gain));
   }
   timing.goal_ms = timing.total_ms = detail::ms_since(t0);
   timings_.push_back(timing);

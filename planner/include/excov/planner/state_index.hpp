@@ -42,9 +42,8 @@ inline std::uint32_t local_index(const LatticeState& s) {
 // yaws fall within 1,024 slots from a mixed base for the cube (not aligned,
 // so the cubes' patterns interleave instead of colliding). A search asks
 // for the neighbours of what it just asked, so its probes stay in a few
-// pages. A hash that mixes the whole state probes 4x less and is slower:
-// over the statue's millions of states each probe then misses the cache
-// (docs/benchmarks.md).
+// pages. A hash that mixes the whole state probes less and is slower: over
+// millions of states each probe then misses the cache (docs/benchmarks.md).
 inline std::size_t local_slot(const LatticeState& s, std::size_t mask) {
   const VoxelKey k = s.position;
   const std::uint32_t y = s.yaw.value();

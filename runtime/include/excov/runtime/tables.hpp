@@ -17,8 +17,8 @@
 namespace excov {
 
 struct OpenOptions {
-  // Structural checks always run; CRC-32C of every section by default. Off
-  // saves ~30 ms on the reference table for trusted storage.
+  // Structural checks always run; CRC-32C of every section by default (off:
+  // for trusted storage, a faster open; docs/benchmarks.md).
   bool verify_checksums = true;
   // 16-bit hider lists where a frustum has at most 65,536 voxels (YawFrame);
   // off keeps 32-bit ones everywhere (the same answers: a test compares).
@@ -47,8 +47,8 @@ struct YawFrame {
   // whether one of its hiders is occupied rather than marking what every
   // occupied voxel hides. The list is 16-bit indices (`hiders16`) when the
   // frustum has at most 65,536 voxels, else 32-bit ones (`hiders`); the
-  // other span is empty: the reference table's derived data is then 10.4
-  // instead of 18.7 MiB (the lists are 4 MB a frustum at 32 bits).
+  // other span is empty. The derived data is then about half as large
+  // (docs/benchmarks.md).
   std::span<const std::uint32_t> hiders_end;
   std::span<const std::uint32_t> hiders;
   std::span<const std::uint16_t> hiders16;

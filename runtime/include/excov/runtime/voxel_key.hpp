@@ -32,8 +32,8 @@ struct KeyBox {
             {std::max(max.x, o.max.x), std::max(max.y, o.max.y), std::max(max.z, o.max.z)}};
   }
   [[nodiscard]] constexpr KeyBox hull(VoxelKey k) const { return hull(KeyBox{k, k}); }
-  // Whether the two boxes share a key.
   constexpr bool operator==(const KeyBox&) const = default;
+  // Whether the two boxes share a key.
   [[nodiscard]] constexpr bool meets(const KeyBox& o) const {
     return min.x <= o.max.x && max.x >= o.min.x && min.y <= o.max.y && max.y >= o.min.y && min.z <= o.max.z && max.z >= o.min.z;
   }

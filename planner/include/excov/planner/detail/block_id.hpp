@@ -1,6 +1,6 @@
 // One 64-bit hash key for a block of the map (block coordinates within
 // +-2^19, which keys within +-2^20 give for any block edge >= 2 voxels): 20
-// bits each, z high. For the per-block caches (gain_bound.hpp,
+// bits each, z high. For the per-block lists (state_index.hpp,
 // frontier_index.hpp).
 #pragma once
 
