@@ -4,11 +4,11 @@
 # one core (CORE, default 1), alternating A and B for ROUNDS rounds, and
 # each run's goal selection and planning time over the run is divided by
 # its render time (steps.csv: the same rendering in every run of a world,
-# so a gauge of how fast the core was meanwhile). Side by side on two cores
-# one binary's goal selection ranged over 28.7-47.9 s with the other
-# tenants' load; its goal/render ratio over 0.557-0.619 in six runs, so a
-# difference under 10 % needs several rounds (docs/benchmarks.md). Also says whether
-# both builds flew the same path (steps.csv, columns 1-7): a change meant
+# so a gauge of how fast the core was meanwhile). The ratio varies far
+# less than the raw times under other tenants' load, but enough that a
+# small difference needs several rounds (docs/benchmarks.md). Also says
+# whether both builds flew the same path (steps.csv's step, position, yaw,
+# path length and faces observed, by name): a change meant
 # to be only faster must.
 #
 # Usage:
