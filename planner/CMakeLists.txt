@@ -1,7 +1,8 @@
 # The planner: the lattice and its searches, goal selection, the coverage
 # path and orienteering, the caches and the planners. Standard library only,
 # on top of the runtime (never the other way).
-set(EXCOV_PLANNER_SOURCES src/lattice.cpp src/state_index.cpp src/edge_cache.cpp src/gain_cache.cpp src/planner_registry.cpp src/budget_region.cpp src/orienteering.cpp)
+set(EXCOV_PLANNER_SOURCES src/lattice.cpp src/state_index.cpp src/edge_cache.cpp src/gain_cache.cpp src/planner_registry.cpp src/budget_region.cpp src/orienteering.cpp
+  src/tour.cpp)
 add_library(excov_planner STATIC ${EXCOV_PLANNER_SOURCES})
 add_library(excov::planner ALIAS excov_planner)
 target_include_directories(excov_planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -10,7 +11,7 @@ target_link_libraries(excov_planner PUBLIC excov::runtime)
 set_target_properties(excov_planner PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME planner OUTPUT_NAME excov_planner)
 # The same orienteering route on every platform: no fused multiply-add
 # (GCC contracts a*b+c in C++ by default, and aarch64 has fmadd).
-set_source_files_properties(src/orienteering.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(src/orienteering.cpp src/tour.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 foreach(variant IN LISTS EXCOV_SANITIZER_VARIANTS)
   add_library(excov_planner_${variant} STATIC ${EXCOV_PLANNER_SOURCES})

@@ -69,6 +69,7 @@ excov_table_test(test_goal_selection planner/test_goal_selection.cpp)
 excov_table_test(test_exploration_planner planner/test_exploration_planner.cpp)
 excov_table_test(test_planners planner/test_planners.cpp)
 excov_runtime_test(test_orienteering planner/test_orienteering.cpp)
+excov_runtime_test(test_tour planner/test_tour.cpp)
 if(TARGET excov::cbc)
   excov_runtime_test(test_cbc_orienteering planner/test_cbc_orienteering.cpp)
   target_link_libraries(test_cbc_orienteering PRIVATE excov::cbc)
@@ -146,7 +147,8 @@ if(EXCOV_SANITIZE)
                        runtime/test_queries.cpp runtime/test_concurrency.cpp planner/test_lattice.cpp planner/test_goal_selection.cpp
                        planner/test_exploration_planner.cpp planner/test_planners.cpp planner/test_orienteering.cpp planner/test_coverage_path.cpp
                        planner/test_nbv_planner.cpp planner/test_gain_cache.cpp planner/test_edge_cache.cpp planner/test_state_index.cpp
-                       planner/test_gain_bound.cpp planner/test_gain_view.cpp planner/test_frontier_index.cpp runtime/test_voxel_map.cpp)
+                       planner/test_gain_bound.cpp planner/test_gain_view.cpp planner/test_frontier_index.cpp runtime/test_voxel_map.cpp
+                       planner/test_tour.cpp)
   excov_sanitized_test(test_concurrency_tsan tsan runtime/test_concurrency.cpp)
 endif()
 

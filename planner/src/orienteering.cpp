@@ -196,6 +196,18 @@ class Heuristic {
     return {best.seq, best.score, best.cost};
   }
 
+  // The cost moves alone on a given route (improve_route_cost).
+  std::vector<std::uint32_t> improve(std::vector<std::uint32_t> seq) {
+    Tour t;
+    t.in.assign(n_, 0);
+    t.look.assign(n_, 1);
+    old_next_.assign(n_, kNone);
+    old_prev_.assign(n_, kNone);
+    if (!commit(t, seq)) return seq;
+    reduce_cost(t);
+    return t.seq;
+  }
+
  private:
   // Tuned on the Tsiligirides sets (docs/benchmarks.md): strong noise on
   // the refill, and barring the removed nodes from it, is what moves the
@@ -566,6 +578,12 @@ class Heuristic {
 OrienteeringRoute solve_orienteering(const OrienteeringProblem& p, const OrienteeringOptions& o) {
   if (!problem_error(p).empty()) return {};
   return Heuristic(p, o).run();
+}
+
+std::vector<std::uint32_t> improve_route_cost(const OrienteeringProblem& p, std::vector<std::uint32_t> nodes, double time_limit_ms) {
+  OrienteeringOptions o;
+  o.time_limit_ms = time_limit_ms;
+  return Heuristic(p, o).improve(std::move(nodes));
 }
 
 // ---- file formats ----------------------------------------------------------

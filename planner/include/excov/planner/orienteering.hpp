@@ -120,6 +120,14 @@ struct OrienteeringOptions {
 // cheapest path instead.
 [[nodiscard]] OrienteeringRoute solve_orienteering(const OrienteeringProblem& p, const OrienteeringOptions& o = {});
 
+// The heuristic's cost moves alone (2-opt and or-opt, runs of 1-3 nodes
+// either way round) on a route whose nodes are fixed, until neither
+// improves: the same nodes, start first and end last, at most the cost it
+// had. For solvers that order a given set of nodes (tour.hpp). A route
+// over p.budget is returned as it is (+infinity: no budget).
+[[nodiscard]] std::vector<std::uint32_t> improve_route_cost(const OrienteeringProblem& p, std::vector<std::uint32_t> nodes,
+                                                            double time_limit_ms = 0);
+
 // File I/O. Two formats, told apart by the first line:
 //  - ours, for asymmetric instances (docs/runtime.md, "Orienteering"):
 //      excov-orienteering 1
