@@ -6,12 +6,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <tuple>
 #include <memory>
 
 #include "config.hpp"
+#include "depth_camera.hpp"
 #include "excov/planner/goal_selection.hpp"
 #include "excov/planner/lattice.hpp"
 #include "pilot.hpp"
@@ -40,6 +43,34 @@ TEST(Explore, TheRandomWalkNeverLeavesTheBoxOfAWorldWithoutWalls) {
   for (const auto& s : walk.steps) EXPECT_TRUE(w.inside(s.position)) << s.position.x << "," << s.position.y << "," << s.position.z;
   EXPECT_EQ(walk.observed_outside_bound, 0u);
   EXPECT_EQ(walk.collisions, 0u);
+  // Flight time, worked out in floating point from the flown states: a move
+  // takes its length over the configured speed, a turn in place its angle
+  // (between the two camera axes) over the yaw rate. The lattice's integer
+  // costs round each up to the next millisecond, so the run's figure lies
+  // between the float sum and it plus 1 ms a move.
+  double reference_s = 0;
+  std::size_t turns = 0;
+  for (std::size_t i = 1; i < walk.steps.size(); ++i) {
+    const auto& a = walk.steps[i - 1];
+    const auto& b = walk.steps[i];
+    const double dx = b.position.x - a.position.x, dy = b.position.y - a.position.y, dz = b.position.z - a.position.z;
+    if (dx != 0 || dy != 0 || dz != 0) {
+      EXPECT_EQ(a.yaw, b.yaw) << "a move that also turns";
+      reference_s += std::sqrt(dx * dx + dy * dy + dz * dz) * fx().config.voxel_size / fx().config.motion.speed;
+    } else {
+      const auto fa = excov::sim::lattice_camera_pose(fx().config, a.position, static_cast<std::size_t>(a.yaw)).R_wc.col(2);
+      const auto fb = excov::sim::lattice_camera_pose(fx().config, b.position, static_cast<std::size_t>(b.yaw)).R_wc.col(2);
+      reference_s += std::acos(std::clamp(fa.dot(fb), -1.0, 1.0)) * 180 / M_PI / fx().config.motion.yaw_rate_deg;
+      ++turns;
+    }
+    EXPECT_GE(b.flight_s, a.flight_s);
+  }
+  const double moves = static_cast<double>(walk.steps.size() - 1);
+  ASSERT_GT(turns, 0u) << "the walk should turn in place somewhere";
+  EXPECT_GE(walk.flight_s, reference_s - 1e-9);
+  EXPECT_LE(walk.flight_s, reference_s + 0.001 * moves + 1e-9);
+  EXPECT_EQ(walk.flight_s, walk.steps.back().flight_s);
+  EXPECT_EQ(walk.steps.front().flight_s, 0);
   std::filesystem::remove(bound_cache(w.name));
 }
 

@@ -1,5 +1,6 @@
-// Worlds: the procedural office (deterministic, closed, connected) and the
-// loaders, on small files written here with hand-computed voxels, on bad
+// Worlds: the procedural office, the larger office and the maze
+// (deterministic, closed, every free voxel at 1.5 m reachable from the
+// start, the rooms counted by hand), and the loaders, on small files written here with hand-computed voxels, on bad
 // files, and on the real environments in ../shared/data (skipped if absent).
 #include <gtest/gtest.h>
 
@@ -11,7 +12,9 @@
 #include <queue>
 #include <set>
 
+#include "maze_world.hpp"
 #include "office_world.hpp"
+#include "procedural_worlds.hpp"
 #include "tool_errors.hpp"
 #include "world_loader.hpp"
 
@@ -22,6 +25,9 @@
 
 using excov::VoxelKey;
 using excov::sim::WorldGrid;
+
+// make_office({}).fingerprint() of the classic office (seed 1), recorded.
+constexpr std::uint64_t kClassicOfficeFingerprint = 0x10256a029b15f982;
 
 namespace {
 
@@ -104,6 +110,53 @@ std::size_t flood(const WorldGrid& w, bool& leaked) {
 
 const std::string kData = std::string(EXCOV_SOURCE_DIR) + "/../shared/data/environments/";
 
+// Free voxels of the slice at height z that the 3D fill from the start
+// does not reach (0 when the slice is one piece with the start's space).
+std::size_t unreached_in_slice(const WorldGrid& w, int z) {
+  std::vector<char> seen(static_cast<std::size_t>(w.size_x()) * w.size_y() * w.size_z(), 0);
+  auto id = [&](VoxelKey k) {
+    return (static_cast<std::size_t>(k.z - w.min().z) * w.size_y() + (k.y - w.min().y)) * w.size_x() + (k.x - w.min().x);
+  };
+  std::queue<VoxelKey> q;
+  q.push(w.start);
+  seen[id(w.start)] = 1;
+  while (!q.empty()) {
+    const VoxelKey k = q.front();
+    q.pop();
+    const VoxelKey nb[6] = {{k.x - 1, k.y, k.z}, {k.x + 1, k.y, k.z}, {k.x, k.y - 1, k.z},
+                            {k.x, k.y + 1, k.z}, {k.x, k.y, k.z - 1}, {k.x, k.y, k.z + 1}};
+    for (const auto& m : nb)
+      if (w.inside(m) && !w.occupied(m) && !seen[id(m)]) seen[id(m)] = 1, q.push(m);
+  }
+  std::size_t n = 0;
+  for (int y = w.min().y; y <= w.max().y; ++y)
+    for (int x = w.min().x; x <= w.max().x; ++x) n += !w.occupied({x, y, z}) && !seen[id({x, y, z})];
+  return n;
+}
+
+// Pieces of free space in the slice at height z, 4-connected within it.
+std::size_t pieces_in_slice(const WorldGrid& w, int z) {
+  std::set<std::pair<int, int>> seen;
+  std::size_t pieces = 0;
+  for (int y = w.min().y; y <= w.max().y; ++y)
+    for (int x = w.min().x; x <= w.max().x; ++x) {
+      if (w.occupied({x, y, z}) || seen.count({x, y})) continue;
+      ++pieces;
+      std::queue<std::pair<int, int>> q;
+      q.push({x, y});
+      seen.insert({x, y});
+      while (!q.empty()) {
+        const auto [a, b] = q.front();
+        q.pop();
+        for (const auto& [da, db] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+          const VoxelKey m{a + da, b + db, z};
+          if (w.inside(m) && !w.occupied(m) && seen.insert({m.x, m.y}).second) q.push({m.x, m.y});
+        }
+      }
+    }
+  return pieces;
+}
+
 }  // namespace
 
 TEST(OfficeWorld, DeterministicPerSeedAndSized) {
@@ -117,6 +170,91 @@ TEST(OfficeWorld, DeterministicPerSeedAndSized) {
   EXPECT_EQ(a.size_z(), 30);
   EXPECT_FALSE(a.occupied(a.start));
   EXPECT_EQ(a.start.z, 10);  // 1 m: the paper's flight height
+}
+
+TEST(OfficeWorld, TheClassicOfficeIsTheOneEveryResultWasMeasuredOn) {
+  // Its fingerprint as recorded when the larger office was added beside it:
+  // results across versions compare runs on this very world.
+  EXPECT_EQ(excov::sim::make_office({}).fingerprint(), kClassicOfficeFingerprint);
+  excov::sim::ProceduralSpec spec;
+  EXPECT_EQ(excov::sim::make_procedural_world(spec).fingerprint(), kClassicOfficeFingerprint);
+  spec.name = "office";
+  EXPECT_EQ(excov::sim::make_procedural_world(spec).fingerprint(), kClassicOfficeFingerprint);
+}
+
+TEST(LargeOffice, SizedByHandClosedAndEveryRoomReachable) {
+  for (const auto& [rx, ry] : {std::pair{6u, 4u}, {3u, 3u}, {1u, 1u}, {2u, 5u}})
+    for (std::uint32_t seed : {1u, 2u}) {
+      SCOPED_TRACE(std::to_string(rx) + "x" + std::to_string(ry) + " seed " + std::to_string(seed));
+      excov::sim::OfficeParams p;
+      p.rooms_x = rx, p.rooms_y = ry, p.seed = seed;
+      const auto w = excov::sim::make_office(p);
+      EXPECT_EQ(w.name, "office-" + std::to_string(rx) + "x" + std::to_string(ry) + "-seed" + std::to_string(seed));
+      // Along x: wall, 2 m end corridor, wall, 6 m a room, wall, corridor, wall.
+      EXPECT_EQ(w.size_x(), 1 + 20 + 1 + 60 * static_cast<int>(rx) + 1 + 20 + 1);
+      // Along y: the outer wall; per row 6.5 m and its north wall; the wall
+      // on a corridor south of a row (the north rows of each pair); 2 m per
+      // corridor (one per two rows); the outer wall after a last corridor.
+      const int r = static_cast<int>(ry), corridors = (r + 1) / 2;
+      EXPECT_EQ(w.size_y(), 1 + r * 66 + r / 2 + corridors * 20 + r % 2);
+      EXPECT_EQ(w.size_z(), 30);
+      bool leaked = false;
+      flood(w, leaked);
+      EXPECT_FALSE(leaked) << "free space reaches the border";
+      EXPECT_FALSE(w.occupied(w.start));
+      EXPECT_EQ(w.start.z, 10);
+      // At 1.5 m (above desks, below door tops) every free voxel is one
+      // space with the start: every room has a door.
+      EXPECT_EQ(unreached_in_slice(w, 15), 0u);
+      // At 2.5 m (above the doors) each room is its own piece and the
+      // corridors one more: exactly rooms_x x rooms_y rooms.
+      EXPECT_EQ(pieces_in_slice(w, 25), rx * ry + 1);
+    }
+  excov::sim::OfficeParams a, b;
+  a.rooms_x = b.rooms_x = 4, a.rooms_y = b.rooms_y = 2;
+  EXPECT_EQ(excov::sim::make_office(a).fingerprint(), excov::sim::make_office(b).fingerprint());
+  b.seed = 2;
+  EXPECT_NE(excov::sim::make_office(a).fingerprint(), excov::sim::make_office(b).fingerprint());
+  excov::sim::OfficeParams bad;
+  bad.rooms_x = 3;  // and rooms_y 0
+  EXPECT_THROW(excov::sim::make_office(bad), excov::tools::InputError);
+}
+
+TEST(Maze, SizedClosedAndEveryCellReachable) {
+  for (std::uint32_t seed : {1u, 2u, 3u, 4u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    excov::sim::MazeParams p;
+    p.seed = seed;
+    const auto w = excov::sim::make_maze(p);
+    EXPECT_EQ(w.name, "maze-seed" + std::to_string(seed));
+    EXPECT_EQ(w.size_x(), 351);  // 7 cells of 5 m and the last wall
+    EXPECT_EQ(w.size_y(), 351);
+    bool leaked = false;
+    flood(w, leaked);
+    EXPECT_FALSE(leaked);
+    EXPECT_EQ(w.start, (VoxelKey{25, 25, 10}));
+    // The spanning tree joins every cell, floor to ceiling: at 1.5 m (above
+    // the crates) and at 2.5 m the free space is one piece.
+    EXPECT_EQ(unreached_in_slice(w, 15), 0u);
+    EXPECT_EQ(pieces_in_slice(w, 25), 1u);
+  }
+  excov::sim::MazeParams a, b;
+  b.seed = 2;
+  EXPECT_NE(excov::sim::make_maze(a).fingerprint(), excov::sim::make_maze(b).fingerprint());
+  EXPECT_EQ(excov::sim::make_maze(a).fingerprint(), excov::sim::make_maze(a).fingerprint());
+}
+
+TEST(ProceduralWorlds, NamesAndMisuse) {
+  EXPECT_EQ(excov::sim::procedural_world_names(), "office, two-rooms or maze");
+  EXPECT_TRUE(excov::sim::is_procedural_world(""));
+  EXPECT_TRUE(excov::sim::is_procedural_world("maze"));
+  EXPECT_FALSE(excov::sim::is_procedural_world("office.ply"));
+  excov::sim::ProceduralSpec spec;
+  spec.name = "maze";
+  spec.rooms_x = spec.rooms_y = 2;
+  EXPECT_THROW(excov::sim::make_procedural_world(spec), excov::tools::UsageError);
+  spec.name = "castle";
+  EXPECT_THROW(excov::sim::make_procedural_world(spec), excov::tools::UsageError);
 }
 
 TEST(OfficeWorld, ClosedAndConnectedThroughDoors) {

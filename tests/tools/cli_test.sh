@@ -104,6 +104,16 @@ if [ -n "$SIM" ]; then
   # 116,328 with 0.9 m doors; 1.2 m doors open 8 doors x 3 voxels x 21 voxels high x 1 thick = 504 more.
   contains "world JSON" "$T/out" '"size":\[200,150,30\],"min":\[0,0,0\],"voxel_size_m":0.1,"occupied":115824'
   [ -z "$("$SIM" world --out "$T/office.png" --quiet)" ]; check "excov-sim world --quiet prints nothing" 0 $?
+  "$SIM" world --rooms 6x4 --out "$T/big.png" > "$T/out"; check "excov-sim world --rooms 6x4" 0 $?
+  contains "the larger office's size" "$T/out" "office-6x4-seed1: 404 x 307 x 30 voxels"
+  "$SIM" world --load maze --seed 2 --out "$T/maze.png" > "$T/out"; check "excov-sim world --load maze" 0 $?
+  contains "the maze's size" "$T/out" "maze-seed2: 351 x 351 x 30 voxels"
+  for bad in 0x4 6 6x 6x4x2 51x1 -1x2; do
+    "$SIM" world --rooms "$bad" --out "$T/big.png" 2> "$T/err"; check "--rooms $bad is a usage error" 2 $?
+  done
+  contains "--rooms error says what it expects" "$T/err" "expected NxM, 1 to 50 rooms along x and y"
+  "$SIM" world --load maze --rooms 2x2 --out "$T/big.png" 2> "$T/err"; check "--rooms with the maze is a usage error" 2 $?
+  contains "--rooms error names the world" "$T/err" "--rooms sizes the procedural office, not maze"
   # One reference table for every run below (each would build it in memory otherwise).
   "$GEN" --config "$SRC/data/configs/reference.yaml" --out "$T/ref.excov" --quiet; check "reference table" 0 $?
   R=(--table "$T/ref.excov")
@@ -114,6 +124,11 @@ if [ -n "$SIM" ]; then
   contains "run report: states" "$T/run/report.json" '"states":9'
   grep -q '"observed_faces":0,' "$T/run/report.json" && { echo "FAIL: a run observed nothing"; fails=$((fails + 1)); }
   [ "$(wc -l < "$T/run/steps.csv")" = 10 ]; check "steps.csv: header + 9 states" 0 $?
+  # Flight time: report.json's is steps.csv's last, and 8 moves take at least
+  # 8 x 0.2 s (the shortest primitive: 0.2 m at 1 m/s, or a turn of 22.5 deg at 90 deg/s: 0.25 s).
+  flight=$(grep -o '"flight_s":[0-9.]*' "$T/run/report.json" | cut -d: -f2)
+  check "report.json flight_s is steps.csv's last" "$(col "$T/run/steps.csv" flight_s | tail -1)" "$flight"
+  awk -v f="$flight" 'BEGIN { exit !(f >= 1.6) }'; check "8 moves fly at least 1.6 s" 0 $?
   head -c 8 "$T/run/coverage.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "coverage picture" 0 $?
   contains "run report: depth pixel step" "$T/run/report.json" '"depth_pixel_step":1,'
   "$SIM" run "${R[@]}" --steps 2 --no-bound --depth-step 3 --out "$T/run4" > /dev/null 2> "$T/err"; check "excov-sim run --depth-step 3" 0 $?

@@ -53,7 +53,16 @@ want=$(for f in "$OUT"/runs/coverage-*/run.csv; do paste -d' ' <(col "$f" observ
   awk '{ s += 100 * $1 / $2; n++ } END { printf "%.1f", s / n }')
 check "coverage's % of observable in results.csv" "$want" \
   "$(paste -d' ' <(col "$OUT/results.csv" planner) <(col "$OUT/results.csv" observable_pct_mean) | awk '$1 == "coverage" { print $2 }')"
-for f in results.md index.html paths.png coverage-maps.png coverage-vs-length.png planning-time.png; do
+# Flight time: each run's run.csv figure is its steps.csv's last, and the
+# table's mean is the runs' mean.
+for f in "$OUT"/runs/coverage-*; do
+  check "$(basename "$f"): run.csv flight_s is steps.csv's last" "$(col "$f/steps.csv" flight_s | tail -1)" "$(col "$f/run.csv" flight_s)"
+done
+want=$(for f in "$OUT"/runs/coverage-*/run.csv; do col "$f" flight_s; done | awk '{ s += $1; n++ } END { printf "%.1f", s / n }')
+check "coverage's flight time in results.csv" "$want" \
+  "$(paste -d' ' <(col "$OUT/results.csv" planner) <(col "$OUT/results.csv" flight_s_mean) | awk '$1 == "coverage" { print $2 }')"
+grep -q "| flight time (s) |" "$OUT/results.md"; check "results.md has a flight time column" 0 $?
+for f in results.md index.html paths.png coverage-maps.png coverage-vs-length.png coverage-vs-time.png planning-time.png; do
   [ -s "$OUT/$f" ] && echo "ok: $f" || { echo "FAIL: $f missing"; fails=$((fails + 1)); }
 done
 grep -q "measured on another world and simulator" "$OUT/results.md"; check "results.md shows the paper's Table I, marked" 0 $?

@@ -149,30 +149,6 @@ std::size_t PlannerResult::collisions() const {
 }
 
 namespace {
-struct Curve {
-  std::vector<double> x, y;
-};
-// Columns `cx` and `cy` of a CSV file whose header starts with `header`.
-Curve csv_columns(const std::string& file, const std::string& header, int cx, int cy) {
-  std::istringstream in(read_text_file(file));
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind(header, 0) != 0) throw std::runtime_error(file + ": unexpected header (expected it to start " + header + ")");
-  Curve c;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::istringstream f(line);
-    std::string cell;
-    while (std::getline(f, cell, ',')) cells.push_back(cell);
-    if (static_cast<int>(cells.size()) <= std::max(cx, cy) || cells[cx].empty() || cells[cy].empty()) continue;
-    c.x.push_back(std::stod(cells[cx]));
-    c.y.push_back(std::stod(cells[cy]));
-  }
-  return c;
-}
-
-constexpr const char* kStepsHeader = "step,x,y,z,yaw,path_m,faces_observed,";
-
 double mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
@@ -214,7 +190,7 @@ std::vector<PlannerResult> read_table_results(const TableSpec& spec) {
       if (j.planner != p) continue;
       const std::string dir = job_dir(spec, j);
       pr.runs.push_back(parse_run_csv(read_text_file(dir + "/run.csv"), dir + "/run.csv"));
-      const auto t = csv_columns(dir + "/replans.csv", kReplansCsvHeader, 6, 6).y;  // total_ms
+      const auto t = CsvTable::read(dir + "/replans.csv").numbers("total_ms");
       pr.replan_ms.insert(pr.replan_ms.end(), t.begin(), t.end());
     }
     out.push_back(std::move(pr));
@@ -224,11 +200,13 @@ std::vector<PlannerResult> read_table_results(const TableSpec& spec) {
 
 ResultsTable results_table(const std::vector<PlannerResult>& results) {
   ResultsTable t;
-  t.header = {"planner",         "runs",          "path_m_mean",   "path_m_std",         "exposed_pct_mean",  "exposed_pct_std",
+  t.header = {"planner",         "runs",          "path_m_mean",   "path_m_std",         "flight_s_mean",     "flight_s_std",
+              "exposed_pct_mean",  "exposed_pct_std",
               "observable_pct_mean", "observable_pct_std", "known_free_pct_mean", "known_free_pct_std", "collisions",
               "replans_mean",    "plan_ms_median", "plan_ms_p95",  "compute_s_mean",     "run_s_mean"};
   for (const auto& p : results) {
     const auto path = each(p, [](const RunSummary& r) { return r.path_m; });
+    const auto flight = each(p, [](const RunSummary& r) { return r.flight_s; });
     const auto exposed = each(p, [](const RunSummary& r) { return r.observed_percent(); });
     const auto observable = each(p, [](const RunSummary& r) { return r.observed_of_observable_percent(); });
     const auto known = each(p, [](const RunSummary& r) { return r.known_free_percent; });
@@ -240,7 +218,8 @@ ResultsTable results_table(const std::vector<PlannerResult>& results) {
     // Without the upper bound (--no-bound) the share of observable faces is
     // not known: its cells stay empty rather than read 0.
     const bool bound = !p.runs.empty() && std::all_of(p.runs.begin(), p.runs.end(), [](const RunSummary& r) { return r.observable_faces > 0; });
-    t.rows.push_back({p.planner, std::to_string(p.runs.size()), fixed(mean(path), 1), sd(path), fixed(mean(exposed), 1),
+    t.rows.push_back({p.planner, std::to_string(p.runs.size()), fixed(mean(path), 1), sd(path), fixed(mean(flight), 1), sd(flight),
+                      fixed(mean(exposed), 1),
                       sd(exposed), bound ? fixed(mean(observable), 1) : std::string(), bound ? sd(observable) : std::string(),
                       fixed(mean(known), 1), sd(known),
                       std::to_string(p.collisions()), fixed(mean(replans), 1),
@@ -308,20 +287,21 @@ std::vector<std::pair<std::string, std::string>> write_table_pictures(const Tabl
                          "share of observable wall faces observed, red none to green all; grey: no lattice state can see it "
                          "(paper Fig. 7).");
   }
-  std::vector<PlotSeries> cov, plan;
+  std::vector<PlotSeries> cov, cov_time, plan;
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& p = results[i];
     for (const auto& j : table_jobs(spec)) {
       if (j.planner != p.planner) continue;
       const std::string d = job_dir(spec, j);
       const auto& r = p.runs[j.seed - spec.first_seed];
-      PlotSeries c{p.planner, plot_colour(i), {}}, t{p.planner, plot_colour(i), {}};
-      const Curve steps = csv_columns(d + "/steps.csv", kStepsHeader, 5, 6);  // path_m, faces_observed
+      PlotSeries c{p.planner, plot_colour(i), {}}, ct{p.planner, plot_colour(i), {}}, t{p.planner, plot_colour(i), {}};
+      const CsvTable steps = CsvTable::read(d + "/steps.csv");
       const double denom = r.observable_faces ? static_cast<double>(r.observable_faces) : static_cast<double>(r.exposed_faces);
-      for (std::size_t k = 0; k < steps.x.size(); ++k) c.xy.emplace_back(steps.x[k], 100.0 * steps.y[k] / std::max(1.0, denom));
-      const Curve times = csv_columns(d + "/replans.csv", kReplansCsvHeader, 8, 6);  // step, total_ms
-      for (std::size_t k = 0; k < times.x.size(); ++k) t.xy.emplace_back(times.x[k], times.y[k]);
+      for (const auto& [m, faces] : steps.pairs("path_m", "faces_observed")) c.xy.emplace_back(m, 100.0 * faces / std::max(1.0, denom));
+      for (const auto& [s, faces] : steps.pairs("flight_s", "faces_observed")) ct.xy.emplace_back(s, 100.0 * faces / std::max(1.0, denom));
+      t.xy = CsvTable::read(d + "/replans.csv").pairs("step", "total_ms");
       cov.push_back(std::move(c));
+      cov_time.push_back(std::move(ct));
       plan.push_back(std::move(t));
     }
   }
@@ -331,6 +311,12 @@ std::vector<std::pair<std::string, std::string>> write_table_pictures(const Tabl
                               bound ? "% of observable faces" : "% of exposed faces"},
                              cov));
   written.emplace_back("coverage-vs-length.png", "Coverage against path length, one curve per run.");
+  tools::write_png(dir + "/coverage-vs-time.png",
+                   line_plot({"Faces observed against flight time, one curve per run", "flight time (s)",
+                              bound ? "% of observable faces" : "% of exposed faces"},
+                             cov_time));
+  written.emplace_back("coverage-vs-time.png",
+                       "Coverage against flight time (the lattice's move and turn costs), one curve per run.");
   tools::write_png(dir + "/planning-time.png",
                    line_plot({"Planning time per replan", "step (states flown)", "replan time (ms, log scale)", true}, plan));
   written.emplace_back("planning-time.png", "Planning time of each replan against the step it was made at, one curve per run.");
@@ -356,6 +342,7 @@ constexpr DisplayColumn kDisplay[] = {
     {"planner", "planner", nullptr},
     {"runs", "runs", nullptr},
     {"path length (m)", "path_m_mean", "path_m_std"},
+    {"flight time (s)", "flight_s_mean", "flight_s_std"},
     {"% exposed faces observed", "exposed_pct_mean", "exposed_pct_std"},
     {"% observable faces observed", "observable_pct_mean", "observable_pct_std"},
     {"% reachable free space known", "known_free_pct_mean", "known_free_pct_std"},

@@ -25,8 +25,7 @@
 #include "excov/planner/planner_registry.hpp"
 #include "excov/runtime/tables.hpp"
 #include "json_string.hpp"
-#include "office_world.hpp"
-#include "two_rooms_world.hpp"
+#include "procedural_worlds.hpp"
 #include "pilot.hpp"
 #include "pilot_run.hpp"
 #include "provenance.hpp"
@@ -83,18 +82,32 @@ int guarded(Fn&& fn) {
 // coordinates become the world frame (world_transform.hpp).
 struct WorldArgs {
   CLI::App* cmd = nullptr;
-  std::string load;  // a world file, or a procedural world: office (the default), two-rooms
+  std::string load;  // a world file, or a procedural world (procedural_worlds.hpp; "": the office)
+  std::uint32_t seed = 1;                  // a procedural world's seed
+  std::uint32_t rooms_x = 0, rooms_y = 0;  // --rooms NxM: the larger office
   excov::sim::LoadOptions lo;
   std::string up = "z", units;
   double scale = 0;  // 0: not given
   std::vector<double> rotate, translate, start;
   double max_memory_gib = excov::sim::kDefaultMaxWorldBytes / (1024.0 * 1024 * 1024);
-  [[nodiscard]] bool procedural() const { return load.empty() || load == "office" || load == "two-rooms"; }
+  [[nodiscard]] bool procedural() const { return excov::sim::is_procedural_world(load); }
 };
 
 void add_world_options(CLI::App* cmd, WorldArgs& w) {
   using excov::tools::finite_number;
   w.cmd = cmd;
+  cmd->add_option_function<std::string>(
+         "--rooms",
+         [&w](const std::string& v) {
+           unsigned x = 0, y = 0;
+           char sep = 0, extra = 0;
+           if (std::sscanf(v.c_str(), "%u%c%u%c", &x, &sep, &y, &extra) != 3 || (sep != 'x' && sep != 'X') || x < 1 || y < 1 ||
+               x > 50 || y > 50)
+             throw CLI::ValidationError("--rooms", "'" + v + "': expected NxM, 1 to 50 rooms along x and y (e.g. 6x4)");
+           w.rooms_x = x, w.rooms_y = y;
+         },
+         "the procedural office with N x M rooms (about 6 x 6.5 m each; 6x4 is 40 x 31 m) instead of the 20 x 15 m one")
+      ->type_name("NxM");
   cmd->add_flag("--floor", w.lo.add_floor, "--load: close the scan with a floor slab");
   cmd->add_flag("--ceiling", w.lo.add_ceiling, "--load: close the scan with a ceiling slab");
   cmd->add_option("--margin", w.lo.margin_m,
@@ -119,7 +132,7 @@ void add_world_options(CLI::App* cmd, WorldArgs& w) {
       ->check(finite_number());
   cmd->add_option("--translate", w.translate, "--load: then translate it, metres (x y z)")->expected(3)->check(finite_number());
   cmd->add_option("--start", w.start,
-                  "start position, metres (x y z; after the --load transform); default: the office's start, or near the box "
+                  "start position, metres (x y z; after the --load transform); default: a procedural world's start, or near the box "
                   "centre 1 m above its floor")
       ->expected(3)
       ->check(finite_number());
@@ -134,9 +147,10 @@ void add_world_options(CLI::App* cmd, WorldArgs& w) {
 // The world to fly or draw, at `voxel_um`, with the optional --start
 // (metres). Transform options with a procedural world are a usage error:
 // they place files made by others.
-excov::sim::WorldGrid make_world(const WorldArgs& a, excov::sim::OfficeParams office, std::uint32_t voxel_um, bool quiet) {
+excov::sim::WorldGrid make_world(const WorldArgs& a, std::uint32_t voxel_um, bool quiet) {
   const double max_bytes = a.max_memory_gib * 1024.0 * 1024 * 1024;
   if (!a.procedural()) {
+    if (a.rooms_x) throw excov::tools::UsageError("--rooms sizes the procedural office, not a world file (" + a.load + ")");
     excov::sim::LoadOptions lo = a.lo;
     lo.voxel_size_um = voxel_um;
     lo.max_bytes = max_bytes;
@@ -153,9 +167,14 @@ excov::sim::WorldGrid make_world(const WorldArgs& a, excov::sim::OfficeParams of
     if (a.cmd->count(opt))
       throw excov::tools::UsageError(std::string(opt) + " places a world file made by others (--load FILE), not the procedural " +
                                      (a.load.empty() ? "office" : a.load));
-  office.voxel_size_um = voxel_um;
-  office.max_bytes = max_bytes;
-  excov::sim::WorldGrid w = a.load == "two-rooms" ? excov::sim::make_two_rooms(voxel_um, max_bytes) : excov::sim::make_office(office);
+  excov::sim::ProceduralSpec spec;
+  spec.name = a.load;
+  spec.seed = a.seed;
+  spec.rooms_x = a.rooms_x;
+  spec.rooms_y = a.rooms_y;
+  spec.voxel_size_um = voxel_um;
+  spec.max_bytes = max_bytes;
+  excov::sim::WorldGrid w = excov::sim::make_procedural_world(spec);
   if (!a.start.empty()) w.set_start({a.start[0], a.start[1], a.start[2]});
   return w;
 }
@@ -167,7 +186,6 @@ struct RunArgs {
   excov::sim::RunOptions ro;
   WorldArgs world;
   std::vector<double> box;
-  std::uint32_t office_seed = 1;
   bool no_bound = false, quiet = false, no_gain_cache = false, no_edge_cache = false, no_gain_bound = false,
        no_frontier_cache = false, no_far_goals = false;
   std::string bound_cache, solver = "heuristic", instances_dir;
@@ -192,10 +210,11 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   a.out_dir = "out/" + name;
   run->add_option("--config", a.config_path, "camera + MAV config")->capture_default_str();
   auto* load = run->add_option("--load", a.world.load,
-                  "world file (.bt, .ot, .pcd, .ply, .stl, .obj), or a procedural world: office (the default) or two-rooms");
+                  "world file (.bt, .ot, .pcd, .ply, .stl, .obj), or a procedural world: " + excov::sim::procedural_world_names() +
+                      " (default: office)");
   // --world as in `table` (the same option: a user who just ran a table
   // reruns one of its runs with the same words).
-  run->add_option("--world", a.world.load, "world file (as --load), or a procedural world: office (the default) or two-rooms")
+  run->add_option("--world", a.world.load, "world file (as --load), or a procedural world: " + excov::sim::procedural_world_names())
       ->excludes(load);
   add_world_options(run, a.world);
   run->add_option("--box", a.box,
@@ -254,7 +273,8 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
                   "(the coverage path visiting the most sampled states, else the longest path to a goal)")
       ->capture_default_str();
   run->add_option("--seed", a.ro.seed, "pilot, sampling (and depth noise) seed (planner.seed)");
-  run->add_option("--office-seed", a.office_seed, "procedural office seed (without --load)")->capture_default_str();
+  run->add_option("--world-seed,--office-seed", a.world.seed, "a procedural world's seed (its walls, doors and furniture)")
+      ->capture_default_str();
   run->add_option("--steps", a.ro.steps,
                   steps ? "most moves to fly"
                         : "most moves to fly; 0: until the planner stops by itself, with a safety limit of " +
@@ -359,7 +379,7 @@ void apply_planner_config(RunArgs& a, const excov::gen::PlannerConfig& pc) {
 // `table` forks its runs from it.
 struct RunSetup {
   explicit RunSetup(RunArgs& a)
-      : cfg(load_config_with_planner(a)), world(make_world(a.world, office_params(a), voxel_um(cfg), a.quiet)),
+      : cfg(load_config_with_planner(a)), world(make_world(a.world, voxel_um(cfg), a.quiet)),
         tables(open_tables(a, cfg, image)), table_lattice(tables), volume(flight_volume(a, world)),
         lattice(world, table_lattice, volume) {
     place_start(a);
@@ -377,11 +397,6 @@ struct RunSetup {
     auto cfg = excov::gen::load_config(a.config_path);
     apply_planner_config(a, cfg.planner);
     return cfg;
-  }
-  static excov::sim::OfficeParams office_params(const RunArgs& a) {
-    excov::sim::OfficeParams op;
-    op.seed = a.office_seed;
-    return op;
   }
   static std::uint32_t voxel_um(const excov::gen::Config& c) { return static_cast<std::uint32_t>(std::llround(c.voxel_size * 1e6)); }
   // The body must fit at the start and be able to move; a default start
@@ -457,7 +472,7 @@ std::string write_run_outputs(const RunSetup& s, const excov::sim::RunReport& re
   excov::sim::write_observed_faces(rep, dir + "/observed-faces.bin");
   std::vector<excov::VoxelKey> flown;
   for (const auto& st : rep.steps) flown.push_back(st.position);
-  excov::sim::write_path_png(s.world, flown, rep.path_m, dir + "/path.png");
+  excov::sim::write_path_png(s.world, flown, rep.path_m, rep.flight_s, dir + "/path.png");
   std::string files = "report.json, steps.csv, replans.csv, run.csv, observed-faces.bin, coverage.png, path.png";
   if (const auto* pp = dynamic_cast<const excov::sim::PlannerPilot*>(&pilot); pp && pp->traced_map()) {
     const auto& tr = pp->traced();
@@ -512,8 +527,8 @@ int do_run(RunArgs& a) {
   ro.bound_progress = bound_progress(bound_reporter);
   ro.progress = [&run_reporter](const excov::sim::RunProgress& p) {
     char b[160];
-    std::snprintf(b, sizeof b, "%zu states, %.1f m, %.1f %% of exposed faces observed, %zu replans", p.states, p.path_m,
-                  p.observed_percent, p.replans);
+    std::snprintf(b, sizeof b, "%zu states, %.1f m, %.0f s of flight, %.1f %% of exposed faces observed, %zu replans", p.states,
+                  p.path_m, p.flight_s, p.observed_percent, p.replans);
     run_reporter.report(-1, b);
   };
   const auto rep = fly(a, s, ro, a.pilot, a.out_dir, [&run_reporter] { run_reporter.done("flown"); });
@@ -569,13 +584,12 @@ int main(int argc, char** argv) {
 
   auto* world = app.add_subcommand("world", "build or load a world and draw it (top view PNG, PLY)");
   std::string png, ply;
-  excov::sim::OfficeParams office;
   WorldArgs world_args;
   double voxel = 0.1;
   world->add_option("--load", world_args.load,
-                    "world file made by others: .bt, .ot, .pcd, .ply, .stl or .obj; or a procedural world: office (the default) "
-                    "or two-rooms");
-  world->add_option("--seed", office.seed, "procedural office seed")->capture_default_str();
+                    "world file made by others: .bt, .ot, .pcd, .ply, .stl or .obj; or a procedural world: " +
+                        excov::sim::procedural_world_names() + " (default: office)");
+  world->add_option("--seed", world_args.seed, "a procedural world's seed")->capture_default_str();
   world->add_option("--voxel", voxel, "voxel size, metres, 0.001 to 10")
       ->capture_default_str()
       ->check(excov::tools::finite_number())
@@ -615,7 +629,7 @@ int main(int argc, char** argv) {
   }
   return guarded([&] {
     const auto um = static_cast<std::uint32_t>(std::llround(voxel * 1e6));
-    const excov::sim::WorldGrid w = make_world(world_args, office, um, world_quiet || world_json);
+    const excov::sim::WorldGrid w = make_world(world_args, um, world_quiet || world_json);
     excov::sim::write_top_view_png(w, png);
     if (!ply.empty()) excov::sim::write_ply(w, ply);
     if (world_json) {

@@ -150,6 +150,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   VoxelKey pos = truth.start;
   int yaw = 0;
   double path = 0;
+  std::uint64_t flight_ms = 0;  // integer, as the lattice's costs: no rounding drift over a long run
   // What the body swept to get here (at the start: the body standing there).
   std::span<const format::VoxelOffset> swept = lattice.lattice().body();
   VoxelKey swept_from = pos;
@@ -165,8 +166,9 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
     t0 = std::chrono::steady_clock::now();
     metric.observe(pose);
     const double t_met = ms_since(t0);
-    rep.steps.push_back({pos, yaw, path, metric.observed_count(), t_render, t_int, t_met});
-    if (o.progress) o.progress({rep.steps.size(), pilot.replans(), path, metric.observed_percent()});
+    const double flight = static_cast<double>(flight_ms) / 1000;
+    rep.steps.push_back({pos, yaw, path, flight, metric.observed_count(), t_render, t_int, t_met});
+    if (o.progress) o.progress({rep.steps.size(), pilot.replans(), path, flight, metric.observed_percent()});
     if (o.snapshot_every && step % o.snapshot_every == 0) {
       char name[32];
       std::snprintf(name, sizeof name, "%05zu", step);
@@ -192,6 +194,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
     pos = pos + VoxelKey{p.dx, p.dy, p.dz};
     yaw = p.end_yaw;
     path += p.length_um / 1e6;
+    flight_ms += p.cost_ms;
   }
   rep.replans = pilot.replans();
   rep.timings = pilot.timings();
@@ -204,6 +207,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   rep.observed_percent = metric.observed_percent();
   rep.observed_face_keys = metric.observed_keys();
   rep.path_m = path;
+  rep.flight_s = static_cast<double>(flight_ms) / 1000;
   if (o.bound) {
     rep.reachable_states = bound.states;
     rep.observable_faces = bound.faces.size();
@@ -221,6 +225,16 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   rep.run_s = ms_since(t_run) / 1000;
   return rep;
 }
+
+namespace {
+// Seconds that are whole milliseconds, printed as run.csv and steps.csv do.
+std::string exact_ms(double s) {
+  std::ostringstream o;
+  o.precision(10);
+  o << s;
+  return o.str();
+}
+}  // namespace
 
 std::string to_json(const RunReport& r) {
   std::ostringstream o;
@@ -249,7 +263,7 @@ std::string to_json(const RunReport& r) {
                                           static_cast<double>(r.observable_faces))
                                     : "null")
     << ",\"observed_outside_bound\":" << or_null(r.observed_outside_bound) << ",\"path_m\":" << r.path_m
-    << ",\"collisions\":" << r.collisions << ",\"stop_reason\":" << tools::json_str(r.stop_reason)
+    << ",\"flight_s\":" << exact_ms(r.flight_s) << ",\"collisions\":" << r.collisions << ",\"stop_reason\":" << tools::json_str(r.stop_reason)
     << ",\"step_limit\":{\"moves\":" << r.step_limit << ",\"rule\":"
     << tools::json_str(r.step_limit_auto ? std::to_string(kAutoStepsPerPosition) + " per lattice position of the flight volume"
                                          : std::string("--steps"))
@@ -297,11 +311,12 @@ std::string to_replans_csv(const RunReport& r) {
 
 std::string to_csv(const RunReport& r) {
   std::ostringstream o;
-  o << "step,x,y,z,yaw,path_m,faces_observed,render_ms,integrate_ms,metric_ms\n";
+  o.precision(10);  // flight_s to the millisecond on long runs, as run.csv writes it
+  o << kStepsCsvHeader << "\n";
   for (std::size_t i = 0; i < r.steps.size(); ++i) {
     const auto& s = r.steps[i];
     o << i << "," << s.position.x << "," << s.position.y << "," << s.position.z << "," << s.yaw << "," << s.path_m << ","
-      << s.faces_observed << "," << s.render_ms << "," << s.integrate_ms << "," << s.metric_ms << "\n";
+      << s.flight_s << "," << s.faces_observed << "," << s.render_ms << "," << s.integrate_ms << "," << s.metric_ms << "\n";
   }
   return o.str();
 }

@@ -22,7 +22,7 @@ namespace excov::sim {
 // What a progress line shows, after each state.
 struct RunProgress {
   std::size_t states = 0, replans = 0;
-  double path_m = 0, observed_percent = 0;
+  double path_m = 0, flight_s = 0, observed_percent = 0;
 };
 
 struct RunOptions {
@@ -52,6 +52,9 @@ struct RunStep {
   VoxelKey position;
   int yaw;
   double path_m;
+  // Flight time so far: the sum of the flown primitives' cost_ms (moves at
+  // the configured speed, turns in place at the yaw rate), in seconds.
+  double flight_s;
   std::size_t faces_observed;
   double render_ms, integrate_ms, metric_ms;
 };
@@ -80,6 +83,7 @@ struct RunReport {
   std::size_t reachable_states = 0, observable_faces = 0, observed_outside_bound = 0;
   double observable_percent = 0;
   double path_m = 0;
+  double flight_s = 0;            // RunStep::flight_s at the last state
   std::size_t collisions = 0;     // executed moves whose swath hit truth geometry (must be 0)
   std::vector<RunStep> steps;
   std::vector<std::size_t> replan_steps;          // per replan, the step (index into steps) it was made at
@@ -106,6 +110,9 @@ RunReport run_random_walk(const TruthLattice& lattice, const gen::Config& config
                           const std::string& picture_path = "");
 
 std::string to_json(const RunReport& r);
+// steps.csv: one line per state (RunStep). Readers find columns by name.
+inline constexpr const char* kStepsCsvHeader =
+    "step,x,y,z,yaw,path_m,flight_s,faces_observed,render_ms,integrate_ms,metric_ms";
 std::string to_csv(const RunReport& r);
 // One line per replan: where its time went, whose route it flew, and the
 // goal selection's work (states settled, candidates, I(s) evaluated, cached,

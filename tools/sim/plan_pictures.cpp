@@ -70,7 +70,7 @@ MapSlice MapSlice::of(const VoxelMap& map, const KeyBox& volume, int z) {
   return s;
 }
 
-void write_path_png(const WorldGrid& w, const std::vector<VoxelKey>& ks, double path_m, const std::string& path) {
+void write_path_png(const WorldGrid& w, const std::vector<VoxelKey>& ks, double path_m, double flight_s, const std::string& path) {
   const int z = ks.empty() ? w.start.z : ks.front().z;
   Canvas c({w.min(), w.max()});
   for (int y = w.min().y; y <= w.max().y; ++y)
@@ -82,8 +82,8 @@ void write_path_png(const WorldGrid& w, const std::vector<VoxelKey>& ks, double 
     cv::circle(c.img, c.px(ks.back()), 2 * kPpv, cv::Scalar(0, 0, 220), cv::FILLED);
   }
   char t[160];
-  std::snprintf(t, sizeof t, "flown path at z = %.2f m: %zu states, %.1f m (start green, end red)", (z + 0.5) * w.voxel_size(),
-                ks.size(), path_m);
+  std::snprintf(t, sizeof t, "flown path at z = %.2f m: %zu states, %.1f m, %.0f s of flight (start green, end red)",
+                (z + 0.5) * w.voxel_size(), ks.size(), path_m, flight_s);
   c.text(t, 0);
   tools::write_png(path, c.img);
 }

@@ -28,7 +28,8 @@ struct MapSlice {
 };
 
 // `flown`: the positions of the executed states, in order.
-void write_path_png(const WorldGrid& truth, const std::vector<VoxelKey>& flown, double path_m, const std::string& path);
+void write_path_png(const WorldGrid& truth, const std::vector<VoxelKey>& flown, double path_m, double flight_s,
+                    const std::string& path);
 void write_candidates_png(const MapSlice& map, const ReplanTrace& trace, const std::string& path);
 void write_coverage_path_png(const MapSlice& map, const ReplanTrace& trace, const Lattice& lattice, const std::string& path);
 

@@ -1,5 +1,6 @@
 #include "run_files.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -13,7 +14,7 @@ namespace {
 constexpr char kMagic[9] = "EXCOVOF1";
 constexpr const char* kHeader =
     "world,pilot,seed,states,exposed_faces,observed_faces,observable_faces,observed_in_bound,collisions,replans,path_m,"
-    "known_free_percent,plan_total_ms,run_s,stop_reason";
+    "flight_s,known_free_percent,plan_total_ms,run_s,stop_reason";
 
 std::string quoted(const std::string& s) {
   std::string q = "\"";
@@ -52,52 +53,97 @@ std::string to_run_csv(const RunReport& r) {
   o << kHeader << "\n"
     << quoted(r.world) << "," << quoted(r.pilot) << "," << r.seed << "," << r.steps.size() << "," << r.exposed_faces << ","
     << r.observed_faces << "," << r.observable_faces << "," << r.observed_faces - r.observed_outside_bound << "," << r.collisions
-    << "," << r.replans << "," << r.path_m << "," << r.known_free_percent << "," << plan << "," << r.run_s << ","
+    << "," << r.replans << "," << r.path_m << "," << r.flight_s << "," << r.known_free_percent << "," << plan << "," << r.run_s << ","
     << quoted(r.stop_reason) << "\n";
   return o.str();
 }
 
-RunSummary parse_run_csv(const std::string& text, const std::string& file) {
+CsvTable CsvTable::parse(const std::string& text, const std::string& file) {
+  CsvTable t;
+  t.file_ = file;
   std::istringstream in(text);
-  std::string header, row;
-  std::getline(in, header);
-  if (header != kHeader) throw std::runtime_error(file + ": not a run.csv (its header is not the one excov-sim writes)");
-  if (!std::getline(in, row)) throw std::runtime_error(file + ": no row after the header");
-  const auto names = split_csv(header), f = split_csv(row);
-  if (f.size() != names.size())
-    throw std::runtime_error(file + ": the row has " + std::to_string(f.size()) + " fields, expected " + std::to_string(names.size()));
-  auto num = [&](std::size_t i) {
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(f[i], &used);
-      if (used != f[i].size()) throw std::invalid_argument("trailing characters");
-      return v;
-    } catch (const std::exception&) {
-      throw std::runtime_error(file + ": field " + names[i] + " is \"" + f[i] + "\", expected a number");
-    }
-  };
-  auto count = [&](std::size_t i) {
-    const double v = num(i);
-    if (v < 0 || v != static_cast<double>(static_cast<std::size_t>(v)))
-      throw std::runtime_error(file + ": field " + names[i] + " is \"" + f[i] + "\", expected a count");
-    return static_cast<std::size_t>(v);
-  };
+  std::string line;
+  if (!std::getline(in, line) || line.empty()) throw std::runtime_error(file + ": empty, expected a CSV header");
+  t.header_ = split_csv(line);
+  for (std::size_t n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    auto f = split_csv(line);
+    if (f.size() != t.header_.size())
+      throw std::runtime_error(file + ": line " + std::to_string(n) + " has " + std::to_string(f.size()) + " fields, the header " +
+                               std::to_string(t.header_.size()));
+    t.rows_.push_back(std::move(f));
+  }
+  return t;
+}
+
+CsvTable CsvTable::read(const std::string& path) { return parse(read_text_file(path), path); }
+
+std::size_t CsvTable::column(const std::string& name) const {
+  for (std::size_t i = 0; i < header_.size(); ++i)
+    if (header_[i] == name) return i;
+  throw std::runtime_error(file_ + ": no column " + name + " (written by an older excov-sim?)");
+}
+
+double CsvTable::number(std::size_t row, std::size_t col) const {
+  const std::string& f = rows_[row][col];
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(f, &used);
+    if (used != f.size() || !std::isfinite(v)) throw std::invalid_argument("not a finite number");
+    return v;
+  } catch (const std::exception&) {
+    throw std::runtime_error(file_ + ": line " + std::to_string(row + 2) + ", column " + header_[col] + ": \"" + f +
+                             "\", expected a number");
+  }
+}
+
+std::size_t CsvTable::count(std::size_t row, std::size_t col) const {
+  const double v = number(row, col);
+  if (v < 0 || v != static_cast<double>(static_cast<std::size_t>(v)))
+    throw std::runtime_error(file_ + ": line " + std::to_string(row + 2) + ", column " + header_[col] + ": \"" + rows_[row][col] +
+                             "\", expected a count");
+  return static_cast<std::size_t>(v);
+}
+
+std::vector<double> CsvTable::numbers(const std::string& name) const {
+  const std::size_t c = column(name);
+  std::vector<double> out;
+  for (std::size_t r = 0; r < rows_.size(); ++r)
+    if (!rows_[r][c].empty()) out.push_back(number(r, c));
+  return out;
+}
+
+std::vector<std::pair<double, double>> CsvTable::pairs(const std::string& x, const std::string& y) const {
+  const std::size_t cx = column(x), cy = column(y);
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t r = 0; r < rows_.size(); ++r)
+    if (!rows_[r][cx].empty() && !rows_[r][cy].empty()) out.emplace_back(number(r, cx), number(r, cy));
+  return out;
+}
+
+RunSummary parse_run_csv(const std::string& text, const std::string& file) {
+  const CsvTable t = CsvTable::parse(text, file);
+  if (t.rows() != 1) throw std::runtime_error(file + ": " + std::to_string(t.rows()) + " rows after the header, expected 1");
+  auto text_of = [&](const char* name) { return t.cell(0, t.column(name)); };
+  auto num = [&](const char* name) { return t.number(0, t.column(name)); };
+  auto count = [&](const char* name) { return t.count(0, t.column(name)); };
   RunSummary s;
-  s.world = f[0];
-  s.pilot = f[1];
-  s.seed = static_cast<std::uint32_t>(count(2));
-  s.states = count(3);
-  s.exposed_faces = count(4);
-  s.observed_faces = count(5);
-  s.observable_faces = count(6);
-  s.observed_in_bound = count(7);
-  s.collisions = count(8);
-  s.replans = count(9);
-  s.path_m = num(10);
-  s.known_free_percent = num(11);
-  s.plan_total_ms = num(12);
-  s.run_s = num(13);
-  s.stop_reason = f[14];
+  s.world = text_of("world");
+  s.pilot = text_of("pilot");
+  s.seed = static_cast<std::uint32_t>(count("seed"));
+  s.states = count("states");
+  s.exposed_faces = count("exposed_faces");
+  s.observed_faces = count("observed_faces");
+  s.observable_faces = count("observable_faces");
+  s.observed_in_bound = count("observed_in_bound");
+  s.collisions = count("collisions");
+  s.replans = count("replans");
+  s.path_m = num("path_m");
+  s.flight_s = num("flight_s");
+  s.known_free_percent = num("known_free_percent");
+  s.plan_total_ms = num("plan_total_ms");
+  s.run_s = num("run_s");
+  s.stop_reason = text_of("stop_reason");
   return s;
 }
 
@@ -133,19 +179,17 @@ std::vector<std::uint64_t> read_observed_faces(const std::string& path) {
 }
 
 std::vector<VoxelKey> read_steps_positions(const std::string& path) {
-  std::istringstream in(read_text_file(path));
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("step,x,y,z,", 0) != 0) throw std::runtime_error(path + ": not a steps.csv (unexpected header)");
+  const CsvTable t = CsvTable::read(path);
+  const std::size_t cx = t.column("x"), cy = t.column("y"), cz = t.column("z");
   std::vector<VoxelKey> keys;
-  while (std::getline(in, line)) {
-    const auto f = split_csv(line);
-    if (f.size() < 4) throw std::runtime_error(path + ": line " + std::to_string(keys.size() + 2) + " has fewer than 4 fields");
-    try {
-      keys.push_back({std::stoi(f[1]), std::stoi(f[2]), std::stoi(f[3])});
-    } catch (const std::exception&) {
-      throw std::runtime_error(path + ": line " + std::to_string(keys.size() + 2) + ": x, y, z are not integers");
-    }
+  for (std::size_t r = 0; r < t.rows(); ++r) {
+    const auto key = [&](std::size_t c) {
+      const double v = t.number(r, c);
+      if (v != std::floor(v) || std::fabs(v) > 1e9)
+        throw std::runtime_error(path + ": line " + std::to_string(r + 2) + ": " + t.cell(r, c) + " is not a voxel key");
+      return static_cast<std::int32_t>(v);
+    };
+    keys.push_back({key(cx), key(cy), key(cz)});
   }
   return keys;
 }
