@@ -7,6 +7,8 @@
 // file is an error naming the file, the line and the column.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "experiment_table.hpp"
 #include "run_files.hpp"
 
@@ -31,8 +33,8 @@ RunSummary run(double path_m, std::size_t observed, std::size_t observable, std:
 }  // namespace
 
 TEST(ResultsTable, CellsAreTheRunsMeansAndSpreadsAndEmptyWithoutTheBound) {
-  PlannerResult with_bound{"coverage", {run(10, 100, 150, 90, 50), run(14, 120, 150, 120, 60)}, {1, 2, 3}};
-  PlannerResult no_bound{"nbv", {run(20, 80, 0, 0, 40)}, {5}};
+  PlannerResult with_bound{"coverage", {run(10, 100, 150, 90, 50), run(14, 120, 150, 120, 60)}, {1, 2, 3}, {}};
+  PlannerResult no_bound{"nbv", {run(20, 80, 0, 0, 40)}, {5}, {}};
   const auto t = excov::sim::results_table({with_bound, no_bound});
   ASSERT_EQ(t.rows.size(), 2u);
   const auto& c = t.rows[0];
@@ -65,6 +67,27 @@ TEST(ResultsTable, CellsAreTheRunsMeansAndSpreadsAndEmptyWithoutTheBound) {
   EXPECT_NE(md.find("the upper bound was not computed"), std::string::npos);
   const std::string both = excov::sim::results_markdown(excov::sim::results_display(excov::sim::results_table({with_bound})), {with_bound}, "about", {});
   EXPECT_EQ(both.find("the upper bound was not computed"), std::string::npos);
+}
+
+TEST(ResultsTable, RatiosToTheOracleAtTheSameFacesAndToItsWholeTour) {
+  // The oracle saw 100 faces at 10 s, 150 at 20 s, 180 at 40 s (its whole tour).
+  PlannerResult oracle{"oracle", {run(20, 180, 200, 180, 100)}, {}, {{0, 0}, {10, 100}, {20, 150}, {40, 180}}};
+  oracle.runs[0].flight_s = 40;
+  PlannerResult coverage{"coverage", {run(10, 150, 200, 150, 90), run(20, 190, 200, 190, 95)}, {1}, {}};
+  coverage.runs[0].flight_s = 30, coverage.runs[1].flight_s = 80;
+  EXPECT_EQ(excov::sim::flight_to_reach(oracle.curve, 120), 20);
+  EXPECT_EQ(excov::sim::flight_to_reach(oracle.curve, 100), 10);
+  EXPECT_EQ(excov::sim::flight_to_reach(oracle.curve, 190), 40) << "never reached: its whole tour";
+  const auto t = excov::sim::results_table({coverage, oracle});
+  // 150 faces: the oracle at 20 s, 30 / 20 = 1.5; 190: never, 80 / 40 = 2; mean 1.75.
+  EXPECT_EQ(t.cell(t.rows[0], "oracle_ratio_mean"), "1.75");
+  EXPECT_EQ(t.cell(t.rows[0], "oracle_full_ratio"), "1.38");  // (30 + 80) / 2 / 40 = 1.375
+  EXPECT_EQ(t.cell(t.rows[1], "oracle_ratio_mean"), "1.00");
+  const auto d = excov::sim::results_display(t);
+  EXPECT_EQ(d.cell(d.rows[0], "flight / oracle's to the same faces"), "1.75");
+  // Without the oracle the two columns are empty, and people do not see them.
+  const auto no = excov::sim::results_display(excov::sim::results_table({coverage}));
+  EXPECT_EQ(std::find(no.header.begin(), no.header.end(), "flight / oracle's whole tour"), no.header.end());
 }
 
 TEST(RunFiles, RunCsvRoundTripsEveryFieldQuotesAndCommasIncluded) {

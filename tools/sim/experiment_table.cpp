@@ -34,6 +34,7 @@ namespace excov::sim {
 namespace fs = std::filesystem;
 
 bool seed_changes_run(const std::string& planner, bool depth_noise) {
+  if (planner == "oracle") return false;  // it flies the truth: neither the seed nor the depth noise changes its run
   const PlannerInfo* p = find_planner(planner);
   return depth_noise || !p || p->draws_random;  // the random walk, or a planner that draws random numbers
 }
@@ -192,18 +193,28 @@ std::vector<PlannerResult> read_table_results(const TableSpec& spec) {
       pr.runs.push_back(parse_run_csv(read_text_file(dir + "/run.csv"), dir + "/run.csv"));
       const auto t = CsvTable::read(dir + "/replans.csv").numbers("total_ms");
       pr.replan_ms.insert(pr.replan_ms.end(), t.begin(), t.end());
+      if (j.seed == spec.first_seed) pr.curve = CsvTable::read(dir + "/steps.csv").pairs("flight_s", "faces_observed");
     }
     out.push_back(std::move(pr));
   }
   return out;
 }
 
+double flight_to_reach(const std::vector<std::pair<double, double>>& curve, double faces) {
+  for (const auto& [s, f] : curve)
+    if (f >= faces) return s;
+  return curve.empty() ? 0 : curve.back().first;
+}
+
 ResultsTable results_table(const std::vector<PlannerResult>& results) {
   ResultsTable t;
+  const auto oracle = std::find_if(results.begin(), results.end(), [](const PlannerResult& p) { return p.planner == "oracle"; });
+  const bool with_oracle = oracle != results.end() && !oracle->runs.empty() && !oracle->curve.empty();
   t.header = {"planner",         "runs",          "path_m_mean",   "path_m_std",         "flight_s_mean",     "flight_s_std",
               "exposed_pct_mean",  "exposed_pct_std",
               "observable_pct_mean", "observable_pct_std", "known_free_pct_mean", "known_free_pct_std", "collisions",
-              "replans_mean",    "plan_ms_median", "plan_ms_p95",  "compute_s_mean",     "run_s_mean"};
+              "replans_mean",    "plan_ms_median", "plan_ms_p95",  "compute_s_mean",     "run_s_mean",
+              "oracle_ratio_mean", "oracle_full_ratio"};
   for (const auto& p : results) {
     const auto path = each(p, [](const RunSummary& r) { return r.path_m; });
     const auto flight = each(p, [](const RunSummary& r) { return r.flight_s; });
@@ -225,6 +236,18 @@ ResultsTable results_table(const std::vector<PlannerResult>& results) {
                       std::to_string(p.collisions()), fixed(mean(replans), 1),
                       fixed(quantile(p.replan_ms, 0.5), 1), fixed(quantile(p.replan_ms, 0.95), 1), fixed(mean(compute), 1),
                       fixed(mean(wall), 1)});
+    // Against the oracle: empty without it (and a 0 s flight has no ratio).
+    std::string ratio, full;
+    if (with_oracle) {
+      const double whole = oracle->runs.front().flight_s;
+      const auto same = each(p, [&](const RunSummary& r) {
+        const double o = flight_to_reach(oracle->curve, static_cast<double>(r.observed_faces));
+        return o > 0 ? r.flight_s / o : 0;
+      });
+      if (whole > 0) ratio = fixed(mean(same), 2), full = fixed(mean(flight) / whole, 2);
+    }
+    t.rows.back().push_back(ratio);
+    t.rows.back().push_back(full);
   }
   return t;
 }
@@ -337,6 +360,7 @@ struct DisplayColumn {
   const char* header;
   const char* value;
   const char* sd;
+  bool optional = false;  // left out when every row's cell is empty (the oracle's ratios without the oracle)
 };
 constexpr DisplayColumn kDisplay[] = {
     {"planner", "planner", nullptr},
@@ -352,17 +376,23 @@ constexpr DisplayColumn kDisplay[] = {
     {"plan ms/replan p95", "plan_ms_p95", nullptr},
     {"compute s/run", "compute_s_mean", nullptr},
     {"run s", "run_s_mean", nullptr},
+    {"flight / oracle's to the same faces", "oracle_ratio_mean", nullptr, true},
+    {"flight / oracle's whole tour", "oracle_full_ratio", nullptr, true},
 };
 }  // namespace
 
 ResultsTable results_display(const ResultsTable& csv) {
+  std::vector<const DisplayColumn*> shown;
+  for (const auto& c : kDisplay)
+    if (!c.optional || std::any_of(csv.rows.begin(), csv.rows.end(), [&](const auto& r) { return !csv.cell(r, c.value).empty(); }))
+      shown.push_back(&c);
   ResultsTable d;
-  for (const auto& c : kDisplay) d.header.push_back(c.header);
+  for (const auto* c : shown) d.header.push_back(c->header);
   for (const auto& row : csv.rows) {
     d.rows.emplace_back();
-    for (const auto& c : kDisplay) {
-      std::string v = csv.cell(row, c.value);
-      if (c.sd && !csv.cell(row, c.sd).empty()) v += " ± " + csv.cell(row, c.sd);
+    for (const auto* c : shown) {
+      std::string v = csv.cell(row, c->value);
+      if (c->sd && !csv.cell(row, c->sd).empty()) v += " ± " + csv.cell(row, c->sd);
       d.rows.back().push_back(v);
     }
   }
@@ -385,6 +415,11 @@ std::string results_markdown(const ResultsTable& t, const std::vector<PlannerRes
        "the planner's time per run; run: the whole simulated run (rendering, mapping, metric, planning) on one core.";
   if (std::any_of(t.rows.begin(), t.rows.end(), [&](const auto& r) { return t.cell(r, "% observable faces observed").empty(); }))
     o << " An empty % of observable faces: the upper bound was not computed (--no-bound).";
+  if (std::find(t.header.begin(), t.header.end(), "flight / oracle's to the same faces") != t.header.end())
+    o << " The oracle is the known-map reference (docs/sim.md, \"The oracle\"): it reads the truth, so it is no planner. "
+         "Flight / oracle's to the same faces: a run's flight time over the time the oracle's flight took to observe as many "
+         "faces (its whole tour when it never did), the mean over the runs; whole tour: the mean flight time over the "
+         "oracle's.";
   o << "\n\n";
   o << "The paper's Table I, **measured on another world and simulator** (v-rep office, 10 runs each):\n\n"
        "| planner | path length (m) | % faces observed |\n| --- | ---: | ---: |\n"

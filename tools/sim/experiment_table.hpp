@@ -33,7 +33,8 @@ struct TableSpec {
 
 // Whether the seed changes a run of `planner`: it does for the random walk,
 // for the planners of the registry that draw random numbers
-// (PlannerInfo::draws_random), and for every planner with depth noise.
+// (PlannerInfo::draws_random), and for every planner with depth noise; it
+// never does for the oracle (oracle.hpp), which flies the truth.
 bool seed_changes_run(const std::string& planner, bool depth_noise);
 
 struct TableJob {
@@ -76,8 +77,15 @@ struct PlannerResult {
   std::string planner;
   std::vector<RunSummary> runs;
   std::vector<double> replan_ms;  // every replan's time over all runs
+  // The first run's (flight_s, faces_observed) at each state (steps.csv):
+  // for the oracle, how long it took to see as many faces as another run.
+  std::vector<std::pair<double, double>> curve;
   [[nodiscard]] std::size_t collisions() const;
 };
+
+// The flight time at which `curve` (PlannerResult::curve) first reaches
+// `faces`, or its last flight time when it never does.
+double flight_to_reach(const std::vector<std::pair<double, double>>& curve, double faces);
 
 // Reads every run's run.csv and replans.csv; throws naming the file when
 // one is missing or malformed.
@@ -94,6 +102,10 @@ struct ResultsTable {
   // for a name the header lacks.
   [[nodiscard]] const std::string& cell(const std::vector<std::string>& row, const std::string& name) const;
 };
+// With the oracle among the results, each planner's flight time also as a
+// ratio to the oracle's: to the time the oracle took to observe as many
+// faces as the run did (oracle_ratio), and to its whole tour
+// (oracle_full_ratio); means over the runs.
 ResultsTable results_table(const std::vector<PlannerResult>& results);
 ResultsTable results_display(const ResultsTable& csv);
 std::string to_csv(const ResultsTable& t);

@@ -25,6 +25,7 @@
 #include "excov/planner/planner_registry.hpp"
 #include "excov/runtime/tables.hpp"
 #include "json_string.hpp"
+#include "oracle.hpp"
 #include "procedural_worlds.hpp"
 #include "pilot.hpp"
 #include "pilot_run.hpp"
@@ -192,6 +193,8 @@ struct RunArgs {
   excov::PlannerOptions planner;
   double time_limit_s = 3;
   std::size_t trace_replan = 0;
+  std::size_t oracle_min_new_faces = 1;
+  std::uint32_t oracle_rounds = excov::TourOptions{}.iterations;
 };
 
 // `table` takes the same options as `explore` but its planners from
@@ -223,8 +226,9 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
       ->expected(6)
       ->check(excov::tools::finite_number());
   // The planners of the registry, and the scripted random walk.
-  std::string planners_help = "random (the scripted test pilot)";
-  std::vector<std::string> names{"random"};
+  std::string planners_help =
+      "random (the scripted test pilot), oracle (the known-map reference: it reads the truth; excov-sim oracle)";
+  std::vector<std::string> names{"random", "oracle"};
   for (const auto& p : excov::planner_registry()) {
     planners_help += ", " + std::string(p.name) + " (" + std::string(p.description) + ")";
     names.emplace_back(p.name);
@@ -263,6 +267,13 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_option("--finish-samples", a.planner.finish_samples,
                   "coverage: once exploration is done, go on to states that see unobserved good faces, drawing this many "
                   "reachable states a replan; 0: stop when exploration is done, as the paper (planner.finish_samples)");
+  run->add_option("--oracle-min-faces", a.oracle_min_new_faces,
+                  "oracle: choose views while one adds at least this many faces (1: until every observable face is covered)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  run->add_option("--oracle-rounds", a.oracle_rounds, "oracle: the tour's perturbation rounds (its local search)")
+      ->capture_default_str()
+      ->check(CLI::Range(0u, 1000000u));
   run->add_flag("--no-far-goals", a.no_far_goals,
                 "coverage: once no frontier candidate has I(s) > 0, do not fly to states that see unknown space from afar "
                 "(planner.far_goals false: the paper's candidates only)");
@@ -456,6 +467,26 @@ excov::PlannerSettings planner_settings(const RunArgs& a, const RunSetup& s, con
 // registry with the run's settings and `seed`.
 std::unique_ptr<excov::sim::Pilot> make_pilot(const RunArgs& a, const RunSetup& s, const std::string& name, std::uint32_t seed) {
   if (name == "random") return std::make_unique<excov::sim::RandomWalkPilot>(s.lattice, seed);
+  if (name == "oracle") {
+    const excov::sim::CoverageMetric metric(s.lattice.truth(), s.cfg);
+    excov::sim::OracleOptions oo;
+    oo.threads = a.ro.threads;
+    oo.min_new_faces = a.oracle_min_new_faces;
+    oo.tour.iterations = a.oracle_rounds;
+    excov::tools::ProgressReporter reporter("excov-sim: oracle", !a.quiet);
+    oo.progress = [&reporter](const std::string& stage, std::size_t done, std::size_t total) {
+      const std::string what = stage == "covering" ? std::to_string(done) + " faces covered"
+                                                   : stage + ": " + std::to_string(done) + " / " + std::to_string(total);
+      reporter.report(total ? static_cast<double>(done) / static_cast<double>(total) : -1, what);
+    };
+    auto plan = excov::sim::plan_oracle(s.lattice, s.cfg, metric, oo);
+    char b[256];
+    std::snprintf(b, sizeof b, "%zu views over %zu faces, tour %.1f s of flight (%zu candidates, %zu renders; %.0f + %.0f + %.0f s)",
+                  plan.views.size(), plan.claimed.size(), plan.tour_ms / 1000, plan.candidates, plan.renders, plan.cover_s,
+                  plan.distances_s, plan.order_s);
+    reporter.done(b);
+    return std::make_unique<excov::sim::OraclePilot>(s.lattice, std::move(plan));
+  }
   const excov::PlannerInfo* info = excov::find_planner(name);
   if (!info) throw excov::tools::UsageError("--planner: no planner named '" + name + "'");
   auto pp = std::make_unique<excov::sim::PlannerPilot>(name, info->make(s.table_lattice, planner_settings(a, s, name, seed)), s.volume);
@@ -474,6 +505,10 @@ std::string write_run_outputs(const RunSetup& s, const excov::sim::RunReport& re
   for (const auto& st : rep.steps) flown.push_back(st.position);
   excov::sim::write_path_png(s.world, flown, rep.path_m, rep.flight_s, dir + "/path.png");
   std::string files = "report.json, steps.csv, replans.csv, run.csv, observed-faces.bin, coverage.png, path.png";
+  if (const auto* op = dynamic_cast<const excov::sim::OraclePilot*>(&pilot)) {
+    excov::tools::write_file(dir + "/oracle.json", excov::sim::to_json(op->plan()));
+    files += ", oracle.json";
+  }
   if (const auto* pp = dynamic_cast<const excov::sim::PlannerPilot*>(&pilot); pp && pp->traced_map()) {
     const auto& tr = pp->traced();
     excov::sim::write_candidates_png(*pp->traced_map(), tr, dir + "/candidates.png");
@@ -601,12 +636,16 @@ int main(int argc, char** argv) {
   world->add_flag("--json", world_json, "print the world's summary as JSON");
   world->add_flag("--quiet", world_quiet, "print nothing");
 
-  RunArgs run_args, explore_args;
+  RunArgs run_args, explore_args, oracle_args;
   add_run_command(app, "run", "fly a pilot through a world (default: the scripted random walk): metrics, CSV, picture", "random",
                   200, run_args);
   add_run_command(app, "explore",
-                  "explore a world with a planner until it stops by itself (frontier, gain or coverage: the paper's three)",
+                  "explore a world with a planner until it stops by itself (frontier, gain or coverage: the paper's three; nbv and tour: ours; --planner)",
                   "coverage", 0, explore_args);
+  add_run_command(app, "oracle",
+                  "fly the known-map reference: views that together see every observable face (a greedy set cover on the "
+                  "truth), ordered as one tour by lattice flight time (docs/sim.md, \"The oracle\")",
+                  "oracle", 0, oracle_args);
 
   RunArgs table_args;
   TableArgs table;
@@ -620,7 +659,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : excov::tools::kExitUsage;
   }
-  for (RunArgs* a : {&run_args, &explore_args})
+  for (RunArgs* a : {&run_args, &explore_args, &oracle_args})
     if (a->cmd->parsed()) return guarded([&] { return do_run(*a); });
   if (table_args.cmd->parsed()) {
     std::string line = "excov-sim";
