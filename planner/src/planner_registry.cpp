@@ -21,6 +21,16 @@ std::unique_ptr<Planner> make_exploration(const Lattice& lattice, const PlannerS
   return std::make_unique<PlannerModel<ExplorationPlanner>>(lattice, exploration_options(s, kRule, kPath));
 }
 
+std::unique_ptr<Planner> make_tour(const Lattice& lattice, const PlannerSettings& s) {
+  PlannerOptions po = exploration_options(s, GoalRule::kUtility, PathRule::kCoverage);
+  po.tour = true;
+  po.tour_goals.coverage_samples = po.finish_samples ? po.finish_samples : po.tour_goals.coverage_samples;
+  po.tour_goals.min_faces = po.finish_min_faces;
+  po.tour_goals.far_goals = po.far_goals;
+  po.tour_goals.far_min_gain = po.far_min_gain;
+  return std::make_unique<PlannerModel<ExplorationPlanner>>(lattice, po);
+}
+
 std::unique_ptr<Planner> make_nbv(const Lattice& lattice, const PlannerSettings& s) {
   NbvOptions no;
   no.lambda_per_s = s.exploration.goal.lambda_per_s;
@@ -31,7 +41,7 @@ std::unique_ptr<Planner> make_nbv(const Lattice& lattice, const PlannerSettings&
   return std::make_unique<PlannerModel<NbvPlanner>>(lattice, no);
 }
 
-const std::array<PlannerInfo, 4> kPlanners{{
+const std::array<PlannerInfo, 5> kPlanners{{
     {"frontier",
      "nearest frontier goal, shortest path: classic frontier exploration (Holz et al. 2010), the paper's baseline",
      {"min_gain", "replan_fraction"},
@@ -53,6 +63,12 @@ const std::array<PlannerInfo, 4> kPlanners{{
      {"lambda", "min_gain", "seed"},
      true,
      &make_nbv},
+    {"tour",
+     "one tour over everything left (frontier clusters and unseen faces), coverage path to its first goal (ours, not in the paper)",
+     {"lambda", "min_gain", "replan_fraction", "kappa", "samples", "solver", "time_limit_s", "finish_samples",
+      "finish_min_faces", "far_goals", "far_min_gain", "seed"},
+     true,
+     &make_tour},
 }};
 
 }  // namespace

@@ -1,7 +1,8 @@
 // Goal selection (goal_selection.hpp): the lazy U1 against the exhaustive
 // evaluation over random maps, finishing goals as the best sampled C(s|S)
 // reusing U1's search, far goals seen through a gap the body does not pass,
-// and the stop when nothing is left to explore; on the tiny table.
+// the stop when nothing is left to explore, and the tour's cluster
+// viewpoints against brute force; on the tiny table.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "excov/planner/free_space.hpp"
 #include "excov/planner/goal_selection.hpp"
 #include "excov/planner/lattice_search.hpp"
+#include "excov/planner/tour_goals.hpp"
 #include "excov/runtime/voxel_map.hpp"
 #include "support/lattice_reference.hpp"
 #include "support/sweep.hpp"
@@ -312,4 +314,92 @@ TEST(GoalSelection, NothingLeftToExploreStops) {
   const auto g2 = excov::select_goal(FreeSpace<VoxelMap>{open, wider, lat, true, a.position}, a, {}, sc, qs);
   ASSERT_TRUE(g2.goal);
   EXPECT_GT(g2.gain, 0u);
+}
+
+TEST(TourGoals, EachClusterViewpointIsTheBruteForceBestOfItsCubeAndTheTourVisitsEveryGoalOnce) {
+  // The tour's exploration goals against brute force: every frontier
+  // candidate of the full search evaluated exactly, grouped by cube, the
+  // best I(s) of each (above the thresholds; ties to the state settled
+  // first). With the fraction filter, the goals kept are exactly those of
+  // at least that fraction of the best.
+  const auto& lat = fx().lattice;
+  const auto& t = fx().tables;
+  const KeyBox volume{{-10, -10, -2}, {10, 10, 3}};
+  excov::SearchScratch sc, far_sc, ref;
+  excov::QueryScratch qs(t);
+  std::size_t clusters = 0, multi = 0;
+  for (const std::uint32_t seed : excov::test::sweep_seeds(20)) {
+    VoxelMap m(t.voxel_size_um());
+    std::mt19937 rng(seed);
+    const int r = 3 + static_cast<int>(seed % 5);
+    for (int z = -2; z <= 3; ++z)
+      for (int y = -10; y <= 10; ++y)
+        for (int x = -10; x <= 10; ++x)
+          if (std::max(std::abs(x), std::abs(y)) <= r)
+            m.set_label({x, y, z}, rng() % 20 == 0 && std::abs(x) + std::abs(y) > 3 ? Label::kOccupied : Label::kFree);
+    const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
+    const FreeSpace<VoxelMap> space{m, volume, lat, true, a.position};
+    excov::GoalOptions o;
+    o.min_gain = seed % 3 * 10;
+    for (const double fraction : {0.0, 0.5}) {
+      excov::TourGoalOptions to;
+      to.cluster_voxels = 2 + static_cast<std::int32_t>(seed % 3);
+      to.explore_min_gain = seed % 2 * 15;
+      to.explore_fraction = fraction;
+      to.far_goals = false;
+      excov::TourMemory memory;
+      const excov::TourChoice c = excov::select_tour_goal(space, a, o, to, seed, memory, sc, far_sc, qs);
+      // The reference.
+      excov::dijkstra(space, a, o.max_cost_ms, ref);
+      struct Best {
+        LatticeState s;
+        std::uint32_t gain;
+        std::uint64_t cost;
+      };
+      std::map<std::uint64_t, Best> best;
+      std::vector<std::uint8_t> cells;
+      const excov::GainView<VoxelMap> view{m, volume};
+      const std::uint32_t floor = std::max(o.min_gain, to.explore_min_gain);
+      for (const std::uint32_t n : ref.settled_order()) {
+        const SearchNode& node = ref.node(n);
+        if (node.parent == SearchNode::kNoParent) continue;
+        if (!excov::near_frontier(m, node.state.position, excov::candidate_reach(lat), volume, cells)) continue;
+        const auto g = excov::information_gain(view, t, node.state, qs);
+        ASSERT_TRUE(g);
+        if (g.value() <= floor) continue;
+        const auto key = excov::detail::cluster_key(node.state.position, to.cluster_voxels, excov::TourGoalKind::kExplore);
+        const auto it = best.find(key);
+        if (it == best.end() || g.value() > it->second.gain) best[key] = {node.state, g.value(), node.cost};
+      }
+      std::uint32_t top = 0;
+      for (const auto& [k, b] : best) top = std::max(top, b.gain);
+      std::erase_if(best, [&](const auto& kv) { return kv.second.gain < fraction * top; });
+      // Without exploration goals the tour would turn to coverage goals.
+      std::size_t explore_goals = 0;
+      std::set<std::uint64_t> seen;
+      for (const excov::TourGoal& g : c.goals) {
+        EXPECT_TRUE(seen.insert(g.cluster).second) << "seed " << seed << ": a cluster twice";
+        if (g.kind != excov::TourGoalKind::kExplore) continue;
+        ++explore_goals;
+        const auto it = best.find(g.cluster);
+        ASSERT_NE(it, best.end()) << "seed " << seed << ": a cluster the reference does not keep";
+        EXPECT_EQ(g.state, it->second.s) << "seed " << seed;
+        EXPECT_EQ(g.value, it->second.gain) << "seed " << seed;
+        EXPECT_EQ(g.cost_ms, it->second.cost) << "seed " << seed;
+      }
+      EXPECT_EQ(explore_goals, best.size()) << "seed " << seed << ", fraction " << fraction;
+      if (!c.goals.empty()) {
+        EXPECT_EQ(*c.choice.goal, c.goals.front().state);
+        EXPECT_EQ(c.choice.cost_ms, c.goals.front().cost_ms);
+        // The memory holds the order just flown.
+        ASSERT_EQ(memory.order.size(), c.goals.size());
+        for (std::size_t k = 0; k < c.goals.size(); ++k) EXPECT_EQ(memory.order[k], c.goals[k].cluster);
+      }
+      clusters += best.size();
+      multi += best.size() > 1;
+    }
+  }
+  // Enough happened to mean something: maps with several clusters to order.
+  EXPECT_GE(multi * 2, excov::test::sweep(20));
+  std::printf("tour goals: %zu clusters, %zu choices among several\n", clusters, multi);
 }

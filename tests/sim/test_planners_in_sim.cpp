@@ -69,6 +69,21 @@ TEST_P(PlannersInTheSimulator, ExploresTheTwoRoomsUntilItStopsByItself) {
   }
 }
 
+// The tour planner's own bar on the two rooms: at least 98 % of the
+// observable faces, and the same run twice for a seed.
+TEST(TourInTheSimulator, SeesAtLeast98PercentOfTheTwoRoomsTheSameRunTwice) {
+  const WorldGrid w = excov::sim::make_two_rooms();
+  const auto a = explore(w, "tour"), b = explore(w, "tour");
+  EXPECT_GE(100.0 * static_cast<double>(a.observed_faces - a.observed_outside_bound), 98.0 * static_cast<double>(a.observable_faces))
+      << a.observed_faces << " of " << a.observable_faces;
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    ASSERT_EQ(a.steps[i].position, b.steps[i].position) << "step " << i;
+    ASSERT_EQ(a.steps[i].yaw, b.steps[i].yaw) << "step " << i;
+  }
+  EXPECT_EQ(a.observed_face_keys, b.observed_face_keys);
+}
+
 TEST_P(PlannersInTheSimulator, NeverLeavesTheBoxOfAWorldWithoutWalls) {
   const WorldGrid w = excov::test::pillars_world();
   const auto rep = explore(w, GetParam());

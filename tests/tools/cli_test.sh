@@ -146,6 +146,10 @@ if [ -n "$SIM" ]; then
   contains "bound error names the file" "$T/err" "bad.bound: not a valid bound file"
   "$SIM" explore --help > "$T/out" 2>&1; check "excov-sim explore --help" 0 $?
   contains "explore names its planners" "$T/out" "coverage (best U1 goal, coverage path: the paper's algorithm"
+  contains "explore names the tour planner" "$T/out" "tour (one tour over everything left"
+  "$SIM" oracle --help > "$T/out" 2>&1; check "excov-sim oracle --help" 0 $?
+  contains "oracle says it reads the truth" "$T/out" "a greedy set cover on the truth"
+  "$SIM" oracle --world two-rooms --oracle-min-faces 0 --out "$T/or" 2> "$T/err"; check "--oracle-min-faces 0 is a usage error" 2 $?
   "$SIM" explore "${R[@]}" --world two-rooms --planner frontier --steps 2 --no-bound --out "$T/w2" > "$T/w2.out" 2> "$T/err"; check "explore --world two-rooms, as table takes it" 0 $?
   grep -q '"world":"two-rooms"' "$T/w2/report.json"; check "explore --world: the two rooms flown" 0 $?
   "$SIM" explore "${R[@]}" --steps 6 --no-bound --save-instances "$T/inst" --out "$T/cov" > "$T/out" 2> "$T/err"; check "explore --planner coverage (6 moves)" 0 $?
@@ -154,7 +158,7 @@ if [ -n "$SIM" ]; then
   head -1 "$T/inst/instance-00000.op" | grep -q '^excov-orienteering 1$'; check "saved instance format" 0 $?
   contains "coverage report: solvers" "$T/cov/report.json" '"solvers":{"heuristic":'
   contains "coverage report: plan parts" "$T/cov/report.json" '"plan_parts_ms":{"goal":{"median":'
-  head -1 "$T/cov/replans.csv" | grep -q '^replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step,finish_ms,settled,candidates,gain_queries,gain_lookups,gain_skipped,far_ms,gain_floored$'; check "replans.csv header" 0 $?
+  head -1 "$T/cov/replans.csv" | grep -q '^replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step,finish_ms,settled,candidates,gain_queries,gain_lookups,gain_skipped,far_ms,gain_floored,tour_ms,tour_goals$'; check "replans.csv header" 0 $?
   for f in path candidates coverage-path; do
     head -c 8 "$T/cov/$f.png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a"; check "picture $f.png" 0 $?
   done

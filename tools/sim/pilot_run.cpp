@@ -304,7 +304,7 @@ std::string to_replans_csv(const RunReport& r) {
     o << i << "," << t.goal_ms << "," << t.sampling_ms << "," << t.weights_ms << "," << t.costs_ms << "," << t.solve_ms << ","
       << t.total_ms << "," << t.solver << "," << (i < r.replan_steps.size() ? std::to_string(r.replan_steps[i]) : "") << ","
       << t.finish_ms << "," << t.settled << "," << t.candidates << "," << t.gain_queries << "," << t.gain_lookups << ","
-      << t.gain_skipped << "," << t.far_ms << "," << t.gain_floored << "\n";
+      << t.gain_skipped << "," << t.far_ms << "," << t.gain_floored << "," << t.tour_ms << "," << t.tour_goals << "\n";
   }
   return o.str();
 }

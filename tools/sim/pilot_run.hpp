@@ -116,11 +116,13 @@ inline constexpr const char* kStepsCsvHeader =
 std::string to_csv(const RunReport& r);
 // One line per replan: where its time went, whose route it flew, and the
 // goal selection's work (states settled, candidates, I(s) evaluated, cached,
-// ruled out by the bound), the part of goal_ms choosing a far goal, and the
-// I(s) evaluations that stopped at their floor (of gain_queries). Its header:
+// ruled out by the bound), the part of goal_ms choosing a far goal, the
+// I(s) evaluations that stopped at their floor (of gain_queries), and for
+// the tour planner the part of goal_ms ordering its goals and how many. Its
+// header:
 inline constexpr const char* kReplansCsvHeader =
     "replan,goal_ms,sampling_ms,weights_ms,costs_ms,solve_ms,total_ms,solver,step,finish_ms,settled,candidates,gain_queries,"
-    "gain_lookups,gain_skipped,far_ms,gain_floored";
+    "gain_lookups,gain_skipped,far_ms,gain_floored,tour_ms,tour_goals";
 std::string to_replans_csv(const RunReport& r);
 
 }  // namespace excov::sim

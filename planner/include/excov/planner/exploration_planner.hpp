@@ -25,6 +25,7 @@
 #include "excov/planner/coverage_path.hpp"
 #include "excov/planner/goal_selection.hpp"
 #include "excov/planner/planner.hpp"
+#include "excov/planner/tour_goals.hpp"
 
 namespace excov {
 
@@ -72,6 +73,12 @@ struct PlannerOptions {
   // The same for the frontier voxels near each position (frontier_index.hpp),
   // the candidate test of goal selection.
   bool cache_frontier = true;
+  // The goal by a tour over everything left (tour_goals.hpp; the `tour`
+  // planner, ours) instead of U1, far goals and finishing one at a time;
+  // PathRule::kCoverage flies the coverage path to its first goal. Its
+  // coverage samples, threshold and far goals are tour_goals'.
+  bool tour = false;
+  TourGoalOptions tour_goals;
 };
 
 class ExplorationPlanner : public PlannerCore {
@@ -105,12 +112,23 @@ class ExplorationPlanner : public PlannerCore {
       trace_.from = state;
       go.trace = &trace_.candidates;
     }
-    GoalChoice g = select_goal(space, state, go, search_, queries_);
     ReplanTiming timing;
-    add_selection_work(timing, g);
+    GoalChoice g;
     finishing_ = false;
     bool far = false;
-    if (!g.goal && options_.path == PathRule::kCoverage && options_.far_goals) {
+    if (options_.tour) {
+      TourChoice tc = select_tour_goal(space, state, go, options_.tour_goals, options_.coverage.seed + 0x70E + replans_, tour_memory_,
+                                       search_, far_search_, queries_);
+      g = tc.choice;
+      finishing_ = g.goal && tc.kind == TourGoalKind::kCover;
+      timing.tour_ms = tc.order_ms;
+      timing.tour_goals = tc.goals.size();
+      if (tracing) trace_.tour = std::move(tc.goals);
+    } else {
+      g = select_goal(space, state, go, search_, queries_);
+    }
+    add_selection_work(timing, g);
+    if (!options_.tour && !g.goal && options_.path == PathRule::kCoverage && options_.far_goals) {
       const auto t1 = std::chrono::steady_clock::now();
       GoalOptions fo = go;
       fo.frontier_candidates = false;
@@ -120,7 +138,7 @@ class ExplorationPlanner : public PlannerCore {
       add_selection_work(timing, g);
       timing.far_ms = detail::ms_since(t1);
     }
-    if (!g.goal && options_.path == PathRule::kCoverage && options_.finish_samples) {
+    if (!options_.tour && !g.goal && options_.path == PathRule::kCoverage && options_.finish_samples) {
       const auto t1 = std::chrono::steady_clock::now();
       // U1 (and the far goals') found no goal, so its search ran whole
       // (GoalChoice::search_complete): sample from it.
@@ -140,10 +158,17 @@ class ExplorationPlanner : public PlannerCore {
       timing.total_ms = detail::ms_since(t0);
       timings_.push_back(timing);
       std::string why = "no reachable candidate goal has I(s) > " + std::to_string(options_.goal.min_gain);
-      if (options_.path == PathRule::kCoverage && options_.far_goals)
-        why += ", no reachable state has I(s) > " + std::to_string(far_min_gain());
-      if (options_.path == PathRule::kCoverage && options_.finish_samples)
-        why += ", and no sampled reachable state sees " + std::to_string(options_.finish_min_faces) + " unobserved good faces";
+      if (options_.tour) {
+        if (options_.tour_goals.far_goals)
+          why += ", no reachable state has I(s) > " + std::to_string(std::max(options_.goal.min_gain, options_.tour_goals.far_min_gain));
+        why += ", and no sampled reachable state sees " + std::to_string(options_.tour_goals.min_faces) +
+               " unobserved good faces: the tour is empty";
+      } else {
+        if (options_.path == PathRule::kCoverage && options_.far_goals)
+          why += ", no reachable state has I(s) > " + std::to_string(far_min_gain());
+        if (options_.path == PathRule::kCoverage && options_.finish_samples)
+          why += ", and no sampled reachable state sees " + std::to_string(options_.finish_min_faces) + " unobserved good faces";
+      }
       stop_with(StopReason::kNothingToExplore, std::move(why));
       return std::nullopt;
     }
@@ -183,7 +208,8 @@ class ExplorationPlanner : public PlannerCore {
   // Memory of the planner's working state (searches, queries, caches,
   // coverage scratch), bytes: what a flight computer must set aside.
   [[nodiscard]] std::size_t scratch_bytes() const {
-    return core_bytes() + search_.bytes() + coverage_scratch_.bytes() + path_.capacity() * sizeof(PrimitiveId);
+    return core_bytes() + search_.bytes() + far_search_.bytes() + coverage_scratch_.bytes() + path_.capacity() * sizeof(PrimitiveId) +
+           tour_memory_.order.capacity() * sizeof(std::uint64_t) + tour_memory_.cover.capacity() * sizeof(LatticeState);
   }
   // The last replan in detail, when options.trace is set (replan 0: none yet).
   [[nodiscard]] const ReplanTrace& trace() const { return trace_; }
@@ -234,6 +260,8 @@ class ExplorationPlanner : public PlannerCore {
 
   PlannerOptions options_;
   SearchScratch search_;
+  SearchScratch far_search_;  // the tour's far goal search (search_ keeps the full search from the MAV)
+  TourMemory tour_memory_;
   std::vector<PrimitiveId> path_;
   std::size_t step_ = 0;
   std::optional<LatticeState> goal_;

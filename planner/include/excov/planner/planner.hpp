@@ -31,6 +31,7 @@
 #include "excov/planner/lattice.hpp"
 #include "excov/planner/planner_caches.hpp"
 #include "excov/planner/state_index.hpp"
+#include "excov/planner/tour_goals.hpp"
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/voxel_map.hpp"
 
@@ -66,6 +67,10 @@ struct ReplanTiming {
   // The parts of goal_ms spent choosing a far goal (after U1 over the
   // frontier candidates found none) and a finishing goal (after that).
   double far_ms = 0, finish_ms = 0;
+  // The part of goal_ms ordering the tour's goals (the `tour` planner:
+  // coarse distances and the tour's update), and how many goals it ordered.
+  double tour_ms = 0;
+  std::size_t tour_goals = 0;
   std::string solver;  // "shortest", "heuristic", "nbv" or the second solver's name
   // The U1 selection's work: states settled, candidates reached, I(s)
   // evaluated, taken from the cache, and ruled out by the bound; and of
@@ -89,6 +94,7 @@ struct ReplanTrace {
   std::vector<PrimitiveId> shortest;       // the shortest path to the goal
   std::vector<PrimitiveId> flown;          // the path chosen (shortest or coverage)
   CoveragePlan coverage;                   // the coverage path's, when it made one
+  std::vector<TourGoal> tour;              // the tour planner's goals, in tour order
 };
 
 template <class P, class M>
