@@ -13,7 +13,7 @@ set_target_properties(excov_query_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The runtime's sources: this list is their one owner (the sanitizer
 # variants below and the fuzz build use these targets).
-set(EXCOV_RUNTIME_SOURCES src/mapped_file.cpp src/tables.cpp src/voxel_map.cpp)
+set(EXCOV_RUNTIME_SOURCES src/depth_integrator.cpp src/mapped_file.cpp src/tables.cpp src/voxel_map.cpp)
 add_library(excov_runtime STATIC ${EXCOV_RUNTIME_SOURCES} $<TARGET_OBJECTS:excov_query_core>)
 add_library(excov::runtime ALIAS excov_runtime)
 target_include_directories(excov_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

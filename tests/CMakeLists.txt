@@ -64,6 +64,7 @@ excov_table_test(test_corruption format/test_corruption.cpp)
 excov_table_test(test_queries runtime/test_queries.cpp)
 excov_table_test(test_concurrency runtime/test_concurrency.cpp)
 excov_runtime_test(test_voxel_map runtime/test_voxel_map.cpp)
+excov_runtime_test(test_depth_integrator runtime/test_depth_integrator.cpp)
 excov_table_test(test_lattice planner/test_lattice.cpp)
 excov_table_test(test_goal_selection planner/test_goal_selection.cpp)
 excov_table_test(test_exploration_planner planner/test_exploration_planner.cpp)
@@ -148,7 +149,7 @@ if(EXCOV_SANITIZE)
                        planner/test_exploration_planner.cpp planner/test_planners.cpp planner/test_orienteering.cpp planner/test_coverage_path.cpp
                        planner/test_nbv_planner.cpp planner/test_gain_cache.cpp planner/test_edge_cache.cpp planner/test_state_index.cpp
                        planner/test_gain_bound.cpp planner/test_gain_view.cpp planner/test_frontier_index.cpp runtime/test_voxel_map.cpp
-                       planner/test_tour.cpp)
+                       planner/test_tour.cpp runtime/test_depth_integrator.cpp)
   excov_sanitized_test(test_concurrency_tsan tsan runtime/test_concurrency.cpp)
 endif()
 

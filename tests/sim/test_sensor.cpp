@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "beam_integrator.hpp"
+#include "excov/runtime/depth_integrator.hpp"
 #include "clearance.hpp"
 #include "config.hpp"
 #include "support/reference_config.hpp"
@@ -325,7 +326,7 @@ excov::VoxelMap map_of_random_views(const WorldGrid& w, Views v = {}) {
   excov::sim::DepthNoise noise;
   noise.enabled = v.noisy;
   const excov::sim::DepthCamera cam(c, noise);
-  const auto model = excov::sim::BeamModel::from_config(c, v.band_knows_noise ? noise : excov::sim::DepthNoise{});
+  const auto model = excov::sim::beam_model(c, v.band_knows_noise ? noise : excov::sim::DepthNoise{});
   excov::sim::BeamIntegrator fast(cam.model(), model), reference(cam.model(), model);
   excov::VoxelMap map(100000), ref(100000);
   std::mt19937 rng(5);
@@ -469,7 +470,7 @@ TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
   excov::VoxelMap fast(100000), ref(100000), fast2(100000);
   // Exact images through the reference config's model (band 0: the return's
   // voxel only), noisy ones through the model whose band follows the noise.
-  const auto exact_model = excov::sim::BeamModel::from_config(c), noisy_model = excov::sim::BeamModel::from_config(c, noisy);
+  const auto exact_model = excov::sim::beam_model(c), noisy_model = excov::sim::beam_model(c, noisy);
   excov::sim::BeamIntegrator a(cam.model(), exact_model), b(cam.model(), exact_model), a2(cam.model(), exact_model);
   excov::sim::BeamIntegrator na(cam.model(), noisy_model), nb(cam.model(), noisy_model), na2(cam.model(), noisy_model);
   std::size_t updates = 0;
@@ -496,11 +497,56 @@ TEST(BeamIntegrator, FastPathMakesTheReferenceMap) {
   EXPECT_GT(known, 100000u);
 }
 
+TEST(BeamIntegrator, NoReturnsAtEveryYawClearOnlyInsideTheFrustum) {
+  // Nothing in range: every beam clears to 4 m of depth, the image's corner
+  // beams 1.2564 times as far (|(x, y, 1)| at the corner pixels' centres,
+  // (319.5 / 525, 239.5 / 525)). Every voxel
+  // cleared must lie in front of the camera and within the range along the
+  // longest ray; a cube of marks sized by the depth range alone wrapped the
+  // far corner beams around to the cube's other side, behind the camera.
+  const auto c = reference_config();
+  const excov::sim::DepthCamera cam(c);
+  const WorldGrid empty(100000, {0, 0, 0}, 1, 1, 1);
+  std::size_t cleared = 0;
+  for (std::size_t yaw = 0; yaw < 16; ++yaw) {
+    const auto pose = excov::sim::lattice_camera_pose(c, {10, 10, 10}, yaw);
+    excov::VoxelMap map(100000);
+    excov::sim::BeamIntegrator(cam.model(), excov::sim::beam_model(c)).integrate(map, cam.render(empty, pose), pose);
+    for (int z = -50; z <= 70; ++z)
+      for (int y = -50; y <= 70; ++y)
+        for (int x = -50; x <= 70; ++x) {
+          if (map.label({x, y, z}) == excov::Label::kUnknown) continue;
+          ++cleared;
+          const Eigen::Vector3d v = pose.R_wc.transpose() * (Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5) * 0.1 - pose.centre);
+          ASSERT_GT(v.z(), -0.1 * std::sqrt(3.0)) << "yaw " << yaw << ": " << x << "," << y << "," << z << " behind the camera";
+          ASSERT_LT(v.norm(), 4.0 * 1.2565 + 0.1 * std::sqrt(3.0)) << "yaw " << yaw << ": " << x << "," << y << "," << z;
+        }
+  }
+  EXPECT_GT(cleared, 16u * 20000);  // the frustum to 4 m is 23.7 m^3, 23,700 voxels, and the cells its beams cross
+}
+
+TEST(BeamIntegrator, ThePinholeIntegratorOfTheRuntimeIsTheSimulatorsOnAPinholeCamera) {
+  // The runtime's own rays from camera_info-like intrinsics, ((u - cx) / fx,
+  // (v - cy) / fy), are the generator's camera model's, bit for bit.
+  const auto c = reference_config();
+  const excov::sim::DepthCamera cam(c);
+  const auto made = excov::DepthIntegrator::pinhole({c.camera.width, c.camera.height, c.camera.fx, c.camera.fy, c.camera.cx,
+                                                     c.camera.cy},
+                                                    excov::sim::beam_model(c));
+  ASSERT_TRUE(made.ok()) << made.error().message;
+  const auto& rays = cam.model().pixel_rays();
+  ASSERT_EQ(made.value().rays().size(), rays.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    ASSERT_EQ(made.value().rays()[i].x, rays[i].x()) << i;
+    ASSERT_EQ(made.value().rays()[i].y, rays[i].y()) << i;
+  }
+}
+
 TEST(BeamIntegrator, ModelComesFromTheConfig) {
   // By hand: 256 ln(0.7/0.3) = 216.9, 256 ln(0.4/0.6) = -103.8,
   // 256 ln(0.1192/0.8808) = -512.0, 256 ln(0.971/0.029) = 898.8.
   auto c = reference_config();
-  const auto m = excov::sim::BeamModel::from_config(c);
+  const auto m = excov::sim::beam_model(c);
   EXPECT_DOUBLE_EQ(m.sigma, 0.0);
   EXPECT_DOUBLE_EQ(m.band(1.85), 0.0);  // exact depth: the return's voxel only
   EXPECT_DOUBLE_EQ(m.front(1.85), 0.0);
@@ -509,7 +555,7 @@ TEST(BeamIntegrator, ModelComesFromTheConfig) {
   // 3 (0.0012 + 0.0019 x 12.96) = 0.077472. sigma is the band's floor only.
   excov::sim::DepthNoise noise;
   noise.enabled = true;
-  auto noisy = excov::sim::BeamModel::from_config(c, noise);
+  auto noisy = excov::sim::beam_model(c, noise);
   EXPECT_NEAR(noisy.front(1.85), 0.01558425, 1e-12);
   EXPECT_NEAR(noisy.band(1.85), 0.01558425, 1e-12);
   EXPECT_NEAR(noisy.band(4.0), 0.077472, 1e-12);
@@ -525,7 +571,7 @@ TEST(BeamIntegrator, ModelComesFromTheConfig) {
   EXPECT_EQ(l.max, 899);
   c.sensor.p_occupied = 0.9;  // 256 ln 9 = 562.5 -> 562 (ln 9 = 2.19722, x 256 = 562.49)
   c.sensor.sigma = 0.2;
-  EXPECT_EQ(excov::sim::BeamModel::from_config(c).l_occ, 562);
+  EXPECT_EQ(excov::sim::beam_model(c).l_occ, 562);
   // A wider sigma makes more of the beam behind the return occupied, and
   // nothing in front of it. On the wall at depth 1.85 (see
   // FreeInFrontOccupiedAtTheWallUntouchedBehind), voxel k spans depths
@@ -538,7 +584,7 @@ TEST(BeamIntegrator, ModelComesFromTheConfig) {
   const auto w = wall_world();
   const auto pose = excov::sim::lattice_camera_pose(c, {10, 10, 10}, 0);
   excov::VoxelMap map(100000);
-  excov::sim::BeamIntegrator(cam.model(), excov::sim::BeamModel::from_config(c)).integrate(map, cam.render(w, pose), pose);
+  excov::sim::BeamIntegrator(cam.model(), excov::sim::beam_model(c)).integrate(map, cam.render(w, pose), pose);
   EXPECT_EQ(map.label({26, 10, 10}), excov::Label::kFree);
   EXPECT_EQ(map.label({29, 10, 10}), excov::Label::kFree);
   EXPECT_EQ(map.label({30, 10, 10}), excov::Label::kOccupied);
@@ -578,7 +624,7 @@ TEST(FlownSpace, TheSweptVoxelsStayFreeThroughTwoWrongOccupiedImages) {
   // or two occupied updates (+217 each) leave it free (-295, -78), a third
   // makes it occupied (+139). Voxels outside the swath are untouched.
   const auto c = reference_config();
-  const auto model = excov::sim::BeamModel::from_config(c);
+  const auto model = excov::sim::beam_model(c);
   excov::VoxelMap map(100000, excov::sim::map_limits(c));
   const std::vector<excov::format::VoxelOffset> swept{{0, 0, 0, 0}, {1, 0, 0, 0}, {1, 1, -1, 0}};
   const VoxelKey at{5, 6, 7};

@@ -128,7 +128,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   noise.seed = o.seed;
   const DepthCamera camera(config, noise, o.depth_step);
   const Clearance clearance(truth);
-  BeamIntegrator integ(camera.model(), BeamModel::from_config(config, noise));
+  BeamIntegrator integ(camera.model(), beam_model(config, noise));
   VoxelMap map(truth.voxel_size_um(), map_limits(config));
   CoverageMetric metric(truth, config);
   ObservableBound bound;
