@@ -2,7 +2,7 @@
 # path and orienteering, the caches and the planners. Standard library only,
 # on top of the runtime (never the other way).
 set(EXCOV_PLANNER_SOURCES src/lattice.cpp src/state_index.cpp src/edge_cache.cpp src/gain_cache.cpp src/planner_registry.cpp src/budget_region.cpp src/orienteering.cpp
-  src/tour.cpp)
+  src/tour.cpp src/onboard_explorer.cpp)
 add_library(excov_planner STATIC ${EXCOV_PLANNER_SOURCES})
 add_library(excov::planner ALIAS excov_planner)
 target_include_directories(excov_planner PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

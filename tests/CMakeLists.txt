@@ -249,6 +249,7 @@ excov_sim_test(test_visibility sim/test_visibility.cpp)
 excov_sim_test(test_explore sim/test_explore.cpp COST 60)
 excov_sim_test(test_planners_in_sim sim/test_planners_in_sim.cpp COST 150)
 excov_sim_test(test_oracle sim/test_oracle.cpp COST 60)
+excov_sim_test(test_onboard sim/test_onboard.cpp COST 60)
 
 # The HTML report in headless Chromium (tools/html_report_test.sh): the page
 # draws its 3D view offline with no error and its table equals results.csv.

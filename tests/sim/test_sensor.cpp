@@ -17,7 +17,7 @@
 #include "config.hpp"
 #include "support/reference_config.hpp"
 #include "depth_camera.hpp"
-#include "flown_space.hpp"
+#include "excov/planner/flown_space.hpp"
 #include "office_world.hpp"
 #include "support/tiny_table.hpp"
 
@@ -631,7 +631,7 @@ TEST(FlownSpace, TheSweptVoxelsStayFreeThroughTwoWrongOccupiedImages) {
   for (const auto& v : swept) map.integrate(at + VoxelKey{v.dx, v.dy, v.dz}, model.l_occ);  // a wrong occupied mark
   map.integrate({9, 9, 9}, model.l_occ);
   (void)map.take_label_changes();
-  excov::sim::carve_flown(map, swept, at);
+  excov::carve_flown(map, swept, at);
   const auto changed = map.take_label_changes();
   EXPECT_FALSE(changed.changed.empty());  // the caches hear of it, as of any label change
   for (const auto& v : swept) {

@@ -18,7 +18,7 @@
 #include "camera_model.hpp"
 #include "coverage_metric.hpp"
 #include "depth_camera.hpp"
-#include "flown_space.hpp"
+#include "excov/planner/flown_space.hpp"
 #include "json_string.hpp"
 #include "report_file.hpp"
 #include "provenance.hpp"

@@ -98,7 +98,7 @@ class ExplorationPlanner : public PlannerCore {
                              options_.cache_edges ? &caches_.edges : nullptr,
                              &caches_.index};
     looked_.insert(state);  // the caller has just scanned from here
-    if (!needs_replan(space, state)) return path_[step_++];
+    if (!needs_replan(space, state)) return fly(state);
     const auto t0 = std::chrono::steady_clock::now();
     GoalOptions go = options_.goal;
     go.looked_from = &looked_;
@@ -202,7 +202,7 @@ class ExplorationPlanner : public PlannerCore {
       stop_with(StopReason::kInternal, "internal: empty path to the goal");
       return std::nullopt;
     }
-    return path_[step_++];
+    return fly(state);
   }
 
   // Memory of the planner's working state (searches, queries, caches,
@@ -245,7 +245,9 @@ class ExplorationPlanner : public PlannerCore {
   }
   template <OccupancyMap M>
   bool needs_replan(const FreeSpace<M>& space, LatticeState state) {
-    if (!goal_ || step_ >= path_.size() || state == *goal_) return true;
+    // Not where the last move ends (a MAV re-anchored after drifting off
+    // the path): the rest of the path starts elsewhere.
+    if (!goal_ || step_ >= path_.size() || state == *goal_ || state != expected_) return true;
     LatticeState s = state;
     for (std::size_t i = step_; i < path_.size(); ++i) {
       if (lattice_.primitive(path_[i]).start_yaw != s.yaw.value() || !space.usable(s, path_[i])) return true;
@@ -258,7 +260,16 @@ class ExplorationPlanner : public PlannerCore {
            static_cast<double>(gain.value()) < options_.replan_gain_fraction * static_cast<double>(goal_gain_);
   }
 
+  // The path's next move, and where it ends: the state the next call must
+  // come from to go on along the path.
+  PrimitiveId fly(LatticeState state) {
+    const PrimitiveId p = path_[step_++];
+    expected_ = lattice_.apply(state, p);
+    return p;
+  }
+
   PlannerOptions options_;
+  LatticeState expected_{};
   SearchScratch search_;
   SearchScratch far_search_;  // the tour's far goal search (search_ keeps the full search from the MAV)
   TourMemory tour_memory_;
