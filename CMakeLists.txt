@@ -104,3 +104,9 @@ if(EXCOV_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The ROS 1 node (ros/, docs/ros.md): built only where roscpp is found.
+option(EXCOV_ROS "Build the ROS 1 node excov_ros when ROS 1 is found" ON)
+if(EXCOV_ROS)
+  add_subdirectory(ros)
+endif()

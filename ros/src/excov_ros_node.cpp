@@ -1,0 +1,401 @@
+// excov_ros: the ROS 1 node that drives excov's OnboardExplorer (docs/ros.md).
+// Depth images, the camera's intrinsics and the body's odometry in; the
+// planned path, the next setpoint, the timed trajectory, a status line and
+// markers out. All the ROS code is here: a ROS 2 port replaces this file
+// and keeps explorer_bridge.hpp. C++17 (Debian 12's ROS headers are not
+// C++20 clean); excov is reached through explorer_bridge.hpp alone.
+#include <ros/ros.h>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Transform.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+#include <std_msgs/String.h>
+#include <trajectory_msgs/MultiDOFJointTrajectory.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "explorer_bridge.hpp"
+
+namespace {
+
+std::string json_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", c);
+      o += b;
+    } else {
+      o += c;
+    }
+  }
+  return o;
+}
+
+geometry_msgs::Quaternion yaw_quaternion(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(yaw / 2);
+  q.w = std::cos(yaw / 2);
+  return q;
+}
+
+geometry_msgs::Pose pose_of(const excov_ros::Setpoint& s) {
+  geometry_msgs::Pose p;
+  p.position.x = s.x;
+  p.position.y = s.y;
+  p.position.z = s.z;
+  p.orientation = yaw_quaternion(s.yaw);
+  return p;
+}
+
+bool finite(const nav_msgs::Odometry& o) {
+  const auto& p = o.pose.pose.position;
+  const auto& q = o.pose.pose.orientation;
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(q.x) && std::isfinite(q.y) &&
+         std::isfinite(q.z) && std::isfinite(q.w) && q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w > 1e-6;
+}
+
+class Node {
+ public:
+  explicit Node(ros::NodeHandle& pnh) : pnh_(pnh) {}
+
+  // False (and the reason logged) when it cannot run.
+  bool init(ros::NodeHandle& nh) {
+    std::string table;
+    if (!pnh_.getParam("table", table) || table.empty()) {
+      ROS_FATAL("excov_ros: parameter ~table (the table file) is not set");
+      return false;
+    }
+    std::string error;
+    explorer_ = excov_ros::Explorer::open(table, &error);
+    if (!explorer_) {
+      ROS_FATAL("excov_ros: the table does not verify: %s", error.c_str());
+      return false;
+    }
+    pnh_.param<std::string>("planner", settings_.planner, "coverage");
+    pnh_.param<std::string>("frame_id", frame_id_, "map");
+    pnh_.param("max_odom_age", max_odom_age_, 0.2);
+    pnh_.param("p_occupied", settings_.p_occupied, settings_.p_occupied);
+    pnh_.param("p_free", settings_.p_free, settings_.p_free);
+    pnh_.param("clamp_min", settings_.clamp_min, settings_.clamp_min);
+    pnh_.param("clamp_max", settings_.clamp_max, settings_.clamp_max);
+    pnh_.param("max_range", settings_.max_range, 0.0);
+    int seed = 1;
+    pnh_.param("seed", seed, 1);
+    settings_.seed = static_cast<unsigned>(seed);
+    std::vector<double> volume, xyz{0.1, 0, 0}, rpy{0, 0, 0};
+    if (!numbers("volume", 6, &volume) || volume.empty()) {
+      ROS_FATAL("excov_ros: parameter ~volume must be 6 numbers, metres: xmin ymin zmin xmax ymax zmax");
+      return false;
+    }
+    for (int i = 0; i < 6; ++i) settings_.volume_m[i] = volume[i];
+    if (!numbers("camera_to_body_xyz", 3, &xyz) || !numbers("camera_to_body_rpy_deg", 3, &rpy)) {
+      ROS_FATAL("excov_ros: ~camera_to_body_xyz and ~camera_to_body_rpy_deg must be 3 numbers each");
+      return false;
+    }
+    camera_to_body_ = excov_ros::camera_to_body({xyz[0], xyz[1], xyz[2]}, {rpy[0], rpy[1], rpy[2]});
+    ROS_INFO("excov_ros: table %s (%d x %d images, %.3f m voxels), planner %s, frame %s", table.c_str(),
+             explorer_->image_width(), explorer_->image_height(), explorer_->voxel_size_m(), settings_.planner.c_str(),
+             frame_id_.c_str());
+
+    path_pub_ = pnh_.advertise<nav_msgs::Path>("path", 1, true);
+    setpoint_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("setpoint", 1, true);
+    trajectory_pub_ = pnh_.advertise<trajectory_msgs::MultiDOFJointTrajectory>("trajectory", 1, true);
+    status_pub_ = pnh_.advertise<std_msgs::String>("status", 10, true);
+    markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+    depth_sub_ = nh.subscribe("depth", 2, &Node::on_depth, this);
+    info_sub_ = nh.subscribe("camera_info", 2, &Node::on_info, this);
+    odom_sub_ = nh.subscribe("odom", 50, &Node::on_odom, this);
+    return true;
+  }
+
+ private:
+  // A parameter of `count` numbers: a list, or a string of numbers separated
+  // by spaces or commas (what `_name:=...` on the command line gives).
+  // Unset leaves `out` as it is; false for anything else.
+  bool numbers(const std::string& name, std::size_t count, std::vector<double>* out) {
+    XmlRpc::XmlRpcValue v;
+    if (!pnh_.getParam(name, v)) return true;
+    std::vector<double> r;
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeArray) {
+      for (int i = 0; i < v.size(); ++i) {
+        if (v[i].getType() == XmlRpc::XmlRpcValue::TypeDouble) r.push_back(static_cast<double>(v[i]));
+        else if (v[i].getType() == XmlRpc::XmlRpcValue::TypeInt) r.push_back(static_cast<int>(v[i]));
+        else return false;
+      }
+    } else if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
+      std::string text = static_cast<std::string>(v);
+      for (char& c : text)
+        if (c == ',' || c == '[' || c == ']') c = ' ';
+      std::istringstream in(text);
+      double d;
+      while (in >> d) r.push_back(d);
+      if (!in.eof()) return false;
+    } else {
+      return false;
+    }
+    if (r.size() != count) return false;
+    *out = r;
+    return true;
+  }
+
+  // Each distinct complaint once: a bad stream would flood the log.
+  void once(const std::string& key, const std::string& text) {
+    if (logged_.insert(key).second) ROS_WARN("excov_ros: %s", text.c_str());
+  }
+
+  void on_info(const sensor_msgs::CameraInfo::ConstPtr& m) {
+    const int w = static_cast<int>(m->width), h = static_cast<int>(m->height);
+    if (w != explorer_->image_width() || h != explorer_->image_height()) {
+      camera_ok_ = false;
+      once("info-size", "camera_info is " + std::to_string(w) + " x " + std::to_string(h) + ", the table's images " +
+                            std::to_string(explorer_->image_width()) + " x " + std::to_string(explorer_->image_height()) +
+                            ": depth frames are ignored");
+      return;
+    }
+    camera_ok_ = true;
+    if (explorer_->started()) return;
+    settings_.width = w;
+    settings_.height = h;
+    settings_.fx = m->K[0];
+    settings_.fy = m->K[4];
+    settings_.cx = m->K[2];
+    settings_.cy = m->K[5];
+    std::string error;
+    if (!explorer_->start(settings_, &error)) {
+      once("start", "cannot start the explorer: " + error);
+      return;
+    }
+    ROS_INFO("excov_ros: started (fx %.1f fy %.1f cx %.1f cy %.1f)", settings_.fx, settings_.fy, settings_.cx,
+             settings_.cy);
+  }
+
+  void on_odom(const nav_msgs::Odometry::ConstPtr& m) {
+    if (!finite(*m)) {
+      once("odom-nan", "an odometry pose that is not finite (or a zero quaternion): ignored");
+      return;
+    }
+    odoms_.push_back(m);
+    while (odoms_.size() > 200) odoms_.pop_front();
+    try_pending();
+  }
+
+  void on_depth(const sensor_msgs::Image::ConstPtr& m) {
+    if (!camera_ok_ || !explorer_->started()) {
+      once("no-camera", "depth before a camera_info of the table's size: frames are ignored until one arrives");
+      return;
+    }
+    if (m->encoding != sensor_msgs::image_encodings::TYPE_32FC1 &&
+        m->encoding != sensor_msgs::image_encodings::TYPE_16UC1) {
+      once("enc-" + m->encoding, "refusing depth encoding '" + m->encoding + "' (expected 32FC1 metres or 16UC1 millimetres)");
+      return;
+    }
+    if (m->is_bigendian) {
+      once("big-endian", "refusing a big-endian depth image");
+      return;
+    }
+    if (pending_) once("odom-late", "no odometry within ~max_odom_age of a depth frame: the frame is skipped");
+    pending_ = m;
+    try_pending();
+  }
+
+  // The pending frame is processed once an odometry at or after its stamp
+  // has arrived (the two topics race), with the odometry nearest in time.
+  void try_pending() {
+    if (!pending_ || odoms_.empty()) return;
+    const ros::Time t = pending_->header.stamp;
+    if (odoms_.back()->header.stamp < t) {
+      if ((odoms_.back()->header.stamp - t).toSec() < -max_odom_age_ && ros::Time::now() - t > ros::Duration(max_odom_age_)) {
+        once("odom-old", "the latest odometry is older than ~max_odom_age before a depth frame: frames skipped");
+        pending_.reset();
+      }
+      return;
+    }
+    nav_msgs::Odometry::ConstPtr best;
+    double best_dt = 1e18;
+    for (const auto& o : odoms_) {
+      const double dt = std::abs((o->header.stamp - t).toSec());
+      if (dt < best_dt) best_dt = dt, best = o;
+    }
+    auto frame = pending_;
+    pending_.reset();
+    if (best_dt > max_odom_age_) {
+      once("odom-old", "no odometry within ~max_odom_age (" + std::to_string(max_odom_age_) + " s) of a depth frame: skipped");
+      return;
+    }
+    process(*frame, *best);
+  }
+
+  void process(const sensor_msgs::Image& img, const nav_msgs::Odometry& odom) {
+    const auto& p = odom.pose.pose.position;
+    const auto& q = odom.pose.pose.orientation;
+    const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
+    const auto body = excov_ros::body_pose({p.x, p.y, p.z}, xyzw);
+    excov_ros::Image im;
+    im.width = static_cast<int>(img.width);
+    im.height = static_cast<int>(img.height);
+    im.encoding = img.encoding == sensor_msgs::image_encodings::TYPE_32FC1 ? excov_ros::Encoding::kFloat32Metres
+                                                                           : excov_ros::Encoding::kUint16Millimetres;
+    im.step_bytes = img.step;
+    const std::size_t bpp = im.encoding == excov_ros::Encoding::kFloat32Metres ? 4 : 2;
+    if (img.step < img.width * bpp || img.data.size() < static_cast<std::size_t>(img.step) * img.height) {
+      once("short", "a depth image whose data is shorter than its rows: skipped");
+      return;
+    }
+    im.data = img.data.data();
+    std::string error;
+    double frame_ms = 0;
+    if (!explorer_->add_frame(im, excov_ros::compose(body, camera_to_body_), &frame_ms, &error)) {
+      once("frame", "depth frame refused: " + error);
+      return;
+    }
+    excov_ros::Plan plan;
+    if (!explorer_->plan(p.x, p.y, p.z, excov_ros::yaw_of(xyzw), &plan, &error)) {
+      once("plan", "no plan from this pose: " + error);
+      return;
+    }
+    replans_ += plan.replanned;
+    publish(img.header.stamp, plan, frame_ms);
+  }
+
+  void publish(const ros::Time& stamp, const excov_ros::Plan& plan, double frame_ms) {
+    std_msgs::Header h;
+    h.stamp = stamp;
+    h.frame_id = frame_id_;
+    nav_msgs::Path path;
+    path.header = h;
+    trajectory_msgs::MultiDOFJointTrajectory traj;
+    traj.header = h;
+    traj.joint_names.push_back("base_link");
+    for (const auto& s : plan.path) {
+      geometry_msgs::PoseStamped ps;
+      ps.header = h;
+      ps.pose = pose_of(s);
+      path.poses.push_back(ps);
+      trajectory_msgs::MultiDOFJointTrajectoryPoint pt;
+      geometry_msgs::Transform tf;
+      tf.translation.x = s.x;
+      tf.translation.y = s.y;
+      tf.translation.z = s.z;
+      tf.rotation = yaw_quaternion(s.yaw);
+      pt.transforms.push_back(tf);
+      pt.time_from_start = ros::Duration(s.t_s);
+      traj.points.push_back(pt);
+    }
+    path_pub_.publish(path);
+    trajectory_pub_.publish(traj);
+    const bool fly = plan.status != excov_ros::Status::kDone && plan.has_setpoint;
+    if (fly) {
+      geometry_msgs::PoseStamped sp;
+      sp.header = h;
+      sp.pose = pose_of(plan.setpoint);
+      setpoint_pub_.publish(sp);
+    }
+    const char* st = plan.status == excov_ros::Status::kFlying    ? "flying"
+                     : plan.status == excov_ros::Status::kWaiting ? "waiting"
+                                                                  : "done";
+    std::ostringstream js;
+    js.precision(3);
+    js << std::fixed << "{\"status\": \"" << st << "\", \"stop\": \"" << json_escape(plan.stop)
+       << "\", \"frames\": " << explorer_->frames() << ", \"replans\": " << replans_ << ", \"plan_ms\": " << plan.plan_ms
+       << ", \"frame_ms\": " << frame_ms << ", \"stamp\": " << stamp.toSec() << "}";
+    std_msgs::String s;
+    s.data = js.str();
+    status_pub_.publish(s);
+    if (plan.status == excov_ros::Status::kDone && !done_logged_) {
+      done_logged_ = true;
+      ROS_INFO("excov_ros: done after %zu frames, %zu replans: %s", explorer_->frames(), replans_, plan.stop.c_str());
+    }
+    publish_markers(h, plan, fly);
+  }
+
+  void publish_markers(const std_msgs::Header& h, const excov_ros::Plan& plan, bool fly) {
+    visualization_msgs::MarkerArray arr;
+    const ros::WallTime now = ros::WallTime::now();
+    // The map's occupied voxels at most once a second: a full list each time.
+    if (markers_pub_.getNumSubscribers() > 0 && (now - last_map_marker_).toSec() >= 1.0) {
+      last_map_marker_ = now;
+      visualization_msgs::Marker m;
+      m.header = h;
+      m.ns = "occupied";
+      m.id = 0;
+      m.type = visualization_msgs::Marker::CUBE_LIST;
+      m.action = visualization_msgs::Marker::ADD;
+      m.pose.orientation.w = 1;
+      m.scale.x = m.scale.y = m.scale.z = explorer_->voxel_size_m();
+      m.color.r = 0.3f, m.color.g = 0.5f, m.color.b = 0.9f, m.color.a = 1.0f;
+      for (const auto& v : explorer_->occupied()) {
+        geometry_msgs::Point p;
+        p.x = v.x, p.y = v.y, p.z = v.z;
+        m.points.push_back(p);
+      }
+      arr.markers.push_back(m);
+    }
+    visualization_msgs::Marker g;
+    g.header = h;
+    g.ns = "setpoint";
+    g.id = 1;
+    g.type = visualization_msgs::Marker::ARROW;
+    g.action = fly ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
+    g.pose = pose_of(fly ? plan.setpoint : plan.at);
+    g.scale.x = 0.3, g.scale.y = 0.05, g.scale.z = 0.05;
+    g.color.r = 1.0f, g.color.g = 0.5f, g.color.a = 1.0f;
+    arr.markers.push_back(g);
+    if (!plan.path.empty()) {
+      visualization_msgs::Marker e;
+      e.header = h;
+      e.ns = "goal";
+      e.id = 2;
+      e.type = visualization_msgs::Marker::SPHERE;
+      e.action = visualization_msgs::Marker::ADD;
+      e.pose = pose_of(plan.path.back());
+      e.scale.x = e.scale.y = e.scale.z = 0.2;
+      e.color.g = 0.9f, e.color.a = 0.8f;
+      arr.markers.push_back(e);
+    }
+    markers_pub_.publish(arr);
+  }
+
+  ros::NodeHandle pnh_;
+  std::unique_ptr<excov_ros::Explorer> explorer_;
+  excov_ros::Settings settings_;
+  excov_ros::Transform camera_to_body_;
+  std::string frame_id_;
+  double max_odom_age_ = 0.2;
+  bool camera_ok_ = false, done_logged_ = false;
+  std::size_t replans_ = 0;
+  std::set<std::string> logged_;
+  std::deque<nav_msgs::Odometry::ConstPtr> odoms_;
+  sensor_msgs::Image::ConstPtr pending_;
+  ros::WallTime last_map_marker_;
+  ros::Publisher path_pub_, setpoint_pub_, trajectory_pub_, status_pub_, markers_pub_;
+  ros::Subscriber depth_sub_, info_sub_, odom_sub_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "excov_ros");
+  ros::NodeHandle nh, pnh("~");
+  Node node(pnh);
+  if (!node.init(nh)) return 1;
+  ros::spin();
+  return 0;
+}

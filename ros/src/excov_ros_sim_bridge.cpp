@@ -1,0 +1,249 @@
+// excov_ros_sim_bridge: the simulator as a robot for excov_ros (docs/ros.md).
+// It flies the MAV of the procedural two rooms: renders depth at the MAV's
+// lattice state, publishes it (32FC1) with camera_info and odometry (the
+// state's voxel centre and yaw), and on each setpoint of the node moves the
+// MAV to the state the setpoint names and renders again, until the node's
+// status says done or the step limit. Prints one summary line.
+//
+//   excov_ros_sim_bridge --config FILE [--steps N] [--pixel-step K]
+//                        [--bad-input] [--timeout S]
+//   excov_ros_sim_bridge --config FILE --print-volume    (no ROS: the world's box, metres)
+//
+// --bad-input first sends what the node must refuse, each once: a
+// camera_info of another size, an odometry of NaNs and a mono8 image.
+// C++17 like the node; the simulator is reached through sim_world.hpp.
+#include <ros/ros.h>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+#include <std_msgs/String.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "sim_world.hpp"
+
+namespace {
+
+struct Args {
+  std::string config;
+  long steps = 400;
+  int pixel_step = 2;
+  bool bad_input = false, print_volume = false;
+  double timeout = 20;
+};
+
+bool parse(int argc, char** argv, Args* a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    const bool has = i + 1 < argc;
+    if (k == "--config" && has) a->config = argv[++i];
+    else if (k == "--steps" && has) a->steps = std::atol(argv[++i]);
+    else if (k == "--pixel-step" && has) a->pixel_step = std::atoi(argv[++i]);
+    else if (k == "--timeout" && has) a->timeout = std::atof(argv[++i]);
+    else if (k == "--bad-input") a->bad_input = true;
+    else if (k == "--print-volume") a->print_volume = true;
+    else if (k.rfind("__", 0) == 0 || k.find(":=") != std::string::npos) continue;  // ROS remappings
+    else {
+      std::fprintf(stderr, "excov_ros_sim_bridge: unknown option '%s'\n", k.c_str());
+      return false;
+    }
+  }
+  if (a->config.empty() || a->steps < 1 || a->pixel_step < 1 || !(a->timeout > 0)) {
+    std::fprintf(stderr, "usage: excov_ros_sim_bridge --config FILE [--steps N>=1] [--pixel-step K>=1] [--bad-input] "
+                         "[--timeout S] | --config FILE --print-volume\n");
+    return false;
+  }
+  return true;
+}
+
+geometry_msgs::Quaternion yaw_quaternion(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.z = std::sin(yaw / 2);
+  q.w = std::cos(yaw / 2);
+  return q;
+}
+
+double yaw_of(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  // ros::init strips its own arguments; parse after it, except for --print-volume.
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--print-volume") == 0) {
+      if (!parse(argc, argv, &a)) return 2;
+      try {
+        const excov_ros::SimWorld w(a.config, 1);
+        const auto v = w.volume_m();
+        std::printf("%g %g %g %g %g %g\n", v[0], v[1], v[2], v[3], v[4], v[5]);
+        return 0;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "excov_ros_sim_bridge: %s\n", e.what());
+        return 2;
+      }
+    }
+  ros::init(argc, argv, "excov_ros_sim_bridge");
+  if (!parse(argc, argv, &a)) return 2;
+  std::unique_ptr<excov_ros::SimWorld> world;
+  try {
+    world = std::make_unique<excov_ros::SimWorld>(a.config, a.pixel_step);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "excov_ros_sim_bridge: %s\n", e.what());
+    return 2;
+  }
+  ros::NodeHandle nh;
+  auto depth_pub = nh.advertise<sensor_msgs::Image>("depth", 2);
+  auto info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera_info", 1, true);
+  auto odom_pub = nh.advertise<nav_msgs::Odometry>("odom", 10);
+
+  // The reply to the frame of stamp `sent`: its setpoint, or a done status.
+  ros::Time sent;
+  bool got_setpoint = false, done = false;
+  geometry_msgs::PoseStamped setpoint;
+  std::string last_status;
+  std::size_t statuses = 0;
+  double frame_ms = 0, plan_ms = 0;  // sums over the statuses
+  const auto number = [](const std::string& js, const char* key) {
+    const auto at = js.find(key);
+    return at == std::string::npos ? 0.0 : std::atof(js.c_str() + at + std::strlen(key));
+  };
+  auto sp_sub = nh.subscribe<geometry_msgs::PoseStamped>("setpoint", 10, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
+    if (m->header.stamp == sent) got_setpoint = true, setpoint = *m;
+  });
+  auto st_sub = nh.subscribe<std_msgs::String>("status", 10, [&](const std_msgs::String::ConstPtr& m) {
+    last_status = m->data;
+    ++statuses;
+    frame_ms += number(m->data, "\"frame_ms\": ");
+    plan_ms += number(m->data, "\"plan_ms\": ");
+    if (m->data.find("\"status\": \"done\"") != std::string::npos) done = true;
+  });
+
+  // A fresh publisher's first messages are lost until the subscriber is connected.
+  const ros::WallTime t0 = ros::WallTime::now();
+  while (ros::ok() && (depth_pub.getNumSubscribers() == 0 || odom_pub.getNumSubscribers() == 0 ||
+                       info_pub.getNumSubscribers() == 0 || sp_sub.getNumPublishers() == 0 ||
+                       st_sub.getNumPublishers() == 0)) {
+    if ((ros::WallTime::now() - t0).toSec() > a.timeout) {
+      std::fprintf(stderr, "excov_ros_sim_bridge: no excov_ros node connected within %.0f s\n", a.timeout);
+      return 1;
+    }
+    ros::WallDuration(0.05).sleep();
+    ros::spinOnce();
+  }
+
+  sensor_msgs::CameraInfo info;
+  info.header.frame_id = "camera";
+  info.width = static_cast<unsigned>(world->width());
+  info.height = static_cast<unsigned>(world->height());
+  const auto k = world->intrinsics();
+  info.distortion_model = "plumb_bob";
+  info.D = {0, 0, 0, 0, 0};
+  info.K = {k[0], 0, k[2], 0, k[1], k[3], 0, 0, 1};
+  info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info.P = {k[0], 0, k[2], 0, 0, k[1], k[3], 0, 0, 0, 1, 0};
+  info.header.stamp = ros::Time::now();
+  if (a.bad_input) {
+    auto half = info;
+    half.width /= 2;
+    half.height /= 2;
+    info_pub.publish(half);
+    nav_msgs::Odometry nan;
+    nan.header.stamp = ros::Time::now();
+    nan.header.frame_id = "map";
+    nan.pose.pose.position.x = std::nan("");
+    nan.pose.pose.orientation.w = 1;
+    odom_pub.publish(nan);
+    ros::WallDuration(0.2).sleep();
+  }
+  info_pub.publish(info);
+  ros::WallDuration(0.2).sleep();  // the intrinsics first: the node starts its explorer on them
+
+  auto image = [&](const ros::Time& stamp) {
+    sensor_msgs::Image im;
+    im.header.stamp = stamp;
+    im.header.frame_id = "camera";
+    im.width = info.width;
+    im.height = info.height;
+    return im;
+  };
+  if (a.bad_input) {
+    auto im = image(ros::Time::now());
+    im.encoding = sensor_msgs::image_encodings::MONO8;
+    im.step = im.width;
+    im.data.assign(static_cast<std::size_t>(im.step) * im.height, 0);
+    depth_pub.publish(im);
+  }
+
+  long steps = 0;
+  int retries = 0;
+  bool failed = false;
+  std::vector<float> depth = world->render();
+  while (ros::ok() && !done && steps < a.steps) {
+    const auto pose = world->pose();
+    sent = ros::Time::now();
+    got_setpoint = false;
+    nav_msgs::Odometry odom;
+    odom.header.stamp = sent;
+    odom.header.frame_id = "map";
+    odom.child_frame_id = "base_link";
+    odom.pose.pose.position.x = pose.body[0];
+    odom.pose.pose.position.y = pose.body[1];
+    odom.pose.pose.position.z = pose.body[2];
+    odom.pose.pose.orientation = yaw_quaternion(pose.yaw);
+    odom_pub.publish(odom);
+    auto im = image(sent);
+    im.encoding = sensor_msgs::image_encodings::TYPE_32FC1;
+    im.step = im.width * 4;
+    im.data.resize(depth.size() * 4);
+    std::memcpy(im.data.data(), depth.data(), im.data.size());
+    depth_pub.publish(im);
+
+    const ros::WallTime t = ros::WallTime::now();
+    while (ros::ok() && !got_setpoint && !done && (ros::WallTime::now() - t).toSec() < a.timeout) {
+      ros::WallDuration(0.001).sleep();
+      ros::spinOnce();
+    }
+    if (done) break;
+    if (!got_setpoint) {
+      std::fprintf(stderr, "excov_ros_sim_bridge: no setpoint within %.0f s of step %ld (last status: %s)\n", a.timeout,
+                   steps, last_status.c_str());
+      if (++retries >= 3) {
+        failed = true;
+        break;
+      }
+      continue;  // the same frame again, stamped anew
+    }
+    retries = 0;
+    const auto& p = setpoint.pose.position;
+    if (!world->move_to(p.x, p.y, p.z, yaw_of(setpoint.pose.orientation))) {
+      std::fprintf(stderr, "excov_ros_sim_bridge: setpoint %.3f %.3f %.3f is outside the world or in a wall\n", p.x, p.y,
+                   p.z);
+      failed = true;
+      break;
+    }
+    ++steps;
+    depth = world->render();
+  }
+  // Let the last reply's status arrive.
+  for (int i = 0; i < 50 && ros::ok() && !done; ++i) {
+    ros::WallDuration(0.01).sleep();
+    ros::spinOnce();
+  }
+  const double n = statuses ? static_cast<double>(statuses) : 1.0;
+  std::printf("excov_ros_sim_bridge: steps %ld, done %s, faces observed %zu of %zu (%.1f %%), %zu statuses, node mean "
+              "add_frame %.1f ms, plan %.1f ms; last status %s\n",
+              steps, done ? "yes" : "no", world->faces_observed(), world->faces_exposed(),
+              world->faces_exposed() ? 100.0 * world->faces_observed() / world->faces_exposed() : 0.0, statuses,
+              frame_ms / n, plan_ms / n, last_status.c_str());
+  return failed ? 1 : 0;
+}

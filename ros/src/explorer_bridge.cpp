@@ -1,0 +1,192 @@
+// The C++20 side of the ROS node (explorer_bridge.hpp): excov's types in,
+// plain structs out.
+#include "explorer_bridge.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <utility>
+
+#include "excov/planner/onboard_explorer.hpp"
+#include "excov/runtime/depth_integrator.hpp"
+#include "excov/runtime/tables.hpp"
+
+namespace excov_ros {
+
+namespace {
+
+std::array<double, 9> mul(const std::array<double, 9>& a, const std::array<double, 9>& b) {
+  std::array<double, 9> r{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) r[3 * i + j] += a[3 * i + k] * b[3 * k + j];
+  return r;
+}
+
+std::array<double, 9> rot_x(double a) { return {1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a)}; }
+std::array<double, 9> rot_y(double a) { return {std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a)}; }
+std::array<double, 9> rot_z(double a) { return {std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1}; }
+
+Setpoint setpoint(const excov::TimedState& s) { return {s.x, s.y, s.z, s.yaw, s.t_s}; }
+
+}  // namespace
+
+Transform camera_to_body(const std::array<double, 3>& xyz, const std::array<double, 3>& rpy_deg) {
+  constexpr double deg = 3.14159265358979323846 / 180;
+  // The optical frame looking along body +x: its x is body -y, its y body -z, its z body x.
+  const std::array<double, 9> R_bo{0, 0, 1, -1, 0, 0, 0, -1, 0};
+  const auto R_mount = mul(mul(rot_z(rpy_deg[2] * deg), rot_y(rpy_deg[1] * deg)), rot_x(rpy_deg[0] * deg));
+  return {xyz, mul(R_mount, R_bo)};
+}
+
+Transform body_pose(const std::array<double, 3>& p, const std::array<double, 4>& q) {
+  const double x = q[0], y = q[1], z = q[2], w = q[3];
+  const double n = x * x + y * y + z * z + w * w;
+  const double s = n > 0 ? 2 / n : 0;  // unnormalised quaternions too; a zero one (the node refuses it) is the identity
+  return {p,
+          {1 - s * (y * y + z * z), s * (x * y - z * w), s * (x * z + y * w), s * (x * y + z * w), 1 - s * (x * x + z * z),
+           s * (y * z - x * w), s * (x * z - y * w), s * (y * z + x * w), 1 - s * (x * x + y * y)}};
+}
+
+Transform compose(const Transform& a, const Transform& b) {
+  Transform r;
+  r.R = mul(a.R, b.R);
+  for (int i = 0; i < 3; ++i) r.t[i] = a.t[i] + a.R[3 * i] * b.t[0] + a.R[3 * i + 1] * b.t[1] + a.R[3 * i + 2] * b.t[2];
+  return r;
+}
+
+double yaw_of(const std::array<double, 4>& q) {
+  return std::atan2(2 * (q[3] * q[2] + q[0] * q[1]), 1 - 2 * (q[1] * q[1] + q[2] * q[2]));
+}
+
+struct Explorer::Impl {
+  explicit Impl(excov::Tables t) : tables(std::move(t)) {}
+  excov::Tables tables;
+  std::unique_ptr<excov::OnboardExplorer> ex;
+  excov::KeyBox volume{};
+};
+
+Explorer::Explorer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Explorer::~Explorer() = default;
+
+std::unique_ptr<Explorer> Explorer::open(const std::string& path, std::string* error) {
+  auto t = excov::Tables::open(path);
+  if (!t) {
+    *error = t.error().message;
+    return nullptr;
+  }
+  return std::unique_ptr<Explorer>(new Explorer(std::make_unique<Impl>(std::move(t.value()))));
+}
+
+int Explorer::image_width() const { return impl_->tables.metadata().image_width; }
+int Explorer::image_height() const { return impl_->tables.metadata().image_height; }
+double Explorer::voxel_size_m() const { return impl_->tables.metadata().voxel_size_um * 1e-6; }
+bool Explorer::started() const { return impl_->ex != nullptr; }
+std::size_t Explorer::frames() const { return impl_->ex ? impl_->ex->frames() : 0; }
+
+bool Explorer::start(const Settings& s, std::string* error) {
+  const double v = voxel_size_m();
+  // The voxels whose centres lie in the box.
+  excov::KeyBox box{};
+  std::int32_t* lo[3] = {&box.min.x, &box.min.y, &box.min.z};
+  std::int32_t* hi[3] = {&box.max.x, &box.max.y, &box.max.z};
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(s.volume_m[a]) || !std::isfinite(s.volume_m[a + 3]) || std::abs(s.volume_m[a]) > 1e5 ||
+        std::abs(s.volume_m[a + 3]) > 1e5) {
+      *error = "the volume's bounds must be finite metres within 100 km";
+      return false;
+    }
+    *lo[a] = static_cast<std::int32_t>(std::ceil(s.volume_m[a] / v - 0.5));
+    *hi[a] = static_cast<std::int32_t>(std::floor(s.volume_m[a + 3] / v - 0.5));
+    if (*hi[a] < *lo[a]) {
+      *error = "the volume holds no voxel centre on axis " + std::string(1, "xyz"[a]) + " (expected min < max, " +
+               std::to_string(s.volume_m[a]) + " to " + std::to_string(s.volume_m[a + 3]) + " m)";
+      return false;
+    }
+  }
+  excov::OnboardOptions o;
+  o.planner = s.planner;
+  o.settings.volume = box;
+  o.settings.seed = s.seed;
+  o.camera = {s.width, s.height, s.fx, s.fy, s.cx, s.cy};
+  o.beam.l_occ = excov::log_odds_256(s.p_occupied);
+  o.beam.l_free = excov::log_odds_256(s.p_free);
+  o.beam.max_range = s.max_range > 0 ? s.max_range : impl_->tables.metadata().depth_far_um * 1e-6;
+  o.limits = {excov::log_odds_256(s.clamp_min), excov::log_odds_256(s.clamp_max)};
+  auto made = excov::OnboardExplorer::create(impl_->tables, o);
+  if (!made) {
+    *error = made.error().message;
+    return false;
+  }
+  impl_->ex = std::move(made.value());
+  impl_->volume = box;
+  return true;
+}
+
+bool Explorer::add_frame(const Image& im, const Transform& cam, double* ms, std::string* error) {
+  if (!impl_->ex) {
+    *error = "not started";
+    return false;
+  }
+  const excov::DepthFrame f{im.width, im.height,
+                            im.encoding == Encoding::kFloat32Metres ? excov::DepthEncoding::kFloat32Metres
+                                                                    : excov::DepthEncoding::kUint16Millimetres,
+                            im.data, im.step_bytes};
+  excov::DepthPose p;
+  p.centre = cam.t;
+  p.R_wc = cam.R;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = impl_->ex->add_frame(f, p);
+  *ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (!r) {
+    *error = r.error().message;
+    return false;
+  }
+  return true;
+}
+
+bool Explorer::plan(double x, double y, double z, double yaw, Plan* out, std::string* error) {
+  if (!impl_->ex) {
+    *error = "not started";
+    return false;
+  }
+  auto r = impl_->ex->plan({x, y, z, yaw});
+  if (!r) {
+    *error = r.error().message;
+    return false;
+  }
+  const auto& p = r.value();
+  out->status = p.status == excov::OnboardStatus::kFlying    ? Status::kFlying
+                : p.status == excov::OnboardStatus::kWaiting ? Status::kWaiting
+                                                             : Status::kDone;
+  out->at = setpoint(p.at);
+  out->path.clear();
+  for (const auto& s : p.path) out->path.push_back(setpoint(s));
+  out->has_setpoint = p.setpoint.has_value();
+  if (p.setpoint) out->setpoint = setpoint(*p.setpoint);
+  out->replanned = p.replanned;
+  out->reanchored = p.reanchored;
+  out->plan_ms = p.plan_ms;
+  out->stop = p.status == excov::OnboardStatus::kDone ? impl_->ex->planner().stop().text : std::string();
+  return true;
+}
+
+std::vector<Voxel> Explorer::occupied() const {
+  std::vector<Voxel> out;
+  if (!impl_->ex) return out;
+  const excov::KeyBox& b = impl_->volume;
+  const std::size_t nx = b.max.x - b.min.x + 1, ny = b.max.y - b.min.y + 1, nz = b.max.z - b.min.z + 1;
+  std::vector<std::uint8_t> cells(nx * ny * nz);
+  impl_->ex->map().gather(b, cells.data());
+  const double v = voxel_size_m();
+  std::size_t i = 0;
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x, ++i)
+        if (static_cast<excov::Label>(cells[i] & 3u) == excov::Label::kOccupied)
+          out.push_back({(b.min.x + static_cast<double>(x) + 0.5) * v, (b.min.y + static_cast<double>(y) + 0.5) * v,
+                         (b.min.z + static_cast<double>(z) + 0.5) * v});
+  return out;
+}
+
+}  // namespace excov_ros

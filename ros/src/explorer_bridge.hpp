@@ -1,0 +1,111 @@
+// The excov side of the ROS node, behind plain structs: the node's ROS code
+// compiles as C++17 (Debian 12's ROS 1 message headers do not compile as
+// C++20) and never includes an excov header; explorer_bridge.cpp, C++20,
+// holds the OnboardExplorer and converts. A ROS 2 port keeps this file and
+// explorer_bridge.cpp and replaces excov_ros_node.cpp.
+//
+// Frames: the world is the map's (REP 103, z up), the body x forward, z up;
+// the camera is OpenCV's optical frame (x right, y down, z forward), mounted
+// by camera_to_body on a body whose camera looks along +x when the mount's
+// rotation is zero (as data/configs/*.yaml and the table generator).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace excov_ros {
+
+// A rigid transform: translation (metres) and rotation, row-major.
+struct Transform {
+  std::array<double, 3> t{};
+  std::array<double, 9> R{1, 0, 0, 0, 1, 0, 0, 0, 1};
+};
+
+// The camera in the body: translation in the body frame and roll, pitch,
+// yaw (degrees, applied as Rz(yaw) Ry(pitch) Rx(roll), as the configs) of
+// the optical frame looking along body +x.
+Transform camera_to_body(const std::array<double, 3>& xyz, const std::array<double, 3>& rpy_deg);
+// The body's pose from a position and a unit quaternion (x, y, z, w).
+Transform body_pose(const std::array<double, 3>& position, const std::array<double, 4>& xyzw);
+// a then b (a maps b's frame into a's parent).
+Transform compose(const Transform& a, const Transform& b);
+// Yaw about z of a quaternion (x, y, z, w), radians.
+double yaw_of(const std::array<double, 4>& xyzw);
+
+struct Settings {
+  std::string planner = "coverage";
+  std::array<double, 6> volume_m{};  // xmin ymin zmin xmax ymax zmax, metres
+  int width = 0, height = 0;         // the depth camera's intrinsics (camera_info)
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  // The beam model (defaults: the reference config's sensor model); a
+  // max_range of 0 takes the table's far depth.
+  double p_occupied = 0.7, p_free = 0.4, clamp_min = 0.1192, clamp_max = 0.971, max_range = 0;
+  unsigned seed = 1;
+};
+
+enum class Encoding { kFloat32Metres, kUint16Millimetres };
+
+struct Image {
+  int width = 0, height = 0;
+  Encoding encoding = Encoding::kFloat32Metres;
+  const void* data = nullptr;
+  std::size_t step_bytes = 0;
+};
+
+struct Setpoint {
+  double x = 0, y = 0, z = 0, yaw = 0;
+  double t_s = 0;  // seconds from the state the path starts at
+};
+
+enum class Status { kFlying, kWaiting, kDone };
+
+struct Plan {
+  Status status = Status::kDone;
+  Setpoint at;                 // the state the MAV counts as
+  std::vector<Setpoint> path;  // from `at` along the planned moves
+  bool has_setpoint = false;
+  Setpoint setpoint;           // the next state, when has_setpoint
+  bool replanned = false, reanchored = false;
+  double plan_ms = 0;
+  std::string stop;            // why the planner stopped, when done
+};
+
+struct Voxel {
+  double x, y, z;  // centre, metres
+};
+
+class Explorer {
+ public:
+  // Opens and verifies the table; null and `error` set when it does not verify.
+  static std::unique_ptr<Explorer> open(const std::string& table_path, std::string* error);
+  ~Explorer();
+
+  [[nodiscard]] int image_width() const;
+  [[nodiscard]] int image_height() const;
+  [[nodiscard]] double voxel_size_m() const;
+
+  // Makes the OnboardExplorer; false and `error` for what it refuses (a
+  // planner not in the registry, a camera of another size, an empty volume).
+  bool start(const Settings& s, std::string* error);
+  [[nodiscard]] bool started() const;
+
+  // One depth image from the camera's pose in the world; false and `error`
+  // when it is refused (nothing written).
+  bool add_frame(const Image& image, const Transform& camera_in_world, double* ms, std::string* error);
+  bool plan(double x, double y, double z, double yaw, Plan* out, std::string* error);
+
+  // The occupied voxels of the map inside the flight volume.
+  [[nodiscard]] std::vector<Voxel> occupied() const;
+  [[nodiscard]] std::size_t frames() const;
+
+ private:
+  struct Impl;
+  explicit Explorer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace excov_ros

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# The ROS node end to end: a roscore on a free port of 127.0.0.1, excov_ros
+# on the reference table, excov_ros_sim_bridge flying the two rooms through
+# it until the node says done or the step limit. Checks the node planned
+# (paths published, replans, done or steps), refused the bridge's mono8
+# image once without stopping, and leaves nothing running.
+# Skipped (77) without roscore.
+#   ros_two_rooms.sh NODE BRIDGE TABLE CONFIG WORKDIR [STEPS]
+set -u
+NODE=$1 BRIDGE=$2 TABLE=$3 CONFIG=$4 WORK=$5 STEPS=${6:-400}
+# Debian's ROS Python lives in /usr/bin/python3; a pyenv python3 first in PATH lacks it.
+export PATH=/usr/bin:/bin:$PATH
+if ! command -v roscore >/dev/null || ! command -v rostopic >/dev/null; then
+  echo "SKIP: roscore or rostopic not found (apt-get install ros-core python3-std-msgs, scripts/deps.sh)"
+  exit 77
+fi
+[ -f "$TABLE" ] || { echo "FAIL: no table $TABLE"; exit 1; }
+rm -rf "$WORK" && mkdir -p "$WORK/ros/log"
+PORT=$(python3 -c 'import socket;s=socket.socket();s.bind(("127.0.0.1",0));print(s.getsockname()[1])')
+export ROS_MASTER_URI=http://127.0.0.1:$PORT ROS_IP=127.0.0.1 ROS_HOME=$WORK/ros ROS_LOG_DIR=$WORK/ros/log
+unset ROS_HOSTNAME
+
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null; done
+  for _ in $(seq 50); do
+    alive=0
+    for p in "${pids[@]}" ${kids:-}; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ $alive = 0 ] && break
+    sleep 0.1
+  done
+  for p in "${pids[@]}" ${kids:-}; do kill -TERM "$p" 2>/dev/null; done
+}
+trap cleanup EXIT
+
+start=$(date +%s.%N)
+roscore -p "$PORT" >"$WORK/roscore.log" 2>&1 &
+CORE=$!
+for _ in $(seq 150); do rosparam get /run_id >/dev/null 2>&1 && break; sleep 0.1; done
+rosparam get /run_id >/dev/null 2>&1 || { echo "FAIL: roscore did not start"; cat "$WORK/roscore.log"; exit 1; }
+kids=$(ps -o pid= --ppid $CORE)  # rosmaster and rosout: their own process groups
+
+VOLUME=$("$BRIDGE" --config "$CONFIG" --print-volume) || { echo "FAIL: --print-volume"; exit 1; }
+# A table that does not verify: refused, saying so, before anything runs.
+head -c 65536 "$TABLE" >"$WORK/truncated.excov"
+timeout 20 "$NODE" __name:=excov_ros_bad _table:="$WORK/truncated.excov" _volume:="$VOLUME" >"$WORK/bad_table.log" 2>&1
+BAD_TABLE_RC=$?
+stdbuf -oL "$NODE" __name:=excov_ros _table:="$TABLE" _planner:=coverage _volume:="[${VOLUME// /, }]" \
+  >"$WORK/node.log" 2>&1 &
+NODE_PID=$!
+pids=("$NODE_PID" "$CORE")
+# The node's first path and markers, recorded by rostopic (each a Python
+# process, slow to start): connected before the bridge flies.
+timeout 250 rostopic echo -n 1 /excov_ros/path >"$WORK/path.txt" 2>/dev/null &
+pids=("$!" "${pids[@]}")
+timeout 250 rostopic echo -n 1 /excov_ros/markers >"$WORK/markers.txt" 2>/dev/null &
+pids=("$!" "${pids[@]}")
+for _ in $(seq 20); do
+  [ "$(rostopic info /excov_ros/markers 2>/dev/null | grep -c '^ \* /rostopic')" -ge 1 ] &&
+    [ "$(rostopic info /excov_ros/path 2>/dev/null | grep -c '^ \* /rostopic')" -ge 1 ] && break
+  sleep 0.2
+done
+
+"$BRIDGE" --config "$CONFIG" --steps "$STEPS" --pixel-step 2 --bad-input \
+  depth:=/depth odom:=/odom camera_info:=/camera_info setpoint:=/excov_ros/setpoint status:=/excov_ros/status \
+  >"$WORK/bridge.log" 2>&1
+BRIDGE_RC=$?
+sleep 1
+end=$(date +%s.%N)
+
+fails=0 passes=0
+check() {  # name, then a command that succeeds when the check passes
+  local name=$1; shift
+  if "$@"; then passes=$((passes + 1)); echo "ok   $name"; else fails=$((fails + 1)); echo "FAIL $name"; fi
+}
+summary=$(grep '^excov_ros_sim_bridge: steps' "$WORK/bridge.log")
+echo "$summary"
+steps=$(sed -n 's/.*steps \([0-9]*\),.*/\1/p' <<<"$summary")
+last=$(grep -o '{"status".*}' <<<"$summary")
+replans=$(sed -n 's/.*"replans": \([0-9]*\).*/\1/p' <<<"$last")
+check "the bridge ran to the end (exit 0)" test "$BRIDGE_RC" = 0
+check "the node is still running (no crash)" kill -0 "$NODE_PID"
+check "a table that does not verify is refused (exit 1), saying so" \
+  bash -c "[ $BAD_TABLE_RC = 1 ] && grep -q 'the table does not verify' '$WORK/bad_table.log'"
+check "the node started its explorer" grep -q "excov_ros: started" "$WORK/node.log"
+check "a path was published" grep -q "poses:" "$WORK/path.txt"
+check "markers with the occupied voxels" grep -q "ns: \"occupied\"" "$WORK/markers.txt"
+check "status done, or ${STEPS} steps flown with replans" \
+  bash -c "grep -q 'done yes' <<<'$summary' || [ '${steps:-0}' -ge '$STEPS' -a '${replans:-0}' -gt 0 ]"
+check "at least one replan" test "${replans:-0}" -gt 0
+check "the camera_info of another size was refused, once, naming both sizes" \
+  test "$(grep -c "camera_info is 320 x 240, the table's images 640 x 480" "$WORK/node.log")" = 1
+check "the NaN odometry was refused, once" test "$(grep -c "odometry pose that is not finite" "$WORK/node.log")" = 1
+check "done: most faces observed (90 %)" \
+  bash -c "! grep -q 'done yes' <<<'$summary' || awk '{for (i = 1; i < NF; i++) if (\$i == \"observed\") exit !(\$(i+1) >= 0.9 * \$(i+3))}' <<<'$summary'"
+check "the mono8 image was refused, once" test "$(grep -c "refusing depth encoding 'mono8'" "$WORK/node.log")" = 1
+check "no error in the node's log" bash -c "! grep -q 'ERROR\|FATAL' '$WORK/node.log'"
+echo "test $(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.0f", b - a}') s"
+if [ $fails -ne 0 ]; then
+  echo "--- node.log"; tail -30 "$WORK/node.log"; echo "--- bridge.log"; tail -30 "$WORK/bridge.log"
+fi
+echo "$passes passed, $fails failed"
+[ $fails -eq 0 ]
