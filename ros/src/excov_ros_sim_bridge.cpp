@@ -6,11 +6,13 @@
 // status says done or the step limit. Prints one summary line.
 //
 //   excov_ros_sim_bridge --config FILE [--steps N] [--pixel-step K]
-//                        [--bad-input] [--timeout S]
+//                        [--bad-input] [--millimetres] [--timeout S]
 //   excov_ros_sim_bridge --config FILE --print-volume    (no ROS: the world's box, metres)
 //
 // --bad-input first sends what the node must refuse, each once: a
 // camera_info of another size, an odometry of NaNs and a mono8 image.
+// --millimetres sends 16UC1 millimetres instead of 32FC1 metres (no return
+// and no information both 0 there, as REP 118 has it).
 // C++17 like the node; the simulator is reached through sim_world.hpp.
 #include <ros/ros.h>
 
@@ -35,7 +37,7 @@ struct Args {
   std::string config;
   long steps = 400;
   int pixel_step = 2;
-  bool bad_input = false, print_volume = false;
+  bool bad_input = false, millimetres = false, print_volume = false;
   double timeout = 20;
 };
 
@@ -48,6 +50,7 @@ bool parse(int argc, char** argv, Args* a) {
     else if (k == "--pixel-step" && has) a->pixel_step = std::atoi(argv[++i]);
     else if (k == "--timeout" && has) a->timeout = std::atof(argv[++i]);
     else if (k == "--bad-input") a->bad_input = true;
+    else if (k == "--millimetres") a->millimetres = true;
     else if (k == "--print-volume") a->print_volume = true;
     else if (k.rfind("__", 0) == 0 || k.find(":=") != std::string::npos) continue;  // ROS remappings
     else {
@@ -56,7 +59,7 @@ bool parse(int argc, char** argv, Args* a) {
     }
   }
   if (a->config.empty() || a->steps < 1 || a->pixel_step < 1 || !(a->timeout > 0)) {
-    std::fprintf(stderr, "usage: excov_ros_sim_bridge --config FILE [--steps N>=1] [--pixel-step K>=1] [--bad-input] "
+    std::fprintf(stderr, "usage: excov_ros_sim_bridge --config FILE [--steps N>=1] [--pixel-step K>=1] [--bad-input] [--millimetres] "
                          "[--timeout S] | --config FILE --print-volume\n");
     return false;
   }
@@ -202,10 +205,22 @@ int main(int argc, char** argv) {
     odom.pose.pose.orientation = yaw_quaternion(pose.yaw);
     odom_pub.publish(odom);
     auto im = image(sent);
-    im.encoding = sensor_msgs::image_encodings::TYPE_32FC1;
-    im.step = im.width * 4;
-    im.data.resize(depth.size() * 4);
-    std::memcpy(im.data.data(), depth.data(), im.data.size());
+    if (a.millimetres) {
+      im.encoding = sensor_msgs::image_encodings::TYPE_16UC1;
+      im.step = im.width * 2;
+      std::vector<std::uint16_t> mm(depth.size());
+      for (std::size_t i = 0; i < depth.size(); ++i)
+        mm[i] = std::isfinite(depth[i]) && depth[i] > 0 && depth[i] < 65.535f
+                    ? static_cast<std::uint16_t>(std::lround(depth[i] * 1000))
+                    : 0;
+      im.data.resize(mm.size() * 2);
+      std::memcpy(im.data.data(), mm.data(), im.data.size());
+    } else {
+      im.encoding = sensor_msgs::image_encodings::TYPE_32FC1;
+      im.step = im.width * 4;
+      im.data.resize(depth.size() * 4);
+      std::memcpy(im.data.data(), depth.data(), im.data.size());
+    }
     depth_pub.publish(im);
 
     const ros::WallTime t = ros::WallTime::now();

@@ -65,6 +65,12 @@ done
   depth:=/depth odom:=/odom camera_info:=/camera_info setpoint:=/excov_ros/setpoint status:=/excov_ros/status \
   >"$WORK/bridge.log" 2>&1
 BRIDGE_RC=$?
+# 16UC1 millimetres: a second node and bridge in namespace /mm, a few steps.
+stdbuf -oL "$NODE" __ns:=/mm __name:=excov_ros _table:="$TABLE" _volume:="$VOLUME" >"$WORK/node_mm.log" 2>&1 &
+pids=("$!" "${pids[@]}")
+"$BRIDGE" --config "$CONFIG" --steps 10 --pixel-step 2 --millimetres __ns:=/mm \
+  setpoint:=excov_ros/setpoint status:=excov_ros/status >"$WORK/bridge_mm.log" 2>&1
+MM_RC=$?
 sleep 1
 end=$(date +%s.%N)
 
@@ -94,10 +100,11 @@ check "the NaN odometry was refused, once" test "$(grep -c "odometry pose that i
 check "done: most faces observed (90 %)" \
   bash -c "! grep -q 'done yes' <<<'$summary' || awk '{for (i = 1; i < NF; i++) if (\$i == \"observed\") exit !(\$(i+1) >= 0.9 * \$(i+3))}' <<<'$summary'"
 check "the mono8 image was refused, once" test "$(grep -c "refusing depth encoding 'mono8'" "$WORK/node.log")" = 1
+check "16UC1 millimetres: 10 steps flown" bash -c "[ $MM_RC = 0 ] && grep -q 'steps 10, done no' '$WORK/bridge_mm.log'"
 check "no error in the node's log" bash -c "! grep -q 'ERROR\|FATAL' '$WORK/node.log'"
 echo "test $(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.0f", b - a}') s"
 if [ $fails -ne 0 ]; then
-  echo "--- node.log"; tail -30 "$WORK/node.log"; echo "--- bridge.log"; tail -30 "$WORK/bridge.log"
+  for f in node bridge node_mm bridge_mm; do echo "--- $f.log"; tail -30 "$WORK/$f.log"; done
 fi
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]
