@@ -2,7 +2,8 @@
 # needs when any is missing (one apt-get update, non-interactive). Works on a
 # minimal Debian 12 root (debootstrap --variant=minbase bookworm) as root.
 # The demo needs the tools only; the tests add their frameworks, the
-# optional parts they cover (CBC), the cross compiler and qemu, clang's
+# optional parts they cover (CBC; ROS 1 for the excov_ros node, its
+# headers and a roscore with rostopic), the cross compiler and qemu, clang's
 # sanitizer and fuzzer runtime, and Chromium for the report's browser test.
 EXCOV_DEMO_PACKAGES=(
   ca-certificates g++ make cmake git ccache pkg-config
@@ -15,6 +16,9 @@ EXCOV_TEST_PACKAGES=(
   "${EXCOV_DEMO_PACKAGES[@]}"
   libgtest-dev googletest libgmock-dev libbenchmark-dev coinor-libcbc-dev
   clang libclang-rt-14-dev g++-aarch64-linux-gnu qemu-user chromium
+  libroscpp-dev libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
+  libtrajectory-msgs-dev libvisualization-msgs-dev
+  ros-core python3-std-msgs python3-nav-msgs python3-geometry-msgs python3-visualization-msgs
 )
 
 # excov_ensure_packages demo|test: the packages of that set.
