@@ -371,6 +371,15 @@ TEST(TourGoals, EachClusterViewpointIsTheBruteForceBestOfItsCubeAndTheTourVisits
         const auto it = best.find(key);
         if (it == best.end() || g.value() > it->second.gain) best[key] = {node.state, g.value(), node.cost};
       }
+      // The coarse distances between goals: stopping once the targets are
+      // settled changes none of theirs.
+      const excov::detail::CoarseDistances coarse(ref, lat);
+      std::vector<std::uint32_t> targets;
+      for (const auto& [k, b] : best) targets.push_back(coarse.cube_of(b.s.position));
+      for (const auto& [k, b] : best) {
+        const auto all = coarse.from(b.s.position), some = coarse.from(b.s.position, targets);
+        for (const std::uint32_t c : targets) EXPECT_EQ(coarse.at(some, c), coarse.at(all, c)) << "seed " << seed;
+      }
       std::uint32_t top = 0;
       for (const auto& [k, b] : best) top = std::max(top, b.gain);
       std::erase_if(best, [&](const auto& kv) { return kv.second.gain < fraction * top; });

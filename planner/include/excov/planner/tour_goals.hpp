@@ -105,38 +105,65 @@ class CoarseDistances {
       const VoxelKey c = cube(settled.node(n).state.position);
       if (ids_.emplace(pack(c), static_cast<std::uint32_t>(cubes_.size())).second) cubes_.push_back(c);
     }
-  }
-  // Times from the cube of `from` to every cube (+inf: not connected).
-  [[nodiscard]] std::vector<double> from(VoxelKey p) const {
-    std::vector<double> d(cubes_.size(), TourProblem::kNoEdge);
-    const auto it = ids_.find(pack(cube(p)));
-    if (it == ids_.end()) return d;
-    using Item = std::pair<double, std::uint32_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
-    d[it->second] = 0;
-    q.push({0, it->second});
-    while (!q.empty()) {
-      const auto [c, i] = q.top();
-      q.pop();
-      if (c > d[i]) continue;
+    // The graph once, as lists (each search then touches no hash table).
+    first_.assign(cubes_.size() + 1, 0);
+    for (std::uint32_t i = 0; i < cubes_.size(); ++i) {
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             if (!dx && !dy && !dz) continue;
             const auto nb = ids_.find(pack(cubes_[i] + VoxelKey{dx, dy, dz}));
             if (nb == ids_.end()) continue;
-            const double step = std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) * cell_ * ms_per_voxel_;
-            if (c + step < d[nb->second]) d[nb->second] = c + step, q.push({c + step, nb->second});
+            edges_.push_back({nb->second, std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) * cell_ * ms_per_voxel_});
           }
+      first_[i + 1] = static_cast<std::uint32_t>(edges_.size());
+    }
+  }
+  // The cube of `p`, or kNone when no reachable state is in it.
+  static constexpr std::uint32_t kNone = ~std::uint32_t{0};
+  [[nodiscard]] std::uint32_t cube_of(VoxelKey p) const {
+    const auto it = ids_.find(pack(cube(p)));
+    return it == ids_.end() ? kNone : it->second;
+  }
+  // Times from the cube of `from` to every cube (+inf: not connected); with
+  // `targets` (cube_of's answers), exact for those, the search stopping once
+  // it has settled them all.
+  [[nodiscard]] std::vector<double> from(VoxelKey p, const std::vector<std::uint32_t>& targets = {}) const {
+    std::vector<double> d(cubes_.size(), TourProblem::kNoEdge);
+    const std::uint32_t start = cube_of(p);
+    if (start == kNone) return d;
+    std::vector<std::uint8_t> wanted;
+    std::size_t left = 0;
+    if (!targets.empty()) {
+      wanted.assign(cubes_.size(), 0);
+      for (const std::uint32_t t : targets)
+        if (t != kNone && !wanted[t]) wanted[t] = 1, ++left;
+    }
+    using Item = std::pair<double, std::uint32_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+    d[start] = 0;
+    q.push({0, start});
+    while (!q.empty()) {
+      const auto [c, i] = q.top();
+      q.pop();
+      if (c > d[i]) continue;
+      if (!wanted.empty() && wanted[i] && (wanted[i] = 0, --left == 0)) break;
+      for (std::uint32_t e = first_[i]; e < first_[i + 1]; ++e) {
+        const double to = c + edges_[e].ms;
+        if (to < d[edges_[e].to]) d[edges_[e].to] = to, q.push({to, edges_[e].to});
+      }
     }
     return d;
   }
-  [[nodiscard]] double at(const std::vector<double>& d, VoxelKey p) const {
-    const auto it = ids_.find(pack(cube(p)));
-    return it == ids_.end() ? TourProblem::kNoEdge : d[it->second];
+  [[nodiscard]] double at(const std::vector<double>& d, std::uint32_t cube) const {
+    return cube == kNone ? TourProblem::kNoEdge : d[cube];
   }
 
  private:
+  struct Edge {
+    std::uint32_t to;
+    double ms;
+  };
   [[nodiscard]] VoxelKey cube(VoxelKey p) const {
     return {static_cast<std::int32_t>(floor_div(p.x, cell_)), static_cast<std::int32_t>(floor_div(p.y, cell_)),
             static_cast<std::int32_t>(floor_div(p.z, cell_))};
@@ -149,6 +176,8 @@ class CoarseDistances {
   double ms_per_voxel_ = 1;
   std::unordered_map<std::uint64_t, std::uint32_t> ids_;
   std::vector<VoxelKey> cubes_;
+  std::vector<std::uint32_t> first_;  // cube i's edges: edges_[first_[i], first_[i + 1])
+  std::vector<Edge> edges_;
 };
 
 }  // namespace detail
@@ -304,11 +333,13 @@ TourChoice select_tour_goal(const FreeSpace<M>& space, LatticeState a, const Goa
   tp.start = 0;
   tp.cost.assign(std::size_t{n} * n, TourProblem::kNoEdge);
   const detail::CoarseDistances coarse(search, space.lattice);
+  std::vector<std::uint32_t> cubes;
+  for (const TourGoal& g : goals) cubes.push_back(coarse.cube_of(g.state.position));
   for (std::uint32_t i = 1; i < n; ++i) {
     tp.cost[i] = static_cast<double>(goals[i - 1].cost_ms);
-    const auto d = coarse.from(goals[i - 1].state.position);
+    const auto d = coarse.from(goals[i - 1].state.position, cubes);
     for (std::uint32_t j = 1; j < n; ++j)
-      if (j != i) tp.cost[std::size_t{i} * n + j] = coarse.at(d, goals[j - 1].state.position);
+      if (j != i) tp.cost[std::size_t{i} * n + j] = coarse.at(d, cubes[j - 1]);
   }
   std::vector<std::uint32_t> warm;
   {
