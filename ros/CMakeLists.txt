@@ -47,3 +47,14 @@ if(EXCOV_TESTS)
             ${CMAKE_CURRENT_BINARY_DIR}/ros_two_rooms)
   set_tests_properties(ros_two_rooms PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED reference_table COST 120)
 endif()
+
+if(EXCOV_TESTS)
+  # The excov side alone, no ROS (explorer_bridge.hpp against the simulator).
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(test_explorer_bridge test/test_explorer_bridge.cpp)
+  target_link_libraries(test_explorer_bridge PRIVATE excov_ros_explorer excov_sim_lib GTest::gtest_main)
+  target_compile_definitions(test_explorer_bridge PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_explorer_bridge DISCOVERY_TIMEOUT 60
+    PROPERTIES FIXTURES_REQUIRED reference_table ENVIRONMENT "EXCOV_REFERENCE_TABLE=${PROJECT_BINARY_DIR}/tests/reference.excov")
+endif()

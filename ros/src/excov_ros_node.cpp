@@ -211,33 +211,28 @@ class Node {
       once("big-endian", "refusing a big-endian depth image");
       return;
     }
-    if (pending_) once("odom-late", "no odometry within ~max_odom_age of a depth frame: the frame is skipped");
+    if (pending_) try_pending(true);  // no odometry after it came: the nearest before will do
     pending_ = m;
     try_pending();
   }
 
-  // The pending frame is processed once an odometry at or after its stamp
-  // has arrived (the two topics race), with the odometry nearest in time.
-  void try_pending() {
-    if (!pending_ || odoms_.empty()) return;
-    const ros::Time t = pending_->header.stamp;
-    if (odoms_.back()->header.stamp < t) {
-      if ((odoms_.back()->header.stamp - t).toSec() < -max_odom_age_ && ros::Time::now() - t > ros::Duration(max_odom_age_)) {
-        once("odom-old", "the latest odometry is older than ~max_odom_age before a depth frame: frames skipped");
-        pending_.reset();
-      }
-      return;
-    }
+  // The pending frame waits for an odometry at or after its stamp (the two
+  // topics race), then goes with the odometry nearest in time; `now` takes
+  // the nearest there is (a newer frame has come).
+  void try_pending(bool now = false) {
+    if (!pending_) return;
+    if (!now && (odoms_.empty() || odoms_.back()->header.stamp < pending_->header.stamp)) return;
+    auto frame = pending_;
+    pending_.reset();
     nav_msgs::Odometry::ConstPtr best;
     double best_dt = 1e18;
     for (const auto& o : odoms_) {
-      const double dt = std::abs((o->header.stamp - t).toSec());
+      const double dt = std::abs((o->header.stamp - frame->header.stamp).toSec());
       if (dt < best_dt) best_dt = dt, best = o;
     }
-    auto frame = pending_;
-    pending_.reset();
-    if (best_dt > max_odom_age_) {
-      once("odom-old", "no odometry within ~max_odom_age (" + std::to_string(max_odom_age_) + " s) of a depth frame: skipped");
+    if (!best || best_dt > max_odom_age_) {
+      once("odom-old", "no odometry within ~max_odom_age (" + std::to_string(max_odom_age_) +
+                           " s) of a depth frame: frames skipped until there is");
       return;
     }
     process(*frame, *best);
