@@ -4,10 +4,11 @@
 # it until the node says done or the step limit. Checks the node planned
 # (paths published, replans, done or steps), refused the bridge's mono8
 # image once without stopping, and leaves nothing running.
-# Skipped (77) without roscore.
-#   ros_two_rooms.sh NODE BRIDGE TABLE CONFIG WORKDIR [STEPS]
+# Given excov-sim, also that it flew the simulator's own run of the
+# planner (the same states, faces and replans). Skipped (77) without roscore.
+#   ros_two_rooms.sh NODE BRIDGE TABLE CONFIG WORKDIR [EXCOV_SIM|- [STEPS [PLANNER]]]
 set -u
-NODE=$1 BRIDGE=$2 TABLE=$3 CONFIG=$4 WORK=$5 STEPS=${6:-400}
+NODE=$1 BRIDGE=$2 TABLE=$3 CONFIG=$4 WORK=$5 SIM=${6:--} STEPS=${7:-400} PLANNER=${8:-coverage}
 # Debian's ROS Python lives in /usr/bin/python3; a pyenv python3 first in PATH lacks it.
 export PATH=/usr/bin:/bin:$PATH
 if ! command -v roscore >/dev/null || ! command -v rostopic >/dev/null; then
@@ -45,7 +46,7 @@ VOLUME=$("$BRIDGE" --config "$CONFIG" --print-volume) || { echo "FAIL: --print-v
 head -c 65536 "$TABLE" >"$WORK/truncated.excov"
 timeout 20 "$NODE" __name:=excov_ros_bad _table:="$WORK/truncated.excov" _volume:="$VOLUME" >"$WORK/bad_table.log" 2>&1
 BAD_TABLE_RC=$?
-stdbuf -oL "$NODE" __name:=excov_ros _table:="$TABLE" _planner:=coverage _volume:="[${VOLUME// /, }]" \
+stdbuf -oL "$NODE" __name:=excov_ros _table:="$TABLE" _planner:="$PLANNER" _volume:="[${VOLUME// /, }]" \
   >"$WORK/node.log" 2>&1 &
 NODE_PID=$!
 pids=("$NODE_PID" "$CORE")
@@ -100,6 +101,17 @@ check "the NaN odometry was refused, once" test "$(grep -c "odometry pose that i
 check "done: most faces observed (90 %)" \
   bash -c "! grep -q 'done yes' <<<'$summary' || awk '{for (i = 1; i < NF; i++) if (\$i == \"observed\") exit !(\$(i+1) >= 0.9 * \$(i+3))}' <<<'$summary'"
 check "the mono8 image was refused, once" test "$(grep -c "refusing depth encoding 'mono8'" "$WORK/node.log")" = 1
+if [ "$SIM" != - ] && grep -q 'done yes' <<<"$summary"; then
+  "$SIM" explore --config "$CONFIG" --world two-rooms --planner "$PLANNER" --table "$TABLE" --depth-step 2 --threads 1 \
+    --no-bound --out "$WORK/sim" --quiet >"$WORK/sim.log" 2>&1
+  states=$(grep -o '"states":[0-9]*' "$WORK/sim/report.json" | cut -d: -f2)
+  sim_faces=$(grep -o '"observed_faces":[0-9]*' "$WORK/sim/report.json" | cut -d: -f2)
+  sim_replans=$(grep -o '"replans":[0-9]*' "$WORK/sim/report.json" | cut -d: -f2)
+  faces=$(sed -n 's/.*faces observed \([0-9]*\) of.*/\1/p' <<<"$summary")
+  echo "excov-sim explore: $states states, $sim_faces faces, $sim_replans replans"
+  check "the simulator's own run: the same states, faces and replans" \
+    test "$((steps + 1)) $faces $replans" = "${states:-x} ${sim_faces:-x} ${sim_replans:-x}"
+fi
 check "16UC1 millimetres: 10 steps flown" bash -c "[ $MM_RC = 0 ] && grep -q 'steps 10, done no' '$WORK/bridge_mm.log'"
 check "no error in the node's log" bash -c "! grep -q 'ERROR\|FATAL' '$WORK/node.log'"
 echo "test $(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.0f", b - a}') s"
