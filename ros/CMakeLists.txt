@@ -45,7 +45,7 @@ if(EXCOV_TESTS)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros_two_rooms.sh $<TARGET_FILE:excov_ros> $<TARGET_FILE:excov_ros_sim_bridge>
             ${PROJECT_BINARY_DIR}/tests/reference.excov ${PROJECT_SOURCE_DIR}/data/configs/reference.yaml
             ${CMAKE_CURRENT_BINARY_DIR}/ros_two_rooms $<TARGET_FILE:excov-sim>)
-  set_tests_properties(ros_two_rooms PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED reference_table COST 120)
+  set_tests_properties(ros_two_rooms PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED reference_table COST 30)
 endif()
 
 if(EXCOV_TESTS)
