@@ -12,7 +12,7 @@ NODE=$1 BRIDGE=$2 TABLE=$3 CONFIG=$4 WORK=$5 SIM=${6:--} STEPS=${7:-400} PLANNER
 # Debian's ROS Python lives in /usr/bin/python3; a pyenv python3 first in PATH lacks it.
 export PATH=/usr/bin:/bin:$PATH
 if ! command -v roscore >/dev/null || ! command -v rostopic >/dev/null; then
-  echo "SKIP: roscore or rostopic not found (apt-get install ros-core python3-std-msgs, scripts/deps.sh)"
+  echo "SKIP: roscore or rostopic not found (Debian: ros-core python3-nav-msgs python3-visualization-msgs, in scripts/deps.sh)"
   exit 77
 fi
 [ -f "$TABLE" ] || { echo "FAIL: no table $TABLE"; exit 1; }
