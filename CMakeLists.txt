@@ -105,8 +105,9 @@ if(EXCOV_TESTS)
   add_subdirectory(tests)
 endif()
 
-# The ROS 1 node (ros/, docs/ros.md): built only where roscpp is found.
+# The ROS 1 node (ros/, docs/ros.md): built only where roscpp is found,
+# and never in a cross build (pkg-config there describes the host's ROS).
 option(EXCOV_ROS "Build the ROS 1 node excov_ros when ROS 1 is found" ON)
-if(EXCOV_ROS)
+if(EXCOV_ROS AND NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(ros)
 endif()
