@@ -177,7 +177,7 @@ add_test(NAME bench_orienteering_cli
 
 add_test(NAME cli_end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli_test.sh $<TARGET_FILE:excov-gen> $<TARGET_FILE:excov-dump>
-          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-sim>)
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:excov-sim> $<TARGET_FILE:bench_onboard>)
 
 # The runtime and the planner alone: their headers and two static
 # libraries, no heavy dependency; the queries without the planner too.

@@ -152,6 +152,13 @@ if(TARGET excov::cbc)
   target_link_libraries(bench_orienteering PRIVATE excov::cbc)
 endif()
 
+# bench_onboard: OnboardExplorer's CPU time per frame on the simulator's
+# images (docs/benchmarks.md, "On board").
+add_executable(bench_onboard bench/bench_onboard.cpp)
+target_link_libraries(bench_onboard PRIVATE excov_sim_lib CLI11::CLI11)
+target_include_directories(bench_onboard PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(bench_onboard PRIVATE EXCOV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 if(benchmark_FOUND)
   add_executable(bench_mapping bench/bench_mapping.cpp)
   target_link_libraries(bench_mapping PRIVATE excov_sim_lib benchmark::benchmark)

@@ -3,7 +3,7 @@
 # class of error with its exit code (2 usage, 3 I/O, 4 invalid input) and
 # its one-line message naming the file or option, expected and found.
 set -u
-GEN=$1 DUMP=$2 SRC=$3 SIM=${4:-}
+GEN=$1 DUMP=$2 SRC=$3 SIM=${4:-} ONBOARD=${5:-}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 source "$SRC/tests/tools/checks.sh"
@@ -117,6 +117,12 @@ if [ -n "$SIM" ]; then
   # One reference table for every run below (each would build it in memory otherwise).
   "$GEN" --config "$SRC/data/configs/reference.yaml" --out "$T/ref.excov" --quiet; check "reference table" 0 $?
   R=(--table "$T/ref.excov")
+  if [ -n "$ONBOARD" ]; then
+    "$ONBOARD" --table "$T/nope.excov" > "$T/out" 2> "$T/err"; check "bench_onboard: a missing table is an I/O error" 3 $?
+    contains "bench_onboard names the table" "$T/err" "nope.excov"
+    "$ONBOARD" --table "$T/ref.excov" --world two-rooms --steps 3 --depth-step 4 > "$T/out" 2> "$T/err"; check "bench_onboard, 3 frames" 0 $?
+    contains "bench_onboard reports its frames" "$T/out" '"frames":3,"integrate_ms":{"n":3,'
+  fi
   # --no-bound: the office's upper bound renders all 87k lattice states (test_bound covers it).
   "$SIM" run "${R[@]}" --steps 8 --snapshots 4 --no-bound --out "$T/run" > "$T/out" 2> "$T/err"; check "excov-sim run (8 moves)" 0 $?
   [ -s "$T/run/depth-00004.png" ] && [ -s "$T/run/map-00008.png" ]; check "snapshots every 4 states" 0 $?
