@@ -86,7 +86,7 @@ add_library(excov_world_io STATIC ${EXCOV_WORLD_IO_SOURCES})
 target_include_directories(excov_world_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(excov_world_io PUBLIC excov::runtime excov::octomap PRIVATE CGAL::CGAL)
 set(EXCOV_SIM_SOURCES sim/clearance.cpp sim/office_world.cpp sim/two_rooms_world.cpp sim/maze_world.cpp
-  sim/procedural_worlds.cpp sim/oracle.cpp sim/world_view.cpp
+  sim/procedural_worlds.cpp sim/storeys_world.cpp sim/oracle.cpp sim/world_view.cpp
   sim/depth_camera.cpp sim/beam_integrator.cpp sim/coverage_metric.cpp sim/pilot_run.cpp
   sim/truth_lattice.cpp sim/observable_bound.cpp sim/pilot.cpp sim/solvers.cpp sim/plan_pictures.cpp
   sim/run_files.cpp sim/experiment_table.cpp sim/line_plot.cpp)

@@ -11,8 +11,10 @@
 #include <limits>
 #include <queue>
 #include <set>
+#include <tuple>
 
 #include "maze_world.hpp"
+#include "storeys_world.hpp"
 #include "office_world.hpp"
 #include "procedural_worlds.hpp"
 #include "tool_errors.hpp"
@@ -244,8 +246,77 @@ TEST(Maze, SizedClosedAndEveryCellReachable) {
   EXPECT_EQ(excov::sim::make_maze(a).fingerprint(), excov::sim::make_maze(a).fingerprint());
 }
 
+TEST(TwoStoreyOffice, TwoOfficeFloorsJoinedOnlyByTheAtrium) {
+  for (std::uint32_t seed : {1u, 2u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    excov::sim::StoreysParams p;
+    p.seed = seed;
+    const auto w = excov::sim::make_two_storey_office(p);
+    EXPECT_EQ(w.name, "two-storey-seed" + std::to_string(seed));
+    // Two 30-voxel office floors sharing one slab: 59 voxels (5.9 m).
+    EXPECT_EQ(w.size_x(), 200);
+    EXPECT_EQ(w.size_y(), 150);
+    EXPECT_EQ(w.size_z(), 59);
+    excov::sim::OfficeParams o;
+    o.seed = seed;
+    const auto ground = excov::sim::make_office(o);
+    o.seed = seed + 1;
+    const auto upper = excov::sim::make_office(o);
+    EXPECT_EQ(w.start, ground.start);
+    // Outside the atrium's 4 x 4 m (x 80..119, y 55..94) each floor is its
+    // office, voxel for voxel; inside it every cell from z 1 to 57 is free.
+    std::size_t differ = 0, atrium_occupied = 0;
+    for (std::int32_t z = 0; z < 59; ++z)
+      for (std::int32_t y = 0; y < 150; ++y)
+        for (std::int32_t x = 0; x < 200; ++x) {
+          const bool in_atrium = x >= 80 && x < 120 && y >= 55 && y < 95 && z >= 1 && z <= 57;
+          if (in_atrium) {
+            atrium_occupied += w.occupied({x, y, z});
+            continue;
+          }
+          const bool expect = (z < 30 && ground.occupied({x, y, z})) || (z >= 29 && upper.occupied({x, y, z - 29}));
+          differ += w.occupied({x, y, z}) != expect;
+        }
+    EXPECT_EQ(differ, 0u);
+    EXPECT_EQ(atrium_occupied, 0u);
+    // Closed, and one space: a 6-connected flood from the start reaches
+    // every free voxel at 1.5 m above each floor (z 15 and 44): the doors
+    // on each floor, the atrium between them.
+    bool leaked = false;
+    flood(w, leaked);
+    EXPECT_FALSE(leaked);
+    std::set<std::tuple<int, int, int>> seen{{w.start.x, w.start.y, w.start.z}};
+    std::queue<VoxelKey> q;
+    q.push(w.start);
+    while (!q.empty()) {
+      const VoxelKey k = q.front();
+      q.pop();
+      for (const VoxelKey d : {VoxelKey{1, 0, 0}, VoxelKey{-1, 0, 0}, VoxelKey{0, 1, 0}, VoxelKey{0, -1, 0}, VoxelKey{0, 0, 1},
+                               VoxelKey{0, 0, -1}}) {
+        const VoxelKey m = k + d;
+        if (w.inside(m) && !w.occupied(m) && seen.insert({m.x, m.y, m.z}).second) q.push(m);
+      }
+    }
+    for (const std::int32_t z : {15, 44}) {
+      std::size_t unreached = 0, free = 0;
+      for (std::int32_t y = 0; y < 150; ++y)
+        for (std::int32_t x = 0; x < 200; ++x)
+          if (!w.occupied({x, y, z})) ++free, unreached += !seen.count({x, y, z});
+      EXPECT_EQ(unreached, 0u) << "z " << z;
+      EXPECT_GT(free, 20000u) << "z " << z;
+    }
+  }
+  excov::sim::StoreysParams a, b;
+  b.seed = 2;
+  EXPECT_EQ(excov::sim::make_two_storey_office(a).fingerprint(), excov::sim::make_two_storey_office(a).fingerprint());
+  EXPECT_NE(excov::sim::make_two_storey_office(a).fingerprint(), excov::sim::make_two_storey_office(b).fingerprint());
+  excov::sim::ProceduralSpec spec;
+  spec.name = "two-storey";
+  EXPECT_EQ(excov::sim::make_procedural_world(spec).fingerprint(), excov::sim::make_two_storey_office(a).fingerprint());
+}
+
 TEST(ProceduralWorlds, NamesAndMisuse) {
-  EXPECT_EQ(excov::sim::procedural_world_names(), "office, two-rooms or maze");
+  EXPECT_EQ(excov::sim::procedural_world_names(), "office, two-rooms, maze or two-storey");
   EXPECT_TRUE(excov::sim::is_procedural_world(""));
   EXPECT_TRUE(excov::sim::is_procedural_world("maze"));
   EXPECT_FALSE(excov::sim::is_procedural_world("office.ply"));

@@ -2,6 +2,7 @@
 
 #include "maze_world.hpp"
 #include "office_world.hpp"
+#include "storeys_world.hpp"
 #include "tool_errors.hpp"
 #include "two_rooms_world.hpp"
 
@@ -33,6 +34,13 @@ WorldGrid make_procedural_world(const ProceduralSpec& spec) {
     m.voxel_size_um = spec.voxel_size_um;
     m.max_bytes = spec.max_bytes;
     return make_maze(m);
+  }
+  if (name == "two-storey") {
+    StoreysParams m;
+    m.seed = spec.seed;
+    m.voxel_size_um = spec.voxel_size_um;
+    m.max_bytes = spec.max_bytes;
+    return make_two_storey_office(m);
   }
   OfficeParams o;
   o.seed = spec.seed;

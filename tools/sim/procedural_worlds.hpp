@@ -18,9 +18,10 @@ inline constexpr ProceduralWorld kProceduralWorlds[] = {
     {"office", "the default: a 20 x 15 m office, or with --rooms NxM a larger one"},
     {"two-rooms", "two rooms joined by a door, 10 x 4 m: for quick runs and the tests"},
     {"maze", "35 x 35 m of corridors and two open halls, with loops"},
+    {"two-storey", "two 20 x 15 m office floors joined by a 4 x 4 m atrium: for vertical moves (reference-3d.yaml)"},
 };
 
-// "office, two-rooms or maze", for help texts and messages.
+// "office, two-rooms, maze or two-storey", for help texts and messages.
 std::string procedural_world_names();
 // Whether `name` is a procedural world ("" is the office).
 bool is_procedural_world(const std::string& name);
