@@ -114,6 +114,9 @@ if [ -n "$SIM" ]; then
   contains "--rooms error says what it expects" "$T/err" "expected NxM, 1 to 50 rooms along x and y"
   "$SIM" world --load maze --rooms 2x2 --out "$T/big.png" 2> "$T/err"; check "--rooms with the maze is a usage error" 2 $?
   contains "--rooms error names the world" "$T/err" "--rooms sizes the procedural office, not maze"
+  "$SIM" world --world two-storey --out "$T/storeys.png" > "$T/out" 2> "$T/err"; check "world --world two-storey, as explore takes it" 0 $?
+  contains "the two storeys' size" "$T/out" "two-storey-seed1: 200 x 150 x 59 voxels"
+  "$SIM" world --world maze --load maze --out "$T/m.png" 2> "$T/err"; check "world: --world with --load is a usage error" 2 $?
   # One reference table for every run below (each would build it in memory otherwise).
   "$GEN" --config "$SRC/data/configs/reference.yaml" --out "$T/ref.excov" --quiet; check "reference table" 0 $?
   R=(--table "$T/ref.excov")

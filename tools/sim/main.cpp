@@ -621,9 +621,11 @@ int main(int argc, char** argv) {
   std::string png, ply;
   WorldArgs world_args;
   double voxel = 0.1;
-  world->add_option("--load", world_args.load,
-                    "world file made by others: .bt, .ot, .pcd, .ply, .stl or .obj; or a procedural world: " +
-                        excov::sim::procedural_world_names() + " (default: office)");
+  auto* world_load = world->add_option("--load", world_args.load,
+                                       "world file made by others: .bt, .ot, .pcd, .ply, .stl or .obj; or a procedural world: " +
+                                           excov::sim::procedural_world_names() + " (default: office)");
+  world->add_option("--world", world_args.load, "world file (as --load), or a procedural world (as explore and table)")
+      ->excludes(world_load);
   world->add_option("--seed", world_args.seed, "a procedural world's seed")->capture_default_str();
   world->add_option("--voxel", voxel, "voxel size, metres, 0.001 to 10")
       ->capture_default_str()
