@@ -24,6 +24,7 @@ target_link_libraries(excov_ros_explorer PRIVATE excov::planner)
 
 add_executable(excov_ros src/excov_ros_node.cpp)
 target_link_libraries(excov_ros PRIVATE excov_ros_explorer PkgConfig::EXCOV_ROS1)
+target_include_directories(excov_ros PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)  # json_string.hpp (C++17 clean)
 set_target_properties(excov_ros PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 
 if(NOT TARGET excov_sim_lib)

@@ -29,25 +29,9 @@
 #include <vector>
 
 #include "explorer_bridge.hpp"
+#include "json_string.hpp"
 
 namespace {
-
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
 
 geometry_msgs::Quaternion yaw_quaternion(double yaw) {
   geometry_msgs::Quaternion q;
@@ -308,8 +292,8 @@ class Node {
                                                                   : "done";
     std::ostringstream js;
     js.precision(3);
-    js << std::fixed << "{\"status\": \"" << st << "\", \"stop\": \"" << json_escape(plan.stop)
-       << "\", \"frames\": " << explorer_->frames() << ", \"replans\": " << replans_ << ", \"plan_ms\": " << plan.plan_ms
+    js << std::fixed << "{\"status\": \"" << st << "\", \"stop\": " << excov::tools::json_str(plan.stop)
+       << ", \"frames\": " << explorer_->frames() << ", \"replans\": " << replans_ << ", \"plan_ms\": " << plan.plan_ms
        << ", \"frame_ms\": " << frame_ms << ", \"stamp\": " << stamp.toSec() << "}";
     std_msgs::String s;
     s.data = js.str();
