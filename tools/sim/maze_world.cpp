@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <string>
 #include <vector>
+
+#include "seeded_pick.hpp"
 
 namespace excov::sim {
 
@@ -17,10 +18,7 @@ WorldGrid make_maze(const MazeParams& p) {
   check_world_box(X, Y, Z, s, p.max_bytes, name);
   WorldGrid w(p.voxel_size_um, {0, 0, 0}, X, Y, Z, p.max_bytes);
   w.name = name;
-  std::mt19937 rng(p.seed);
-  auto pick = [&](std::int32_t lo, std::int32_t hi) {  // uniform integer in [lo, hi], platform independent
-    return lo + static_cast<std::int32_t>(rng() % static_cast<std::uint32_t>(hi - lo + 1));
-  };
+  SeededPick pick(p.seed);
   // Walls: east[i][j] between cell (i, j) and (i + 1, j); north[i][j]
   // between (i, j) and (i, j + 1). true: the wall stands.
   std::vector<std::vector<bool>> east(n, std::vector<bool>(n, true)), north = east;

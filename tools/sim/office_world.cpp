@@ -1,10 +1,10 @@
 #include "office_world.hpp"
 
 #include <cmath>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "seeded_pick.hpp"
 #include "tool_errors.hpp"
 
 namespace excov::sim {
@@ -36,16 +36,8 @@ WorldGrid make_large_office(const OfficeParams& p) {
   check_world_box(X, Y, Z, s, p.max_bytes, name);
   WorldGrid w(p.voxel_size_um, {0, 0, 0}, X, Y, Z, p.max_bytes);
   w.name = name;
-  std::mt19937 rng(p.seed);
-  auto pick = [&](std::int32_t lo, std::int32_t hi) {  // uniform integer in [lo, hi], platform independent
-    return lo + static_cast<std::int32_t>(rng() % static_cast<std::uint32_t>(hi - lo + 1));
-  };
-  w.fill({0, 0, 0}, {X - 1, Y - 1, 0});
-  w.fill({0, 0, Z - 1}, {X - 1, Y - 1, Z - 1});
-  w.fill({0, 0, 0}, {t - 1, Y - 1, Z - 1});
-  w.fill({X - t, 0, 0}, {X - 1, Y - 1, Z - 1});
-  w.fill({0, 0, 0}, {X - 1, t - 1, Z - 1});
-  w.fill({0, Y - t, 0}, {X - 1, Y - 1, Z - 1});
+  SeededPick pick(p.seed);
+  w.fill_shell(t);
   const std::int32_t door_w = vox(p.door_width_m), door_h = vox(2.1);
   std::int32_t y = t, first_corridor = -1;
   for (std::size_t b = 0; b < bands.size(); ++b) {
@@ -110,18 +102,10 @@ WorldGrid make_office(const OfficeParams& p) {
   check_world_box(X, Y, Z, s, p.max_bytes, name);
   WorldGrid w(p.voxel_size_um, {0, 0, 0}, X, Y, Z, p.max_bytes);
   w.name = name;
-  std::mt19937 rng(p.seed);
-  auto pick = [&](std::int32_t lo, std::int32_t hi) {  // uniform integer in [lo, hi], platform independent
-    return lo + static_cast<std::int32_t>(rng() % static_cast<std::uint32_t>(hi - lo + 1));
-  };
+  SeededPick pick(p.seed);
   const std::int32_t t = std::max(1, vox(0.1));  // wall thickness
   // Shell: floor, ceiling, outer walls.
-  w.fill({0, 0, 0}, {X - 1, Y - 1, 0});
-  w.fill({0, 0, Z - 1}, {X - 1, Y - 1, Z - 1});
-  w.fill({0, 0, 0}, {t - 1, Y - 1, Z - 1});
-  w.fill({X - t, 0, 0}, {X - 1, Y - 1, Z - 1});
-  w.fill({0, 0, 0}, {X - 1, t - 1, Z - 1});
-  w.fill({0, Y - t, 0}, {X - 1, Y - 1, Z - 1});
+  w.fill_shell(t);
   // Corridor along x in the middle, 2 m wide; rooms north and south of it.
   const std::int32_t cw = vox(2.0), c0 = Y / 2 - cw / 2, c1 = c0 + cw;
   const std::int32_t door_w = vox(p.door_width_m), door_h = vox(2.1);

@@ -10,12 +10,7 @@ WorldGrid make_two_rooms(std::uint32_t voxel_size_um, double max_bytes) {
   const std::int32_t X = v(10), Y = v(4), Z = v(2);
   check_world_box(X, Y, Z, s, max_bytes, "two-rooms");
   WorldGrid w(voxel_size_um, {0, 0, 0}, X, Y, Z, max_bytes);
-  w.fill({0, 0, 0}, {X - 1, Y - 1, 0});          // floor
-  w.fill({0, 0, Z - 1}, {X - 1, Y - 1, Z - 1});  // ceiling
-  w.fill({0, 0, 0}, {0, Y - 1, Z - 1});
-  w.fill({X - 1, 0, 0}, {X - 1, Y - 1, Z - 1});
-  w.fill({0, 0, 0}, {X - 1, 0, Z - 1});
-  w.fill({0, Y - 1, 0}, {X - 1, Y - 1, Z - 1});
+  w.fill_shell(1);  // floor, ceiling and outer walls
   const std::int32_t wall = v(3);
   w.fill({wall, 0, 0}, {wall, Y - 1, Z - 1});  // the dividing wall
   // Its door, 1.2 m wide: the 0.6 m body on a 0.2 m lattice needs the map to

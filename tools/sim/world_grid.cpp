@@ -51,6 +51,16 @@ void WorldGrid::fill(VoxelKey a, VoxelKey b, bool occ) {
       for (std::int32_t x = std::max(a.x, min_.x); x <= std::min(b.x, hi.x); ++x) cells_[cell_index({x, y, z})] = occ ? 1 : 0;
 }
 
+void WorldGrid::fill_shell(std::int32_t wall) {
+  const VoxelKey a = min_, b = max();
+  fill(a, {b.x, b.y, a.z});
+  fill({a.x, a.y, b.z}, b);
+  fill(a, {a.x + wall - 1, b.y, b.z});
+  fill({b.x - wall + 1, a.y, a.z}, b);
+  fill(a, {b.x, a.y + wall - 1, b.z});
+  fill({a.x, b.y - wall + 1, a.z}, b);
+}
+
 std::size_t WorldGrid::occupied_count() const {
   return static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), std::uint8_t{1}));
 }

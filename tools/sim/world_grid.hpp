@@ -54,6 +54,9 @@ class WorldGrid {
   }
   // Fills the inclusive key box (clipped to the grid).
   void fill(VoxelKey a, VoxelKey b, bool occ = true);
+  // The closed box of a building: the bottom and top layers of voxels
+  // (floor and ceiling) and outer walls `wall` voxels thick.
+  void fill_shell(std::int32_t wall);
   [[nodiscard]] std::size_t occupied_count() const;
 
   VoxelKey start{};  // a free voxel the MAV starts in
