@@ -6,11 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include "depth_camera.hpp"
+#include "parallel_for.hpp"
 #include "excov/format/crc32c.hpp"
 #include "excov/format/writer.hpp"
 #include "provenance.hpp"
@@ -32,24 +31,16 @@ ObservableBound compute_observable_bound(const WorldGrid& truth, const gen::Conf
   b.start_key = ObservableBound::start_key_of(states.empty() ? truth.start : states.front().position);
   b.states = states.size();
   b.exposed_faces = metric.exposed_count();
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex merge;
-  auto work = [&](bool reporter) {
-    std::unordered_set<std::uint64_t> local;
-    for (std::size_t i; (i = next.fetch_add(1)) < states.size();) {
-      const auto& s = states[i];
-      for (const Face& f : metric.faces_seen(lattice_camera_pose(config, s.position, s.yaw.value())))
-        if (metric.exposed(f)) local.insert(CoverageMetric::key(f));
-      const std::size_t d = done.fetch_add(1) + 1;
-      if (reporter && progress && d % 64 == 0) progress(d, states.size());
-    }
-    const std::lock_guard<std::mutex> lock(merge);
-    b.faces.insert(local.begin(), local.end());
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(work, false);
-  work(true);
-  for (auto& t : pool) t.join();
+  std::atomic<std::size_t> done{0};
+  std::vector<std::unordered_set<std::uint64_t>> local(std::max(1u, threads));  // a set a thread, merged after
+  parallel_for(states.size(), threads, [&](std::size_t i, unsigned t) {
+    const auto& s = states[i];
+    for (const Face& f : metric.faces_seen(lattice_camera_pose(config, s.position, s.yaw.value())))
+      if (metric.exposed(f)) local[t].insert(CoverageMetric::key(f));
+    const std::size_t d = done.fetch_add(1) + 1;
+    if (t == 0 && progress && d % 64 == 0) progress(d, states.size());  // the caller's thread reports
+  });
+  for (const auto& l : local) b.faces.insert(l.begin(), l.end());
   if (progress) progress(states.size(), states.size());
   return b;
 }

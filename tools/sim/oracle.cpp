@@ -5,7 +5,6 @@
 #include <atomic>
 #include <chrono>
 #include <queue>
-#include <thread>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -13,6 +12,7 @@
 #include "excov/planner/edge_cache.hpp"
 #include "excov/planner/lattice_search.hpp"
 #include "excov/planner/state_index.hpp"
+#include "parallel_for.hpp"
 
 namespace excov::sim {
 
@@ -20,19 +20,6 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// f(i, thread) for i in [0, n) on `threads` threads (items handed out one by one).
-template <class F>
-void parallel_for(std::size_t n, unsigned threads, F&& f) {
-  std::atomic<std::size_t> next{0};
-  auto work = [&](unsigned t) {
-    for (std::size_t i; (i = next.fetch_add(1)) < n;) f(i, t);
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1u, threads); ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& t : pool) t.join();
 }
 
 // The truth lattice's searches with their own ids and edge cache (one per
