@@ -227,16 +227,18 @@ TourChoice select_tour_goal(const FreeSpace<M>& space, LatticeState a, const Goa
   for (const auto& [key, ids] : explore) {
     struct Cand {
       std::uint32_t bound, id, order;
+      bool exact;  // the bound is the cache's exact I(s)
     };
     std::vector<Cand> cs;
     for (std::uint32_t k = 0; k < ids.size(); ++k) {
       const SearchNode& n = node_of(ids[k]);
       const std::optional<GainCache::Known> cached =
           !o.gains ? std::nullopt : gains_by_id ? o.gains->find(n.id) : o.gains->find(n.state);
+      const bool exact = cached && cached->exact;
       std::uint32_t bound = cached ? cached->value : static_cast<std::uint32_t>(t.max_frustum_voxels());
-      if (!(cached && cached->exact) && o.bound && detail::frustum_in_range(view, t, n.state))
+      if (!exact && o.bound && detail::frustum_in_range(view, t, n.state))
         bound = std::min(bound, o.bound->upper_bound(view, n.state));
-      cs.push_back({bound, ids[k], k});
+      cs.push_back({bound, ids[k], k, exact});
     }
     std::stable_sort(cs.begin(), cs.end(), [](const Cand& x, const Cand& y) { return x.bound > y.bound; });
     std::uint32_t best = std::max(o.min_gain, to.explore_min_gain);  // a goal needs I(s) above both
@@ -251,12 +253,10 @@ TourChoice select_tour_goal(const FreeSpace<M>& space, LatticeState a, const Goa
         continue;
       }
       const SearchNode& n = node_of(c.id);
-      const std::optional<GainCache::Known> cached =
-          !o.gains ? std::nullopt : gains_by_id ? o.gains->find(n.id) : o.gains->find(n.state);
       std::uint32_t gain = 0;
-      if (cached && cached->exact) {
+      if (c.exact) {  // each state is in one cluster: nothing stored it since
         ++work.gain_lookups;
-        gain = cached->value;
+        gain = c.bound;
       } else {
         // Only a value that beats the best matters: a tie wins for a state settled first.
         const std::uint32_t floor = best_c && c.order < best_c->order && best > 0 ? best - 1 : best;
