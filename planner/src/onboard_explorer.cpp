@@ -58,18 +58,15 @@ LatticeState OnboardExplorer::state_of(const BodyPose& p) const {
   const double s = lattice_.voxel_size_um() / 1e6;
   const auto spacing = static_cast<std::int64_t>(std::max<std::uint32_t>(1, lattice_.tables().metadata().lattice_spacing_voxels));
   const double c[3] = {p.x / s - 0.5, p.y / s - 0.5, p.z / s - 0.5};  // voxel-centre coordinates
-  const VoxelKey a = anchor_ ? *anchor_
-                             : VoxelKey{static_cast<std::int32_t>(std::floor(p.x / s)), static_cast<std::int32_t>(std::floor(p.y / s)),
-                                        static_cast<std::int32_t>(std::floor(p.z / s))};
+  const VoxelKey a = anchor_ ? *anchor_ : voxel_of(p);
   const std::int32_t av[3] = {a.x, a.y, a.z};
   std::int32_t k[3];
   for (int i = 0; i < 3; ++i)
     k[i] = av[i] + static_cast<std::int32_t>(std::llround((c[i] - av[i]) / static_cast<double>(spacing)) * spacing);
-  const auto yaws = lattice_.tables().view().yaws();
   std::size_t best = 0;
   double best_d = 1e300;
-  for (std::size_t y = 0; y < yaws.size(); ++y) {
-    const double d = std::fabs(angle_diff(p.yaw, yaws[y].angle_udeg * 1e-6 * std::numbers::pi / 180));
+  for (std::size_t y = 0; y < lattice_.yaw_count(); ++y) {
+    const double d = std::fabs(angle_diff(p.yaw, yaw_of(YawBin(static_cast<std::uint16_t>(y)))));
     if (d < best_d) best_d = d, best = y;
   }
   return {{k[0], k[1], k[2]}, YawBin(static_cast<std::uint16_t>(best))};
@@ -80,8 +77,32 @@ TimedState OnboardExplorer::setpoint_of(LatticeState st) const {
   TimedState t;
   t.state = st;
   t.x = (st.position.x + 0.5) * s, t.y = (st.position.y + 0.5) * s, t.z = (st.position.z + 0.5) * s;
-  t.yaw = lattice_.tables().view().yaws()[st.yaw.value()].angle_udeg * 1e-6 * std::numbers::pi / 180;
+  t.yaw = yaw_of(st.yaw);
   return t;
+}
+
+bool OnboardExplorer::on_the_way(const BodyPose& p, LatticeState from, LatticeState to) const {
+  // Within arrive_m of the move's segment, and the yaw between the two
+  // ends' (a turn in place) or within arrive_deg of them.
+  const TimedState a = setpoint_of(from), b = setpoint_of(to);
+  const double ab[3] = {b.x - a.x, b.y - a.y, b.z - a.z}, ap[3] = {p.x - a.x, p.y - a.y, p.z - a.z};
+  const double len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+  const double u = len2 > 0 ? std::clamp((ab[0] * ap[0] + ab[1] * ap[1] + ab[2] * ap[2]) / len2, 0.0, 1.0) : 0;
+  const double d = std::hypot(ap[0] - u * ab[0], ap[1] - u * ab[1], ap[2] - u * ab[2]);
+  const double turn = angle_diff(b.yaw, a.yaw), off = angle_diff(p.yaw, a.yaw);
+  const double tol = options_.arrive_deg * std::numbers::pi / 180;
+  const bool yaw_ok = turn >= 0 ? off >= -tol && off <= turn + tol : off <= tol && off >= turn - tol;
+  return d <= options_.arrive_m && yaw_ok;
+}
+
+VoxelKey OnboardExplorer::voxel_of(const BodyPose& p) const {
+  const double s = lattice_.voxel_size_um() / 1e6;
+  return {static_cast<std::int32_t>(std::floor(p.x / s)), static_cast<std::int32_t>(std::floor(p.y / s)),
+          static_cast<std::int32_t>(std::floor(p.z / s))};
+}
+
+double OnboardExplorer::yaw_of(YawBin y) const {
+  return lattice_.tables().view().yaws()[y.value()].angle_udeg * 1e-6 * std::numbers::pi / 180;
 }
 
 bool OnboardExplorer::near(const BodyPose& p, LatticeState st) const {
@@ -110,9 +131,7 @@ Result<OnboardPlan> OnboardExplorer::plan(const BodyPose& pose) {
   const double s = lattice_.voxel_size_um() / 1e6, lim = 1e6;  // VoxelMap's keys span about +-2^20 voxels
   for (const double v : {pose.x, pose.y, pose.z})
     if (std::fabs(v / s) > lim) return bad("pose: outside the map's keys");
-  if (!anchor_)
-    anchor_ = VoxelKey{static_cast<std::int32_t>(std::floor(pose.x / s)), static_cast<std::int32_t>(std::floor(pose.y / s)),
-                       static_cast<std::int32_t>(std::floor(pose.z / s))};
+  if (!anchor_) anchor_ = voxel_of(pose);
   OnboardPlan out;
   LatticeState current = state_of(pose);
   // What the body swept to get here (flown_space.hpp): the move just
@@ -127,20 +146,7 @@ Result<OnboardPlan> OnboardExplorer::plan(const BodyPose& pose) {
         swept = lattice_.swath(remaining_.front());
         swept_from = from_->position;
         remaining_.erase(remaining_.begin());
-      } else if (near(pose, *from_) || [&] {
-                   // On the way: within arrive_m of the move's segment, and
-                   // its yaw between the two ends' (a turn in place) or
-                   // within arrive_deg of them.
-                   const TimedState a = setpoint_of(*from_), b = setpoint_of(target);
-                   const double ab[3] = {b.x - a.x, b.y - a.y, b.z - a.z}, ap[3] = {pose.x - a.x, pose.y - a.y, pose.z - a.z};
-                   const double len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
-                   const double u = len2 > 0 ? std::clamp((ab[0] * ap[0] + ab[1] * ap[1] + ab[2] * ap[2]) / len2, 0.0, 1.0) : 0;
-                   const double d = std::hypot(ap[0] - u * ab[0], ap[1] - u * ab[1], ap[2] - u * ab[2]);
-                   const double turn = angle_diff(b.yaw, a.yaw), off = angle_diff(pose.yaw, a.yaw);
-                   const double tol = options_.arrive_deg * std::numbers::pi / 180;
-                   const bool yaw_ok = turn >= 0 ? off >= -tol && off <= turn + tol : off <= tol && off >= turn - tol;
-                   return d <= options_.arrive_m && yaw_ok;
-                 }()) {
+      } else if (near(pose, *from_) || on_the_way(pose, *from_, target)) {
         OnboardPlan waiting = last_;
         waiting.status = OnboardStatus::kWaiting;
         waiting.replanned = waiting.reanchored = false;

@@ -117,6 +117,9 @@ class OnboardExplorer {
  private:
   OnboardExplorer(const Tables& tables, const OnboardOptions& o, DepthIntegrator integrator);
   [[nodiscard]] bool near(const BodyPose& p, LatticeState s) const;
+  [[nodiscard]] bool on_the_way(const BodyPose& p, LatticeState from, LatticeState to) const;
+  [[nodiscard]] VoxelKey voxel_of(const BodyPose& p) const;
+  [[nodiscard]] double yaw_of(YawBin y) const;
   [[nodiscard]] std::vector<TimedState> timed(LatticeState from, const std::vector<PrimitiveId>& moves) const;
 
   OnboardOptions options_;
