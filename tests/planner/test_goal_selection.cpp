@@ -34,6 +34,20 @@ namespace {
 excov::test::TinyLattice& fx() { return excov::test::tiny_lattice(); }
 using excov::test::fixed_point;
 using excov::test::random_map;
+
+// Explored near the start (a square of 7 to 15 voxels, a few occupied ones
+// away from the start), unknown further out, by seed.
+VoxelMap explored_near_start(std::uint32_t seed) {
+  VoxelMap m(fx().tables.voxel_size_um());
+  std::mt19937 rng(seed);
+  const int r = 3 + static_cast<int>(seed % 5);
+  for (int z = -2; z <= 3; ++z)
+    for (int y = -10; y <= 10; ++y)
+      for (int x = -10; x <= 10; ++x)
+        if (std::max(std::abs(x), std::abs(y)) <= r)
+          m.set_label({x, y, z}, rng() % 20 == 0 && std::abs(x) + std::abs(y) > 3 ? Label::kOccupied : Label::kFree);
+  return m;
+}
 }  // namespace
 
 TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
@@ -44,14 +58,7 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
   excov::QueryScratch qs(t);
   std::size_t lazy_queries[2] = {0, 0}, full_queries[2] = {0, 0}, found[2] = {0, 0}, floored[2] = {0, 0};  // [far, frontier]
   for (const std::uint32_t seed : excov::test::sweep_seeds(30)) {
-    // Explored near the start, unknown further out.
-    VoxelMap m(t.voxel_size_um());
-    std::mt19937 rng(seed);
-    const int r = 3 + static_cast<int>(seed % 5);
-    for (int z = -2; z <= 3; ++z)
-      for (int y = -10; y <= 10; ++y)
-        for (int x = -10; x <= 10; ++x)
-          if (std::max(std::abs(x), std::abs(y)) <= r) m.set_label({x, y, z}, rng() % 20 == 0 && std::abs(x) + std::abs(y) > 3 ? Label::kOccupied : Label::kFree);
+    const VoxelMap m = explored_near_start(seed);
     const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
     // The paper's frontier candidates, then every reachable state (the
     // planner's far goals, with a gain threshold).
@@ -329,14 +336,7 @@ TEST(TourGoals, EachClusterViewpointIsTheBruteForceBestOfItsCubeAndTheTourVisits
   excov::QueryScratch qs(t);
   std::size_t clusters = 0, multi = 0;
   for (const std::uint32_t seed : excov::test::sweep_seeds(20)) {
-    VoxelMap m(t.voxel_size_um());
-    std::mt19937 rng(seed);
-    const int r = 3 + static_cast<int>(seed % 5);
-    for (int z = -2; z <= 3; ++z)
-      for (int y = -10; y <= 10; ++y)
-        for (int x = -10; x <= 10; ++x)
-          if (std::max(std::abs(x), std::abs(y)) <= r)
-            m.set_label({x, y, z}, rng() % 20 == 0 && std::abs(x) + std::abs(y) > 3 ? Label::kOccupied : Label::kFree);
+    const VoxelMap m = explored_near_start(seed);
     const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
     const FreeSpace<VoxelMap> space{m, volume, lat, true, a.position};
     excov::GoalOptions o;

@@ -41,7 +41,7 @@ excov::OnboardOptions options(const excov::sim::TruthLattice& truth, const std::
   excov::OnboardOptions o;
   o.planner = planner;
   o.settings = settings(truth);
-  o.camera = {c.camera.width, c.camera.height, c.camera.fx, c.camera.fy, c.camera.cx, c.camera.cy};
+  o.camera = excov::sim::depth_intrinsics(c);
   o.beam = excov::sim::beam_model(c);
   o.limits = excov::sim::map_limits(c);
   return o;

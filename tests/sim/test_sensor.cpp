@@ -530,9 +530,7 @@ TEST(BeamIntegrator, ThePinholeIntegratorOfTheRuntimeIsTheSimulatorsOnAPinholeCa
   // (v - cy) / fy), are the generator's camera model's, bit for bit.
   const auto c = reference_config();
   const excov::sim::DepthCamera cam(c);
-  const auto made = excov::DepthIntegrator::pinhole({c.camera.width, c.camera.height, c.camera.fx, c.camera.fy, c.camera.cx,
-                                                     c.camera.cy},
-                                                    excov::sim::beam_model(c));
+  const auto made = excov::DepthIntegrator::pinhole(excov::sim::depth_intrinsics(c), excov::sim::beam_model(c));
   ASSERT_TRUE(made.ok()) << made.error().message;
   const auto& rays = cam.model().pixel_rays();
   ASSERT_EQ(made.value().rays().size(), rays.size());

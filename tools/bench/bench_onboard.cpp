@@ -85,8 +85,7 @@ int main(int argc, char** argv) {
     excov::OnboardOptions o;
     o.planner = planner;
     o.settings.volume = truth.volume();
-    o.camera = {config.camera.width, config.camera.height, config.camera.fx, config.camera.fy, config.camera.cx,
-                config.camera.cy};
+    o.camera = excov::sim::depth_intrinsics(config);
     o.beam = excov::sim::beam_model(config);
     o.limits = excov::sim::map_limits(config);
     auto made = excov::OnboardExplorer::create(tables.value(), o);

@@ -19,6 +19,10 @@ VoxelMap::LogOddsLimits map_limits(const gen::Config& c) {
   return {log_odds_256(c.sensor.clamp_min), log_odds_256(c.sensor.clamp_max)};
 }
 
+DepthIntrinsics depth_intrinsics(const gen::Config& c) {
+  return {c.camera.width, c.camera.height, c.camera.fx, c.camera.fy, c.camera.cx, c.camera.cy};
+}
+
 DepthFrame depth_frame(const DepthImage& image) {
   return {image.width, image.height, DepthEncoding::kFloat32Metres, image.depth.data(),
           static_cast<std::size_t>(image.width) * sizeof(float)};

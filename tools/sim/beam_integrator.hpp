@@ -21,6 +21,9 @@ using excov::log_odds_256;
 BeamModel beam_model(const gen::Config& c, const DepthNoise& noise = {});
 // The map's clamping from the config's sensor_model.clamp.
 VoxelMap::LogOddsLimits map_limits(const gen::Config& c);
+// The config's camera as the integrator's pinhole intrinsics (its
+// distortion, if any, left out: BeamIntegrator takes the camera's rays).
+DepthIntrinsics depth_intrinsics(const gen::Config& c);
 
 // The simulator's image and pose as the integrator reads them (no copy of
 // the pixels: the frame points into `image`). kNoReturn is +inf and
