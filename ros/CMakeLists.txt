@@ -8,10 +8,10 @@
 find_package(PkgConfig QUIET)
 if(PKG_CONFIG_FOUND)
   pkg_check_modules(EXCOV_ROS1 QUIET IMPORTED_TARGET roscpp std_msgs sensor_msgs nav_msgs geometry_msgs
-                    trajectory_msgs visualization_msgs)
+                    trajectory_msgs visualization_msgs tf2_ros tf2_msgs)
 endif()
 if(NOT EXCOV_ROS1_FOUND)
-  message(STATUS "excov_ros: ROS 1 (roscpp and the message packages, pkg-config) not found: not built")
+  message(STATUS "excov_ros: ROS 1 (roscpp, tf2_ros and the message packages, pkg-config) not found: not built")
   return()
 endif()
 message(STATUS "excov_ros: ROS 1 roscpp ${EXCOV_ROS1_roscpp_VERSION}: building the node")
@@ -36,7 +36,8 @@ target_include_directories(excov_ros_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(excov_ros_sim_world PRIVATE excov_sim_lib)
 
 add_executable(excov_ros_sim_bridge src/excov_ros_sim_bridge.cpp)
-target_link_libraries(excov_ros_sim_bridge PRIVATE excov_ros_sim_world PkgConfig::EXCOV_ROS1)
+# excov_ros_explorer for camera_to_body: the mount it publishes on /tf_static is the node's.
+target_link_libraries(excov_ros_sim_bridge PRIVATE excov_ros_sim_world excov_ros_explorer PkgConfig::EXCOV_ROS1)
 set_target_properties(excov_ros_sim_bridge PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 
 if(EXCOV_TESTS)

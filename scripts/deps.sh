@@ -17,7 +17,7 @@ EXCOV_TEST_PACKAGES=(
   libgtest-dev googletest libgmock-dev libbenchmark-dev coinor-libcbc-dev
   clang libclang-rt-14-dev g++-aarch64-linux-gnu qemu-user chromium
   libroscpp-dev libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
-  libtrajectory-msgs-dev libvisualization-msgs-dev
+  libtrajectory-msgs-dev libvisualization-msgs-dev libtf2-ros-dev libtf2-msgs-dev
   ros-core python3-std-msgs python3-nav-msgs python3-geometry-msgs python3-visualization-msgs
 )
 

@@ -8,6 +8,7 @@
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Transform.h>
+#include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
@@ -15,6 +16,8 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 #include <std_msgs/String.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -49,11 +52,16 @@ geometry_msgs::Pose pose_of(const excov_ros::Setpoint& s) {
   return p;
 }
 
-bool finite(const nav_msgs::Odometry& o) {
-  const auto& p = o.pose.pose.position;
-  const auto& q = o.pose.pose.orientation;
+// A pose (odometry's or TF's) the node can use: finite, a non-zero quaternion.
+template <class P, class Q>
+bool finite(const P& p, const Q& q) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(q.x) && std::isfinite(q.y) &&
          std::isfinite(q.z) && std::isfinite(q.w) && q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w > 1e-6;
+}
+
+template <class P, class Q>
+excov_ros::Transform transform_of(const P& p, const Q& q) {
+  return excov_ros::body_pose({p.x, p.y, p.z}, {q.x, q.y, q.z, q.w});
 }
 
 class Node {
@@ -76,6 +84,9 @@ class Node {
     pnh_.param<std::string>("planner", settings_.planner, "coverage");
     pnh_.param<std::string>("frame_id", frame_id_, "map");
     pnh_.param("max_odom_age", max_odom_age_, 0.2);
+    pnh_.param("use_tf", use_tf_, false);
+    pnh_.param<std::string>("body_frame", body_frame_, "base_link");
+    pnh_.param("tf_timeout", tf_timeout_, 0.1);
     pnh_.param("p_occupied", settings_.p_occupied, settings_.p_occupied);
     pnh_.param("p_free", settings_.p_free, settings_.p_free);
     pnh_.param("clamp_min", settings_.clamp_min, settings_.clamp_min);
@@ -95,9 +106,14 @@ class Node {
       return false;
     }
     camera_to_body_ = excov_ros::camera_to_body({xyz[0], xyz[1], xyz[2]}, {rpy[0], rpy[1], rpy[2]});
-    ROS_INFO("excov_ros: table %s (%d x %d images, %.3f m voxels), planner %s, frame %s", table.c_str(),
+    ROS_INFO("excov_ros: table %s (%d x %d images, %.3f m voxels), planner %s, frame %s, poses from %s", table.c_str(),
              explorer_->image_width(), explorer_->image_height(), explorer_->voxel_size_m(), settings_.planner.c_str(),
-             frame_id_.c_str());
+             frame_id_.c_str(), use_tf_ ? ("TF " + frame_id_ + " -> " + body_frame_).c_str() : "odom");
+    if (use_tf_) {
+      tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+      // Its own spinner thread fills the buffer while a depth callback waits in a lookup.
+      tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
+    }
 
     path_pub_ = pnh_.advertise<nav_msgs::Path>("path", 1, true);
     setpoint_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("setpoint", 1, true);
@@ -106,7 +122,7 @@ class Node {
     markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
     depth_sub_ = nh.subscribe("depth", 2, &Node::on_depth, this);
     info_sub_ = nh.subscribe("camera_info", 2, &Node::on_info, this);
-    odom_sub_ = nh.subscribe("odom", 50, &Node::on_odom, this);
+    if (!use_tf_) odom_sub_ = nh.subscribe("odom", 50, &Node::on_odom, this);
     return true;
   }
 
@@ -172,7 +188,7 @@ class Node {
   }
 
   void on_odom(const nav_msgs::Odometry::ConstPtr& m) {
-    if (!finite(*m)) {
+    if (!finite(m->pose.pose.position, m->pose.pose.orientation)) {
       once("odom-nan", "an odometry pose that is not finite (or a zero quaternion): ignored");
       return;
     }
@@ -193,6 +209,14 @@ class Node {
     }
     if (m->is_bigendian) {
       once("big-endian", "refusing a big-endian depth image");
+      return;
+    }
+    if (use_tf_) {
+      excov_ros::Transform body, mount;
+      double yaw = 0;
+      if (lookup(frame_id_, body_frame_, m->header.stamp, "tf-body", &body, &yaw) &&
+          lookup(body_frame_, m->header.frame_id, m->header.stamp, "tf-camera", &mount, nullptr))
+        process(*m, body, yaw, mount);
       return;
     }
     if (pending_) try_pending(true);  // no odometry after it came: the nearest before will do
@@ -219,14 +243,37 @@ class Node {
                            " s) of a depth frame: frames skipped until there is");
       return;
     }
-    process(*frame, *best);
+    const auto& q = best->pose.pose.orientation;
+    process(*frame, transform_of(best->pose.pose.position, q), excov_ros::yaw_of({q.x, q.y, q.z, q.w}), camera_to_body_);
   }
 
-  void process(const sensor_msgs::Image& img, const nav_msgs::Odometry& odom) {
-    const auto& p = odom.pose.pose.position;
-    const auto& q = odom.pose.pose.orientation;
-    const std::array<double, 4> xyzw{q.x, q.y, q.z, q.w};
-    const auto body = excov_ros::body_pose({p.x, p.y, p.z}, xyzw);
+  // `target` <- `source` at `stamp` from TF (the transform that maps source
+  // coordinates into target's), and its yaw when asked; false, logged once
+  // per kind, when TF has none or it is not finite.
+  bool lookup(const std::string& target, const std::string& source, const ros::Time& stamp, const std::string& kind,
+              excov_ros::Transform* out, double* yaw) {
+    geometry_msgs::TransformStamped ts;
+    try {
+      ts = tf_buffer_->lookupTransform(target, source, stamp, ros::Duration(tf_timeout_));
+    } catch (const tf2::TransformException& e) {
+      once(kind, "no TF from '" + target + "' to '" + source + "' at a depth frame's stamp (" + e.what() +
+                     "): frames skipped until there is");
+      return false;
+    }
+    const auto& t = ts.transform.translation;
+    const auto& q = ts.transform.rotation;
+    if (!finite(t, q)) {
+      once(kind + "-nan", "a TF transform '" + target + "' -> '" + source + "' that is not finite (or a zero quaternion): frames skipped");
+      return false;
+    }
+    *out = transform_of(t, q);
+    if (yaw) *yaw = excov_ros::yaw_of({q.x, q.y, q.z, q.w});
+    return true;
+  }
+
+  // One frame from the body's pose in the world and the camera's in the body.
+  void process(const sensor_msgs::Image& img, const excov_ros::Transform& body, double yaw,
+               const excov_ros::Transform& mount) {
     excov_ros::Image im;
     im.width = static_cast<int>(img.width);
     im.height = static_cast<int>(img.height);
@@ -241,12 +288,12 @@ class Node {
     im.data = img.data.data();
     std::string error;
     double frame_ms = 0;
-    if (!explorer_->add_frame(im, excov_ros::compose(body, camera_to_body_), &frame_ms, &error)) {
+    if (!explorer_->add_frame(im, excov_ros::compose(body, mount), &frame_ms, &error)) {
       once("frame", "depth frame refused: " + error);
       return;
     }
     excov_ros::Plan plan;
-    if (!explorer_->plan(p.x, p.y, p.z, excov_ros::yaw_of(xyzw), &plan, &error)) {
+    if (!explorer_->plan(body.t[0], body.t[1], body.t[2], yaw, &plan, &error)) {
       once("plan", "no plan from this pose: " + error);
       return;
     }
@@ -356,9 +403,11 @@ class Node {
   std::unique_ptr<excov_ros::Explorer> explorer_;
   excov_ros::Settings settings_;
   excov_ros::Transform camera_to_body_;
-  std::string frame_id_;
-  double max_odom_age_ = 0.2;
-  bool camera_ok_ = false, done_logged_ = false;
+  std::string frame_id_, body_frame_;
+  double max_odom_age_ = 0.2, tf_timeout_ = 0.1;
+  bool use_tf_ = false, camera_ok_ = false, done_logged_ = false;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::size_t replans_ = 0;
   std::set<std::string> logged_;
   std::deque<nav_msgs::Odometry::ConstPtr> odoms_;

@@ -3,25 +3,34 @@
 // lattice state, publishes it (32FC1) with camera_info and odometry (the
 // state's voxel centre and yaw), and on each setpoint of the node moves the
 // MAV to the state the setpoint names and renders again, until the node's
-// status says done or the step limit. Prints one summary line.
+// status says done or the step limit. Prints a line per state flown (its
+// position, yaw and the faces seen so far) and one summary line.
 //
 //   excov_ros_sim_bridge --config FILE [--steps N] [--pixel-step K]
-//                        [--bad-input] [--millimetres] [--timeout S]
+//                        [--bad-input] [--millimetres] [--tf] [--timeout S]
 //   excov_ros_sim_bridge --config FILE --print-volume    (no ROS: the world's box, metres)
 //
 // --bad-input first sends what the node must refuse, each once: a
 // camera_info of another size, an odometry of NaNs and a mono8 image.
 // --millimetres sends 16UC1 millimetres instead of 32FC1 metres (no return
 // and no information both 0 there, as REP 118 has it).
+// --tf also publishes the poses on TF (REP 105): map -> base_link each
+// frame, base_link -> camera_optical_frame (the config's mount) static,
+// for a node with ~use_tf; the odometry is still sent.
 // C++17 like the node; the simulator is reached through sim_world.hpp.
 #include <ros/ros.h>
 
 #include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 #include <std_msgs/String.h>
+#include <tf2/LinearMath/Matrix3x3.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2_msgs/TFMessage.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 
 #include <cmath>
 #include <cstdio>
@@ -29,6 +38,7 @@
 #include <cstring>
 #include <string>
 
+#include "explorer_bridge.hpp"
 #include "sim_world.hpp"
 
 namespace {
@@ -37,7 +47,7 @@ struct Args {
   std::string config;
   long steps = 400;
   int pixel_step = 2;
-  bool bad_input = false, millimetres = false, print_volume = false;
+  bool bad_input = false, millimetres = false, print_volume = false, tf = false;
   double timeout = 20;
 };
 
@@ -51,6 +61,7 @@ bool parse(int argc, char** argv, Args* a) {
     else if (k == "--timeout" && has) a->timeout = std::atof(argv[++i]);
     else if (k == "--bad-input") a->bad_input = true;
     else if (k == "--millimetres") a->millimetres = true;
+    else if (k == "--tf") a->tf = true;
     else if (k == "--print-volume") a->print_volume = true;
     else if (k.rfind("__", 0) == 0 || k.find(":=") != std::string::npos) continue;  // ROS remappings
     else {
@@ -60,7 +71,7 @@ bool parse(int argc, char** argv, Args* a) {
   }
   if (a->config.empty() || a->steps < 1 || a->pixel_step < 1 || !(a->timeout > 0)) {
     std::fprintf(stderr, "usage: excov_ros_sim_bridge --config FILE [--steps N>=1] [--pixel-step K>=1] [--bad-input] [--millimetres] "
-                         "[--timeout S] | --config FILE --print-volume\n");
+                         "[--tf] [--timeout S] | --config FILE --print-volume\n");
     return false;
   }
   return true;
@@ -75,6 +86,26 @@ geometry_msgs::Quaternion yaw_quaternion(double yaw) {
 
 double yaw_of(const geometry_msgs::Quaternion& q) {
   return std::atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z));
+}
+
+// The camera's optical frame in the body, as the node's default mount (the
+// same function) builds it from the config's numbers.
+geometry_msgs::TransformStamped mount_transform(const excov_ros::SimWorld& w, const ros::Time& stamp) {
+  const auto m = excov_ros::camera_to_body(w.mount_xyz(), w.mount_rpy_deg());
+  tf2::Quaternion q;
+  tf2::Matrix3x3(m.R[0], m.R[1], m.R[2], m.R[3], m.R[4], m.R[5], m.R[6], m.R[7], m.R[8]).getRotation(q);
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = "base_link";
+  t.child_frame_id = "camera_optical_frame";
+  t.transform.translation.x = m.t[0];
+  t.transform.translation.y = m.t[1];
+  t.transform.translation.z = m.t[2];
+  t.transform.rotation.x = q.x();
+  t.transform.rotation.y = q.y();
+  t.transform.rotation.z = q.z();
+  t.transform.rotation.w = q.w();
+  return t;
 }
 
 }  // namespace
@@ -108,6 +139,13 @@ int main(int argc, char** argv) {
   auto depth_pub = nh.advertise<sensor_msgs::Image>("depth", 2);
   auto info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera_info", 1, true);
   auto odom_pub = nh.advertise<nav_msgs::Odometry>("odom", 10);
+  // /tf by hand rather than a TransformBroadcaster: the wait below needs its subscriber count.
+  ros::Publisher tf_pub;
+  std::unique_ptr<tf2_ros::StaticTransformBroadcaster> static_tf;
+  if (a.tf) {
+    tf_pub = nh.advertise<tf2_msgs::TFMessage>("/tf", 10);
+    static_tf = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
+  }
 
   // The reply to the frame of stamp `sent`: its setpoint, or a done status.
   ros::Time sent;
@@ -133,7 +171,8 @@ int main(int argc, char** argv) {
 
   // A fresh publisher's first messages are lost until the subscriber is connected.
   const ros::WallTime t0 = ros::WallTime::now();
-  while (ros::ok() && (depth_pub.getNumSubscribers() == 0 || odom_pub.getNumSubscribers() == 0 ||
+  // With --tf the node (~use_tf) reads no odometry: /tf's subscriber instead.
+  while (ros::ok() && (depth_pub.getNumSubscribers() == 0 || (a.tf ? tf_pub : odom_pub).getNumSubscribers() == 0 ||
                        info_pub.getNumSubscribers() == 0 || sp_sub.getNumPublishers() == 0 ||
                        st_sub.getNumPublishers() == 0)) {
     if ((ros::WallTime::now() - t0).toSec() > a.timeout) {
@@ -145,7 +184,7 @@ int main(int argc, char** argv) {
   }
 
   sensor_msgs::CameraInfo info;
-  info.header.frame_id = "camera";
+  info.header.frame_id = "camera_optical_frame";
   info.width = static_cast<unsigned>(world->width());
   info.height = static_cast<unsigned>(world->height());
   const auto k = world->intrinsics();
@@ -169,12 +208,13 @@ int main(int argc, char** argv) {
     ros::WallDuration(0.2).sleep();
   }
   info_pub.publish(info);
+  if (a.tf) static_tf->sendTransform(mount_transform(*world, info.header.stamp));
   ros::WallDuration(0.2).sleep();  // the intrinsics first: the node starts its explorer on them
 
   auto image = [&](const ros::Time& stamp) {
     sensor_msgs::Image im;
     im.header.stamp = stamp;
-    im.header.frame_id = "camera";
+    im.header.frame_id = "camera_optical_frame";
     im.width = info.width;
     im.height = info.height;
     return im;
@@ -190,7 +230,14 @@ int main(int argc, char** argv) {
   long steps = 0;
   int retries = 0;
   bool failed = false;
-  std::vector<float> depth = world->render();
+  std::vector<float> depth;
+  const auto render = [&] {
+    depth = world->render();
+    const auto p = world->pose();
+    std::printf("state %ld: %.4f %.4f %.4f %.4f, faces %zu\n", steps, p.body[0], p.body[1], p.body[2], p.yaw,
+                world->faces_observed());
+  };
+  render();
   while (ros::ok() && !done && steps < a.steps) {
     const auto pose = world->pose();
     sent = ros::Time::now();
@@ -204,6 +251,18 @@ int main(int argc, char** argv) {
     odom.pose.pose.position.z = pose.body[2];
     odom.pose.pose.orientation = yaw_quaternion(pose.yaw);
     odom_pub.publish(odom);
+    if (a.tf) {
+      tf2_msgs::TFMessage tfm;
+      geometry_msgs::TransformStamped t;
+      t.header = odom.header;
+      t.child_frame_id = odom.child_frame_id;
+      t.transform.translation.x = pose.body[0];
+      t.transform.translation.y = pose.body[1];
+      t.transform.translation.z = pose.body[2];
+      t.transform.rotation = odom.pose.pose.orientation;
+      tfm.transforms.push_back(t);
+      tf_pub.publish(tfm);
+    }
     auto im = image(sent);
     if (a.millimetres) {
       im.encoding = sensor_msgs::image_encodings::TYPE_16UC1;
@@ -247,7 +306,7 @@ int main(int argc, char** argv) {
       break;
     }
     ++steps;
-    depth = world->render();
+    render();
   }
   // Let the last reply's status arrive.
   for (int i = 0; i < 50 && ros::ok() && !done; ++i) {

@@ -56,6 +56,9 @@ std::array<double, 6> SimWorld::volume_m() const {
   return {lo.x * s, lo.y * s, lo.z * s, (hi.x + 1) * s, (hi.y + 1) * s, (hi.z + 1) * s};
 }
 
+std::array<double, 3> SimWorld::mount_xyz() const { return impl_->c.camera_to_body.translation; }
+std::array<double, 3> SimWorld::mount_rpy_deg() const { return impl_->c.camera_to_body.rotation_rpy_deg; }
+
 SimPose SimWorld::pose() const {
   const double s = impl_->c.voxel_size;
   const auto& p = impl_->position;

@@ -31,6 +31,11 @@ class SimWorld {
   // The world's box in metres: xmin ymin zmin xmax ymax zmax.
   [[nodiscard]] std::array<double, 6> volume_m() const;
 
+  // The config's camera mount: translation in the body (metres) and roll,
+  // pitch, yaw (degrees), as excov_ros::camera_to_body takes them.
+  [[nodiscard]] std::array<double, 3> mount_xyz() const;
+  [[nodiscard]] std::array<double, 3> mount_rpy_deg() const;
+
   [[nodiscard]] SimPose pose() const;
   // Renders from the MAV's state (32-bit metres, row-major, +inf no return,
   // 0 no information) and credits the coverage metric with what it sees.

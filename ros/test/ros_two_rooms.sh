@@ -74,6 +74,23 @@ pids=("$!" "${pids[@]}")
 "$BRIDGE" --config "$CONFIG" --steps 10 --pixel-step 2 --millimetres __ns:=/mm \
   setpoint:=excov_ros/setpoint status:=excov_ros/status >"$WORK/bridge_mm.log" 2>&1
 MM_RC=$?
+# TF (REP 105): the body pose from map -> base_link and the mount from
+# base_link -> camera_optical_frame instead of odometry and parameters, the
+# same numbers: the first 20 states must be the odometry run's.
+stdbuf -oL "$NODE" __ns:=/tf __name:=excov_ros _table:="$TABLE" _planner:="$PLANNER" _volume:="$VOLUME" _use_tf:=true \
+  >"$WORK/node_tf.log" 2>&1 &
+pids=("$!" "${pids[@]}")
+"$BRIDGE" --config "$CONFIG" --steps 20 --pixel-step 2 --tf __ns:=/tf \
+  setpoint:=excov_ros/setpoint status:=excov_ros/status >"$WORK/bridge_tf.log" 2>&1
+TF_RC=$?
+# A body frame TF does not have: every frame skipped, logged once, no plan
+# (the bridge gives up after 3 unanswered frames).
+stdbuf -oL "$NODE" __ns:=/tfbad __name:=excov_ros _table:="$TABLE" _volume:="$VOLUME" _use_tf:=true \
+  _body_frame:=no_such_body >"$WORK/node_tfbad.log" 2>&1 &
+pids=("$!" "${pids[@]}")
+"$BRIDGE" --config "$CONFIG" --steps 3 --pixel-step 2 --tf --timeout 2 __ns:=/tfbad \
+  setpoint:=excov_ros/setpoint status:=excov_ros/status >"$WORK/bridge_tfbad.log" 2>&1
+TFBAD_RC=$?
 sleep 1
 end=$(date +%s.%N)
 
@@ -115,10 +132,18 @@ if [ "$SIM" != - ] && grep -q 'done yes' <<<"$summary"; then
     test "$((steps + 1)) $faces $replans" = "${states:-x} ${sim_faces:-x} ${sim_replans:-x}"
 fi
 check "16UC1 millimetres: 10 steps flown" bash -c "[ $MM_RC = 0 ] && grep -q 'steps 10, done no' '$WORK/bridge_mm.log'"
+check "TF: 20 steps flown, the odometry run's first 20 states and faces" \
+  bash -c "[ $TF_RC = 0 ] && grep -q 'steps 20, done no' '$WORK/bridge_tf.log' &&
+    diff <(grep '^state' '$WORK/bridge_tf.log') <(grep '^state' '$WORK/bridge.log' | head -21)"
+check "TF: no lookup failed on the good tree" bash -c "! grep -q 'no TF' '$WORK/node_tf.log'"
+check "TF: a body frame TF lacks is logged once, naming the frames" \
+  test "$(grep -c "no TF from 'map' to 'no_such_body'" "$WORK/node_tfbad.log")" = 1
+check "TF: no plan on a failed lookup (no status, the bridge gave up)" \
+  bash -c "[ $TFBAD_RC = 1 ] && grep -q 'steps 0, done no, .* 0 statuses' '$WORK/bridge_tfbad.log'"
 check "no error in the node's log" bash -c "! grep -q 'ERROR\|FATAL' '$WORK/node.log'"
 echo "test $(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.0f", b - a}') s"
 if [ $fails -ne 0 ]; then
-  for f in node bridge node_mm bridge_mm; do echo "--- $f.log"; tail -30 "$WORK/$f.log"; done
+  for f in node bridge node_mm bridge_mm node_tf bridge_tf node_tfbad bridge_tfbad; do echo "--- $f.log"; tail -30 "$WORK/$f.log"; done
 fi
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]
