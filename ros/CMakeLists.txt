@@ -8,12 +8,41 @@
 find_package(PkgConfig QUIET)
 if(PKG_CONFIG_FOUND)
   pkg_check_modules(EXCOV_ROS1 QUIET IMPORTED_TARGET roscpp std_msgs sensor_msgs nav_msgs geometry_msgs
-                    trajectory_msgs visualization_msgs tf2_ros tf2_msgs)
+                    trajectory_msgs visualization_msgs tf2_ros tf2_msgs roslz4)
 endif()
 if(NOT EXCOV_ROS1_FOUND)
   message(STATUS "excov_ros: ROS 1 (roscpp, tf2_ros and the message packages, pkg-config) not found: not built")
   return()
 endif()
+# rosbag's C++ API (librosbag-storage-dev). Not through pkg-config:
+# Debian 12's rosbag_storage.pc requires a pluginlib.pc that its
+# pluginlib-dev (ROS 2's, headers one level down, with class_loader,
+# rcpputils, rcutils and ament_index_cpp) does not ship; bag.h includes
+# those headers, none of their libraries is linked.
+find_library(EXCOV_ROSBAG_STORAGE rosbag_storage)
+find_library(EXCOV_CONSOLE_BRIDGE console_bridge)
+set(EXCOV_ROSBAG_INCLUDES)
+set(EXCOV_ROSBAG_MISSING)
+foreach(pair "rosbag/bag.h;." "pluginlib/class_loader.hpp;pluginlib" "class_loader/class_loader.hpp;class_loader"
+        "rcpputils/shared_library.hpp;rcpputils" "rcutils/types.h;rcutils" "ament_index_cpp/get_resource.hpp;ament_index_cpp")
+  list(GET pair 0 header)
+  list(GET pair 1 suffix)
+  string(MAKE_C_IDENTIFIER "EXCOV_INC_${header}" var)
+  find_path(${var} ${header} PATH_SUFFIXES ${suffix})
+  if(${var})
+    list(APPEND EXCOV_ROSBAG_INCLUDES ${${var}})
+  else()
+    list(APPEND EXCOV_ROSBAG_MISSING ${header})
+  endif()
+endforeach()
+if(NOT EXCOV_ROSBAG_STORAGE OR NOT EXCOV_CONSOLE_BRIDGE OR EXCOV_ROSBAG_MISSING)
+  message(STATUS "excov_ros: rosbag's C++ API (librosbag-storage-dev; missing: ${EXCOV_ROSBAG_MISSING}) not found: not built")
+  return()
+endif()
+find_package(Boost REQUIRED COMPONENTS filesystem)
+add_library(excov_ros_rosbag INTERFACE)
+target_include_directories(excov_ros_rosbag SYSTEM INTERFACE ${EXCOV_ROSBAG_INCLUDES})
+target_link_libraries(excov_ros_rosbag INTERFACE ${EXCOV_ROSBAG_STORAGE} ${EXCOV_CONSOLE_BRIDGE} Boost::filesystem)
 message(STATUS "excov_ros: ROS 1 roscpp ${EXCOV_ROS1_roscpp_VERSION}: building the node")
 
 # The C++20 side: excov's types behind plain structs.
@@ -23,7 +52,7 @@ target_include_directories(excov_ros_explorer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(excov_ros_explorer PRIVATE excov::planner)
 
 add_executable(excov_ros src/excov_ros_node.cpp)
-target_link_libraries(excov_ros PRIVATE excov_ros_explorer PkgConfig::EXCOV_ROS1)
+target_link_libraries(excov_ros PRIVATE excov_ros_explorer excov_ros_rosbag PkgConfig::EXCOV_ROS1)
 target_include_directories(excov_ros PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)  # json_string.hpp (C++17 clean)
 set_target_properties(excov_ros PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 
@@ -37,7 +66,7 @@ target_link_libraries(excov_ros_sim_world PRIVATE excov_sim_lib)
 
 add_executable(excov_ros_sim_bridge src/excov_ros_sim_bridge.cpp)
 # excov_ros_explorer for camera_to_body: the mount it publishes on /tf_static is the node's.
-target_link_libraries(excov_ros_sim_bridge PRIVATE excov_ros_sim_world excov_ros_explorer PkgConfig::EXCOV_ROS1)
+target_link_libraries(excov_ros_sim_bridge PRIVATE excov_ros_sim_world excov_ros_explorer excov_ros_rosbag PkgConfig::EXCOV_ROS1)
 set_target_properties(excov_ros_sim_bridge PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 
 if(EXCOV_TESTS)

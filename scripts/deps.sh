@@ -18,6 +18,7 @@ EXCOV_TEST_PACKAGES=(
   clang libclang-rt-14-dev g++-aarch64-linux-gnu qemu-user chromium
   libroscpp-dev libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev
   libtrajectory-msgs-dev libvisualization-msgs-dev libtf2-ros-dev libtf2-msgs-dev
+  librosbag-storage-dev
   ros-core python3-std-msgs python3-nav-msgs python3-geometry-msgs python3-visualization-msgs
 )
 

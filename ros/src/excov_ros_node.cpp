@@ -12,10 +12,14 @@
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
+#include <rosbag/bag.h>
+#include <rosbag/exceptions.h>
+#include <rosbag/view.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 #include <std_msgs/String.h>
+#include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
@@ -68,8 +72,9 @@ class Node {
  public:
   explicit Node(ros::NodeHandle& pnh) : pnh_(pnh) {}
 
-  // False (and the reason logged) when it cannot run.
-  bool init(ros::NodeHandle& nh) {
+  // False (and the reason logged) when it cannot run. `live`: subscribe to
+  // the topics; otherwise the messages come from replay().
+  bool init(ros::NodeHandle& nh, bool live) {
     std::string table;
     if (!pnh_.getParam("table", table) || table.empty()) {
       ROS_FATAL("excov_ros: parameter ~table (the table file) is not set");
@@ -111,8 +116,10 @@ class Node {
              frame_id_.c_str(), use_tf_ ? ("TF " + frame_id_ + " -> " + body_frame_).c_str() : "odom");
     if (use_tf_) {
       tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
-      // Its own spinner thread fills the buffer while a depth callback waits in a lookup.
-      tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
+      // Its own spinner thread fills the buffer while a depth callback waits
+      // in a lookup. A replay fills it from the bag, in order: no waiting.
+      if (live) tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
+      else tf_timeout_ = 0;
     }
 
     path_pub_ = pnh_.advertise<nav_msgs::Path>("path", 1, true);
@@ -120,10 +127,53 @@ class Node {
     trajectory_pub_ = pnh_.advertise<trajectory_msgs::MultiDOFJointTrajectory>("trajectory", 1, true);
     status_pub_ = pnh_.advertise<std_msgs::String>("status", 10, true);
     markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+    if (!live) return true;
     depth_sub_ = nh.subscribe("depth", 2, &Node::on_depth, this);
     info_sub_ = nh.subscribe("camera_info", 2, &Node::on_info, this);
     if (!use_tf_) odom_sub_ = nh.subscribe("odom", 50, &Node::on_odom, this);
     return true;
+  }
+
+  // The bag's messages on the topics the node would subscribe to (and /tf,
+  // /tf_static with ~use_tf), in time order, through the live callbacks;
+  // then the final status on stdout. 0, or 1 for a bag rosbag cannot read.
+  int replay(ros::NodeHandle& nh, const std::string& file) {
+    const std::string depth = nh.resolveName("depth"), info = nh.resolveName("camera_info"),
+                      odom = nh.resolveName("odom");
+    std::vector<std::string> topics{depth, info};
+    if (use_tf_) topics.insert(topics.end(), {"/tf", "/tf_static"});
+    else topics.push_back(odom);
+    std::size_t read = 0;
+    try {
+      rosbag::Bag bag(file, rosbag::bagmode::Read);
+      rosbag::View view(bag, rosbag::TopicQuery(topics));
+      for (const rosbag::MessageInstance& m : view) {
+        if (!ros::ok()) break;
+        const std::string& t = m.getTopic();
+        bool typed = false;
+        if (t == depth) typed = deliver<sensor_msgs::Image>(m, &Node::on_depth);
+        else if (t == info) typed = deliver<sensor_msgs::CameraInfo>(m, &Node::on_info);
+        else if (t == odom) typed = deliver<nav_msgs::Odometry>(m, &Node::on_odom);
+        else if (auto tf = m.instantiate<tf2_msgs::TFMessage>()) {
+          typed = true;
+          for (const auto& x : tf->transforms) tf_buffer_->setTransform(x, "bag", t == "/tf_static");
+        }
+        if (!typed)
+          once("bag-type-" + t, "bag: " + t + " holds " + m.getDataType() + " messages, not the expected type: skipped");
+        ++read;
+      }
+    } catch (const std::exception& e) {  // rosbag's exceptions, and a message that does not deserialise
+      ROS_FATAL("excov_ros: cannot read the bag %s: %s", file.c_str(), e.what());
+      return 1;
+    }
+    try_pending(true);  // the last frame, if no odometry came after it
+    std::string names;
+    for (const auto& t : topics) names += (names.empty() ? "" : ", ") + t;
+    ROS_INFO("excov_ros: bag %s: %zu messages on %s replayed", file.c_str(), read, names.c_str());
+    std::printf("excov_ros: bag %s: final status %s\n", file.c_str(),
+                last_status_.empty() ? "none (no frame planned)" : last_status_.c_str());
+    std::fflush(stdout);
+    return 0;
   }
 
  private:
@@ -154,6 +204,14 @@ class Node {
     if (r.size() != count) return false;
     *out = r;
     return true;
+  }
+
+  // A bag message to the callback its topic's subscriber has; false when it is not of that type.
+  template <class M>
+  bool deliver(const rosbag::MessageInstance& m, void (Node::*callback)(const typename M::ConstPtr&)) {
+    const auto p = m.instantiate<M>();
+    if (p) (this->*callback)(p);
+    return p != nullptr;
   }
 
   // Each distinct complaint once: a bad stream would flood the log.
@@ -343,7 +401,7 @@ class Node {
        << ", \"frames\": " << explorer_->frames() << ", \"replans\": " << replans_ << ", \"plan_ms\": " << plan.plan_ms
        << ", \"frame_ms\": " << frame_ms << ", \"stamp\": " << stamp.toSec() << "}";
     std_msgs::String s;
-    s.data = js.str();
+    s.data = last_status_ = js.str();
     status_pub_.publish(s);
     if (plan.status == excov_ros::Status::kDone && !done_logged_) {
       done_logged_ = true;
@@ -410,6 +468,7 @@ class Node {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::size_t replans_ = 0;
   std::set<std::string> logged_;
+  std::string last_status_;
   std::deque<nav_msgs::Odometry::ConstPtr> odoms_;
   sensor_msgs::Image::ConstPtr pending_;
   ros::WallTime last_map_marker_;
@@ -422,8 +481,12 @@ class Node {
 int main(int argc, char** argv) {
   ros::init(argc, argv, "excov_ros");
   ros::NodeHandle nh, pnh("~");
+  // ~bag: replay a recorded run instead of subscribing (docs/ros.md, "Bags").
+  std::string bag;
+  pnh.param<std::string>("bag", bag, "");
   Node node(pnh);
-  if (!node.init(nh)) return 1;
+  if (!node.init(nh, bag.empty())) return 1;
+  if (!bag.empty()) return node.replay(nh, bag);
   ros::spin();
   return 0;
 }

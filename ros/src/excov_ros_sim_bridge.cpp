@@ -8,6 +8,7 @@
 //
 //   excov_ros_sim_bridge --config FILE [--steps N] [--pixel-step K]
 //                        [--bad-input] [--millimetres] [--tf] [--timeout S]
+//                        [--record FILE.bag]
 //   excov_ros_sim_bridge --config FILE --print-volume    (no ROS: the world's box, metres)
 //
 // --bad-input first sends what the node must refuse, each once: a
@@ -17,12 +18,17 @@
 // --tf also publishes the poses on TF (REP 105): map -> base_link each
 // frame, base_link -> camera_optical_frame (the config's mount) static,
 // for a node with ~use_tf; the odometry is still sent.
+// --record writes everything it publishes to the node (camera_info, odom,
+// depth, and /tf, /tf_static with --tf) to a bag as it publishes it, for a
+// node's ~bag replay.
 // C++17 like the node; the simulator is reached through sim_world.hpp.
 #include <ros/ros.h>
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <rosbag/exceptions.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
@@ -44,7 +50,7 @@
 namespace {
 
 struct Args {
-  std::string config;
+  std::string config, record;
   long steps = 400;
   int pixel_step = 2;
   bool bad_input = false, millimetres = false, print_volume = false, tf = false;
@@ -59,6 +65,7 @@ bool parse(int argc, char** argv, Args* a) {
     else if (k == "--steps" && has) a->steps = std::atol(argv[++i]);
     else if (k == "--pixel-step" && has) a->pixel_step = std::atoi(argv[++i]);
     else if (k == "--timeout" && has) a->timeout = std::atof(argv[++i]);
+    else if (k == "--record" && has) a->record = argv[++i];
     else if (k == "--bad-input") a->bad_input = true;
     else if (k == "--millimetres") a->millimetres = true;
     else if (k == "--tf") a->tf = true;
@@ -71,7 +78,7 @@ bool parse(int argc, char** argv, Args* a) {
   }
   if (a->config.empty() || a->steps < 1 || a->pixel_step < 1 || !(a->timeout > 0)) {
     std::fprintf(stderr, "usage: excov_ros_sim_bridge --config FILE [--steps N>=1] [--pixel-step K>=1] [--bad-input] [--millimetres] "
-                         "[--tf] [--timeout S] | --config FILE --print-volume\n");
+                         "[--tf] [--timeout S] [--record FILE.bag] | --config FILE --print-volume\n");
     return false;
   }
   return true;
@@ -135,6 +142,26 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "excov_ros_sim_bridge: %s\n", e.what());
     return 2;
   }
+  // What the node is sent, in the order it is sent: each message's bag time
+  // is the wall clock, made strictly increasing (a replay reads by time).
+  rosbag::Bag bag;
+  ros::Time last_recorded;
+  if (!a.record.empty()) {
+    try {
+      bag.open(a.record, rosbag::bagmode::Write);
+      bag.setCompression(rosbag::compression::LZ4);  // every other pixel of the frames is 0
+    } catch (const rosbag::BagException& e) {
+      std::fprintf(stderr, "excov_ros_sim_bridge: cannot write the bag %s: %s\n", a.record.c_str(), e.what());
+      return 2;
+    }
+  }
+  const auto record = [&](const std::string& topic, const auto& msg) {
+    if (!bag.isOpen()) return;
+    ros::Time t = ros::Time::now();
+    if (t <= last_recorded) t = last_recorded + ros::Duration(0, 1);
+    last_recorded = t;
+    bag.write(topic, t, msg);
+  };
   ros::NodeHandle nh;
   auto depth_pub = nh.advertise<sensor_msgs::Image>("depth", 2);
   auto info_pub = nh.advertise<sensor_msgs::CameraInfo>("camera_info", 1, true);
@@ -199,16 +226,25 @@ int main(int argc, char** argv) {
     half.width /= 2;
     half.height /= 2;
     info_pub.publish(half);
+    record(info_pub.getTopic(), half);
     nav_msgs::Odometry nan;
     nan.header.stamp = ros::Time::now();
     nan.header.frame_id = "map";
     nan.pose.pose.position.x = std::nan("");
     nan.pose.pose.orientation.w = 1;
     odom_pub.publish(nan);
+    record(odom_pub.getTopic(), nan);
     ros::WallDuration(0.2).sleep();
   }
   info_pub.publish(info);
-  if (a.tf) static_tf->sendTransform(mount_transform(*world, info.header.stamp));
+  record(info_pub.getTopic(), info);
+  if (a.tf) {
+    const auto mount = mount_transform(*world, info.header.stamp);
+    static_tf->sendTransform(mount);
+    tf2_msgs::TFMessage m;
+    m.transforms.push_back(mount);
+    record("/tf_static", m);
+  }
   ros::WallDuration(0.2).sleep();  // the intrinsics first: the node starts its explorer on them
 
   auto image = [&](const ros::Time& stamp) {
@@ -225,6 +261,7 @@ int main(int argc, char** argv) {
     im.step = im.width;
     im.data.assign(static_cast<std::size_t>(im.step) * im.height, 0);
     depth_pub.publish(im);
+    record(depth_pub.getTopic(), im);
   }
 
   long steps = 0;
@@ -251,6 +288,7 @@ int main(int argc, char** argv) {
     odom.pose.pose.position.z = pose.body[2];
     odom.pose.pose.orientation = yaw_quaternion(pose.yaw);
     odom_pub.publish(odom);
+    record(odom_pub.getTopic(), odom);
     if (a.tf) {
       tf2_msgs::TFMessage tfm;
       geometry_msgs::TransformStamped t;
@@ -262,6 +300,7 @@ int main(int argc, char** argv) {
       t.transform.rotation = odom.pose.pose.orientation;
       tfm.transforms.push_back(t);
       tf_pub.publish(tfm);
+      record(tf_pub.getTopic(), tfm);
     }
     auto im = image(sent);
     if (a.millimetres) {
@@ -281,6 +320,7 @@ int main(int argc, char** argv) {
       std::memcpy(im.data.data(), depth.data(), im.data.size());
     }
     depth_pub.publish(im);
+    record(depth_pub.getTopic(), im);
 
     const ros::WallTime t = ros::WallTime::now();
     while (ros::ok() && !got_setpoint && !done && (ros::WallTime::now() - t).toSec() < a.timeout) {
@@ -313,6 +353,7 @@ int main(int argc, char** argv) {
     ros::WallDuration(0.01).sleep();
     ros::spinOnce();
   }
+  if (bag.isOpen()) bag.close();
   const double n = statuses ? static_cast<double>(statuses) : 1.0;
   std::printf("excov_ros_sim_bridge: steps %ld, done %s, faces observed %zu of %zu (%.1f %%), %zu statuses, node mean "
               "add_frame %.1f ms, plan %.1f ms; last status %s\n",

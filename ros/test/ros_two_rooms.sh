@@ -64,7 +64,7 @@ for _ in $(seq 20); do
   sleep 0.2
 done
 
-"$BRIDGE" --config "$CONFIG" --steps "$STEPS" --pixel-step 2 --bad-input \
+"$BRIDGE" --config "$CONFIG" --steps "$STEPS" --pixel-step 2 --bad-input --record "$WORK/two_rooms.bag" \
   depth:=/depth odom:=/odom camera_info:=/camera_info setpoint:=/excov_ros/setpoint status:=/excov_ros/status \
   >"$WORK/bridge.log" 2>&1
 BRIDGE_RC=$?
@@ -80,7 +80,7 @@ MM_RC=$?
 stdbuf -oL "$NODE" __ns:=/tf __name:=excov_ros _table:="$TABLE" _planner:="$PLANNER" _volume:="$VOLUME" _use_tf:=true \
   >"$WORK/node_tf.log" 2>&1 &
 pids=("$!" "${pids[@]}")
-"$BRIDGE" --config "$CONFIG" --steps 20 --pixel-step 2 --tf __ns:=/tf \
+"$BRIDGE" --config "$CONFIG" --steps 20 --pixel-step 2 --tf --record "$WORK/tf.bag" __ns:=/tf \
   setpoint:=excov_ros/setpoint status:=excov_ros/status >"$WORK/bridge_tf.log" 2>&1
 TF_RC=$?
 # A body frame TF does not have: every frame skipped, logged once, no plan
@@ -91,6 +91,20 @@ pids=("$!" "${pids[@]}")
 "$BRIDGE" --config "$CONFIG" --steps 3 --pixel-step 2 --tf --timeout 2 __ns:=/tfbad \
   setpoint:=excov_ros/setpoint status:=excov_ros/status >"$WORK/bridge_tfbad.log" 2>&1
 TFBAD_RC=$?
+# Bags: each recorded run replayed through a fresh node must end in the
+# live run's status (the explorer is deterministic); a bag cut short and
+# one that is not a bag are refused.
+replay() {  # log name, then node arguments
+  local log=$1; shift
+  timeout 120 "$NODE" _table:="$TABLE" _planner:="$PLANNER" _volume:="$VOLUME" "$@" >"$WORK/$log.log" 2>&1
+  echo $? >"$WORK/$log.rc"
+}
+replay replay __name:=excov_ros_replay _bag:="$WORK/two_rooms.bag"
+replay replay_tf __ns:=/tf __name:=excov_ros_replay _use_tf:=true _bag:="$WORK/tf.bag"
+head -c 300000 "$WORK/two_rooms.bag" >"$WORK/truncated.bag"
+printf 'not a bag\n' >"$WORK/garbage.bag"
+replay replay_truncated __name:=excov_ros_truncated _bag:="$WORK/truncated.bag"
+replay replay_garbage __name:=excov_ros_garbage _bag:="$WORK/garbage.bag"
 sleep 1
 end=$(date +%s.%N)
 
@@ -140,6 +154,26 @@ check "TF: a body frame TF lacks is logged once, naming the frames" \
   test "$(grep -c "no TF from 'map' to 'no_such_body'" "$WORK/node_tfbad.log")" = 1
 check "TF: no plan on a failed lookup (no status, the bridge gave up)" \
   bash -c "[ $TFBAD_RC = 1 ] && grep -q 'steps 0, done no, .* 0 statuses' '$WORK/bridge_tfbad.log'"
+# Two statuses (JSON) equal but for their timings (the *_ms fields).
+same_status() {
+  python3 -c 'import json, sys
+a, b = ({k: v for k, v in json.loads(x).items() if not k.endswith("_ms")} for x in sys.argv[1:])
+sys.exit(a != b)' "$1" "$2" 2>/dev/null
+}
+final() { sed -n 's/^excov_ros: bag .*: final status //p' "$WORK/$1.log"; }
+tf_last=$(grep '^excov_ros_sim_bridge: steps' "$WORK/bridge_tf.log" | grep -o '{"status".*}')
+echo "replayed: $(final replay)"
+check "bag: the replay exits 0 with the live run's final status (frames, replans, stop, stamp)" \
+  bash -c "[ \$(cat '$WORK/replay.rc') = 0 ] && $(declare -f same_status); same_status '$last' '$(final replay)'"
+check "bag: the replay refused the bad inputs recorded, each once" \
+  bash -c "[ \$(grep -c \"refusing depth encoding 'mono8'\" '$WORK/replay.log') = 1 ] &&
+    [ \$(grep -c 'odometry pose that is not finite' '$WORK/replay.log') = 1 ]"
+check "bag: the TF run (/tf, /tf_static) replayed with ~use_tf: the live final status" \
+  bash -c "[ \$(cat '$WORK/replay_tf.rc') = 0 ] && $(declare -f same_status); same_status '$tf_last' '$(final replay_tf)'"
+for b in truncated garbage; do
+  check "bag: a $b bag is refused (exit 1), naming the file and rosbag's error" \
+    bash -c "[ \$(cat '$WORK/replay_$b.rc') = 1 ] && grep -q 'cannot read the bag $WORK/$b.bag: .' '$WORK/replay_$b.log'"
+done
 check "no error in the node's log" bash -c "! grep -q 'ERROR\|FATAL' '$WORK/node.log'"
 echo "test $(awk -v a="$start" -v b="$end" 'BEGIN {printf "%.0f", b - a}') s"
 if [ $fails -ne 0 ]; then
