@@ -56,6 +56,17 @@ target_link_libraries(excov_ros PRIVATE excov_ros_explorer excov_ros_rosbag PkgC
 target_include_directories(excov_ros PRIVATE ${PROJECT_SOURCE_DIR}/tools/common)  # json_string.hpp (C++17 clean)
 set_target_properties(excov_ros PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
 
+# A catkin-style install (component excov_ros): the binaries in
+# lib/excov_ros, package.xml, launch/ and rviz/ in share/excov_ros, and
+# catkin's workspace marker .catkin at the prefix, which makes catkin_find
+# (rosrun, roslaunch) search its lib/ when the prefix is on
+# CMAKE_PREFIX_PATH (Debian's adds /usr itself).
+install(TARGETS excov_ros RUNTIME DESTINATION lib/excov_ros COMPONENT excov_ros)
+install(FILES package.xml DESTINATION share/excov_ros COMPONENT excov_ros)
+install(DIRECTORY launch rviz DESTINATION share/excov_ros COMPONENT excov_ros)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/catkin_marker "")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/catkin_marker DESTINATION . RENAME .catkin COMPONENT excov_ros)
+
 if(NOT TARGET excov_sim_lib)
   message(STATUS "excov_ros: no simulator (EXCOV_TOOLS off): excov_ros_sim_bridge and its test not built")
   return()
@@ -68,6 +79,7 @@ add_executable(excov_ros_sim_bridge src/excov_ros_sim_bridge.cpp)
 # excov_ros_explorer for camera_to_body: the mount it publishes on /tf_static is the node's.
 target_link_libraries(excov_ros_sim_bridge PRIVATE excov_ros_sim_world excov_ros_explorer excov_ros_rosbag PkgConfig::EXCOV_ROS1)
 set_target_properties(excov_ros_sim_bridge PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+install(TARGETS excov_ros_sim_bridge RUNTIME DESTINATION lib/excov_ros COMPONENT excov_ros)
 
 if(EXCOV_TESTS)
   # The node and the simulator through a roscore (test/ros_two_rooms.sh);
@@ -77,6 +89,12 @@ if(EXCOV_TESTS)
             ${PROJECT_BINARY_DIR}/tests/reference.excov ${PROJECT_SOURCE_DIR}/data/configs/reference.yaml
             ${CMAKE_CURRENT_BINARY_DIR}/ros_two_rooms $<TARGET_FILE:excov-sim>)
   set_tests_properties(ros_two_rooms PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED reference_table COST 30)
+  # The install (package.xml, launch file, rviz config) as rospack, rosrun
+  # and roslaunch see it, without a GUI or a roscore.
+  add_test(NAME ros_install
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/ros_install.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ros_install
+            ${PROJECT_VERSION})
+  set_tests_properties(ros_install PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
 
 if(EXCOV_TESTS)
