@@ -39,14 +39,17 @@ Result<std::unique_ptr<OnboardExplorer>> OnboardExplorer::create(const Tables& t
   if (!(o.arrive_m > 0) || !(o.arrive_m < 1e3) || !(o.arrive_deg > 0) || !(o.arrive_deg <= 180))
     return bad("expected arrive_m > 0 and arrive_deg in (0, 180], got " + std::to_string(o.arrive_m) + " m and " +
                std::to_string(o.arrive_deg) + " degrees");
-  auto integrator = DepthIntegrator::pinhole(o.camera, o.beam, o.validity);
+  auto integrator = o.rays.empty() ? DepthIntegrator::pinhole(o.camera, o.beam, o.validity)
+                                   : DepthIntegrator::from_rays(o.camera.width, o.camera.height, o.rays, o.beam, o.validity);
   if (!integrator) return integrator.error();
   return std::unique_ptr<OnboardExplorer>(new OnboardExplorer(tables, o, std::move(integrator).value()));
 }
 
 OnboardExplorer::OnboardExplorer(const Tables& tables, const OnboardOptions& o, DepthIntegrator integrator)
     : options_(o), lattice_(tables), integrator_(std::move(integrator)), map_(tables.voxel_size_um(), o.limits),
-      planner_(find_planner(o.planner)->make(lattice_, o.settings)) {}
+      planner_(find_planner(o.planner)->make(lattice_, o.settings)) {
+  options_.rays = {};  // the integrator holds them
+}
 
 Result<std::size_t> OnboardExplorer::add_frame(const DepthFrame& frame, const DepthPose& camera_pose) {
   auto r = integrator_.integrate(map_, frame, camera_pose, options_.integrate_threads);

@@ -236,13 +236,17 @@ class Node {
     settings_.fy = m->K[4];
     settings_.cx = m->K[2];
     settings_.cy = m->K[5];
+    settings_.distortion_model = m->distortion_model;
+    settings_.D = m->D;
     std::string error;
     if (!explorer_->start(settings_, &error)) {
       once("start", "cannot start the explorer: " + error);
       return;
     }
-    ROS_INFO("excov_ros: started (fx %.1f fy %.1f cx %.1f cy %.1f)", settings_.fx, settings_.fy, settings_.cx,
-             settings_.cy);
+    ROS_INFO("excov_ros: started (fx %.1f fy %.1f cx %.1f cy %.1f, %s)", settings_.fx, settings_.fy, settings_.cx,
+             settings_.cy,
+             excov_ros::distorted(settings_) ? ("undistorted " + settings_.distortion_model + " rays").c_str()
+                                              : "pinhole rays");
   }
 
   void on_odom(const nav_msgs::Odometry::ConstPtr& m) {

@@ -2,6 +2,7 @@
 // plain structs out.
 #include "explorer_bridge.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -28,6 +29,19 @@ std::array<double, 9> rot_y(double a) { return {std::cos(a), 0, std::sin(a), 0, 
 std::array<double, 9> rot_z(double a) { return {std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1}; }
 
 Setpoint setpoint(const excov::TimedState& s) { return {s.x, s.y, s.z, s.yaw, s.t_s}; }
+
+// The distortion of one normalised point: the radial factor and the
+// tangential offsets (OpenCV's model; k4..k6 zero for plumb_bob).
+struct Distortion {
+  double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0, k4 = 0, k5 = 0, k6 = 0;
+  [[nodiscard]] double radial(double r2) const {
+    return (1 + ((k3 * r2 + k2) * r2 + k1) * r2) / (1 + ((k6 * r2 + k5) * r2 + k4) * r2);
+  }
+  [[nodiscard]] std::array<double, 2> apply(double x, double y) const {
+    const double r2 = x * x + y * y, c = radial(r2);
+    return {x * c + 2 * p1 * x * y + p2 * (r2 + 2 * x * x), y * c + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y};
+  }
+};
 
 }  // namespace
 
@@ -57,6 +71,66 @@ Transform compose(const Transform& a, const Transform& b) {
 
 double yaw_of(const std::array<double, 4>& q) {
   return std::atan2(2 * (q[3] * q[2] + q[0] * q[1]), 1 - 2 * (q[1] * q[1] + q[2] * q[2]));
+}
+
+bool distorted(const Settings& s) {
+  for (const double d : s.D)
+    if (d != 0) return true;
+  return false;
+}
+
+bool camera_rays(const Settings& s, std::vector<Ray>* rays, std::string* error) {
+  rays->clear();
+  rays->reserve(static_cast<std::size_t>(std::max(0, s.width)) * static_cast<std::size_t>(std::max(0, s.height)));
+  if (!distorted(s)) {
+    for (int v = 0; v < s.height; ++v)
+      for (int u = 0; u < s.width; ++u) rays->push_back({(u - s.cx) / s.fx, (v - s.cy) / s.fy});
+    return true;
+  }
+  const std::size_t n = s.distortion_model == "plumb_bob" ? 5 : s.distortion_model == "rational_polynomial" ? 8 : 0;
+  if (n == 0) {
+    *error = "camera_info: distortion model '" + s.distortion_model +
+             "' with non-zero coefficients (expected plumb_bob or rational_polynomial, or D all zero for rectified images)";
+    return false;
+  }
+  if (s.D.size() != n) {
+    *error = "camera_info: distortion model '" + s.distortion_model + "' has " + std::to_string(n) +
+             " coefficients, D has " + std::to_string(s.D.size());
+    return false;
+  }
+  for (const double d : s.D)
+    if (!std::isfinite(d)) {
+      *error = "camera_info: a distortion coefficient that is not finite";
+      return false;
+    }
+  Distortion k{s.D[0], s.D[1], s.D[2], s.D[3], s.D[4]};
+  if (n == 8) k.k4 = s.D[5], k.k5 = s.D[6], k.k6 = s.D[7];
+  // The iteration stops where it no longer moves; a pixel it leaves off its
+  // ray's image (distortion not one-to-one there) is refused, not guessed.
+  constexpr int kMaxIterations = 1000;
+  constexpr double kMaxPixelError = 1e-6;
+  for (int v = 0; v < s.height; ++v)
+    for (int u = 0; u < s.width; ++u) {
+      const double xd = (u - s.cx) / s.fx, yd = (v - s.cy) / s.fy;
+      double x = xd, y = yd;
+      for (int i = 0; i < kMaxIterations; ++i) {
+        const double r2 = x * x + y * y, c = 1 / k.radial(r2);
+        const double nx = (xd - (2 * k.p1 * x * y + k.p2 * (r2 + 2 * x * x))) * c;
+        const double ny = (yd - (k.p1 * (r2 + 2 * y * y) + 2 * k.p2 * x * y)) * c;
+        const bool still = nx == x && ny == y;
+        x = nx, y = ny;
+        if (still || !std::isfinite(x) || !std::isfinite(y)) break;
+      }
+      const auto back = k.apply(x, y);
+      if (!std::isfinite(x) || !std::isfinite(y) || std::abs(back[0] * s.fx + s.cx - u) > kMaxPixelError ||
+          std::abs(back[1] * s.fy + s.cy - v) > kMaxPixelError) {
+        *error = "camera_info: the " + s.distortion_model + " distortion does not invert at pixel (" + std::to_string(u) +
+                 ", " + std::to_string(v) + ")";
+        return false;
+      }
+      rays->push_back({x, y});
+    }
+  return true;
 }
 
 struct Explorer::Impl {
@@ -109,6 +183,12 @@ bool Explorer::start(const Settings& s, std::string* error) {
   o.settings.volume = box;
   o.settings.seed = s.seed;
   o.camera = {s.width, s.height, s.fx, s.fy, s.cx, s.cy};
+  if (distorted(s)) {
+    std::vector<Ray> rays;
+    if (!camera_rays(s, &rays, error)) return false;
+    o.rays.reserve(rays.size());
+    for (const Ray& r : rays) o.rays.push_back({r.x, r.y});
+  }
   o.beam.l_occ = excov::log_odds_256(s.p_occupied);
   o.beam.l_free = excov::log_odds_256(s.p_free);
   o.beam.max_range = s.max_range > 0 ? s.max_range : impl_->tables.metadata().depth_far_um * 1e-6;

@@ -41,11 +41,32 @@ struct Settings {
   std::array<double, 6> volume_m{};  // xmin ymin zmin xmax ymax zmax, metres
   int width = 0, height = 0;         // the depth camera's intrinsics (camera_info)
   double fx = 0, fy = 0, cx = 0, cy = 0;
+  // camera_info's distortion_model and D. D empty or all zero: a rectified
+  // pinhole camera, whatever the model.
+  std::string distortion_model;
+  std::vector<double> D;
   // The beam model (defaults: the reference config's sensor model); a
   // max_range of 0 takes the table's far depth.
   double p_occupied = 0.7, p_free = 0.4, clamp_min = 0.1192, clamp_max = 0.971, max_range = 0;
   unsigned seed = 1;
 };
+
+// Normalised camera coordinates (x/z, y/z) of a pixel's ray.
+struct Ray {
+  double x = 0, y = 0;
+};
+
+// Whether D has a non-zero coefficient (the camera is not a rectified pinhole).
+bool distorted(const Settings& s);
+// The undistorted ray through each pixel centre, row-major: for a D of
+// zeros the pinhole rays ((u - cx) / fx, (v - cy) / fy), as the runtime's
+// DepthIntegrator::pinhole; for plumb_bob (D: k1 k2 p1 p2 k3) and
+// rational_polynomial (k1 k2 p1 p2 k3 k4 k5 k6) the distortion inverted at
+// each pixel centre by fixed-point iteration, as OpenCV's undistortPoints
+// but to convergence. False and `error` for another model with a non-zero
+// D (naming it), a D of another length, or a pixel whose ray the
+// distortion does not map back onto it (not invertible there).
+bool camera_rays(const Settings& s, std::vector<Ray>* rays, std::string* error);
 
 enum class Encoding { kFloat32Metres, kUint16Millimetres };
 
@@ -89,7 +110,9 @@ class Explorer {
   [[nodiscard]] double voxel_size_m() const;
 
   // Makes the OnboardExplorer; false and `error` for what it refuses (a
-  // planner not in the registry, a camera of another size, an empty volume).
+  // planner not in the registry, a camera of another size, a distortion
+  // camera_rays refuses, an empty volume). A distorted camera's frames are
+  // integrated along camera_rays.
   bool start(const Settings& s, std::string* error);
   [[nodiscard]] bool started() const;
 

@@ -1,7 +1,8 @@
 // The node's excov side without ROS (explorer_bridge.hpp): the camera pose
 // it builds from a body pose and the mount is the simulator's (and so the
 // table generator's) for every yaw and a tilted, offset mount; the explorer
-// refuses what it cannot use, naming it, and plans from a rendered frame.
+// refuses what it cannot use, naming it, and plans from a rendered frame;
+// a distorted camera's rays are the inverse of its distortion.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "beam_integrator.hpp"
 #include "config.hpp"
 #include "depth_camera.hpp"
+#include "excov/runtime/depth_integrator.hpp"
 #include "explorer_bridge.hpp"
 #include "two_rooms_world.hpp"
 #include "yaw_set.hpp"
@@ -38,7 +40,91 @@ void expect_camera_pose_is_the_simulators(const excov::gen::Config& c) {
   }
 }
 
+// The reference camera with a distortion.
+excov_ros::Settings distorted_camera(const std::string& model, std::vector<double> D) {
+  excov_ros::Settings s;
+  s.width = 640, s.height = 480, s.fx = 525, s.fy = 520, s.cx = 319.5, s.cy = 239.5;
+  s.distortion_model = model;
+  s.D = std::move(D);
+  return s;
+}
+
+// The forward models, as ROS's camera_info documents them (OpenCV's): the
+// pixel a normalised ray (x, y) lands on.
+std::array<double, 2> distort(const excov_ros::Settings& s, double x, double y) {
+  const auto& d = s.D;
+  const double k1 = d[0], k2 = d[1], p1 = d[2], p2 = d[3], k3 = d[4];
+  const double k4 = d.size() == 8 ? d[5] : 0, k5 = d.size() == 8 ? d[6] : 0, k6 = d.size() == 8 ? d[7] : 0;
+  const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+  const double radial = (1 + k1 * r2 + k2 * r4 + k3 * r6) / (1 + k4 * r2 + k5 * r4 + k6 * r6);
+  const double xd = x * radial + 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+  const double yd = y * radial + p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+  return {s.fx * xd + s.cx, s.fy * yd + s.cy};
+}
+
+void expect_rays_land_on_their_pixels(const excov_ros::Settings& s) {
+  std::vector<excov_ros::Ray> rays;
+  std::string error;
+  ASSERT_TRUE(excov_ros::camera_rays(s, &rays, &error)) << error;
+  ASSERT_EQ(rays.size(), 640u * 480u);
+  // A 14 x 13 grid of pixels, the image's corners and edges included.
+  for (int j = 0; j <= 12; ++j)
+    for (int i = 0; i <= 13; ++i) {
+      const int u = i * 639 / 13, v = j * 479 / 12;
+      const auto& r = rays[static_cast<std::size_t>(v) * 640 + u];
+      const auto px = distort(s, r.x, r.y);
+      EXPECT_NEAR(px[0], u, 1e-9) << s.distortion_model << " pixel " << u << ", " << v;
+      EXPECT_NEAR(px[1], v, 1e-9) << s.distortion_model << " pixel " << u << ", " << v;
+    }
+}
+
 }  // namespace
+
+TEST(ExplorerBridge, UndistortedRaysLandOnTheirPixelCentresThroughTheForwardModel) {
+  expect_rays_land_on_their_pixels(distorted_camera("plumb_bob", {-0.28, 0.07, 1e-4, -2e-4, 0}));
+  expect_rays_land_on_their_pixels(distorted_camera("plumb_bob", {-0.28, 0.07, 1e-4, -2e-4, 0.01}));
+  expect_rays_land_on_their_pixels(
+      distorted_camera("rational_polynomial", {-0.28, 0.07, 1e-4, -2e-4, 0, 0.02, -0.01, 0.003}));
+}
+
+TEST(ExplorerBridge, ZeroDistortionGivesExactlyTheRuntimesPinholeRays) {
+  const auto pinhole = excov::DepthIntegrator::pinhole({640, 480, 525, 520, 319.5, 239.5}, {});
+  ASSERT_TRUE(pinhole) << pinhole.error().message;
+  for (const auto& s : {distorted_camera("plumb_bob", {0, 0, 0, 0, 0}), distorted_camera("", {}),
+                        distorted_camera("equidistant", {0, 0, 0, 0})}) {
+    EXPECT_FALSE(excov_ros::distorted(s));
+    std::vector<excov_ros::Ray> rays;
+    std::string error;
+    ASSERT_TRUE(excov_ros::camera_rays(s, &rays, &error)) << error;
+    ASSERT_EQ(rays.size(), pinhole.value().rays().size());
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+      ASSERT_EQ(rays[i].x, pinhole.value().rays()[i].x) << i;
+      ASSERT_EQ(rays[i].y, pinhole.value().rays()[i].y) << i;
+    }
+  }
+}
+
+TEST(ExplorerBridge, AnUnknownDistortionModelOrAWrongDIsRefusedNamingIt) {
+  std::vector<excov_ros::Ray> rays;
+  std::string error;
+  EXPECT_FALSE(excov_ros::camera_rays(distorted_camera("equidistant", {0.1, 0, 0, 0}), &rays, &error));
+  EXPECT_NE(error.find("distortion model 'equidistant'"), std::string::npos) << error;
+  EXPECT_FALSE(excov_ros::camera_rays(distorted_camera("plumb_bob", {-0.28, 0.07, 1e-4, -2e-4}), &rays, &error));
+  EXPECT_NE(error.find("'plumb_bob' has 5 coefficients, D has 4"), std::string::npos) << error;
+
+  const char* table = std::getenv("EXCOV_REFERENCE_TABLE");
+  if (!table || !*table) GTEST_SKIP() << "EXCOV_REFERENCE_TABLE is not set";
+  auto ex = excov_ros::Explorer::open(table, &error);
+  ASSERT_NE(ex, nullptr) << error;
+  auto s = distorted_camera("equidistant", {0.1, 0, 0, 0});
+  s.volume_m = {0, 0, 0, 10, 4, 2};
+  EXPECT_FALSE(ex->start(s, &error));
+  EXPECT_NE(error.find("'equidistant'"), std::string::npos) << error;
+  EXPECT_FALSE(ex->started());
+  s = distorted_camera("plumb_bob", {-0.28, 0.07, 1e-4, -2e-4, 0});
+  s.volume_m = {0, 0, 0, 10, 4, 2};
+  EXPECT_TRUE(ex->start(s, &error)) << error;
+}
 
 TEST(ExplorerBridge, CameraPoseFromBodyAndMountIsTheSimulatorsForEveryYaw) {
   auto c = reference();

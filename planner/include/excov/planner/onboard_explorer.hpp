@@ -51,6 +51,11 @@ struct OnboardOptions {
   std::string planner = "coverage";  // a name of the registry (planner_registry.hpp)
   PlannerSettings settings;          // the flight volume, the seed, the planner's options
   DepthIntrinsics camera;            // the depth images' size must be the table's
+  // A camera that is not a rectified pinhole: its undistorted ray through
+  // each pixel, row-major (DepthIntegrator::from_rays), used instead of
+  // camera's pinhole rays; empty: the pinhole rays. camera's size still
+  // names the images' size.
+  std::vector<PixelRay> rays;
   BeamModel beam;
   DepthValidity validity;
   VoxelMap::LogOddsLimits limits;
