@@ -414,27 +414,47 @@ class Node {
     publish_markers(h, plan, fly);
   }
 
+  // A list marker (CUBE_LIST, POINTS, LINE_STRIP) of these points; DELETE
+  // when there are none, so rviz drops the last list of that namespace.
+  template <class Points>
+  static visualization_msgs::Marker list_marker(const std_msgs::Header& h, const char* ns, int id, int type, double size,
+                                                std::array<float, 4> rgba, const Points& points) {
+    visualization_msgs::Marker m;
+    m.header = h;
+    m.ns = ns;
+    m.id = id;
+    m.type = type;
+    m.action = points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1;
+    m.scale.x = m.scale.y = m.scale.z = size;
+    m.color.r = rgba[0], m.color.g = rgba[1], m.color.b = rgba[2], m.color.a = rgba[3];
+    for (const auto& v : points) {
+      geometry_msgs::Point p;
+      p.x = v.x, p.y = v.y, p.z = v.z;
+      m.points.push_back(p);
+    }
+    return m;
+  }
+
   void publish_markers(const std_msgs::Header& h, const excov_ros::Plan& plan, bool fly) {
     visualization_msgs::MarkerArray arr;
     const ros::WallTime now = ros::WallTime::now();
-    // The map's occupied voxels at most once a second: a full list each time.
+    // The map's lists at most once a second, and only for a subscriber:
+    // each is the whole volume's (or the whole last replan's) every time.
     if (markers_pub_.getNumSubscribers() > 0 && (now - last_map_marker_).toSec() >= 1.0) {
       last_map_marker_ = now;
-      visualization_msgs::Marker m;
-      m.header = h;
-      m.ns = "occupied";
-      m.id = 0;
-      m.type = visualization_msgs::Marker::CUBE_LIST;
-      m.action = visualization_msgs::Marker::ADD;
-      m.pose.orientation.w = 1;
-      m.scale.x = m.scale.y = m.scale.z = explorer_->voxel_size_m();
-      m.color.r = 0.3f, m.color.g = 0.5f, m.color.b = 0.9f, m.color.a = 1.0f;
-      for (const auto& v : explorer_->occupied()) {
-        geometry_msgs::Point p;
-        p.x = v.x, p.y = v.y, p.z = v.z;
-        m.points.push_back(p);
-      }
-      arr.markers.push_back(m);
+      using M = visualization_msgs::Marker;
+      const double v = explorer_->voxel_size_m();
+      const auto map = explorer_->map_view();
+      const auto replan = explorer_->replan_view();
+      arr.markers.push_back(list_marker(h, "occupied", 0, M::CUBE_LIST, v, {0.3f, 0.5f, 0.9f, 1.0f}, map.occupied));
+      arr.markers.push_back(list_marker(h, "faces_observed", 3, M::POINTS, v / 3, {0.1f, 0.9f, 0.2f, 1.0f}, map.faces_observed));
+      arr.markers.push_back(
+          list_marker(h, "faces_unobserved", 4, M::POINTS, v / 3, {0.9f, 0.1f, 0.1f, 1.0f}, map.faces_unobserved));
+      arr.markers.push_back(list_marker(h, "frontier", 5, M::CUBE_LIST, v / 2, {1.0f, 0.9f, 0.1f, 0.8f}, replan.candidates));
+      arr.markers.push_back(
+          list_marker(h, "coverage_samples", 6, M::POINTS, v / 2, {0.8f, 0.3f, 0.9f, 1.0f}, replan.samples));
+      arr.markers.push_back(list_marker(h, "path", 7, M::LINE_STRIP, v / 4, {1.0f, 1.0f, 1.0f, 1.0f}, plan.path));
     }
     visualization_msgs::Marker g;
     g.header = h;

@@ -182,6 +182,7 @@ bool Explorer::start(const Settings& s, std::string* error) {
   o.planner = s.planner;
   o.settings.volume = box;
   o.settings.seed = s.seed;
+  o.settings.trace = true;  // the last replan's candidates and samples, for replan_view (recorded, not acted on)
   o.camera = {s.width, s.height, s.fx, s.fy, s.cx, s.cy};
   if (distorted(s)) {
     std::vector<Ray> rays;
@@ -251,21 +252,50 @@ bool Explorer::plan(double x, double y, double z, double yaw, Plan* out, std::st
   return true;
 }
 
-std::vector<Voxel> Explorer::occupied() const {
-  std::vector<Voxel> out;
+std::vector<Voxel> Explorer::occupied() const { return map_view().occupied; }
+
+MapView Explorer::map_view() const {
+  MapView out;
   if (!impl_->ex) return out;
   const excov::KeyBox& b = impl_->volume;
-  const std::size_t nx = b.max.x - b.min.x + 1, ny = b.max.y - b.min.y + 1, nz = b.max.z - b.min.z + 1;
-  std::vector<std::uint8_t> cells(nx * ny * nz);
+  const std::int64_t nx = b.max.x - b.min.x + 1, ny = b.max.y - b.min.y + 1, nz = b.max.z - b.min.z + 1;
+  std::vector<std::uint8_t> cells(static_cast<std::size_t>(nx * ny * nz));
   impl_->ex->map().gather(b, cells.data());
+  const auto occupied = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return x >= 0 && y >= 0 && z >= 0 && x < nx && y < ny && z < nz &&
+           static_cast<excov::Label>(cells[static_cast<std::size_t>((z * ny + y) * nx + x)] & 3u) == excov::Label::kOccupied;
+  };
   const double v = voxel_size_m();
   std::size_t i = 0;
-  for (std::size_t z = 0; z < nz; ++z)
-    for (std::size_t y = 0; y < ny; ++y)
-      for (std::size_t x = 0; x < nx; ++x, ++i)
-        if (static_cast<excov::Label>(cells[i] & 3u) == excov::Label::kOccupied)
-          out.push_back({(b.min.x + static_cast<double>(x) + 0.5) * v, (b.min.y + static_cast<double>(y) + 0.5) * v,
-                         (b.min.z + static_cast<double>(z) + 0.5) * v});
+  for (std::int64_t z = 0; z < nz; ++z)
+    for (std::int64_t y = 0; y < ny; ++y)
+      for (std::int64_t x = 0; x < nx; ++x, ++i) {
+        if (!occupied(x, y, z)) continue;
+        const Voxel c{(b.min.x + static_cast<double>(x) + 0.5) * v, (b.min.y + static_cast<double>(y) + 0.5) * v,
+                      (b.min.z + static_cast<double>(z) + 0.5) * v};
+        out.occupied.push_back(c);
+        const unsigned seen = cells[i] >> 2;  // bits 2-7: the observed faces, FaceDir order
+        for (unsigned d = 0; d < 6; ++d) {
+          const excov::VoxelKey s = excov::kFaceSteps[d];
+          if (occupied(x + s.x, y + s.y, z + s.z)) continue;
+          const Voxel f{c.x + 0.5 * v * s.x, c.y + 0.5 * v * s.y, c.z + 0.5 * v * s.z};
+          (seen >> d & 1u ? out.faces_observed : out.faces_unobserved).push_back(f);
+        }
+      }
+  return out;
+}
+
+ReplanView Explorer::replan_view() const {
+  ReplanView out;
+  if (!impl_->ex) return out;
+  const excov::ReplanTrace* t = impl_->ex->planner().trace();
+  if (!t) return out;
+  const auto centre = [&](excov::LatticeState s) {
+    const auto p = impl_->ex->setpoint_of(s);
+    return Voxel{p.x, p.y, p.z};
+  };
+  for (const auto& c : t->candidates) out.candidates.push_back(centre(c.state));
+  for (const auto& s : t->coverage.samples) out.samples.push_back(centre(s));
   return out;
 }
 

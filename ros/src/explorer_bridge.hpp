@@ -99,6 +99,20 @@ struct Voxel {
   double x, y, z;  // centre, metres
 };
 
+// What the map holds inside the flight volume, for markers: the occupied
+// voxels' centres, and the centres of their faces toward a voxel that is
+// not occupied, split by whether a scan has observed them at a good angle
+// (the faces the coverage planner counts).
+struct MapView {
+  std::vector<Voxel> occupied, faces_observed, faces_unobserved;
+};
+// The last replan's, for markers (empty when the planner records none): the
+// candidate goals goal selection evaluated (frontier states) and the
+// states the coverage path sampled. Positions are the states' voxel centres.
+struct ReplanView {
+  std::vector<Voxel> candidates, samples;
+};
+
 class Explorer {
  public:
   // Opens and verifies the table; null and `error` set when it does not verify.
@@ -123,6 +137,8 @@ class Explorer {
 
   // The occupied voxels of the map inside the flight volume.
   [[nodiscard]] std::vector<Voxel> occupied() const;
+  [[nodiscard]] MapView map_view() const;
+  [[nodiscard]] ReplanView replan_view() const;
   [[nodiscard]] std::size_t frames() const;
 
  private:

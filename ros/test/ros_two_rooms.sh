@@ -50,16 +50,17 @@ stdbuf -oL "$NODE" __name:=excov_ros _table:="$TABLE" _planner:="$PLANNER" _volu
   >"$WORK/node.log" 2>&1 &
 NODE_PID=$!
 pids=("$NODE_PID" "$CORE")
-# A path of more than one state and markers with occupied voxels, recorded
+# A path of more than one state and each marker namespace with points, recorded
 # by rostopic (each a Python process, slow to start), connected before the
 # bridge flies.
 timeout 250 rostopic echo -n 1 --filter 'len(m.poses) > 1' /excov_ros/path >"$WORK/path.txt" 2>/dev/null &
 pids=("$!" "${pids[@]}")
-timeout 250 rostopic echo -n 1 --filter "any(k.ns == 'occupied' and len(k.points) > 0 for k in m.markers)" \
-  /excov_ros/markers >"$WORK/markers.txt" 2>/dev/null &
+MARKER_NS="occupied faces_observed faces_unobserved frontier coverage_samples path"
+# shellcheck disable=SC2086
+timeout 250 python3 "$(dirname "$0")/marker_namespaces.py" /excov_ros/markers $MARKER_NS >"$WORK/markers.txt" 2>&1 &
 pids=("$!" "${pids[@]}")
 for _ in $(seq 20); do
-  [ "$(rostopic info /excov_ros/markers 2>/dev/null | grep -c '^ \* /rostopic')" -ge 1 ] &&
+  [ "$(rostopic info /excov_ros/markers 2>/dev/null | grep -c '^ \* /marker_namespaces')" -ge 1 ] &&
     [ "$(rostopic info /excov_ros/path 2>/dev/null | grep -c '^ \* /rostopic')" -ge 1 ] && break
   sleep 0.2
 done
@@ -124,7 +125,9 @@ check "a table that does not verify is refused (exit 1), saying so" \
   bash -c "[ $BAD_TABLE_RC = 1 ] && grep -q 'the table does not verify' '$WORK/bad_table.log'"
 check "the node started its explorer" grep -q "excov_ros: started" "$WORK/node.log"
 check "a path was published" grep -q "position:" "$WORK/path.txt"
-check "markers with the occupied voxels" grep -q "ns: \"occupied\"" "$WORK/markers.txt"
+for ns in $MARKER_NS; do
+  check "markers: namespace $ns published with points" grep -qx "$ns" "$WORK/markers.txt"
+done
 check "status done, or ${STEPS} steps flown with replans" \
   bash -c "grep -q 'done yes' <<<'$summary' || [ '${steps:-0}' -ge '$STEPS' -a '${replans:-0}' -gt 0 ]"
 check "at least one replan" test "${replans:-0}" -gt 0
