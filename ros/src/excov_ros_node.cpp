@@ -28,6 +28,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <deque>
 #include <memory>
 #include <set>
@@ -61,6 +62,13 @@ template <class P, class Q>
 bool finite(const P& p, const Q& q) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(q.x) && std::isfinite(q.y) &&
          std::isfinite(q.z) && std::isfinite(q.w) && q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w > 1e-6;
+}
+
+// This thread's CPU time, ms: the node's own cost, not the machine's load.
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
 }
 
 template <class P, class Q>
@@ -249,7 +257,19 @@ class Node {
                                               : "pinhole rays");
   }
 
+  // The CPU time of one depth or odometry callback less the explorer's
+  // calls inside it, added to the node's own overhead when it ends.
+  struct CallbackClock {
+    explicit CallbackClock(Node& n) : node(n), t0(thread_cpu_ms()), explorer0(n.explorer_cpu_ms_) {}
+    ~CallbackClock() { node.node_cpu_ms_ += (thread_cpu_ms() - t0) - (node.explorer_cpu_ms_ - explorer0); }
+    CallbackClock(const CallbackClock&) = delete;
+    CallbackClock& operator=(const CallbackClock&) = delete;
+    Node& node;
+    double t0, explorer0;
+  };
+
   void on_odom(const nav_msgs::Odometry::ConstPtr& m) {
+    const CallbackClock clock(*this);
     if (!finite(m->pose.pose.position, m->pose.pose.orientation)) {
       once("odom-nan", "an odometry pose that is not finite (or a zero quaternion): ignored");
       return;
@@ -260,6 +280,7 @@ class Node {
   }
 
   void on_depth(const sensor_msgs::Image::ConstPtr& m) {
+    const CallbackClock clock(*this);
     if (!camera_ok_ || !explorer_->started()) {
       once("no-camera", "depth before a camera_info of the table's size: frames are ignored until one arrives");
       return;
@@ -350,15 +371,23 @@ class Node {
     im.data = img.data.data();
     std::string error;
     double frame_ms = 0;
-    if (!explorer_->add_frame(im, excov_ros::compose(body, mount), &frame_ms, &error)) {
+    const excov_ros::Transform camera = excov_ros::compose(body, mount);
+    double t0 = thread_cpu_ms();
+    const bool added = explorer_->add_frame(im, camera, &frame_ms, &error);
+    explorer_cpu_ms_ += thread_cpu_ms() - t0;
+    if (!added) {
       once("frame", "depth frame refused: " + error);
       return;
     }
     excov_ros::Plan plan;
-    if (!explorer_->plan(body.t[0], body.t[1], body.t[2], yaw, &plan, &error)) {
+    t0 = thread_cpu_ms();
+    const bool planned = explorer_->plan(body.t[0], body.t[1], body.t[2], yaw, &plan, &error);
+    explorer_cpu_ms_ += thread_cpu_ms() - t0;
+    if (!planned) {
       once("plan", "no plan from this pose: " + error);
       return;
     }
+    ++planned_;
     replans_ += plan.replanned;
     publish(img.header.stamp, plan, frame_ms);
   }
@@ -403,7 +432,7 @@ class Node {
     js.precision(3);
     js << std::fixed << "{\"status\": \"" << st << "\", \"stop\": " << excov::tools::json_str(plan.stop)
        << ", \"frames\": " << explorer_->frames() << ", \"replans\": " << replans_ << ", \"plan_ms\": " << plan.plan_ms
-       << ", \"frame_ms\": " << frame_ms << ", \"stamp\": " << stamp.toSec() << "}";
+       << ", \"frame_ms\": " << frame_ms << ", \"node_ms\": " << node_ms() << ", \"stamp\": " << stamp.toSec() << "}";
     std_msgs::String s;
     s.data = last_status_ = js.str();
     status_pub_.publish(s);
@@ -481,8 +510,17 @@ class Node {
     markers_pub_.publish(arr);
   }
 
+  // The node's own CPU time per planned frame, ms: its depth and odometry
+  // callbacks less the explorer's add_frame and plan, over the frames
+  // planned; the callback that publishes this is counted from the next.
+  [[nodiscard]] double node_ms() const {
+    return planned_ > 1 ? node_cpu_ms_ / static_cast<double>(planned_ - 1) : 0.0;
+  }
+
   ros::NodeHandle pnh_;
   std::unique_ptr<excov_ros::Explorer> explorer_;
+  double node_cpu_ms_ = 0, explorer_cpu_ms_ = 0;
+  std::size_t planned_ = 0;
   excov_ros::Settings settings_;
   excov_ros::Transform camera_to_body_;
   std::string frame_id_, body_frame_;

@@ -131,6 +131,9 @@ done
 check "status done, or ${STEPS} steps flown with replans" \
   bash -c "grep -q 'done yes' <<<'$summary' || [ '${steps:-0}' -ge '$STEPS' -a '${replans:-0}' -gt 0 ]"
 check "at least one replan" test "${replans:-0}" -gt 0
+check "the status has node_ms, the node's own CPU ms a frame, a finite number" \
+  python3 -c 'import json, math, sys; v = json.loads(sys.argv[1])["node_ms"]; sys.exit(not (isinstance(v, float) and math.isfinite(v)))' "$last"
+echo "node_ms $(python3 -c 'import json, sys; print(json.loads(sys.argv[1])["node_ms"])' "$last" 2>/dev/null)"
 check "the camera_info of another size was refused, once, naming both sizes" \
   test "$(grep -c "camera_info is 320 x 240, the table's images 640 x 480" "$WORK/node.log")" = 1
 check "the NaN odometry was refused, once" test "$(grep -c "odometry pose that is not finite" "$WORK/node.log")" = 1
