@@ -88,6 +88,7 @@ excov_table_test(test_gain_bound planner/test_gain_bound.cpp)
 excov_table_test(test_gain_view planner/test_gain_view.cpp)
 excov_runtime_test(test_frontier_index planner/test_frontier_index.cpp)
 excov_table_test(test_onboard_explorer planner/test_onboard_explorer.cpp)
+excov_table_test(test_sealed_unknown planner/test_sealed_unknown.cpp)
 
 # "Integer only": the query cores' object code has no SSE/AVX/x87 instruction.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
@@ -150,7 +151,8 @@ if(EXCOV_SANITIZE)
                        planner/test_exploration_planner.cpp planner/test_planners.cpp planner/test_orienteering.cpp planner/test_coverage_path.cpp
                        planner/test_nbv_planner.cpp planner/test_gain_cache.cpp planner/test_edge_cache.cpp planner/test_state_index.cpp
                        planner/test_gain_bound.cpp planner/test_gain_view.cpp planner/test_frontier_index.cpp runtime/test_voxel_map.cpp
-                       planner/test_tour.cpp runtime/test_depth_integrator.cpp planner/test_onboard_explorer.cpp)
+                       planner/test_tour.cpp runtime/test_depth_integrator.cpp planner/test_onboard_explorer.cpp
+                       planner/test_sealed_unknown.cpp)
   excov_sanitized_test(test_concurrency_tsan tsan runtime/test_concurrency.cpp)
 endif()
 

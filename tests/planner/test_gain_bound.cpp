@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -39,9 +40,10 @@ excov::test::TinyLattice& fx() { return excov::test::tiny_lattice(); }
 int floor4(int v) { return v >= 0 ? v / 4 : -((-v + 3) / 4); }
 
 // sum over cells of min(unknown voxels in the cell, V_psi voxels in it),
-// from the records and labels one by one.
+// from the records and labels one by one; with `band`, only unknown voxels
+// of heights [band[0], band[1]] count.
 template <class M>
-std::uint32_t written_out_bound(const M& map, LatticeState s) {
+std::uint32_t written_out_bound(const M& map, LatticeState s, std::optional<std::array<int, 2>> band = std::nullopt) {
   const auto& f = fx().tables.yaw(s.yaw);
   std::map<std::array<int, 3>, std::uint32_t> in_cell;
   for (std::size_t i = 0; i < f.frustum->voxels.records.size(); ++i) {
@@ -54,7 +56,11 @@ std::uint32_t written_out_bound(const M& map, LatticeState s) {
     std::uint32_t unknown = 0;
     for (int z = 0; z < 4; ++z)
       for (int y = 0; y < 4; ++y)
-        for (int x = 0; x < 4; ++x) unknown += map.label({4 * c[0] + x, 4 * c[1] + y, 4 * c[2] + z}) == Label::kUnknown;
+        for (int x = 0; x < 4; ++x) {
+          const int h = 4 * c[2] + z;
+          if (band && (h < (*band)[0] || h > (*band)[1])) continue;
+          unknown += map.label({4 * c[0] + x, 4 * c[1] + y, h}) == Label::kUnknown;
+        }
     sum += std::min(unknown, n);
   }
   return sum;
@@ -109,6 +115,51 @@ TEST(GainBound, IsTheCellSumWrittenOutAndAtLeastI) {
       for (int x = 0; x < 4; ++x) EXPECT_TRUE(phases[z * 16 + y * 4 + x]) << "phase " << x << y << z << " never tried";
   std::printf("%zu states, %zu with B(s) = I(s)\n", checked, tight);
   EXPECT_LT(tight, checked);  // the bound is not I(s) itself on these maps
+}
+
+TEST(GainBound, InLevelFlightOnlyTheHeightsAFrustumReachesCount) {
+  const auto& t = fx().tables;
+  excov::QueryScratch qs(t);
+  std::mt19937 rng(17);
+  // The lowest and highest V_psi offsets of every yaw, from the records.
+  int lo = 1 << 20, hi = -(1 << 20);
+  for (std::uint16_t y = 0; y < t.yaw_count(); ++y)
+    for (const auto& r : t.yaw(YawBin(y)).frustum->voxels.records)
+      if (!(r.flags & excov::format::kVoxelOccluder)) lo = std::min<int>(lo, r.dz), hi = std::max<int>(hi, r.dz);
+  ASSERT_LT(hi - lo, 14);  // the band is narrower than the random maps' heights
+  std::uint64_t banded = 0, whole = 0;
+  for (int map_no = 0; map_no < 3; ++map_no) {
+    // Known at the heights a frustum reaches (with random labels on top),
+    // unknown above and below, where cells straddle the band's edges.
+    excov::VoxelMap m(t.voxel_size_um());
+    for (int z = lo; z <= hi; ++z)
+      for (int y = -24; y <= 24; ++y)
+        for (int x = -24; x <= 24; ++x) m.set_label({x, y, z}, Label::kFree);
+    randomise(m, rng, 6000);
+    excov::GainBound b(t, kStates), plain(t, kStates);
+    (void)b.upper_bound(m, {{0, 0, 0}, YawBin(0)});  // counted before, recounted after level_flight
+    b.level_flight(0, 0);
+    for (const LatticeState& s : states_of_every_phase(rng)) {
+      const std::uint32_t got = b.upper_bound(m, s);
+      if (s.position.z != 0) {
+        const auto& rec = *t.yaw(s.yaw).frustum->record;
+        ASSERT_EQ(got, rec.voxel_count - rec.occluder_count) << "a state at another height";
+        continue;
+      }
+      ASSERT_EQ(got, written_out_bound(m, s, std::array<int, 2>{lo, hi})) << "map " << map_no;
+      const auto i = excov::information_gain(m, t, s, qs);
+      ASSERT_TRUE(i);
+      ASSERT_GE(got, i.value());
+      banded += got, whole += plain.upper_bound(m, s);
+    }
+    // Widened to heights -1 .. 1: those states are counted, over the wider band.
+    b.level_flight(-1, 1);
+    for (const LatticeState& s : states_of_every_phase(rng)) {
+      if (std::abs(s.position.z) > 1) continue;
+      ASSERT_EQ(b.upper_bound(m, s), written_out_bound(m, s, std::array<int, 2>{lo - 1, hi + 1})) << "map " << map_no;
+    }
+  }
+  EXPECT_LT(banded, whole);  // the band leaves unknown voxels out
 }
 
 TEST(GainBound, InvalidatedBlocksAreRecountedAndOnlyThose) {

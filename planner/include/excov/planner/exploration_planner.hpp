@@ -104,6 +104,8 @@ class ExplorationPlanner : public PlannerCore {
     go.looked_from = &looked_;
     if (options_.cache_gains) go.gains = &caches_.gains;
     if (options_.bound_gains && caches_.bounds.counting()) go.bound = &caches_.bounds;
+    if (options_.bound_gains && caches_.far_bounds.counting() && caches_.far_bounds.leaves_out_sealed())
+      go.far_bound = &caches_.far_bounds;
     if (options_.cache_frontier) go.frontier = &caches_.frontier;
     const bool tracing = options_.trace;
     if (tracing) {
@@ -133,6 +135,7 @@ class ExplorationPlanner : public PlannerCore {
       GoalOptions fo = go;
       fo.frontier_candidates = false;
       fo.min_gain = far_min_gain();
+      if (fo.far_bound) fo.bound = fo.far_bound;
       g = select_goal(space, state, fo, search_, queries_);  // no goal: its search ran whole, as U1's did
       far = g.goal.has_value();
       add_selection_work(timing, g);

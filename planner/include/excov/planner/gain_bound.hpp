@@ -23,17 +23,32 @@
 // volume), gets the trivial bound |V_psi|: still exact, never skipped.
 // Ask it always of the same map (the planners: GainView of theirs, with
 // the flight volume).
+//
+// With `leave_out_sealed`, the unknown voxels of sealed pockets
+// (sealed_unknown.hpp) are not counted either: a tighter bound, for states
+// whose camera voxels are free, found again from scratch at the first bound
+// asked after the map changed (a pass over the volume: worth it late in an
+// exploration, where most of the slack is in such pockets). A state whose
+// camera voxels are not all inside the volume gets |V_psi|.
+//
+// In level flight (`level_flight`: every state asked of is at a height in
+// [z0, z1]) no V_psi voxel lies outside [z0 + lowest V_psi offset,
+// z1 + highest], and unknown voxels outside that band are not counted: the
+// layers under a ceiling no camera reaches would otherwise share cells
+// with the frustum's top. A state at another height gets |V_psi|.
 // Standard library only.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <span>
 #include <vector>
 
+#include "excov/planner/sealed_unknown.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "excov/runtime/occupancy_map.hpp"
 #include "excov/runtime/tables.hpp"
@@ -50,7 +65,11 @@ class GainBound {
 
   // Counts for states whose position lies in `volume` (the planner's flight
   // volume): its cells grown by the reach of every yaw's frustum box.
-  GainBound(const Tables& t, const KeyBox& volume) : tables_(&t), phases_(t.yaw_count() * kPhases) {
+  GainBound(const Tables& t, const KeyBox& volume, bool leave_out_sealed = false)
+      : tables_(&t), phases_(t.yaw_count() * kPhases), volume_(volume), sealing_(leave_out_sealed),
+        sealed_(leave_out_sealed ? volume : KeyBox{{0, 0, 0}, {-1, -1, -1}}) {
+    if (sealing_)
+      for (std::size_t y = 0; y < t.yaw_count(); ++y) cameras_.push_back(camera_voxels(t, YawBin(static_cast<std::uint16_t>(y))));
     KeyBox reach{{0, 0, 0}, {0, 0, 0}};
     for (std::size_t y = 0; y < t.yaw_count(); ++y) reach = reach.hull(t.yaw(YawBin(static_cast<std::uint16_t>(y))).box);
     std::int64_t n[3], lo[3];
@@ -76,10 +95,21 @@ class GainBound {
   // B(s) >= I(s) for the map as it is now (if every change since the counts
   // were taken was passed to invalidate). Precondition: s.yaw is a yaw of
   // the tables and s's frustum box lies inside map.key_range() (what
-  // information_gain checks first).
+  // information_gain checks first); leaving out sealed pockets, also s's
+  // camera voxel free in `map`.
   template <OccupancyMap M>
   std::uint32_t upper_bound(const M& map, LatticeState s) {
+    if (sealing_ && sealed_dirty_ && !counts_.empty()) {
+      sealed_changed_.clear();
+      sealed_.find(map, sealed_changed_);
+      mark_stale(sealed_changed_);
+      sealed_dirty_ = false;
+    }
     const Phase& ph = phase(s);
+    if (level_ && (s.position.z < level_z_[0] || s.position.z > level_z_[1])) return ph.total;  // outside the band's heights
+    if (sealing_)
+      for (const VoxelKey c : cameras_[s.yaw.value()])
+        if (!volume_.contains(s.position + c)) return ph.total;  // a line of sight may leave the volume
     const VoxelKey q{s.position.x >> kCellShift, s.position.y >> kCellShift, s.position.z >> kCellShift};
     const VoxelKey lo = q + ph.extent.min, hi = q + ph.extent.max;
     if (ph.runs.empty() || !counted_region(lo) || !counted_region(hi)) return ph.total;
@@ -101,8 +131,53 @@ class GainBound {
     return sum;
   }
 
+  // From now on every state asked of is at a height in [z0, z1] (widened
+  // to take in earlier calls'); recounts everything when it widens.
+  void level_flight(std::int32_t z0, std::int32_t z1) {
+    if (level_ && z0 >= level_z_[0] && z1 <= level_z_[1]) return;
+    if (!level_) {
+      band_dz_ = {std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::min()};
+      for (std::size_t y = 0; y < tables_->yaw_count(); ++y) {
+        const YawFrame& f = tables_->yaw(YawBin(static_cast<std::uint16_t>(y)));
+        const auto& records = f.frustum->voxels.records;
+        for (std::size_t i = 0; i < f.initial_state.size(); ++i) {
+          if (f.initial_state[i] == YawFrame::kUncounted) continue;
+          band_dz_[0] = std::min<std::int32_t>(band_dz_[0], records[i].dz);
+          band_dz_[1] = std::max<std::int32_t>(band_dz_[1], records[i].dz);
+        }
+      }
+      level_z_ = {z0, z1};
+    } else {
+      level_z_ = {std::min(level_z_[0], z0), std::max(level_z_[1], z1)};
+    }
+    level_ = true;
+    mark_stale(std::span<const KeyBox>(&kKeyRange, 1));
+  }
+
   // The map's labels may have changed inside these boxes.
   void invalidate(std::span<const KeyBox> changed) {
+    if (!changed.empty()) sealed_dirty_ = true;
+    mark_stale(changed);
+  }
+  void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
+  void clear() { invalidate(kKeyRange); }
+
+  // Blocks counted and not invalidated since.
+  [[nodiscard]] std::size_t blocks() const { return counted_; }
+  // False when the volume was too large to count: every B(s) is then |V_psi|.
+  [[nodiscard]] bool counting() const { return !counts_.empty(); }
+  // Whether sealed pockets are left out, and how many voxels they held at the last bound asked.
+  [[nodiscard]] bool leaves_out_sealed() const { return sealing_ && sealed_.searching(); }
+  [[nodiscard]] std::size_t sealed_voxels() const { return sealed_.count(); }
+  [[nodiscard]] std::size_t bytes() const {
+    std::size_t n = counts_.capacity() + stale_.capacity() + counted_voxels_.capacity() + sealed_.bytes() +
+                    sealed_changed_.capacity() * sizeof(KeyBox);
+    for (const Phase& p : phases_) n += p.runs.capacity() * sizeof(Run) + p.counts.capacity();
+    return n;
+  }
+
+ private:
+  void mark_stale(std::span<const KeyBox> changed) {
     if (stale_.empty()) return;
     const VoxelKey last = block_lo_ + blocks_n_ + VoxelKey{-1, -1, -1};
     for (const KeyBox& r : changed) {
@@ -118,20 +193,7 @@ class GainBound {
           }
     }
   }
-  void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
-  void clear() { invalidate(kKeyRange); }
 
-  // Blocks counted and not invalidated since.
-  [[nodiscard]] std::size_t blocks() const { return counted_; }
-  // False when the volume was too large to count: every B(s) is then |V_psi|.
-  [[nodiscard]] bool counting() const { return !counts_.empty(); }
-  [[nodiscard]] std::size_t bytes() const {
-    std::size_t n = counts_.capacity() + stale_.capacity() + counted_voxels_.capacity();
-    for (const Phase& p : phases_) n += p.runs.capacity() * sizeof(Run) + p.counts.capacity();
-    return n;
-  }
-
- private:
   static constexpr std::size_t kPhases = 64;  // position modulo 4, per axis
   static constexpr std::int32_t kBlockVoxelShift = kCellShift + kBlockShift;
 
@@ -221,7 +283,9 @@ class GainBound {
       for (std::int32_t z = 0; z < sz; ++z)
         for (std::int32_t y = 0; y < sy; ++y)
           for (std::int32_t x = 0; x < sx; ++x, ++i)
-            if (static_cast<Label>(counted_voxels_[i] & 3u) != Label::kUnknown) {
+            if (static_cast<Label>(counted_voxels_[i] & 3u) != Label::kUnknown ||
+                (level_ && (box.min.z + z < level_z_[0] + band_dz_[0] || box.min.z + z > level_z_[1] + band_dz_[1])) ||
+                (sealing_ && sealed_.sealed(box.min + VoxelKey{x, y, z}))) {
               const VoxelKey v{box.min.x - o.x + x, box.min.y - o.y + y, box.min.z - o.z + z};
               --counts[static_cast<std::size_t>(((v.z >> kCellShift) * cn + (v.y >> kCellShift)) * cn + (v.x >> kCellShift))];
             }
@@ -235,12 +299,20 @@ class GainBound {
 
   const Tables* tables_;
   std::vector<Phase> phases_;  // yaw * kPhases + phase, built when first used
+  KeyBox volume_;
   // The counted region: blocks [block_lo_, block_lo_ + blocks_n_), cells likewise.
   VoxelKey block_lo_{}, blocks_n_{}, cell_lo_{}, cells_n_{};
   std::vector<std::uint8_t> counts_;  // unknown voxels per cell, x fastest; empty: not counting
   std::vector<std::uint8_t> stale_;   // per block: 1 until counted, and again after invalidation
   std::size_t counted_ = 0;           // blocks with stale_ 0
   std::vector<std::uint8_t> counted_voxels_;  // a gathered block, scratch
+  bool level_ = false;                        // level_flight: count only the band
+  std::array<std::int32_t, 2> level_z_{}, band_dz_{};  // the states' heights; V_psi's lowest and highest offsets
+  bool sealing_ = false;                      // leave out sealed pockets
+  bool sealed_dirty_ = true;                  // the map changed since sealed_ was found
+  SealedUnknown sealed_;
+  std::vector<std::vector<VoxelKey>> cameras_;  // per yaw: camera_voxels
+  std::vector<KeyBox> sealed_changed_;          // where sealed_ changed, scratch
 };
 
 }  // namespace excov

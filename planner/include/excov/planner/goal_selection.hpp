@@ -82,6 +82,10 @@ struct GoalOptions {
   // I(s) cannot beat the best (the trace lists it, marked `bounded`); the
   // owner keeps it exact like `gains`. Optional.
   GainBound* bound = nullptr;
+  // When set, the far goals' selection (every reachable state a candidate)
+  // uses this bound instead of `bound`: one that also leaves out the
+  // sealed pockets (PlannerCaches::far_bounds). Optional.
+  GainBound* far_bound = nullptr;
   // When set, the candidate test reads frontier voxels from here instead of
   // the map (the same answers); the owner keeps it exact like `gains`. Optional.
   FrontierIndex* frontier = nullptr;

@@ -289,6 +289,7 @@ TourChoice select_tour_goal(const FreeSpace<M>& space, LatticeState a, const Goa
     GoalOptions fo = o;
     fo.frontier_candidates = false;
     fo.min_gain = std::max(o.min_gain, to.far_min_gain);
+    if (fo.far_bound) fo.bound = fo.far_bound;
     const GoalChoice f = select_goal(space, a, fo, far_search, queries);
     work.gain_queries += f.gain_queries, work.gain_lookups += f.gain_lookups, work.gain_skipped += f.gain_skipped;
     work.gain_floored += f.gain_floored;
