@@ -132,6 +132,8 @@ if [ -n "$SIM" ]; then
   contains "run report: no collisions" "$T/run/report.json" '"collisions":0'
   contains "run report: states" "$T/run/report.json" '"states":9'
   grep -q '"observed_faces":0,' "$T/run/report.json" && { echo "FAIL: a run observed nothing"; fails=$((fails + 1)); }
+  # Memory: no per-state figure without the bound's reachable states.
+  contains "run report: no per-state memory without the bound" "$T/run/report.json" '"scratch_bytes_per_reachable_state":null,'
   [ "$(wc -l < "$T/run/steps.csv")" = 10 ]; check "steps.csv: header + 9 states" 0 $?
   # Flight time: report.json's is steps.csv's last, and 8 moves take at least
   # 8 x 0.2 s (the shortest primitive: 0.2 m at 1 m/s, or a turn of 22.5 deg at 90 deg/s: 0.25 s).
@@ -161,6 +163,16 @@ if [ -n "$SIM" ]; then
   "$SIM" oracle --world two-rooms --oracle-min-faces 0 --out "$T/or" 2> "$T/err"; check "--oracle-min-faces 0 is a usage error" 2 $?
   "$SIM" explore "${R[@]}" --world two-rooms --planner frontier --steps 2 --no-bound --out "$T/w2" > "$T/w2.out" 2> "$T/err"; check "explore --world two-rooms, as table takes it" 0 $?
   grep -q '"world":"two-rooms"' "$T/w2/report.json"; check "explore --world: the two rooms flown" 0 $?
+  # With the bound: the planner's bytes per reachable state are scratch_bytes / reachable_states.
+  "$SIM" explore "${R[@]}" --world two-rooms --planner coverage --steps 3 --out "$T/w2b" > /dev/null 2> "$T/err"; check "explore the two rooms with the bound" 0 $?
+  awk -v j="$(cat "$T/w2b/report.json")" 'BEGIN {
+      n = split("scratch_bytes reachable_states scratch_bytes_per_reachable_state", k, " ")
+      for (i = 1; i <= n; i++) { if (!match(j, "\"" k[i] "\":[0-9.e+]+")) exit 1; v[i] = substr(j, RSTART + length(k[i]) + 3, RLENGTH - length(k[i]) - 3) + 0 }
+      exit !(v[2] > 0 && v[1] > 0 && (v[3] - v[1] / v[2]) ^ 2 < (1e-3 * v[3]) ^ 2) }'
+  check "run report: bytes per reachable state = scratch / reachable states" 0 $?
+  scratch=$(grep -o '"scratch_bytes":[0-9]*' "$T/w2b/report.json" | cut -d: -f2)
+  rss=$(grep -o '"peak_rss_bytes":[0-9]*' "$T/w2b/report.json" | cut -d: -f2)
+  [ -n "$scratch" ] && [ -n "$rss" ] && [ "$scratch" -gt 0 ] && [ "$rss" -ge "$scratch" ]; check "run report: peak RSS at least the planner's scratch (both in the process)" 0 $?
   "$SIM" explore "${R[@]}" --steps 6 --no-bound --save-instances "$T/inst" --out "$T/cov" > "$T/out" 2> "$T/err"; check "explore --planner coverage (6 moves)" 0 $?
   n=$(grep -o '"replans":[0-9]*' "$T/cov/report.json" | cut -d: -f2)
   [ "$(ls "$T/inst" | wc -l)" = "$n" ]; check "one saved instance per replan ($n)" 0 $?

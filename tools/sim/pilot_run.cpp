@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <sys/resource.h>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -199,6 +201,7 @@ RunReport run_pilot(const TruthLattice& lattice, const gen::Config& config, cons
   rep.replans = pilot.replans();
   rep.timings = pilot.timings();
   rep.scratch_bytes = pilot.scratch_bytes();
+  if (rusage ru{}; ::getrusage(RUSAGE_SELF, &ru) == 0) rep.peak_rss_bytes = static_cast<std::size_t>(ru.ru_maxrss) * 1024;  // KiB on Linux
   rep.gain_queries = pilot.gain_queries();
   rep.gain_lookups = pilot.gain_lookups();
   rep.gain_skipped = pilot.gain_skipped();
@@ -290,7 +293,9 @@ std::string to_json(const RunReport& r) {
   for (const auto& t : r.timings) ++solvers[t.solver];
   bool first = true;
   for (const auto& [name, n] : solvers) o << (first ? "" : ",") << tools::json_str(name) << ":" << n, first = false;
-  o << "},\"scratch_bytes\":" << r.scratch_bytes << ",\"gain_queries\":" << r.gain_queries << ",\"gain_lookups\":" << r.gain_lookups
+  o << "},\"scratch_bytes\":" << r.scratch_bytes << ",\"scratch_bytes_per_reachable_state\":"
+    << (bound ? num(static_cast<double>(r.scratch_bytes) / static_cast<double>(r.reachable_states)) : "null")
+    << ",\"peak_rss_bytes\":" << r.peak_rss_bytes << ",\"gain_queries\":" << r.gain_queries << ",\"gain_lookups\":" << r.gain_lookups
     << ",\"gain_skipped\":" << r.gain_skipped;
   o << ",\"ms_per_state\":{\"render\":" << render / n << ",\"integrate\":" << integ / n << ",\"metric\":" << met / n << "}}\n";
   return o.str();

@@ -67,6 +67,7 @@ struct RunReport {
   std::size_t replans = 0;
   std::vector<ReplanTiming> timings;  // where each replan's time went
   std::size_t scratch_bytes = 0;      // the planner's working memory at the end
+  std::size_t peak_rss_bytes = 0;     // the process's peak resident memory at the end (world, bound, map, planner)
   std::size_t gain_queries = 0;       // I(s) evaluated by the planner
   std::size_t gain_lookups = 0;       // I(s) taken from its cache instead
   std::size_t gain_skipped = 0;       // candidates its bound on I(s) ruled out
