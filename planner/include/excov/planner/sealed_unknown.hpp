@@ -42,8 +42,9 @@ namespace excov {
 
 class SealedUnknown {
  public:
-  // Larger flight volumes (voxels) are not searched: nothing is sealed.
-  static constexpr std::int64_t kMaxVoxels = std::int64_t{1} << 27;
+  // Larger flight volumes (voxels) are not searched: nothing is sealed. The
+  // search copies the volume, a byte a voxel, so this bounds its scratch.
+  static constexpr std::int64_t kMaxVoxels = std::int64_t{1} << 25;
 
   explicit SealedUnknown(const KeyBox& volume) : volume_(volume) {
     const std::int64_t nx = std::int64_t{volume.max.x} - volume.min.x + 1, ny = std::int64_t{volume.max.y} - volume.min.y + 1,
