@@ -16,7 +16,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <optional>
 #include <random>
 #include <vector>
@@ -25,6 +24,7 @@
 #include "excov/planner/goal_selection.hpp"
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/voxel_map.hpp"
+#include "support/cell_sum_bound.hpp"
 #include "support/plain_map.hpp"
 #include "support/tiny_lattice.hpp"
 
@@ -37,33 +37,13 @@ using excov::YawBin;
 namespace {
 excov::test::TinyLattice& fx() { return excov::test::tiny_lattice(); }
 
-int floor4(int v) { return v >= 0 ? v / 4 : -((-v + 3) / 4); }
-
-// sum over cells of min(unknown voxels in the cell, V_psi voxels in it),
-// from the records and labels one by one; with `band`, only unknown voxels
-// of heights [band[0], band[1]] count.
+// B(s) written out (support/cell_sum_bound.hpp); with `band`, only unknown
+// voxels of heights [band[0], band[1]] count.
 template <class M>
 std::uint32_t written_out_bound(const M& map, LatticeState s, std::optional<std::array<int, 2>> band = std::nullopt) {
-  const auto& f = fx().tables.yaw(s.yaw);
-  std::map<std::array<int, 3>, std::uint32_t> in_cell;
-  for (std::size_t i = 0; i < f.frustum->voxels.records.size(); ++i) {
-    if (f.frustum->voxels.records[i].flags & excov::format::kVoxelOccluder) continue;
-    const VoxelKey k = s.position + excov::rotated_offset(f.frustum->voxels.records[i], f.quarter_turns);
-    ++in_cell[{floor4(k.x), floor4(k.y), floor4(k.z)}];
-  }
-  std::uint32_t sum = 0;
-  for (const auto& [c, n] : in_cell) {
-    std::uint32_t unknown = 0;
-    for (int z = 0; z < 4; ++z)
-      for (int y = 0; y < 4; ++y)
-        for (int x = 0; x < 4; ++x) {
-          const int h = 4 * c[2] + z;
-          if (band && (h < (*band)[0] || h > (*band)[1])) continue;
-          unknown += map.label({4 * c[0] + x, 4 * c[1] + y, h}) == Label::kUnknown;
-        }
-    sum += std::min(unknown, n);
-  }
-  return sum;
+  return excov::test::cell_sum_bound(fx().tables, s, [&](VoxelKey k) {
+    return (!band || (k.z >= (*band)[0] && k.z <= (*band)[1])) && map.label(k) == Label::kUnknown;
+  });
 }
 
 // Unknown, free and occupied voxels at random in a box around the origin

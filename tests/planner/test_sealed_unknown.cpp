@@ -14,9 +14,7 @@
 //    evaluation, with no more I(s) walks than with the plain bound.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
-#include <map>
 #include <random>
 #include <set>
 #include <vector>
@@ -27,6 +25,7 @@
 #include "excov/planner/sealed_unknown.hpp"
 #include "excov/runtime/queries.hpp"
 #include "excov/runtime/voxel_map.hpp"
+#include "support/cell_sum_bound.hpp"
 #include "support/tiny_lattice.hpp"
 
 using excov::GainView;
@@ -94,31 +93,11 @@ bool in_some(const std::vector<KeyBox>& boxes, VoxelKey k) {
   return false;
 }
 
-int floor4(int v) { return v >= 0 ? v / 4 : -((-v + 3) / 4); }
-
-// sum over 4^3 cells of min(unknown voxels not sealed, V_psi voxels), from
-// the records and labels one by one.
+// B(s) written out (support/cell_sum_bound.hpp), the sealed voxels left out.
 std::uint32_t written_out_bound(const VoxelMap& m, const KeyBox& volume, const std::set<VoxelKey>& sealed, LatticeState s) {
   const GainView<VoxelMap> view{m, volume};
-  const auto& f = fx().tables.yaw(s.yaw);
-  std::map<std::array<int, 3>, std::uint32_t> in_cell;
-  for (std::size_t i = 0; i < f.frustum->voxels.records.size(); ++i) {
-    if (f.frustum->voxels.records[i].flags & excov::format::kVoxelOccluder) continue;
-    const VoxelKey k = s.position + excov::rotated_offset(f.frustum->voxels.records[i], f.quarter_turns);
-    ++in_cell[{floor4(k.x), floor4(k.y), floor4(k.z)}];
-  }
-  std::uint32_t sum = 0;
-  for (const auto& [c, n] : in_cell) {
-    std::uint32_t unknown = 0;
-    for (int z = 0; z < 4; ++z)
-      for (int y = 0; y < 4; ++y)
-        for (int x = 0; x < 4; ++x) {
-          const VoxelKey k{4 * c[0] + x, 4 * c[1] + y, 4 * c[2] + z};
-          unknown += view.label(k) == Label::kUnknown && !sealed.count(k);
-        }
-    sum += std::min(unknown, n);
-  }
-  return sum;
+  return excov::test::cell_sum_bound(fx().tables, s,
+                                     [&](VoxelKey k) { return view.label(k) == Label::kUnknown && !sealed.count(k); });
 }
 
 // Known free space with closed boxes of random sizes (sealed pockets, some
