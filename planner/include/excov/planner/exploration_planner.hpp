@@ -104,8 +104,8 @@ class ExplorationPlanner : public PlannerCore {
     go.looked_from = &looked_;
     if (options_.cache_gains) go.gains = &caches_.gains;
     if (options_.bound_gains && caches_.bounds.counting()) go.bound = &caches_.bounds;
-    if (options_.bound_gains && caches_.far_bounds.counting() && caches_.far_bounds.leaves_out_sealed())
-      go.far_bound = &caches_.far_bounds;
+    if (options_.bound_gains && caches_.far_bounds && caches_.far_bounds->counting() && caches_.far_bounds->leaves_out_sealed())
+      go.far_bound = &*caches_.far_bounds;
     if (options_.cache_frontier) go.frontier = &caches_.frontier;
     const bool tracing = options_.trace;
     if (tracing) {

@@ -166,9 +166,8 @@ class GainBound {
   [[nodiscard]] std::size_t blocks() const { return counted_; }
   // False when the volume was too large to count: every B(s) is then |V_psi|.
   [[nodiscard]] bool counting() const { return !counts_.empty(); }
-  // Whether sealed pockets are left out, and how many voxels they held at the last bound asked.
+  // Whether sealed pockets are left out.
   [[nodiscard]] bool leaves_out_sealed() const { return sealing_ && sealed_.searching(); }
-  [[nodiscard]] std::size_t sealed_voxels() const { return sealed_.count(); }
   [[nodiscard]] std::size_t bytes() const {
     std::size_t n = counts_.capacity() + stale_.capacity() + counted_voxels_.capacity() + sealed_.bytes() +
                     sealed_changed_.capacity() * sizeof(KeyBox);

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -31,11 +32,13 @@ class PlannerCaches {
   // `volume`: the planner's flight volume (where GainBound counts).
   PlannerCaches(const Lattice& lattice, const KeyBox& volume)
       : index(lattice), gains(lattice.tables(), index), bounds(lattice.tables(), volume),
-        far_bounds(lattice.tables(), volume, camera_in_body(lattice.tables(), lattice.body())), edges(lattice, index),
+        edges(lattice, index),
         scan_reach_(static_cast<std::int32_t>((std::uint64_t{lattice.tables().metadata().depth_far_um} + kScanMarginUm +
                                                lattice.tables().voxel_size_um() - 1) /
                                               lattice.tables().voxel_size_um())),
-        level_(level(lattice)) {}
+        level_(level(lattice)) {
+    if (camera_in_body(lattice.tables(), lattice.body())) far_bounds.emplace(lattice.tables(), volume, true);
+  }
   PlannerCaches(const PlannerCaches&) = delete;
   PlannerCaches& operator=(const PlannerCaches&) = delete;
 
@@ -44,13 +47,13 @@ class PlannerCaches {
   void map_observed(M& map, LatticeState state) {
     if (level_) {  // no move changes height: every state the planner asks of is at this one's
       bounds.level_flight(state.position.z, state.position.z);
-      far_bounds.level_flight(state.position.z, state.position.z);
+      if (far_bounds) far_bounds->level_flight(state.position.z, state.position.z);
     }
     if constexpr (LabelChangeTrackingMap<M>) {
       const LabelChanges c = map.take_label_changes();
       gains.invalidate(c.changed, c.opened);
       bounds.invalidate(c.changed);
-      far_bounds.invalidate(c.changed);
+      if (far_bounds) far_bounds->invalidate(c.changed);
       edges.invalidate(c);
       frontier.invalidate(c.changed);
     } else {
@@ -63,13 +66,14 @@ class PlannerCaches {
     const std::span<const KeyBox> changed(&box, 1);
     gains.invalidate(changed);
     bounds.invalidate(changed);
-    far_bounds.invalidate(changed);
+    if (far_bounds) far_bounds->invalidate(changed);
     edges.invalidate(changed);
     frontier.invalidate(changed);
   }
 
   [[nodiscard]] std::size_t bytes() const {
-    return index.bytes() + gains.bytes() + bounds.bytes() + far_bounds.bytes() + edges.bytes() + frontier.bytes();
+    return index.bytes() + gains.bytes() + bounds.bytes() + (far_bounds ? far_bounds->bytes() : 0) + edges.bytes() +
+           frontier.bytes();
   }
 
   // Declared first: the caches hold references to it. Not movable: they
@@ -77,11 +81,12 @@ class PlannerCaches {
   StateIndex index;
   GainCache gains;
   GainBound bounds;
-  // Sealed pockets left out where the camera's voxel is in the body (else
-  // as `bounds`); its bound asked first after a change searches the volume.
-  GainBound far_bounds;
   EdgeCache edges;
   FrontierIndex frontier;
+  // For the far goals: `bounds` with the sealed pockets left out too, when
+  // the camera's voxels are in the body (else none); its first bound after
+  // a change searches the volume.
+  std::optional<GainBound> far_bounds;
 
  private:
   static constexpr std::uint64_t kScanMarginUm = 500000;  // the camera's offset and the sensor model's band

@@ -141,8 +141,6 @@ class SealedUnknown {
     for (const std::uint64_t w : bits_) n += static_cast<std::size_t>(__builtin_popcountll(w));
     return n;
   }
-  // Forgets every answer (nothing sealed).
-  void clear() { std::fill(bits_.begin(), bits_.end(), 0); }
 
   [[nodiscard]] std::size_t bytes() const {
     return bits_.capacity() * sizeof(std::uint64_t) + cells_.capacity() + pocket_.capacity() * sizeof(std::size_t);
