@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <functional>
 #include <thread>
 
 namespace excov {
@@ -54,12 +55,19 @@ struct Beams {
   std::int64_t camera_cell;
 };
 
+// The widest band behind a return of depth 0..max_range: the noise is a
+// quadratic in depth, so at an end of the range or at its vertex.
+double widest_band(const BeamModel& m) {
+  const double vertex = std::clamp(m.noise.c, 0.0, m.max_range);
+  return std::max({m.band(0), m.band(m.max_range), m.band(vertex)});
+}
+
 // The cube's half size: the farthest a beam goes, the range and the band
 // beyond it along the longest ray (depth is along the optical axis, so a
 // ray (x, y, 1) goes |(x, y, 1)| times as far), and two cells.
 int cube_radius(std::uint32_t voxel_um, const BeamModel& m, double longest_ray) {
   const double s = voxel_um / 1e6;
-  return static_cast<int>(std::ceil((m.max_range / s + m.band(m.max_range) / s) * longest_ray)) + 2;
+  return static_cast<int>(std::ceil((m.max_range / s + widest_band(m) / s) * longest_ray)) + 2;
 }
 
 }  // namespace
@@ -89,9 +97,14 @@ Result<DepthIntegrator> DepthIntegrator::from_rays(int width, int height, std::v
   for (const PixelRay& r : rays)
     if (!std::isfinite(r.x) || !std::isfinite(r.y)) return bad("expected finite rays, got one that is not");
   if (!(model.max_range > 0) || !(model.max_range <= 1000) || !(model.sigma >= 0) || !(model.sigma <= 10) ||
-      !(model.band(model.max_range) <= 10))
+      !(widest_band(model) <= 10))
     return bad("beam model: expected 0 < max_range <= 1000 m and a band of 0..10 m, got max_range " +
                std::to_string(model.max_range) + ", sigma " + std::to_string(model.sigma));
+  if (model.noise.enabled && !(model.noise.a >= 0 && model.noise.b >= 0 && std::isfinite(model.noise.a) &&
+                                std::isfinite(model.noise.b) && std::isfinite(model.noise.c)))
+    return bad("depth noise: expected finite a, b >= 0 and a finite c (sigma(z) = a + b (z - c)^2 m), got a " +
+               std::to_string(model.noise.a) + ", b " + std::to_string(model.noise.b) + ", c " +
+               std::to_string(model.noise.c));
   if (!(v.min_range >= 0) || !std::isfinite(v.min_range))
     return bad("validity: expected a finite min_range >= 0, got " + std::to_string(v.min_range));
   double longest = 1;
@@ -99,6 +112,9 @@ Result<DepthIntegrator> DepthIntegrator::from_rays(int width, int height, std::v
   if (longest > 100) return bad("expected rays within 89.4 degrees of the optical axis (|(x, y)| <= 100), got one beyond");
   DepthIntegrator out(width, height, std::move(rays), model, v);
   out.longest_ray_ = longest;
+  out.columns_share_x_ = true;
+  for (std::size_t i = static_cast<std::size_t>(width); i < out.rays_.size() && out.columns_share_x_; ++i)
+    out.columns_share_x_ = out.rays_[i].x == out.rays_[i % static_cast<std::size_t>(width)].x;
   return out;
 }
 
@@ -194,6 +210,111 @@ Result<bool> DepthIntegrator::trace_reference(std::uint32_t voxel_um, const Dept
   return true;
 }
 
+namespace {
+
+// The traversal of one beam, as the reference steps it: the cell it is in,
+// the depth at which it leaves it, and the step to the next cell (the axes
+// whose crossings lie within 1e-9 of the first).
+struct AnyBeam {
+  std::int64_t step[3];
+  double tn[3], td[3];
+  std::int64_t at;
+  double t;
+  AnyBeam(const Beams& cube, const double d[3]) : at(cube.camera_cell) {
+    for (int a = 0; a < 3; ++a) {
+      step[a] = d[a] > 0 ? cube.stride[a] : -cube.stride[a];
+      td[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
+      tn[a] = d[a] != 0 ? (cube.c[a] + (d[a] > 0 ? 1 : 0) - cube.o[a]) / d[a] : INFINITY;
+    }
+    t = std::min({tn[0], tn[1], tn[2]});
+  }
+  [[nodiscard]] double t_out() const { return t; }
+  [[nodiscard]] std::int64_t cell() const { return at; }
+  void advance() {
+    const double tie = t + 1e-9 * (1 + t);
+    for (int a = 0; a < 3; ++a)
+      if (tn[a] <= tie) {
+        at += step[a];
+        tn[a] += td[a];
+      }
+    t = std::min({tn[0], tn[1], tn[2]});
+  }
+};
+
+using Column = detail::DepthColumnSteps;
+
+// A beam of a level camera's column: the column's x-y steps merged with the
+// beam's own z crossings. While synced, the beam is at the column's step j
+// and a z crossing beyond that step's tie limit leaves it alone, so the step
+// is the column's; otherwise the reference's rule on the three crossing
+// depths, until the x-y crossings made are a column step's again.
+struct LevelBeam {
+  const Column::Step* s;
+  const double *xs, *ys;
+  std::int64_t sx, sy, sz, zbase;
+  double z, tdz;
+  std::size_t j = 0;
+  std::uint32_t kx = 0, ky = 0;
+  bool synced = true;
+  LevelBeam(const Beams& cube, const Column& col, const double d[3])
+      : s(col.steps.data()), xs(col.x.data()), ys(col.y.data()), sx(col.sx), sy(col.sy),
+        sz(d[2] > 0 ? cube.stride[2] : -cube.stride[2]), zbase(cube.camera_cell),
+        z(d[2] != 0 ? (cube.c[2] + (d[2] > 0 ? 1 : 0) - cube.o[2]) / d[2] : INFINITY),
+        tdz(d[2] != 0 ? std::fabs(1.0 / d[2]) : INFINITY) {}
+  [[nodiscard]] double t_out() const { return synced ? std::min(s[j].t, z) : std::min({xs[kx], ys[ky], z}); }
+  [[nodiscard]] std::int64_t cell() const {
+    return zbase + (synced ? s[j].offset : std::int64_t{kx} * sx + std::int64_t{ky} * sy);
+  }
+  void advance() {
+    if (synced) {
+      const Column::Step& q = s[j];
+      if (z > q.tie) {  // the column's step: z is not within the tie limit
+        ++j;
+        return;
+      }
+      kx = q.kx, ky = q.ky;
+    }
+    const double x = xs[kx], y = ys[ky];
+    const double t = std::min({x, y, z}), tie = t + 1e-9 * (1 + t);
+    const bool ax = x <= tie, ay = y <= tie;
+    if (z <= tie) {
+      zbase += sz;
+      z += tdz;
+    }
+    if (!(ax | ay)) return;  // z alone: the x-y crossings made are what they were
+    kx += ax, ky += ay;
+    while (s[j].kx + s[j].ky < kx + ky) ++j;
+    synced = ((s[j].kx ^ kx) | (s[j].ky ^ ky)) == 0;
+  }
+};
+
+// The column's x and y crossings, stepped up to the depth t_stop (voxel
+// units) that no beam's traversal passes.
+void step_column(const Beams& cube, const double d[3], double t_stop, Column& col) {
+  AnyBeam axes(cube, d);
+  col.sx = axes.step[0], col.sy = axes.step[1];
+  for (int a = 0; a < 2; ++a) {
+    std::vector<double>& v = a == 0 ? col.x : col.y;
+    v.clear();
+    v.push_back(axes.tn[a]);
+    while (v.back() <= t_stop) v.push_back(v.back() + axes.td[a]);
+    v.push_back(v.back() + axes.td[a]);
+  }
+  col.steps.clear();
+  std::uint32_t kx = 0, ky = 0;
+  for (;;) {
+    const double x = col.x[kx], y = col.y[ky], t = std::min(x, y), tie = t + 1e-9 * (1 + t);
+    col.steps.push_back({t, tie, std::int64_t{kx} * col.sx + std::int64_t{ky} * col.sy, kx, ky});
+    if (t > t_stop) break;
+    if (x <= tie) ++kx;
+    if (y <= tie) ++ky;
+  }
+  constexpr std::uint32_t kEnd = 1u << 30;
+  col.steps.push_back({INFINITY, INFINITY, 0, kEnd, kEnd});
+}
+
+}  // namespace
+
 // The fast path. Same traversal and the same tie rule as the reference, so
 // the same cells (the tests compare maps); less work per step:
 //  - a beam's zones are loops, free cells (left at or before z - front;
@@ -202,7 +323,9 @@ Result<bool> DepthIntegrator::trace_reference(std::uint32_t voxel_um, const Dept
 //    z + band), so no per-cell decision;
 //  - marks are bits OR-ed in (1 free, 2 occupied: occupied wins, as in the
 //    reference), with no "first touch" branch: the touched cells are found
-//    afterwards by one scan of the cube, 8 bytes at a time.
+//    afterwards by one scan of the cube, 8 bytes at a time;
+//  - a level camera's beams take their x and y steps from their column's
+//    (LevelBeam), column by column.
 // Tried and dropped (docs/benchmarks-history.md): branch-free axis steps,
 // alone and with four beams interleaved, were slower; the branchy step is
 // well predicted because neighbouring beams step alike.
@@ -213,55 +336,63 @@ Result<bool> DepthIntegrator::trace(std::uint32_t voxel_um, const DepthFrame& f,
   if (two_ && marks2_.size() != marks_.size()) marks2_.assign(marks_.size(), 0);
   const Beams cube(voxel_um, pose, r_);
   const double s = cube.s, range = model_.max_range / s;
-  const std::size_t npx = static_cast<std::size_t>(f.width) * f.height;
   const auto* const base = static_cast<const std::uint8_t*>(f.data);
-  auto run = [&](std::size_t first, std::size_t last, std::uint8_t* const marks) {
-    for (std::size_t i = first; i < last; ++i) {
-      const int v = static_cast<int>(i / static_cast<std::size_t>(f.width)), u = static_cast<int>(i % f.width);
-      const double depth = pixel_depth(f, base + static_cast<std::size_t>(v) * f.step_bytes, u, model_, validity_);
-      if (depth == 0) continue;  // no information along this beam
+  // One beam's marks, by the zones of its depth.
+  const auto beam = [&](auto& b, int u, int v, std::uint8_t* const marks) {
+    const double depth = pixel_depth(f, base + static_cast<std::size_t>(v) * f.step_bytes, u, model_, validity_);
+    if (depth == 0) return;  // no information along this beam
+    // Loop bounds in locals: the byte stores may alias anything, so bounds
+    // read through the captures would be reloaded on every step.
+    if (std::isinf(depth)) {  // a miss: free up to and including the cell the range ends in
+      const double end = range;
+      for (; b.t_out() < end; b.advance()) marks[b.cell()] |= 1;
+      marks[b.cell()] |= 1;
+      return;
+    }
+    const double z = depth / s, free_end = free_until(z - model_.front(depth) / s), return_end = free_until(z),
+                 occ_end = z + model_.band(depth) / s;
+    for (; b.t_out() <= free_end; b.advance()) marks[b.cell()] |= 1;
+    for (; b.t_out() <= return_end; b.advance()) {}  // close in front of a noisy return: untouched
+    for (; b.t_out() < occ_end; b.advance()) marks[b.cell()] |= 2;
+    marks[b.cell()] |= 2;
+  };
+  const bool level = columns_share_x_ && pose.R_wc[1] == 0 && pose.R_wc[4] == 0;
+  // Level: columns [first, last), each beam of a column after the column's steps.
+  const auto run_level = [&](std::size_t first, std::size_t last, std::uint8_t* const marks, Column& col) {
+    const double t_stop = range + widest_band(model_) / s + 2;  // no beam's traversal goes this deep
+    for (std::size_t u = first; u < last; ++u) {
       double d[3];
-      Beams::direction(pose, rays_[i], d);
-      std::int64_t step[3];
-      double tn[3], td[3];
-      for (int a = 0; a < 3; ++a) {
-        step[a] = d[a] > 0 ? cube.stride[a] : -cube.stride[a];
-        td[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
-        tn[a] = d[a] != 0 ? (cube.c[a] + (d[a] > 0 ? 1 : 0) - cube.o[a]) / d[a] : INFINITY;
+      Beams::direction(pose, rays_[u], d);  // row 0: the column's x and y
+      step_column(cube, d, t_stop, col);
+      for (int v = 0; v < f.height; ++v) {
+        const std::size_t i = static_cast<std::size_t>(v) * f.width + u;
+        Beams::direction(pose, rays_[i], d);
+        LevelBeam b(cube, col, d);
+        beam(b, static_cast<int>(u), v, marks);
       }
-      std::int64_t cell = cube.camera_cell;
-      double t_out = std::min({tn[0], tn[1], tn[2]});
-      auto advance = [&] {
-        const double tie = t_out + 1e-9 * (1 + t_out);
-        for (int a = 0; a < 3; ++a)
-          if (tn[a] <= tie) {
-            cell += step[a];
-            tn[a] += td[a];
-          }
-        t_out = std::min({tn[0], tn[1], tn[2]});
-      };
-      // Loop bounds in locals: the byte stores may alias anything, so bounds
-      // read through the captures would be reloaded on every step.
-      if (std::isinf(depth)) {  // a miss: free up to and including the cell the range ends in
-        const double end = range;
-        for (; t_out < end; advance()) marks[cell] |= 1;
-        marks[cell] |= 1;
-        continue;
-      }
-      const double z = depth / s, free_end = free_until(z - model_.front(depth) / s), return_end = free_until(z),
-                   occ_end = z + model_.band(depth) / s;
-      for (; t_out <= free_end; advance()) marks[cell] |= 1;
-      for (; t_out <= return_end; advance()) {}  // close in front of a noisy return: untouched
-      for (; t_out < occ_end; advance()) marks[cell] |= 2;
-      marks[cell] |= 2;
     }
   };
+  // Any pose: pixels [first, last), row-major.
+  const auto run_any = [&](std::size_t first, std::size_t last, std::uint8_t* const marks, Column&) {
+    for (std::size_t i = first; i < last; ++i) {
+      const int v = static_cast<int>(i / static_cast<std::size_t>(f.width)), u = static_cast<int>(i % f.width);
+      double d[3];
+      Beams::direction(pose, rays_[i], d);
+      AnyBeam b(cube, d);
+      beam(b, u, v, marks);
+    }
+  };
+  const std::size_t n = level ? static_cast<std::size_t>(f.width) : static_cast<std::size_t>(f.width) * f.height;
+  const auto go = [&](std::size_t first, std::size_t last, std::uint8_t* marks, Column& col) {
+    if (level) run_level(first, last, marks, col);
+    else run_any(first, last, marks, col);
+  };
   if (two_) {
-    std::thread helper(run, npx / 2, npx, marks2_.data());
-    run(0, npx / 2, marks_.data());
+    std::thread helper(go, n / 2, n, marks2_.data(), std::ref(columns_[1]));
+    go(0, n / 2, marks_.data(), columns_[0]);
     helper.join();
   } else {
-    run(0, npx, marks_.data());
+    go(0, n, marks_.data(), columns_[0]);
   }
   return true;
 }

@@ -29,7 +29,8 @@ namespace {
 
 // Any map: it records each update (the concept needs no more).
 struct RecordingMap {
-  std::uint32_t voxel_size_um() const { return 100000; }  // 0.1 m
+  std::uint32_t voxel_um = 100000;  // 0.1 m
+  std::uint32_t voxel_size_um() const { return voxel_um; }
   void integrate(VoxelKey k, std::int16_t delta) {
     auto [it, fresh] = updates.emplace(std::array<int, 3>{k.x, k.y, k.z}, delta);
     if (!fresh) ++twice;
@@ -237,6 +238,54 @@ TEST(DepthIntegrator, FastPathEqualsTheReferenceWithOneAndTwoThreadsAndEachVoxel
   EXPECT_GT(updates, 10000u);
 }
 
+TEST(DepthIntegrator, LevelCameraColumnsEqualTheReferenceWhereCrossingsTie) {
+  // A level camera (its y axis vertical in the world) steps each image
+  // column's x and y crossings once. Here its rays have slopes of exactly
+  // 0, 1/2, 1 and 2 against the optical axis, and the camera sits at voxel
+  // centres and corners of 1/8 m voxels (exact in binary), and 1e-11 and
+  // 1e-8 voxels beside them (inside and outside the tie limit), so that x,
+  // y and z crossings coincide, nearly coincide, or just miss: the maps
+  // must still be the reference's, voxel for voxel.
+  const double h = std::sqrt(0.5);
+  const double yaws[][2] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {h, h}, {-h, h}};
+  BeamModel noisy;
+  noisy.noise.enabled = true;
+  std::mt19937 rng(3);
+  std::size_t updates = 0, poses = 0;
+  for (const BeamModel& model : {BeamModel{}, noisy})
+    for (const auto& cs : yaws)
+      for (const double at : {0.5, 0.0, 0.5 + 1e-11, 1e-8, 0.5 - 1e-8}) {
+        DepthPose p;
+        const double c = cs[0], s = cs[1];
+        p.R_wc = {s, 0, c, -c, 0, s, 0, -1, 0};  // optical axis (c, s, 0), image down -z
+        p.centre = {(3 + at) * 0.125, (-2 + at) * 0.125, (1 + at) * 0.125};
+        std::vector<float> depth(41 * 41);
+        std::uniform_real_distribution<float> z(0.1f, 4.5f);
+        for (std::size_t i = 0; i < depth.size(); ++i) {
+          const unsigned k = rng() % 16;
+          depth[i] = k == 0   ? std::numeric_limits<float>::infinity()
+                     : k == 1 ? 0.f
+                     : k < 6  ? 0.125f * static_cast<float>(1 + rng() % 30)  // on a voxel boundary
+                              : z(rng);
+        }
+        auto made = DepthIntegrator::pinhole({41, 41, 10, 10, 20, 20}, model);
+        ASSERT_TRUE(made.ok());
+        DepthIntegrator fast = made.value(), fast2 = made.value(), ref = made.value();
+        RecordingMap a, b, r;
+        a.voxel_um = b.voxel_um = r.voxel_um = 125000;
+        ASSERT_TRUE(fast.integrate(a, frame_of(depth.data(), 41, 41), p, 1).ok());
+        ASSERT_TRUE(fast2.integrate(b, frame_of(depth.data(), 41, 41), p, 2).ok());
+        ASSERT_TRUE(ref.integrate_reference(r, frame_of(depth.data(), 41, 41), p).ok());
+        EXPECT_EQ(a.updates, r.updates) << "yaw (" << c << ", " << s << "), at " << at;
+        EXPECT_EQ(b.updates, r.updates) << "yaw (" << c << ", " << s << "), at " << at << ", 2 threads";
+        EXPECT_EQ(a.twice + b.twice + r.twice, 0);
+        updates += a.updates.size();
+        ++poses;
+      }
+  EXPECT_EQ(poses, 60u);
+  EXPECT_GT(updates, 60u * 1000);
+}
+
 TEST(DepthIntegrator, PaddedRowsReadTheSamePixels) {
   std::mt19937 rng(3);
   const Scene s = random_scene(rng, 20, 10);
@@ -285,6 +334,14 @@ TEST(DepthIntegrator, RefusesWhatItCannotIntegrateNamingItAndWritesNothing) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("max_range"), std::string::npos) << r.error().message;
   EXPECT_FALSE(DepthIntegrator::pinhole({1, 1, 1, 1, 0, 0}, {}, {-1, true}).ok());
+  // A noise that shrinks with depth would make the band's front negative.
+  BeamModel shrinking;
+  shrinking.noise.enabled = true;
+  shrinking.noise.b = -0.001;
+  const auto n = DepthIntegrator::pinhole({1, 1, 1, 1, 0, 0}, shrinking);
+  ASSERT_FALSE(n.ok());
+  EXPECT_NE(n.error().message.find("depth noise: expected finite a, b >= 0"), std::string::npos) << n.error().message;
+  EXPECT_NE(n.error().message.find("b -0.001"), std::string::npos) << n.error().message;
 }
 
 TEST(DepthIntegrator, IntoAVoxelMapTheLabelsFollowTheLogOdds) {

@@ -2,6 +2,7 @@
 // default office world, with OctoMap's insertPointCloud on the same images
 // at the same resolution as the baseline, in the same run.
 //   ./build/tools/bench_mapping
+#include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
 
@@ -82,6 +83,22 @@ void BM_IntegrateBeamModel(benchmark::State& st) {
   st.counters["Hz"] = benchmark::Counter(double(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_IntegrateBeamModel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same images from a camera pitched 0.01 rad down: not level, so every
+// beam steps its own x and y crossings (the integrator's path for any pose).
+void BM_IntegrateBeamModelTilted(benchmark::State& st) {
+  auto& s = Scene::get();
+  VoxelMap map(s.world.voxel_size_um());
+  sim::BeamIntegrator integ(s.camera.model(), {});
+  std::vector<sim::CameraPose> tilted = s.poses;
+  for (auto& p : tilted) p.R_wc = p.R_wc * Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(integ.integrate(map, s.images[i % 16], tilted[i % 16]));
+    ++i;
+  }
+}
+BENCHMARK(BM_IntegrateBeamModelTilted)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The per-beam reference the fast path must agree with (tests/sim/test_sensor).
 void BM_IntegrateBeamModelReference(benchmark::State& st) {

@@ -112,6 +112,26 @@ struct PixelRay {
   double x = 0, y = 0;
 };
 
+namespace detail {
+// A level camera's image column (the camera's y axis vertical in the
+// world and the column's rays sharing x): every beam of the column has
+// the same horizontal direction, so the same x and y crossings. They are
+// stepped once a column; a beam then merges its own z crossings in, and
+// takes the tie rule's exact path only where a z crossing comes within
+// the tie limit of the next x-y step.
+struct DepthColumnSteps {
+  struct Step {
+    double t, tie;         // exit depth of the step's cell by x and y alone, and its tie limit
+    std::int64_t offset;   // that cell's x-y offset from the camera's cell in the marks cube
+    std::uint32_t kx, ky;  // x and y crossings made before it
+  };
+  std::vector<double> x, y;  // crossing depths per axis, accumulated as a beam's traversal does
+  std::vector<Step> steps;   // then a sentinel
+  std::int64_t sx = 0, sy = 0;
+};
+
+}  // namespace detail
+
 class DepthIntegrator {
  public:
   // Rays through the pixel centres of a pinhole camera: ((u - cx) / fx,
@@ -185,6 +205,7 @@ class DepthIntegrator {
 
   int width_, height_;
   std::vector<PixelRay> rays_;
+  bool columns_share_x_ = false;  // every ray of a column has the same x (a pinhole camera)
   BeamModel model_;
   DepthValidity validity_;
   double longest_ray_ = 1;  // the largest |(x, y, 1)| of the rays
@@ -194,6 +215,7 @@ class DepthIntegrator {
   VoxelKey c_{};
   bool two_ = false;
   std::vector<std::uint8_t> marks_, marks2_;  // per thread, padded to whole 8-byte words
+  std::array<detail::DepthColumnSteps, 2> columns_;        // per thread (level cameras)
   std::vector<std::uint32_t> touched_;        // cells marked in this frame (reference path)
 };
 
