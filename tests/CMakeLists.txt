@@ -86,6 +86,7 @@ excov_table_test(test_edge_cache planner/test_edge_cache.cpp)
 excov_table_test(test_state_index planner/test_state_index.cpp)
 excov_table_test(test_gain_bound planner/test_gain_bound.cpp)
 excov_table_test(test_gain_view planner/test_gain_view.cpp)
+excov_table_test(test_gain_labels planner/test_gain_labels.cpp)
 excov_runtime_test(test_frontier_index planner/test_frontier_index.cpp)
 excov_table_test(test_onboard_explorer planner/test_onboard_explorer.cpp)
 excov_table_test(test_sealed_unknown planner/test_sealed_unknown.cpp)
@@ -152,7 +153,7 @@ if(EXCOV_SANITIZE)
                        planner/test_nbv_planner.cpp planner/test_gain_cache.cpp planner/test_edge_cache.cpp planner/test_state_index.cpp
                        planner/test_gain_bound.cpp planner/test_gain_view.cpp planner/test_frontier_index.cpp runtime/test_voxel_map.cpp
                        planner/test_tour.cpp runtime/test_depth_integrator.cpp planner/test_onboard_explorer.cpp
-                       planner/test_sealed_unknown.cpp)
+                       planner/test_sealed_unknown.cpp planner/test_gain_labels.cpp)
   excov_sanitized_test(test_concurrency_tsan tsan runtime/test_concurrency.cpp)
 endif()
 

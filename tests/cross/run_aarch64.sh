@@ -39,7 +39,7 @@ exclude='^$'
 (cd "$W/build" && ctest --output-on-failure -j 2 --timeout 300 -E "$exclude" > "$W/ctest.log" 2>&1) || { tail -60 "$W/ctest.log"; exit 1; }
 # The table-reading suites must have run, not just the table-free ones, and
 # under the emulator.
-for s in Crc32c Corruption Queries Concurrency Lattice GoalSelection Orienteering CoveragePath NbvPlanner GainCache EdgeCache StateIndex GainBound Registry/Planners DepthIntegrator OnboardExplorerInABox SealedUnknown; do
+for s in Crc32c Corruption Queries Concurrency Lattice GoalSelection Orienteering CoveragePath NbvPlanner GainCache EdgeCache StateIndex GainBound Registry/Planners DepthIntegrator OnboardExplorerInABox SealedUnknown GainLabels; do
   grep -Eq "Test +#[0-9]+: $s\.[A-Za-z0-9_/]+ .*Passed" "$W/ctest.log" ||
     { tail -60 "$W/ctest.log"; echo "FAIL: no $s tests ran in the aarch64 runtime-only build"; exit 1; }
 done

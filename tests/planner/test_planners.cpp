@@ -40,7 +40,7 @@ PlannerSettings settings(std::uint32_t seed, bool caches) {
   s.exploration.coverage.samples = 12;
   s.exploration.finish_samples = 20;
   auto& po = s.exploration;
-  po.cache_gains = po.cache_edges = po.bound_gains = po.cache_frontier = caches;
+  po.cache_gains = po.cache_edges = po.bound_gains = po.cache_frontier = po.dense_labels = caches;
   return s;
 }
 

@@ -188,7 +188,7 @@ struct RunArgs {
   WorldArgs world;
   std::vector<double> box;
   bool no_bound = false, quiet = false, no_gain_cache = false, no_edge_cache = false, no_gain_bound = false,
-       no_frontier_cache = false, no_far_goals = false;
+       no_frontier_cache = false, no_far_goals = false, no_dense_labels = false;
   std::string bound_cache, solver = "heuristic", instances_dir;
   excov::PlannerOptions planner;
   double time_limit_s = 3;
@@ -313,6 +313,9 @@ void add_run_command(CLI::App& app, const std::string& name, const std::string& 
   run->add_flag("--no-gain-bound", a.no_gain_bound,
                 "evaluate I(s) of every candidate the lazy order reaches, even where its bound cannot win (for benchmarks: the "
                 "choices are the same)");
+  run->add_flag("--no-dense-labels", a.no_dense_labels,
+                "gather each I(s) query's frustum box from the map, not from the planner's dense copy of the flight volume's "
+                "labels (for benchmarks: the choices are the same)");
   run->add_flag("--no-edge-cache", a.no_edge_cache, "check every swath afresh at each replan (for benchmarks: the choices are the same)");
   run->add_flag("--no-frontier-cache", a.no_frontier_cache,
                 "test each candidate position for frontier voxels voxel by voxel, not through the per-block counts (for benchmarks: the choices are the same)");
@@ -450,6 +453,7 @@ excov::PlannerSettings planner_settings(const RunArgs& a, const RunSetup& s, con
   po.cache_edges = !a.no_edge_cache;
   po.cache_frontier = !a.no_frontier_cache;
   po.bound_gains = !a.no_gain_bound;
+  po.dense_labels = !a.no_dense_labels;
   if (name == "coverage" && a.solver == "cbc") po.coverage.solver = excov::sim::cbc_solver(a.time_limit_s), po.coverage.solver_name = "cbc";
   if (!a.instances_dir.empty()) {
     std::filesystem::create_directories(a.instances_dir);

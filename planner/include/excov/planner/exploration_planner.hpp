@@ -67,6 +67,10 @@ struct PlannerOptions {
   // Needs a bounded `volume` (it counts that volume's cells); with the
   // unbounded default it is not used.
   bool bound_gains = true;
+  // I(s) reads the labels in place from a dense copy of the flight volume's
+  // (gain_labels.hpp) instead of gathering each frustum's box from the map:
+  // the same answers, under the same contract.
+  bool dense_labels = true;
   // The same for edge usability (edge_cache.hpp), which the searches check
   // swath voxel by swath voxel: the largest part of a late replan.
   bool cache_edges = true;
@@ -104,6 +108,7 @@ class ExplorationPlanner : public PlannerCore {
     go.looked_from = &looked_;
     if (options_.cache_gains) go.gains = &caches_.gains;
     if (options_.bound_gains && caches_.bounds.counting()) go.bound = &caches_.bounds;
+    if (options_.dense_labels && caches_.labels.dense()) go.labels = &caches_.labels;
     if (options_.bound_gains && caches_.far_bounds && caches_.far_bounds->counting() && caches_.far_bounds->leaves_out_sealed())
       go.far_bound = &*caches_.far_bounds;
     if (options_.cache_frontier) go.frontier = &caches_.frontier;

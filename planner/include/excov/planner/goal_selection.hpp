@@ -39,6 +39,7 @@
 #include "excov/planner/detail/split_mix.hpp"
 #include "excov/planner/frontier_index.hpp"
 #include "excov/planner/gain_bound.hpp"
+#include "excov/planner/gain_labels.hpp"
 #include "excov/planner/gain_cache.hpp"
 #include "excov/planner/gain_view.hpp"
 #include "excov/planner/lattice_search.hpp"
@@ -86,6 +87,9 @@ struct GoalOptions {
   // uses this bound instead of `bound`: one that also leaves out the
   // sealed pockets (PlannerCaches::far_bounds). Optional.
   GainBound* far_bound = nullptr;
+  // When set, I(s) reads the labels here in place (the same answers as
+  // through the map, without gathering each frustum's box). Optional.
+  GainLabels* labels = nullptr;
   // When set, the candidate test reads frontier voxels from here instead of
   // the map (the same answers); the owner keeps it exact like `gains`. Optional.
   FrontierIndex* frontier = nullptr;
@@ -244,7 +248,8 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     // its exact I(s) is then a lookup at every later replan until the map
     // changes there (floored again, it could be evaluated once per replan).
     const std::uint32_t walk_floor = d.cached_bound ? 0 : floor;
-    const Result<std::uint32_t> gain = information_gain_above(view, t, d.state, walk_floor, query_scratch);
+    const Result<std::uint32_t> gain = o.labels ? o.labels->gain_above(view, d.state, walk_floor, query_scratch)
+                                                : information_gain_above(view, t, d.state, walk_floor, query_scratch);
     // Above the floor (or 0) the answer is I(s); else only I(s) <= it.
     const bool exact = gain && (gain.value() > walk_floor || gain.value() == 0);
     ++best.gain_queries;

@@ -3,7 +3,8 @@
 // states), I(s) per state (GainCache), the unknown voxels per cell behind
 // the bound on I(s) (GainBound; and a second one that also leaves out the
 // sealed pockets, for the far goals), edge usability per state (EdgeCache) and
-// the frontier voxels per block (FrontierIndex). Each is exact as long as every change
+// the frontier voxels per block (FrontierIndex), and the labels I(s) reads,
+// dense over the flight volume (GainLabels). Each is exact as long as every change
 // of the map's labels is reported here: after each scan, map_observed()
 // (from the map itself when it tracks its label changes, as VoxelMap does;
 // else everything within the camera's range + 0.5 m of the scan's state),
@@ -22,6 +23,7 @@
 #include "excov/planner/frontier_index.hpp"
 #include "excov/planner/gain_bound.hpp"
 #include "excov/planner/gain_cache.hpp"
+#include "excov/planner/gain_labels.hpp"
 #include "excov/planner/lattice.hpp"
 #include "excov/planner/state_index.hpp"
 
@@ -31,7 +33,7 @@ class PlannerCaches {
  public:
   // `volume`: the planner's flight volume (where GainBound counts).
   PlannerCaches(const Lattice& lattice, const KeyBox& volume)
-      : index(lattice), gains(lattice.tables(), index), bounds(lattice.tables(), volume),
+      : index(lattice), gains(lattice.tables(), index), bounds(lattice.tables(), volume), labels(lattice.tables(), volume),
         edges(lattice, index),
         scan_reach_(static_cast<std::int32_t>((std::uint64_t{lattice.tables().metadata().depth_far_um} + kScanMarginUm +
                                                lattice.tables().voxel_size_um() - 1) /
@@ -53,6 +55,7 @@ class PlannerCaches {
       const LabelChanges c = map.take_label_changes();
       gains.invalidate(c.changed, c.opened);
       bounds.invalidate(c.changed);
+      labels.invalidate(c.changed);
       if (far_bounds) far_bounds->invalidate(c.changed);
       edges.invalidate(c);
       frontier.invalidate(c.changed);
@@ -66,14 +69,15 @@ class PlannerCaches {
     const std::span<const KeyBox> changed(&box, 1);
     gains.invalidate(changed);
     bounds.invalidate(changed);
+    labels.invalidate(changed);
     if (far_bounds) far_bounds->invalidate(changed);
     edges.invalidate(changed);
     frontier.invalidate(changed);
   }
 
   [[nodiscard]] std::size_t bytes() const {
-    return index.bytes() + gains.bytes() + bounds.bytes() + (far_bounds ? far_bounds->bytes() : 0) + edges.bytes() +
-           frontier.bytes();
+    return index.bytes() + gains.bytes() + bounds.bytes() + labels.bytes() + (far_bounds ? far_bounds->bytes() : 0) +
+           edges.bytes() + frontier.bytes();
   }
 
   // Declared first: the caches hold references to it. Not movable: they
@@ -81,6 +85,7 @@ class PlannerCaches {
   StateIndex index;
   GainCache gains;
   GainBound bounds;
+  GainLabels labels;
   EdgeCache edges;
   FrontierIndex frontier;
   // For the far goals: `bounds` with the sealed pockets left out too, when

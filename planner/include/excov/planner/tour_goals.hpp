@@ -260,7 +260,8 @@ TourChoice select_tour_goal(const FreeSpace<M>& space, LatticeState a, const Goa
       } else {
         // Only a value that beats the best matters: a tie wins for a state settled first.
         const std::uint32_t floor = best_c && c.order < best_c->order && best > 0 ? best - 1 : best;
-        const Result<std::uint32_t> g = information_gain_above(view, t, n.state, floor, queries);
+        const Result<std::uint32_t> g =
+            o.labels ? o.labels->gain_above(view, n.state, floor, queries) : information_gain_above(view, t, n.state, floor, queries);
         ++work.gain_queries;
         if (!g) continue;
         const bool exact = g.value() > floor || g.value() == 0;

@@ -56,6 +56,8 @@ class QueryScratch {
   friend Result<std::uint32_t> information_gain_above(const M&, const Tables&, LatticeState, std::uint32_t, QueryScratch&);
   template <OccupancyMap M>
   friend Result<std::uint32_t> mark_observed(M&, const Tables&, LatticeState, QueryScratch&);
+  friend std::uint32_t information_gain_of_cells(const Tables&, const YawFrame&, const std::uint8_t*, std::uint32_t,
+                                                 QueryScratch&);
 
   std::vector<std::uint8_t> cells_, occluded_;
   std::vector<std::uint64_t> rows_;
@@ -96,6 +98,17 @@ Result<std::uint32_t> information_gain_above(const M& map, const Tables& t, Latt
   auto cells = gather_frustum(map, t, s, scratch);
   if (!cells) return cells.error();
   return detail::information_gain_core(t.yaw(s.yaw), cells.value(), scratch.occluded_.data(), floor);
+}
+
+// information_gain_above from labels laid out by the caller: frustum
+// voxel v's cell (as gather_frustum packs it) at cells[yaw.dense_index[v]],
+// with `yaw` one of t's frames or a copy of it whose index reads the
+// caller's layout (a planner that keeps the flight volume's labels dense,
+// gain_labels.hpp). The caller has checked what gather_frustum checks.
+inline std::uint32_t information_gain_of_cells(const Tables& t, const YawFrame& yaw, const std::uint8_t* cells,
+                                               std::uint32_t floor, QueryScratch& scratch) {
+  scratch.reserve(t);
+  return detail::information_gain_core(yaw, cells, scratch.occluded_.data(), floor);
 }
 
 // I(s): Alg. 1.
