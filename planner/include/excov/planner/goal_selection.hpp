@@ -247,7 +247,12 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     // A state whose cached bound no longer suffices is evaluated to the end:
     // its exact I(s) is then a lookup at every later replan until the map
     // changes there (floored again, it could be evaluated once per replan).
-    const std::uint32_t walk_floor = d.cached_bound ? 0 : floor;
+    // Where a goal needs I(s) > min_gain > 0 (the far goals), every walk
+    // stops at min_gain instead: a state at or below it is never chosen, so
+    // that bound rules it out in every later far replan as its exact value
+    // would, for less; a bound at the moment's higher floor would be walked
+    // again once the MAV comes nearer and the floor falls.
+    const std::uint32_t walk_floor = o.min_gain > 0 ? std::min(floor, o.min_gain) : d.cached_bound ? 0 : floor;
     const Result<std::uint32_t> gain = o.labels ? o.labels->gain_above(view, d.state, walk_floor, query_scratch)
                                                 : information_gain_above(view, t, d.state, walk_floor, query_scratch);
     // Above the floor (or 0) the answer is I(s); else only I(s) <= it.
