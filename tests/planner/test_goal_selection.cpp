@@ -105,6 +105,47 @@ TEST(GoalSelection, LazyU1EqualsExhaustiveEvaluation) {
               excov::test::sweep(30), lazy_queries[1], floored[1], full_queries[1], lazy_queries[0], floored[0], full_queries[0]);
 }
 
+TEST(GoalSelection, FarGoalsOverTheU1SearchAreTheFarGoalsOfAFreshSearch) {
+  // The planner's far goals after U1 found none visit the states U1's
+  // whole search settled (select_goal_among) instead of searching again:
+  // the same goal, value, walks and states as a search of their own.
+  const auto& lat = fx().lattice;
+  const auto& t = fx().tables;
+  const KeyBox volume{{-10, -10, -2}, {10, 10, 3}};
+  excov::SearchScratch sc, fresh;
+  excov::QueryScratch qs(t);
+  std::size_t compared = 0, goals = 0;
+  for (const std::uint32_t seed : excov::test::sweep_seeds(30)) {
+    const VoxelMap m = explored_near_start(seed);
+    const LatticeState a{{0, 0, 0}, YawBin(static_cast<std::uint16_t>(seed % 16))};
+    const FreeSpace<VoxelMap> space{m, volume, lat, true, a.position};
+    excov::GoalOptions o;
+    o.lambda_per_s = seed % 2 ? 0.0 : 0.3;  // 0: the lazy stop never ends U1's search early
+    if (seed % 3 == 0) o.max_cost_ms = 20000;
+    const auto u1 = excov::select_goal(space, a, o, sc, qs);
+    if (!u1.search_complete) continue;
+    excov::GoalOptions fo = o;
+    fo.frontier_candidates = false;
+    fo.min_gain = 10 + seed % 3 * 20;
+    const auto among = excov::select_goal_among(space, a, fo, sc, qs);
+    const auto own = excov::select_goal(space, a, fo, fresh, qs);
+    ASSERT_EQ(among.goal.has_value(), own.goal.has_value()) << "seed " << seed;
+    if (own.goal) {
+      EXPECT_EQ(*among.goal, *own.goal) << "seed " << seed;
+      ++goals;
+    }
+    EXPECT_EQ(among.utility, own.utility) << "seed " << seed;
+    EXPECT_EQ(among.gain, own.gain);
+    EXPECT_EQ(among.cost_ms, own.cost_ms);
+    EXPECT_EQ(among.states_settled, own.states_settled);
+    EXPECT_EQ(among.gain_queries, own.gain_queries);
+    EXPECT_EQ(among.search_complete, own.search_complete);
+    ++compared;
+  }
+  EXPECT_GE(compared * 30, 12u * excov::test::sweep(30));
+  EXPECT_GT(goals, 0u);
+}
+
 TEST(GoalSelection, FinishingGoalIsTheBestSampledCoverageAndReusesTheU1Search) {
   // Fully known maps (no frontier, so U1 finds no goal and its search runs
   // whole). The finishing goal maximises C(s|S) exp(-lambda l) over the

@@ -141,7 +141,8 @@ class ExplorationPlanner : public PlannerCore {
       fo.frontier_candidates = false;
       fo.min_gain = far_min_gain();
       if (fo.far_bound) fo.bound = fo.far_bound;
-      g = select_goal(space, state, fo, search_, queries_);  // no goal: its search ran whole, as U1's did
+      // U1 found no goal, so its search ran whole (GoalChoice::search_complete): visit what it settled.
+      g = g.search_complete ? select_goal_among(space, state, fo, search_, queries_) : select_goal(space, state, fo, search_, queries_);
       far = g.goal.has_value();
       add_selection_work(timing, g);
       timing.far_ms = detail::ms_since(t1);

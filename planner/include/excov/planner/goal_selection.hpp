@@ -189,8 +189,8 @@ inline std::uint32_t floor_to_beat(const GoalOptions& o, const GoalChoice& best,
 // here). Without a bound a candidate's is max|V_psi| and the order is the
 // settle order.
 template <OccupancyMap M>
-GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
-                       QueryScratch& query_scratch, bool lazy) {
+GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch* search_scratch,
+                       const SearchScratch* settled, QueryScratch& query_scratch, bool lazy) {
   GoalChoice best;
   const Tables& t = space.lattice.tables();
   const double max_gain = t.max_frustum_voxels();
@@ -286,7 +286,7 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     }
   };
   bool nearest_found = false;
-  dijkstra(space, a, o.max_cost_ms, search_scratch, [&](const SearchNode& n) {
+  const auto visit = [&](const SearchNode& n) {
     ++best.states_settled;
     const double discount = std::exp(-o.lambda_per_s * static_cast<double>(n.cost) / 1000.0);
     if (lazy) {
@@ -340,7 +340,13 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
     // The nearest: the first one found.
     if (o.rule == GoalRule::kNearest && best.goal) nearest_found = true;
     return best.search_complete = !nearest_found;
-  });
+  };
+  if (settled) {  // the search made already: its states in the order it settled them
+    for (const std::uint32_t i : settled->settled_order())
+      if (!visit(settled->node(i))) break;
+  } else {
+    dijkstra(space, a, o.max_cost_ms, *search_scratch, visit);
+  }
   // The search is over: whatever still waits could only win now by its bound.
   drain(-1.0);
   return best;
@@ -351,14 +357,25 @@ GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOpti
 template <OccupancyMap M>
 GoalChoice select_goal(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
                        QueryScratch& query_scratch) {
-  return detail::select_goal(space, a, o, search_scratch, query_scratch, true);
+  return detail::select_goal(space, a, o, &search_scratch, nullptr, query_scratch, true);
+}
+
+// The same over a search already made: `settled` is dijkstra from a within
+// o.max_cost_ms on this space, run whole (a select_goal whose
+// GoalChoice::search_complete is set). The far goals after U1 found none
+// visit the states that search settled, in its order, instead of settling
+// them again: the same choice.
+template <OccupancyMap M>
+GoalChoice select_goal_among(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, const SearchScratch& settled,
+                             QueryScratch& query_scratch) {
+  return detail::select_goal(space, a, o, nullptr, &settled, query_scratch, true);
 }
 
 // U1 over every candidate: the reference the lazy evaluation must equal.
 template <OccupancyMap M>
 GoalChoice select_goal_exhaustive(const FreeSpace<M>& space, LatticeState a, const GoalOptions& o, SearchScratch& search_scratch,
                                   QueryScratch& query_scratch) {
-  return detail::select_goal(space, a, o, search_scratch, query_scratch, false);
+  return detail::select_goal(space, a, o, &search_scratch, nullptr, query_scratch, false);
 }
 
 // Coverage goals, for finishing what exploration leaves unseen (our
