@@ -48,6 +48,7 @@
 #include <span>
 #include <vector>
 
+#include "excov/planner/detail/stale_blocks.hpp"
 #include "excov/planner/sealed_unknown.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "excov/runtime/occupancy_map.hpp"
@@ -84,12 +85,12 @@ class GainBound {
       cells *= n[a] << kBlockShift;
       if (cells > kMaxCells) return;
     }
-    block_lo_ = {static_cast<std::int32_t>(lo[0]), static_cast<std::int32_t>(lo[1]), static_cast<std::int32_t>(lo[2])};
-    blocks_n_ = {static_cast<std::int32_t>(n[0]), static_cast<std::int32_t>(n[1]), static_cast<std::int32_t>(n[2])};
-    cell_lo_ = {block_lo_.x << kBlockShift, block_lo_.y << kBlockShift, block_lo_.z << kBlockShift};
-    cells_n_ = {blocks_n_.x << kBlockShift, blocks_n_.y << kBlockShift, blocks_n_.z << kBlockShift};
+    const VoxelKey block_lo{static_cast<std::int32_t>(lo[0]), static_cast<std::int32_t>(lo[1]), static_cast<std::int32_t>(lo[2])};
+    const VoxelKey blocks_n{static_cast<std::int32_t>(n[0]), static_cast<std::int32_t>(n[1]), static_cast<std::int32_t>(n[2])};
+    cell_lo_ = {block_lo.x << kBlockShift, block_lo.y << kBlockShift, block_lo.z << kBlockShift};
+    cells_n_ = {blocks_n.x << kBlockShift, blocks_n.y << kBlockShift, blocks_n.z << kBlockShift};
     counts_.assign(static_cast<std::size_t>(cells), 0);
-    stale_.assign(static_cast<std::size_t>(n[0] * n[1] * n[2]), 1);
+    blocks_ = detail::StaleBlocks(block_lo, blocks_n);
   }
 
   // B(s) >= I(s) for the map as it is now (if every change since the counts
@@ -102,7 +103,7 @@ class GainBound {
     if (sealing_ && sealed_dirty_ && !counts_.empty()) {
       sealed_changed_.clear();
       sealed_.find(map, sealed_changed_);
-      mark_stale(sealed_changed_);
+      blocks_.invalidate(sealed_changed_);
       sealed_dirty_ = false;
     }
     const Phase& ph = phase(s);
@@ -114,13 +115,7 @@ class GainBound {
     const VoxelKey lo = q + ph.extent.min, hi = q + ph.extent.max;
     if (ph.runs.empty() || !counted_region(lo) || !counted_region(hi)) return ph.total;
     // Recount the blocks this frustum spans that changed since they were counted.
-    if (counted_ < stale_.size()) {
-      const VoxelKey b0 = block_of(lo), b1 = block_of(hi);
-      for (std::int32_t z = b0.z; z <= b1.z; ++z)
-        for (std::int32_t y = b0.y; y <= b1.y; ++y)
-          for (std::int32_t x = b0.x; x <= b1.x; ++x)
-            if (stale_[block_index({x, y, z})]) recount(map, {x, y, z});
-    }
+    blocks_.bring_up_to_date(block_of(lo), block_of(hi), [&](VoxelKey b) { recount(map, b); });
     const std::uint8_t* at = counts_.data() + cell_index(q);
     std::uint32_t sum = 0;
     for (const Run& r : ph.runs) {
@@ -151,50 +146,34 @@ class GainBound {
       level_z_ = {std::min(level_z_[0], z0), std::max(level_z_[1], z1)};
     }
     level_ = true;
-    mark_stale(std::span<const KeyBox>(&kKeyRange, 1));
+    blocks_.invalidate(std::span<const KeyBox>(&kKeyRange, 1));
   }
 
   // The map's labels may have changed inside these boxes.
   void invalidate(std::span<const KeyBox> changed) {
     if (!changed.empty()) sealed_dirty_ = true;
-    mark_stale(changed);
+    blocks_.invalidate(changed);
   }
   void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
   void clear() { invalidate(kKeyRange); }
 
   // Blocks counted and not invalidated since.
-  [[nodiscard]] std::size_t blocks() const { return counted_; }
+  [[nodiscard]] std::size_t blocks() const { return blocks_.fresh(); }
   // False when the volume was too large to count: every B(s) is then |V_psi|.
   [[nodiscard]] bool counting() const { return !counts_.empty(); }
   // Whether sealed pockets are left out.
   [[nodiscard]] bool leaves_out_sealed() const { return sealing_ && sealed_.searching(); }
   [[nodiscard]] std::size_t bytes() const {
-    std::size_t n = counts_.capacity() + stale_.capacity() + counted_voxels_.capacity() + sealed_.bytes() +
+    std::size_t n = counts_.capacity() + blocks_.bytes() + counted_voxels_.capacity() + sealed_.bytes() +
                     sealed_changed_.capacity() * sizeof(KeyBox);
     for (const Phase& p : phases_) n += p.runs.capacity() * sizeof(Run) + p.counts.capacity();
     return n;
   }
 
  private:
-  void mark_stale(std::span<const KeyBox> changed) {
-    if (stale_.empty()) return;
-    const VoxelKey last = block_lo_ + blocks_n_ + VoxelKey{-1, -1, -1};
-    for (const KeyBox& r : changed) {
-      const VoxelKey a = block_of_voxel(r.min), b = block_of_voxel(r.max);
-      const VoxelKey lo{std::max(a.x, block_lo_.x), std::max(a.y, block_lo_.y), std::max(a.z, block_lo_.z)};
-      const VoxelKey hi{std::min(b.x, last.x), std::min(b.y, last.y), std::min(b.z, last.z)};
-      for (std::int32_t z = lo.z; z <= hi.z; ++z)
-        for (std::int32_t y = lo.y; y <= hi.y; ++y)
-          for (std::int32_t x = lo.x; x <= hi.x; ++x) {
-            std::uint8_t& st = stale_[block_index({x, y, z})];
-            counted_ -= st == 0;
-            st = 1;
-          }
-    }
-  }
-
   static constexpr std::size_t kPhases = 64;  // position modulo 4, per axis
   static constexpr std::int32_t kBlockVoxelShift = kCellShift + kBlockShift;
+  static_assert(kBlockVoxelShift == detail::StaleBlocks::kVoxelShift);
 
   // Cells of one (yaw, phase) along x: `length` cells from `offset` (in the
   // count array, from the state's cell), V_psi voxels at counts[first..].
@@ -211,9 +190,6 @@ class GainBound {
   };
 
   static VoxelKey block_of(VoxelKey cell) { return {cell.x >> kBlockShift, cell.y >> kBlockShift, cell.z >> kBlockShift}; }
-  static VoxelKey block_of_voxel(VoxelKey k) {
-    return {k.x >> kBlockVoxelShift, k.y >> kBlockVoxelShift, k.z >> kBlockVoxelShift};
-  }
   [[nodiscard]] bool counted_region(VoxelKey cell) const {
     return !counts_.empty() && cell.x >= cell_lo_.x && cell.y >= cell_lo_.y && cell.z >= cell_lo_.z &&
            cell.x < cell_lo_.x + cells_n_.x && cell.y < cell_lo_.y + cells_n_.y && cell.z < cell_lo_.z + cells_n_.z;
@@ -224,13 +200,6 @@ class GainBound {
                static_cast<std::size_t>(cells_n_.x) +
            static_cast<std::size_t>(cell.x - cell_lo_.x);
   }
-  [[nodiscard]] std::size_t block_index(VoxelKey b) const {
-    return (static_cast<std::size_t>(b.z - block_lo_.z) * static_cast<std::size_t>(blocks_n_.y) +
-            static_cast<std::size_t>(b.y - block_lo_.y)) *
-               static_cast<std::size_t>(blocks_n_.x) +
-           static_cast<std::size_t>(b.x - block_lo_.x);
-  }
-
   const Phase& phase(LatticeState s) {
     const std::size_t k = s.yaw.value() * kPhases + std::size_t((s.position.z & 3) << 4 | (s.position.y & 3) << 2 | (s.position.x & 3));
     Phase& p = phases_[k];
@@ -292,18 +261,15 @@ class GainBound {
     for (std::int32_t z = 0; z < cn; ++z)
       for (std::int32_t y = 0; y < cn; ++y)
         std::copy_n(counts.data() + (z * cn + y) * cn, cn, counts_.data() + cell_index(c0 + VoxelKey{0, y, z}));
-    stale_[block_index(b)] = 0;
-    ++counted_;
   }
 
   const Tables* tables_;
   std::vector<Phase> phases_;  // yaw * kPhases + phase, built when first used
   KeyBox volume_;
-  // The counted region: blocks [block_lo_, block_lo_ + blocks_n_), cells likewise.
-  VoxelKey block_lo_{}, blocks_n_{}, cell_lo_{}, cells_n_{};
+  // The counted region: cells [cell_lo_, cell_lo_ + cells_n_), whole blocks.
+  VoxelKey cell_lo_{}, cells_n_{};
   std::vector<std::uint8_t> counts_;  // unknown voxels per cell, x fastest; empty: not counting
-  std::vector<std::uint8_t> stale_;   // per block: 1 until counted, and again after invalidation
-  std::size_t counted_ = 0;           // blocks with stale_ 0
+  detail::StaleBlocks blocks_;        // blocks out of date: until counted, and again after invalidation
   std::vector<std::uint8_t> counted_voxels_;  // a gathered block, scratch
   bool level_ = false;                        // level_flight: count only the band
   std::array<std::int32_t, 2> level_z_{}, band_dz_{};  // the states' heights; V_psi's lowest and highest offsets

@@ -24,6 +24,7 @@
 #include <span>
 #include <vector>
 
+#include "excov/planner/detail/stale_blocks.hpp"
 #include "excov/planner/gain_view.hpp"
 #include "excov/runtime/lattice_state.hpp"
 #include "excov/runtime/occupancy_map.hpp"
@@ -35,7 +36,7 @@ namespace excov {
 
 class GainLabels {
  public:
-  static constexpr std::int32_t kBlockShift = 4;  // 16^3 voxels a block
+  static constexpr std::int32_t kBlockShift = detail::StaleBlocks::kVoxelShift;  // 16^3 voxels a block
   static constexpr std::int64_t kMaxBytes = std::int64_t{1} << 27;
 
   GainLabels(const Tables& t, const KeyBox& volume) : tables_(&t) {
@@ -54,13 +55,12 @@ class GainLabels {
       bytes *= n[a] << kBlockShift;
       if (bytes > kMaxBytes) return;
     }
-    block_lo_ = {static_cast<std::int32_t>(lo[0]), static_cast<std::int32_t>(lo[1]), static_cast<std::int32_t>(lo[2])};
-    blocks_n_ = {static_cast<std::int32_t>(n[0]), static_cast<std::int32_t>(n[1]), static_cast<std::int32_t>(n[2])};
-    origin_ = {block_lo_.x << kBlockShift, block_lo_.y << kBlockShift, block_lo_.z << kBlockShift};
-    size_ = {blocks_n_.x << kBlockShift, blocks_n_.y << kBlockShift, blocks_n_.z << kBlockShift};
+    const VoxelKey block_lo{static_cast<std::int32_t>(lo[0]), static_cast<std::int32_t>(lo[1]), static_cast<std::int32_t>(lo[2])};
+    const VoxelKey blocks_n{static_cast<std::int32_t>(n[0]), static_cast<std::int32_t>(n[1]), static_cast<std::int32_t>(n[2])};
+    origin_ = {block_lo.x << kBlockShift, block_lo.y << kBlockShift, block_lo.z << kBlockShift};
+    size_ = {blocks_n.x << kBlockShift, blocks_n.y << kBlockShift, blocks_n.z << kBlockShift};
     grid_.assign(static_cast<std::size_t>(bytes), 0);
-    stale_.assign(static_cast<std::size_t>(n[0] * n[1] * n[2]), 1);
-    stale_count_ = stale_.size();
+    blocks_ = detail::StaleBlocks(block_lo, blocks_n);
     // Each yaw's voxels at their offsets in the grid from the box's corner.
     index_.resize(t.yaw_count());
     frames_.resize(t.yaw_count());
@@ -91,53 +91,33 @@ class GainLabels {
     const KeyBox& b = t.yaw(s.yaw).box;
     const VoxelKey lo = s.position + b.min, hi = s.position + b.max;
     const KeyBox range = view.key_range();
-    if (!inside(lo) || !inside(hi) || !kKeyRange.contains(s.position) || !range.contains(s.position) || !range.contains(lo) || !range.contains(hi) ||
-        !range.contains(origin_) || !range.contains(origin_ + size_ + VoxelKey{-1, -1, -1}))
+    if (!inside(lo) || !inside(hi) || !kKeyRange.contains(s.position) || !range.contains(s.position) ||
+        !range.contains(lo) || !range.contains(hi) || !range.contains(origin_) ||
+        !range.contains(origin_ + size_ + VoxelKey{-1, -1, -1}))
       return information_gain_above(view, t, s, floor, scratch);
-    if (stale_count_ > 0) {
-      const VoxelKey b0 = block_of(lo), b1 = block_of(hi);
-      for (std::int32_t z = b0.z; z <= b1.z; ++z)
-        for (std::int32_t y = b0.y; y <= b1.y; ++y)
-          for (std::int32_t x = b0.x; x <= b1.x; ++x)
-            if (stale_[block_index({x, y, z})]) copy(view, {x, y, z});
-    }
+    blocks_.bring_up_to_date(detail::StaleBlocks::block_of_voxel(lo), detail::StaleBlocks::block_of_voxel(hi),
+                             [&](VoxelKey block) { copy(view, block); });
     const std::uint8_t* cells = grid_.data() + offset(lo.x - origin_.x, lo.y - origin_.y, lo.z - origin_.z);
     return information_gain_of_cells(t, frames_[s.yaw.value()], cells, floor, scratch);
   }
 
   // The map's labels may have changed inside these boxes.
-  void invalidate(std::span<const KeyBox> changed) {
-    if (stale_.empty()) return;
-    const VoxelKey last = block_lo_ + blocks_n_ + VoxelKey{-1, -1, -1};
-    for (const KeyBox& r : changed) {
-      const VoxelKey a = block_of(r.min), c = block_of(r.max);
-      const VoxelKey lo{std::max(a.x, block_lo_.x), std::max(a.y, block_lo_.y), std::max(a.z, block_lo_.z)};
-      const VoxelKey hi{std::min(c.x, last.x), std::min(c.y, last.y), std::min(c.z, last.z)};
-      for (std::int32_t z = lo.z; z <= hi.z; ++z)
-        for (std::int32_t y = lo.y; y <= hi.y; ++y)
-          for (std::int32_t x = lo.x; x <= hi.x; ++x) {
-            std::uint8_t& st = stale_[block_index({x, y, z})];
-            stale_count_ += st == 0;
-            st = 1;
-          }
-    }
-  }
+  void invalidate(std::span<const KeyBox> changed) { blocks_.invalidate(changed); }
   void invalidate(const KeyBox& changed) { invalidate(std::span<const KeyBox>(&changed, 1)); }
 
   // False when the grid was not made (the volume too large or empty): every
   // query then gathers.
   [[nodiscard]] bool dense() const { return !grid_.empty(); }
   // Blocks copied and not invalidated since.
-  [[nodiscard]] std::size_t blocks() const { return stale_.size() - stale_count_; }
+  [[nodiscard]] std::size_t blocks() const { return blocks_.fresh(); }
   [[nodiscard]] std::size_t bytes() const {
-    std::size_t n = grid_.capacity() + stale_.capacity() + frames_.capacity() * sizeof(YawFrame);
+    std::size_t n = grid_.capacity() + blocks_.bytes() + frames_.capacity() * sizeof(YawFrame);
     for (const auto& i : index_) n += i.capacity() * sizeof(std::uint32_t);
     return n;
   }
 
  private:
   static constexpr std::int32_t kBlock = 1 << kBlockShift;
-  static VoxelKey block_of(VoxelKey k) { return {k.x >> kBlockShift, k.y >> kBlockShift, k.z >> kBlockShift}; }
   [[nodiscard]] bool inside(VoxelKey k) const {
     return k.x >= origin_.x && k.y >= origin_.y && k.z >= origin_.z && k.x < origin_.x + size_.x &&
            k.y < origin_.y + size_.y && k.z < origin_.z + size_.z;
@@ -148,12 +128,6 @@ class GainLabels {
                static_cast<std::size_t>(size_.x) +
            static_cast<std::size_t>(x);
   }
-  [[nodiscard]] std::size_t block_index(VoxelKey b) const {
-    return (static_cast<std::size_t>(b.z - block_lo_.z) * static_cast<std::size_t>(blocks_n_.y) +
-            static_cast<std::size_t>(b.y - block_lo_.y)) *
-               static_cast<std::size_t>(blocks_n_.x) +
-           static_cast<std::size_t>(b.x - block_lo_.x);
-  }
   template <OccupancyMap M>
   void copy(const GainView<M>& view, VoxelKey block) {
     const VoxelKey k0{block.x << kBlockShift, block.y << kBlockShift, block.z << kBlockShift};
@@ -162,16 +136,12 @@ class GainLabels {
     for (std::int32_t z = 0; z < kBlock; ++z)
       for (std::int32_t y = 0; y < kBlock; ++y, from += kBlock)
         std::copy_n(from, kBlock, grid_.data() + offset(k0.x - origin_.x, k0.y - origin_.y + y, k0.z - origin_.z + z));
-    std::uint8_t& st = stale_[block_index(block)];
-    stale_count_ -= st != 0;
-    st = 0;
   }
 
   const Tables* tables_;
-  VoxelKey block_lo_{}, blocks_n_{}, origin_{}, size_{};  // blocks, then voxels
-  std::vector<std::uint8_t> grid_;   // the cells, x fastest, over origin_ .. origin_ + size_ - 1
-  std::vector<std::uint8_t> stale_;  // per block: not copied since its last invalidation
-  std::size_t stale_count_ = 0;
+  VoxelKey origin_{}, size_{};      // voxels, whole blocks
+  std::vector<std::uint8_t> grid_;  // the cells, x fastest, over origin_ .. origin_ + size_ - 1
+  detail::StaleBlocks blocks_;      // blocks not copied since their last invalidation
   std::vector<std::vector<std::uint32_t>> index_;  // per yaw: its voxels' offsets from its box's corner
   std::vector<YawFrame> frames_;                   // per yaw: its frame with index_ for its dense index
   std::array<std::uint8_t, std::size_t{kBlock} * kBlock * kBlock> scratch_{};
