@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
-#include <functional>
 #include <thread>
 
 namespace excov {
@@ -212,6 +212,17 @@ Result<bool> DepthIntegrator::trace_reference(std::uint32_t voxel_um, const Dept
 
 namespace {
 
+// Axis a of a beam of direction d from the camera: the step in the marks
+// cube, the depth between two crossings of the axis's planes, and the depth
+// of the first crossing (as the reference starts them).
+struct Axis {
+  std::int64_t step;
+  double td, tn;
+  Axis(const Beams& cube, const double d[3], int a)
+      : step(d[a] > 0 ? cube.stride[a] : -cube.stride[a]), td(d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY),
+        tn(d[a] != 0 ? (cube.c[a] + (d[a] > 0 ? 1 : 0) - cube.o[a]) / d[a] : INFINITY) {}
+};
+
 // The traversal of one beam, as the reference steps it: the cell it is in,
 // the depth at which it leaves it, and the step to the next cell (the axes
 // whose crossings lie within 1e-9 of the first).
@@ -222,9 +233,8 @@ struct AnyBeam {
   double t;
   AnyBeam(const Beams& cube, const double d[3]) : at(cube.camera_cell) {
     for (int a = 0; a < 3; ++a) {
-      step[a] = d[a] > 0 ? cube.stride[a] : -cube.stride[a];
-      td[a] = d[a] != 0 ? std::fabs(1.0 / d[a]) : INFINITY;
-      tn[a] = d[a] != 0 ? (cube.c[a] + (d[a] > 0 ? 1 : 0) - cube.o[a]) / d[a] : INFINITY;
+      const Axis x(cube, d, a);
+      step[a] = x.step, td[a] = x.td, tn[a] = x.tn;
     }
     t = std::min({tn[0], tn[1], tn[2]});
   }
@@ -257,10 +267,10 @@ struct LevelBeam {
   std::uint32_t kx = 0, ky = 0;
   bool synced = true;
   LevelBeam(const Beams& cube, const Column& col, const double d[3])
-      : s(col.steps.data()), xs(col.x.data()), ys(col.y.data()), sx(col.sx), sy(col.sy),
-        sz(d[2] > 0 ? cube.stride[2] : -cube.stride[2]), zbase(cube.camera_cell),
-        z(d[2] != 0 ? (cube.c[2] + (d[2] > 0 ? 1 : 0) - cube.o[2]) / d[2] : INFINITY),
-        tdz(d[2] != 0 ? std::fabs(1.0 / d[2]) : INFINITY) {}
+      : s(col.steps.data()), xs(col.x.data()), ys(col.y.data()), sx(col.sx), sy(col.sy), zbase(cube.camera_cell) {
+    const Axis az(cube, d, 2);
+    sz = az.step, z = az.tn, tdz = az.td;
+  }
   [[nodiscard]] double t_out() const { return synced ? std::min(s[j].t, z) : std::min({xs[kx], ys[ky], z}); }
   [[nodiscard]] std::int64_t cell() const {
     return zbase + (synced ? s[j].offset : std::int64_t{kx} * sx + std::int64_t{ky} * sy);
@@ -291,14 +301,14 @@ struct LevelBeam {
 // The column's x and y crossings, stepped up to the depth t_stop (voxel
 // units) that no beam's traversal passes.
 void step_column(const Beams& cube, const double d[3], double t_stop, Column& col) {
-  AnyBeam axes(cube, d);
-  col.sx = axes.step[0], col.sy = axes.step[1];
   for (int a = 0; a < 2; ++a) {
+    const Axis axis(cube, d, a);
+    (a == 0 ? col.sx : col.sy) = axis.step;
     std::vector<double>& v = a == 0 ? col.x : col.y;
     v.clear();
-    v.push_back(axes.tn[a]);
-    while (v.back() <= t_stop) v.push_back(v.back() + axes.td[a]);
-    v.push_back(v.back() + axes.td[a]);
+    v.push_back(axis.tn);
+    while (v.back() <= t_stop) v.push_back(v.back() + axis.td);
+    v.push_back(v.back() + axis.td);
   }
   col.steps.clear();
   std::uint32_t kx = 0, ky = 0;
@@ -357,36 +367,30 @@ Result<bool> DepthIntegrator::trace(std::uint32_t voxel_um, const DepthFrame& f,
     marks[b.cell()] |= 2;
   };
   const bool level = columns_share_x_ && pose.R_wc[1] == 0 && pose.R_wc[4] == 0;
-  // Level: columns [first, last), each beam of a column after the column's steps.
-  const auto run_level = [&](std::size_t first, std::size_t last, std::uint8_t* const marks, Column& col) {
-    const double t_stop = range + widest_band(model_) / s + 2;  // no beam's traversal goes this deep
-    for (std::size_t u = first; u < last; ++u) {
-      double d[3];
-      Beams::direction(pose, rays_[u], d);  // row 0: the column's x and y
-      step_column(cube, d, t_stop, col);
-      for (int v = 0; v < f.height; ++v) {
-        const std::size_t i = static_cast<std::size_t>(v) * f.width + u;
+  const double t_stop = range + widest_band(model_) / s + 2;  // no beam's traversal goes this deep
+  // Level: columns [first, last), each beam of a column after the column's
+  // steps; else pixels [first, last), row-major.
+  const auto go = [&](std::size_t first, std::size_t last, std::uint8_t* const marks, Column& col) {
+    double d[3];
+    if (level) {
+      for (std::size_t u = first; u < last; ++u) {
+        Beams::direction(pose, rays_[u], d);  // row 0: the column's x and y
+        step_column(cube, d, t_stop, col);
+        for (int v = 0; v < f.height; ++v) {
+          Beams::direction(pose, rays_[static_cast<std::size_t>(v) * f.width + u], d);
+          LevelBeam b(cube, col, d);
+          beam(b, static_cast<int>(u), v, marks);
+        }
+      }
+    } else {
+      for (std::size_t i = first; i < last; ++i) {
         Beams::direction(pose, rays_[i], d);
-        LevelBeam b(cube, col, d);
-        beam(b, static_cast<int>(u), v, marks);
+        AnyBeam b(cube, d);
+        beam(b, static_cast<int>(i % f.width), static_cast<int>(i / static_cast<std::size_t>(f.width)), marks);
       }
     }
   };
-  // Any pose: pixels [first, last), row-major.
-  const auto run_any = [&](std::size_t first, std::size_t last, std::uint8_t* const marks, Column&) {
-    for (std::size_t i = first; i < last; ++i) {
-      const int v = static_cast<int>(i / static_cast<std::size_t>(f.width)), u = static_cast<int>(i % f.width);
-      double d[3];
-      Beams::direction(pose, rays_[i], d);
-      AnyBeam b(cube, d);
-      beam(b, u, v, marks);
-    }
-  };
   const std::size_t n = level ? static_cast<std::size_t>(f.width) : static_cast<std::size_t>(f.width) * f.height;
-  const auto go = [&](std::size_t first, std::size_t last, std::uint8_t* marks, Column& col) {
-    if (level) run_level(first, last, marks, col);
-    else run_any(first, last, marks, col);
-  };
   if (two_) {
     std::thread helper(go, n / 2, n, marks2_.data(), std::ref(columns_[1]));
     go(0, n / 2, marks_.data(), columns_[0]);

@@ -214,9 +214,9 @@ class DepthIntegrator {
   int r_ = 0, n_ = 0;
   VoxelKey c_{};
   bool two_ = false;
-  std::vector<std::uint8_t> marks_, marks2_;  // per thread, padded to whole 8-byte words
-  std::array<detail::DepthColumnSteps, 2> columns_;        // per thread (level cameras)
-  std::vector<std::uint32_t> touched_;        // cells marked in this frame (reference path)
+  std::vector<std::uint8_t> marks_, marks2_;         // per thread, padded to whole 8-byte words
+  std::array<detail::DepthColumnSteps, 2> columns_;  // per thread (level cameras)
+  std::vector<std::uint32_t> touched_;               // cells marked in this frame (reference path)
 };
 
 }  // namespace excov
